@@ -1,0 +1,220 @@
+//! The pure-Rust backend: a two-level obvhs CWBVH. Each prototype gets a BLAS
+//! over its primitives; a TLAS spans the instances' world boxes. The ray is
+//! taken into object space per instance in f64 by [`World::object_ray`] (obvhs
+//! does not transform rays), and obvhs only ever sees f32 copies for its slab
+//! tests; the f64 hit and its best `t` are tracked beside it.
+
+use std::sync::Arc;
+use std::time::Duration;
+
+use glam::Vec3A;
+use obvhs::cwbvh::CwBvh;
+use obvhs::ray::{Ray as BvhRay, RayHit};
+use obvhs::{Boundable, BvhBuildParams};
+
+use crate::accel::{Accel, Backend};
+use crate::math::float::next_up_f32;
+use crate::math::{Aabb, Ray};
+use crate::scene::world::{Hit, PrimRef, World, BOX_PAD};
+
+struct Leaf {
+    aabb: obvhs::aabb::Aabb,
+}
+
+impl Boundable for Leaf {
+    fn aabb(&self) -> obvhs::aabb::Aabb {
+        self.aabb
+    }
+}
+
+fn to_bvh_aabb(b: &Aabb) -> obvhs::aabb::Aabb {
+    let (lo, hi) = b.padded(BOX_PAD, 0.0).to_f32_outward();
+    obvhs::aabb::Aabb::new(Vec3A::from(lo), Vec3A::from(hi))
+}
+
+struct Blas {
+    bvh: CwBvh,
+    /// (geometry, prim) of each leaf, in build order.
+    prims: Vec<(u32, u32)>,
+}
+
+pub struct BvhAccel {
+    world: Arc<World>,
+    blas: Vec<Option<Blas>>,
+    tlas: Option<CwBvh>,
+}
+
+fn build_cwbvh(leaves: &[Leaf]) -> CwBvh {
+    let mut time = Duration::ZERO;
+    obvhs::cwbvh::builder::build_cwbvh(leaves, BvhBuildParams::medium_build(), &mut time)
+}
+
+fn to_bvh_ray(ray: &Ray, t_min: f64, t_max: f64) -> BvhRay {
+    let o = ray.origin.as_vec3();
+    let d = ray.dir.as_vec3();
+    BvhRay::new(
+        Vec3A::from(o),
+        Vec3A::from(d),
+        crate::math::float::next_down_f32(t_min).max(0.0),
+        next_up_f32(t_max),
+    )
+}
+
+impl BvhAccel {
+    pub fn build(world: Arc<World>) -> Self {
+        let blas = world
+            .prototypes
+            .iter()
+            .map(|proto| {
+                let mut prims = Vec::new();
+                let mut leaves = Vec::new();
+                for (g, geom) in proto.geometries.iter().enumerate() {
+                    for p in 0..geom.prim_count() {
+                        let b = geom.prim_bounds(p);
+                        if b.is_empty() || !b.is_finite() {
+                            continue;
+                        }
+                        prims.push((g as u32, p as u32));
+                        leaves.push(Leaf {
+                            aabb: to_bvh_aabb(&b),
+                        });
+                    }
+                }
+                (!leaves.is_empty()).then(|| Blas {
+                    bvh: build_cwbvh(&leaves),
+                    prims,
+                })
+            })
+            .collect::<Vec<_>>();
+        let tlas_leaves: Vec<Leaf> = (0..world.instances.len())
+            .map(|i| Leaf {
+                aabb: to_bvh_aabb(&world.instance_bounds(i)),
+            })
+            .collect();
+        let tlas = (!tlas_leaves.is_empty()).then(|| build_cwbvh(&tlas_leaves));
+        Self { world, blas, tlas }
+    }
+
+    /// Calls `visit(instance, geometry, prim)` for every primitive whose boxes
+    /// the ray reaches before the current `t_max` that `visit` returns.
+    fn traverse(
+        &self,
+        ray: &Ray,
+        t_min: f64,
+        t_max: f64,
+        mut visit: impl FnMut(PrimRef, &Ray) -> Option<f64>,
+    ) {
+        let Some(tlas) = &self.tlas else { return };
+        let mut best = t_max;
+        let mut top_hit = RayHit::none();
+        tlas.ray_traverse(to_bvh_ray(ray, t_min, t_max), &mut top_hit, |_, id| {
+            let instance = tlas.primitive_indices[id];
+            let inst = &self.world.instances[instance as usize];
+            let Some(blas) = &self.blas[inst.prototype as usize] else {
+                return f32::INFINITY;
+            };
+            let object_ray = self.world.object_ray(instance, ray);
+            let mut hit = RayHit::none();
+            let mut found = false;
+            blas.bvh
+                .ray_traverse(to_bvh_ray(&object_ray, t_min, best), &mut hit, |_, leaf| {
+                    let (geometry, prim) = blas.prims[blas.bvh.primitive_indices[leaf] as usize];
+                    match visit(
+                        PrimRef {
+                            instance,
+                            geometry,
+                            prim,
+                        },
+                        &object_ray,
+                    ) {
+                        Some(t) if t <= best => {
+                            best = t;
+                            found = true;
+                            next_up_f32(t)
+                        }
+                        _ => f32::INFINITY,
+                    }
+                });
+            if found {
+                next_up_f32(best)
+            } else {
+                f32::INFINITY
+            }
+        });
+    }
+}
+
+impl Accel for BvhAccel {
+    fn backend(&self) -> Backend {
+        Backend::Bvh
+    }
+
+    fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<Hit> {
+        let mut best: Option<Hit> = None;
+        self.traverse(ray, t_min, t_max, |prim, object_ray| {
+            let limit = best.map_or(t_max, |h| h.t());
+            let surface = self.world.geometry(prim).intersect(
+                prim.prim as usize,
+                object_ray,
+                t_min,
+                limit,
+            )?;
+            // Ties at equal t (shared edges, coincident surfaces) go to the
+            // smaller address, as in the Embree backend's refinement.
+            if let Some(b) = best {
+                if surface.t == b.t()
+                    && (prim.instance, prim.geometry, prim.prim)
+                        > (b.prim.instance, b.prim.geometry, b.prim.prim)
+                {
+                    return None;
+                }
+            }
+            best = Some(Hit { prim, surface });
+            Some(surface.t)
+        });
+        best
+    }
+
+    fn occluded(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
+        let Some(tlas) = &self.tlas else { return false };
+        let mut occluded = false;
+        // A miss-traversal stops at the first primitive that reports a hit.
+        tlas.ray_traverse_miss(to_bvh_ray(ray, t_min, t_max), |_, id| {
+            if occluded {
+                return 0.0;
+            }
+            let instance = tlas.primitive_indices[id];
+            let inst = &self.world.instances[instance as usize];
+            let Some(blas) = &self.blas[inst.prototype as usize] else {
+                return f32::INFINITY;
+            };
+            let object_ray = self.world.object_ray(instance, ray);
+            let miss =
+                blas.bvh
+                    .ray_traverse_miss(to_bvh_ray(&object_ray, t_min, t_max), |_, leaf| {
+                        let (geometry, prim) =
+                            blas.prims[blas.bvh.primitive_indices[leaf] as usize];
+                        if self
+                            .world
+                            .geometry(PrimRef {
+                                instance,
+                                geometry,
+                                prim,
+                            })
+                            .occluded(prim as usize, &object_ray, t_min, t_max)
+                        {
+                            0.0
+                        } else {
+                            f32::INFINITY
+                        }
+                    });
+            if miss {
+                f32::INFINITY
+            } else {
+                occluded = true;
+                0.0
+            }
+        });
+        occluded
+    }
+}

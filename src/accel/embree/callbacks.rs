@@ -1,0 +1,92 @@
+//! User-geometry callbacks: bounds, intersect and occluded, each a thin shim
+//! over the shared Rust shape code.
+//!
+//! Embree hands the callbacks a structure-of-arrays ray packet of width N
+//! (field k of lane i at `[k * N + i]`, see `embree4_sys::rayn`/`hitn`); a lane
+//! is active when `valid[i] == -1`. The world ray and the f64 best hit live in
+//! our [`QueryContext`], which starts with Embree's context.
+
+use embree4_sys as sys;
+use sys::{hitn, rayn};
+
+use super::{better, QueryContext, UserGeometry};
+use crate::math::float::next_up_f32;
+use crate::scene::world::{PrimRef, BOX_PAD};
+
+pub(super) unsafe extern "C" fn bounds(args: *const sys::RTCBoundsFunctionArguments) {
+    let args = &*args;
+    let user = &*(args.geometryUserPtr as *const UserGeometry);
+    let world = &*user.world;
+    let geom = &world.prototypes[user.prototype as usize].geometries[user.geometry as usize];
+    let (lo, hi) = geom.bounds().padded(BOX_PAD, 0.0).to_f32_outward();
+    let out = &mut *args.bounds_o;
+    out.lower_x = lo[0];
+    out.lower_y = lo[1];
+    out.lower_z = lo[2];
+    out.upper_x = hi[0];
+    out.upper_y = hi[1];
+    out.upper_z = hi[2];
+}
+
+pub(super) unsafe extern "C" fn intersect(args: *const sys::RTCIntersectFunctionNArguments) {
+    let args = &*args;
+    let n = args.N as usize;
+    let user = &*(args.geometryUserPtr as *const UserGeometry);
+    let world = &*user.world;
+    let ctx = &mut *(args.context as *mut QueryContext);
+    let instance = ctx.base.instID[0];
+    let prim = PrimRef {
+        instance,
+        geometry: user.geometry,
+        prim: args.primID,
+    };
+    let fields = args.rayhit as *mut f32;
+    for lane in 0..n {
+        if *args.valid.add(lane) != -1 {
+            continue;
+        }
+        let limit = ctx.best.map_or(ctx.t_max, |b| b.t());
+        let Some(hit) = world.intersect_primitive(prim, &ctx.world_ray, ctx.t_min, limit) else {
+            continue;
+        };
+        if !better(&hit, &ctx.best) {
+            continue;
+        }
+        ctx.best = Some(hit);
+        let h = fields.add(rayn::HIT_OFFSET * n);
+        *fields.add(rayn::TFAR * n + lane) = next_up_f32(hit.t());
+        let ng = hit.surface.normal;
+        *h.add(hitn::NG_X * n + lane) = ng.x as f32;
+        *h.add(hitn::NG_Y * n + lane) = ng.y as f32;
+        *h.add(hitn::NG_Z * n + lane) = ng.z as f32;
+        *h.add(hitn::U * n + lane) = hit.surface.uv.x as f32;
+        *h.add(hitn::V * n + lane) = hit.surface.uv.y as f32;
+        let ids = h as *mut u32;
+        *ids.add(hitn::PRIM_ID * n + lane) = args.primID;
+        *ids.add(hitn::GEOM_ID * n + lane) = args.geomID;
+        *ids.add(hitn::INST_ID * n + lane) = instance;
+        *ids.add(hitn::INST_PRIM_ID * n + lane) = ctx.base.instPrimID[0];
+    }
+}
+
+pub(super) unsafe extern "C" fn occluded(args: *const sys::RTCOccludedFunctionNArguments) {
+    let args = &*args;
+    let n = args.N as usize;
+    let user = &*(args.geometryUserPtr as *const UserGeometry);
+    let world = &*user.world;
+    let ctx = &*(args.context as *const QueryContext);
+    let prim = PrimRef {
+        instance: ctx.base.instID[0],
+        geometry: user.geometry,
+        prim: args.primID,
+    };
+    let fields = args.ray as *mut f32;
+    for lane in 0..n {
+        if *args.valid.add(lane) != -1 {
+            continue;
+        }
+        if world.occluded_primitive(prim, &ctx.world_ray, ctx.t_min, ctx.t_max) {
+            *fields.add(rayn::TFAR * n + lane) = f32::NEG_INFINITY;
+        }
+    }
+}

@@ -1,0 +1,284 @@
+//! The Embree 4 backend.
+//!
+//! - Each prototype is an Embree scene: meshes as native `TRIANGLE` geometry,
+//!   every other shape as `USER` geometry whose callbacks ([`callbacks`]) call
+//!   the shared Rust shape code through [`World::intersect_primitive`].
+//! - Each instance is an Embree `INSTANCE` of its prototype's scene in the top
+//!   scene, with `geomID` = instance index. This Embree build has one instance
+//!   level (`RTC_MAX_INSTANCE_LEVEL_COUNT = 1`), which is what the flattened
+//!   [`World`] needs.
+//!
+//! Numerical parity with the BVH backend: the user-geometry callbacks ignore
+//! the f32 object-space ray that Embree computed and re-derive it from the
+//! f64 world ray kept in the query context, and triangle hits are refined by
+//! the same f64 watertight test that the BVH backend uses. Embree's f32 `tfar`
+//! is only ever set to `next_up_f32(t)`, so it never culls a closer f64 hit.
+
+mod callbacks;
+mod device;
+
+use std::ffi::c_void;
+use std::sync::Arc;
+
+use embree4_sys as sys;
+
+use crate::accel::{Accel, AccelError, Backend};
+use crate::math::float::{next_down_f32, next_up_f32};
+use crate::math::Ray;
+use crate::scene::world::{GeometryKind, Hit, PrimRef, World};
+
+pub use device::Device;
+
+/// What a user geometry's `geometryUserPtr` points at.
+pub(crate) struct UserGeometry {
+    pub world: *const World,
+    pub prototype: u32,
+    pub geometry: u32,
+}
+
+/// The query context: Embree's context first (Embree passes a pointer to it to
+/// the callbacks), then what the callbacks need to work in f64.
+#[repr(C)]
+pub(crate) struct QueryContext {
+    pub base: sys::RTCRayQueryContext,
+    pub world_ray: Ray,
+    pub t_min: f64,
+    pub t_max: f64,
+    pub best: Option<Hit>,
+}
+
+pub struct EmbreeAccel {
+    world: Arc<World>,
+    device: Device,
+    top: sys::RTCScene,
+    prototypes: Vec<sys::RTCScene>,
+    /// Owned here so the pointers given to Embree stay valid.
+    _user_data: Vec<Box<UserGeometry>>,
+}
+
+// Embree scenes are safe to query from many threads once committed; the raw
+// pointers are only written during `build`.
+unsafe impl Send for EmbreeAccel {}
+unsafe impl Sync for EmbreeAccel {}
+
+impl EmbreeAccel {
+    pub fn build(world: Arc<World>) -> Result<Self, AccelError> {
+        let device = Device::new()?;
+        let dev = device.raw();
+        let mut user_data = Vec::new();
+        let mut prototypes = Vec::with_capacity(world.prototypes.len());
+        unsafe {
+            for (pi, proto) in world.prototypes.iter().enumerate() {
+                let scene = sys::rtcNewScene(dev);
+                sys::rtcSetSceneFlags(scene, sys::RTCSceneFlags::ROBUST);
+                sys::rtcSetSceneBuildQuality(scene, sys::RTCBuildQuality::MEDIUM);
+                for (gi, geom) in proto.geometries.iter().enumerate() {
+                    let g = match &geom.kind {
+                        GeometryKind::Mesh(mesh) => {
+                            let g = sys::rtcNewGeometry(dev, sys::RTCGeometryType::TRIANGLE);
+                            let vb = sys::rtcSetNewGeometryBuffer(
+                                g,
+                                sys::RTCBufferType::VERTEX,
+                                0,
+                                sys::RTCFormat::FLOAT3,
+                                12,
+                                mesh.positions.len(),
+                            ) as *mut [f32; 3];
+                            let ib = sys::rtcSetNewGeometryBuffer(
+                                g,
+                                sys::RTCBufferType::INDEX,
+                                0,
+                                sys::RTCFormat::UINT3,
+                                12,
+                                mesh.indices.len(),
+                            ) as *mut [u32; 3];
+                            if vb.is_null() || ib.is_null() {
+                                return Err(device.error_or("cannot allocate mesh buffers"));
+                            }
+                            std::ptr::copy_nonoverlapping(
+                                mesh.positions.as_ptr(),
+                                vb,
+                                mesh.positions.len(),
+                            );
+                            std::ptr::copy_nonoverlapping(
+                                mesh.indices.as_ptr(),
+                                ib,
+                                mesh.indices.len(),
+                            );
+                            g
+                        }
+                        GeometryKind::Shape(_) => {
+                            let g = sys::rtcNewGeometry(dev, sys::RTCGeometryType::USER);
+                            let data = Box::new(UserGeometry {
+                                world: Arc::as_ptr(&world),
+                                prototype: pi as u32,
+                                geometry: gi as u32,
+                            });
+                            sys::rtcSetGeometryUserPrimitiveCount(g, 1);
+                            sys::rtcSetGeometryUserData(
+                                g,
+                                &*data as *const UserGeometry as *mut c_void,
+                            );
+                            sys::rtcSetGeometryBoundsFunction(
+                                g,
+                                Some(callbacks::bounds),
+                                std::ptr::null_mut(),
+                            );
+                            sys::rtcSetGeometryIntersectFunction(g, Some(callbacks::intersect));
+                            sys::rtcSetGeometryOccludedFunction(g, Some(callbacks::occluded));
+                            user_data.push(data);
+                            g
+                        }
+                    };
+                    sys::rtcCommitGeometry(g);
+                    sys::rtcAttachGeometryByID(scene, g, gi as u32);
+                    sys::rtcReleaseGeometry(g);
+                }
+                sys::rtcCommitScene(scene);
+                prototypes.push(scene);
+            }
+            let top = sys::rtcNewScene(dev);
+            sys::rtcSetSceneFlags(top, sys::RTCSceneFlags::ROBUST);
+            for (ii, inst) in world.instances.iter().enumerate() {
+                let g = sys::rtcNewGeometry(dev, sys::RTCGeometryType::INSTANCE);
+                sys::rtcSetGeometryInstancedScene(g, prototypes[inst.prototype as usize]);
+                let m = inst.transform.to_embree_3x4();
+                sys::rtcSetGeometryTransform(
+                    g,
+                    0,
+                    sys::RTCFormat::FLOAT3X4_COLUMN_MAJOR,
+                    m.as_ptr() as *const c_void,
+                );
+                sys::rtcCommitGeometry(g);
+                sys::rtcAttachGeometryByID(top, g, ii as u32);
+                sys::rtcReleaseGeometry(g);
+            }
+            sys::rtcCommitScene(top);
+            if let Some(e) = device.take_error() {
+                return Err(AccelError::Embree(e));
+            }
+            Ok(Self {
+                world,
+                device,
+                top,
+                prototypes,
+                _user_data: user_data,
+            })
+        }
+    }
+
+    pub fn version(&self) -> isize {
+        self.device.version()
+    }
+
+    fn context(&self, ray: &Ray, t_min: f64, t_max: f64) -> QueryContext {
+        QueryContext {
+            base: sys::rtc_init_ray_query_context(),
+            world_ray: *ray,
+            t_min,
+            t_max,
+            best: None,
+        }
+    }
+}
+
+fn embree_ray(ray: &Ray, t_min: f64, t_max: f64) -> sys::RTCRay {
+    sys::RTCRay {
+        org_x: ray.origin.x as f32,
+        org_y: ray.origin.y as f32,
+        org_z: ray.origin.z as f32,
+        tnear: next_down_f32(t_min).max(0.0),
+        dir_x: ray.dir.x as f32,
+        dir_y: ray.dir.y as f32,
+        dir_z: ray.dir.z as f32,
+        time: 0.0,
+        tfar: next_up_f32(t_max),
+        mask: u32::MAX,
+        id: 0,
+        flags: 0,
+    }
+}
+
+/// Deterministic winner of two hits: smaller t, then smaller address (the
+/// BVH backend breaks ties the same way).
+pub(crate) fn better(candidate: &Hit, best: &Option<Hit>) -> bool {
+    match best {
+        None => true,
+        Some(b) => {
+            candidate.t() < b.t()
+                || (candidate.t() == b.t()
+                    && (
+                        candidate.prim.instance,
+                        candidate.prim.geometry,
+                        candidate.prim.prim,
+                    ) < (b.prim.instance, b.prim.geometry, b.prim.prim))
+        }
+    }
+}
+
+impl Accel for EmbreeAccel {
+    fn backend(&self) -> Backend {
+        Backend::Embree
+    }
+
+    fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<Hit> {
+        let mut ctx = self.context(ray, t_min, t_max);
+        let mut rayhit = sys::RTCRayHit {
+            ray: embree_ray(ray, t_min, t_max),
+            hit: sys::RTCHit {
+                Ng_x: 0.0,
+                Ng_y: 0.0,
+                Ng_z: 0.0,
+                u: 0.0,
+                v: 0.0,
+                primID: sys::RTC_INVALID_GEOMETRY_ID,
+                geomID: sys::RTC_INVALID_GEOMETRY_ID,
+                instID: [sys::RTC_INVALID_GEOMETRY_ID],
+                instPrimID: [sys::RTC_INVALID_GEOMETRY_ID],
+            },
+        };
+        let mut args = sys::rtc_init_intersect_arguments();
+        args.context = &mut ctx.base;
+        unsafe { sys::rtcIntersect1(self.top, &mut rayhit, &mut args) };
+        let h = rayhit.hit;
+        if h.geomID == sys::RTC_INVALID_GEOMETRY_ID {
+            return ctx.best;
+        }
+        let prim = PrimRef {
+            instance: h.instID[0],
+            geometry: h.geomID,
+            prim: h.primID,
+        };
+        if let GeometryKind::Mesh(_) = self.world.geometry(prim).kind {
+            // Refine Embree's f32 triangle hit with the shared f64 test; keep a
+            // user-geometry hit that is closer in f64.
+            let limit = ctx.best.map_or(t_max, |b| b.t());
+            if let Some(hit) = self.world.intersect_primitive(prim, ray, t_min, limit) {
+                if better(&hit, &ctx.best) {
+                    return Some(hit);
+                }
+            }
+        }
+        ctx.best
+    }
+
+    fn occluded(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
+        let mut ctx = self.context(ray, t_min, t_max);
+        let mut r = embree_ray(ray, t_min, t_max);
+        let mut args = sys::rtc_init_occluded_arguments();
+        args.context = &mut ctx.base;
+        unsafe { sys::rtcOccluded1(self.top, &mut r, &mut args) };
+        r.tfar == f32::NEG_INFINITY
+    }
+}
+
+impl Drop for EmbreeAccel {
+    fn drop(&mut self) {
+        unsafe {
+            sys::rtcReleaseScene(self.top);
+            for s in &self.prototypes {
+                sys::rtcReleaseScene(*s);
+            }
+        }
+    }
+}

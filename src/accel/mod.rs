@@ -1,0 +1,97 @@
+//! Acceleration backends. Both answer the same two questions about a world
+//! ray, closest hit and occlusion, and both hand every primitive test to
+//! [`World::intersect_primitive`], so they agree on every hit:
+//!
+//! - [`embree`]: triangle meshes as native Embree triangles, every other shape
+//!   as Embree user geometry, prototypes as Embree scenes placed by Embree
+//!   instances (one instance level, which is all this Embree build allows).
+//! - [`bvh`]: a two-level obvhs BVH (a BLAS per prototype, a TLAS over
+//!   instances) that transforms the ray per instance itself.
+//!
+//! Rays given to either backend must have f32-representable origin and
+//! direction ([`Ray::rounded_to_f32`]): Embree only takes f32.
+
+pub mod bvh;
+#[cfg(feature = "embree")]
+pub mod embree;
+
+use std::fmt;
+use std::str::FromStr;
+use std::sync::Arc;
+
+use crate::math::Ray;
+use crate::scene::world::{Hit, World};
+
+pub trait Accel: Send + Sync {
+    fn backend(&self) -> Backend;
+    /// Closest hit with `t_min <= t <= t_max`.
+    fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<Hit>;
+    /// Whether anything lies in `[t_min, t_max]` (shadow rays: any hit).
+    fn occluded(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool;
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, clap::ValueEnum)]
+pub enum Backend {
+    Embree,
+    Bvh,
+}
+
+impl Backend {
+    /// Embree when built in, the pure-Rust BVH otherwise.
+    pub fn default_available() -> Self {
+        if cfg!(feature = "embree") {
+            Backend::Embree
+        } else {
+            Backend::Bvh
+        }
+    }
+
+    pub fn available() -> &'static [Backend] {
+        if cfg!(feature = "embree") {
+            &[Backend::Embree, Backend::Bvh]
+        } else {
+            &[Backend::Bvh]
+        }
+    }
+}
+
+impl fmt::Display for Backend {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Backend::Embree => "embree",
+            Backend::Bvh => "bvh",
+        })
+    }
+}
+
+impl FromStr for Backend {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "embree" => Ok(Backend::Embree),
+            "bvh" => Ok(Backend::Bvh),
+            _ => Err(format!("unknown backend `{s}` (embree or bvh)")),
+        }
+    }
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum AccelError {
+    #[error(
+        "this build has no Embree backend (built with --no-default-features); use --backend bvh"
+    )]
+    EmbreeNotBuilt,
+    #[error("Embree: {0}")]
+    Embree(String),
+}
+
+/// Builds the chosen backend over the world.
+pub fn build(world: Arc<World>, backend: Backend) -> Result<Box<dyn Accel>, AccelError> {
+    match backend {
+        Backend::Bvh => Ok(Box::new(bvh::BvhAccel::build(world))),
+        #[cfg(feature = "embree")]
+        Backend::Embree => Ok(Box::new(embree::EmbreeAccel::build(world)?)),
+        #[cfg(not(feature = "embree"))]
+        Backend::Embree => Err(AccelError::EmbreeNotBuilt),
+    }
+}

@@ -1,0 +1,15 @@
+//! rootray: a ray tracer for modelling beyond polygons.
+//!
+//! Layout (one concept per module):
+//! - [`math`]: rays, boxes, transforms, floating-point error bounds.
+//! - [`shapes`]: the [`shapes::Shape`] interface and the primitives.
+//! - [`accel`]: the Embree and obvhs backends behind [`accel::Accel`].
+//! - [`scene`]: the scene format, mesh importers and the loaded [`scene::Scene`].
+//! - [`render`]: camera, shading, AOVs, film, the parallel driver.
+//! - [`cli`]: the thin command-line layer over the library.
+
+pub mod accel;
+pub mod math;
+pub mod render;
+pub mod scene;
+pub mod shapes;

@@ -1,0 +1,148 @@
+//! Axis-aligned boxes and the conservative ray-slab test.
+
+use glam::DVec3;
+
+use crate::math::float::{gamma, next_down_f32, next_up_f32};
+use crate::math::{Ray, Transform};
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Aabb {
+    pub min: DVec3,
+    pub max: DVec3,
+}
+
+impl Aabb {
+    pub const EMPTY: Aabb = Aabb {
+        min: DVec3::splat(f64::INFINITY),
+        max: DVec3::splat(f64::NEG_INFINITY),
+    };
+
+    pub fn new(a: DVec3, b: DVec3) -> Self {
+        Self {
+            min: a.min(b),
+            max: a.max(b),
+        }
+    }
+
+    pub fn from_points(points: impl IntoIterator<Item = DVec3>) -> Self {
+        points.into_iter().fold(Self::EMPTY, |b, p| b.with_point(p))
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.min.x > self.max.x || self.min.y > self.max.y || self.min.z > self.max.z
+    }
+
+    pub fn is_finite(&self) -> bool {
+        self.min.is_finite() && self.max.is_finite()
+    }
+
+    pub fn with_point(self, p: DVec3) -> Self {
+        Self {
+            min: self.min.min(p),
+            max: self.max.max(p),
+        }
+    }
+
+    pub fn union(self, o: Aabb) -> Self {
+        Self {
+            min: self.min.min(o.min),
+            max: self.max.max(o.max),
+        }
+    }
+
+    pub fn intersection(self, o: Aabb) -> Self {
+        Self {
+            min: self.min.max(o.min),
+            max: self.max.min(o.max),
+        }
+    }
+
+    pub fn center(&self) -> DVec3 {
+        0.5 * (self.min + self.max)
+    }
+
+    pub fn diagonal(&self) -> DVec3 {
+        self.max - self.min
+    }
+
+    pub fn contains(&self, p: DVec3) -> bool {
+        p.cmpge(self.min).all() && p.cmple(self.max).all()
+    }
+
+    /// Grows the box by a relative and an absolute margin on every side.
+    pub fn padded(&self, relative: f64, absolute: f64) -> Self {
+        let scale = self.min.abs().max(self.max.abs()).max_element();
+        let pad = DVec3::splat(scale * relative + absolute);
+        Self {
+            min: self.min - pad,
+            max: self.max + pad,
+        }
+    }
+
+    /// The eight corners.
+    pub fn corners(&self) -> [DVec3; 8] {
+        let (a, b) = (self.min, self.max);
+        [
+            DVec3::new(a.x, a.y, a.z),
+            DVec3::new(b.x, a.y, a.z),
+            DVec3::new(a.x, b.y, a.z),
+            DVec3::new(b.x, b.y, a.z),
+            DVec3::new(a.x, a.y, b.z),
+            DVec3::new(b.x, a.y, b.z),
+            DVec3::new(a.x, b.y, b.z),
+            DVec3::new(b.x, b.y, b.z),
+        ]
+    }
+
+    /// Box of the transformed box (of its transformed corners).
+    pub fn transformed(&self, xf: &Transform) -> Self {
+        if self.is_empty() {
+            return *self;
+        }
+        Self::from_points(self.corners().into_iter().map(|p| xf.point(p)))
+    }
+
+    /// f32 box that contains this one (rounded outward).
+    pub fn to_f32_outward(&self) -> ([f32; 3], [f32; 3]) {
+        (
+            [
+                next_down_f32(self.min.x),
+                next_down_f32(self.min.y),
+                next_down_f32(self.min.z),
+            ],
+            [
+                next_up_f32(self.max.x),
+                next_up_f32(self.max.y),
+                next_up_f32(self.max.z),
+            ],
+        )
+    }
+
+    /// Parametric range `[t_enter, t_exit]` of the ray inside the box, clipped
+    /// to `[t0, t1]`. The far end is widened by `1 + 2 gamma(3)` so a hit on the
+    /// box surface is never lost to rounding (pbrt-v4 `Bounds3::IntersectP`).
+    pub fn ray_range(&self, ray: &Ray, t0: f64, t1: f64) -> Option<(f64, f64)> {
+        let (mut lo, mut hi) = (t0, t1);
+        for axis in 0..3 {
+            let inv = 1.0 / ray.dir[axis];
+            let mut tn = (self.min[axis] - ray.origin[axis]) * inv;
+            let mut tf = (self.max[axis] - ray.origin[axis]) * inv;
+            if tn > tf {
+                std::mem::swap(&mut tn, &mut tf);
+            }
+            tf *= 1.0 + 2.0 * gamma(3);
+            // NaN (0 * inf when the origin lies on a slab of a parallel ray) must
+            // not shrink the range: compare so that NaN keeps the old bound.
+            if tn > lo {
+                lo = tn;
+            }
+            if tf < hi {
+                hi = tf;
+            }
+            if lo > hi {
+                return None;
+            }
+        }
+        Some((lo, hi))
+    }
+}

@@ -1,0 +1,1 @@
+//! Mesh importers: OBJ (tobj) and glTF/GLB (gltf).

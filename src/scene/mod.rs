@@ -1,0 +1,53 @@
+//! Scenes: the KDL text format ([`format`], documented in
+//! `docs/scene-format.md`), mesh importers ([`import`]) and the loaded form,
+//! [`Scene`], whose geometry is a [`world::World`] of prototypes and instances.
+
+pub mod error;
+pub mod format;
+pub mod import;
+pub mod world;
+
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use crate::math::DVec3;
+use crate::render::camera::Camera;
+use crate::render::light::Light;
+use crate::render::material::Material;
+
+pub use error::SceneError;
+pub use format::load;
+pub use world::World;
+
+/// Render settings a scene may set and the command line may override.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RenderOptions {
+    pub width: u32,
+    pub height: u32,
+    pub spp: u32,
+    /// Mirror reflection depth limit.
+    pub max_depth: u32,
+}
+
+impl Default for RenderOptions {
+    fn default() -> Self {
+        Self {
+            width: 640,
+            height: 480,
+            spp: 1,
+            max_depth: 4,
+        }
+    }
+}
+
+#[derive(Clone, Debug)]
+pub struct Scene {
+    pub path: PathBuf,
+    pub camera: Camera,
+    pub lights: Vec<Light>,
+    pub materials: Vec<Material>,
+    pub material_names: Vec<String>,
+    pub background: DVec3,
+    pub options: RenderOptions,
+    pub world: Arc<World>,
+}

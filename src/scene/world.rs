@@ -1,0 +1,208 @@
+//! The geometry of a loaded scene, in the form both backends build from:
+//! prototypes (objects defined once: meshes and shapes, each with a material)
+//! placed by instances (a prototype and an object-to-world transform).
+//! A primitive is addressed by (instance, geometry, prim), and
+//! [`World::intersect_primitive`] is the one intersection routine that both
+//! backends call, so they cannot disagree about what a primitive is.
+
+use std::sync::Arc;
+
+use crate::math::{Aabb, Ray, Transform};
+use crate::shapes::mesh::TriangleMesh;
+use crate::shapes::{Shape, SurfaceHit};
+
+#[derive(Clone, Debug)]
+pub enum GeometryKind {
+    Mesh(Arc<TriangleMesh>),
+    Shape(Arc<dyn Shape>),
+}
+
+#[derive(Clone, Debug)]
+pub struct Geometry {
+    pub kind: GeometryKind,
+    pub material: u32,
+}
+
+impl Geometry {
+    pub fn prim_count(&self) -> usize {
+        match &self.kind {
+            GeometryKind::Mesh(m) => m.triangle_count(),
+            GeometryKind::Shape(_) => 1,
+        }
+    }
+
+    pub fn prim_bounds(&self, prim: usize) -> Aabb {
+        match &self.kind {
+            GeometryKind::Mesh(m) => m.triangle_bounds(prim),
+            GeometryKind::Shape(s) => s.bounds(),
+        }
+    }
+
+    pub fn bounds(&self) -> Aabb {
+        match &self.kind {
+            GeometryKind::Mesh(m) => m.bounds(),
+            GeometryKind::Shape(s) => s.bounds(),
+        }
+    }
+
+    /// Object-space intersection of one primitive.
+    #[inline]
+    pub fn intersect(&self, prim: usize, ray: &Ray, t_min: f64, t_max: f64) -> Option<SurfaceHit> {
+        match &self.kind {
+            GeometryKind::Mesh(m) => m.intersect_triangle(prim, ray, t_min, t_max),
+            GeometryKind::Shape(s) => s.intersect(ray, t_min, t_max),
+        }
+    }
+
+    #[inline]
+    pub fn occluded(&self, prim: usize, ray: &Ray, t_min: f64, t_max: f64) -> bool {
+        match &self.kind {
+            GeometryKind::Mesh(m) => m.intersect_triangle(prim, ray, t_min, t_max).is_some(),
+            GeometryKind::Shape(s) => s.occluded(ray, t_min, t_max),
+        }
+    }
+}
+
+/// An object defined once.
+#[derive(Clone, Debug, Default)]
+pub struct Prototype {
+    pub name: String,
+    pub geometries: Vec<Geometry>,
+}
+
+impl Prototype {
+    pub fn bounds(&self) -> Aabb {
+        self.geometries
+            .iter()
+            .fold(Aabb::EMPTY, |b, g| b.union(g.bounds()))
+    }
+}
+
+/// A placement of a prototype.
+#[derive(Clone, Debug)]
+pub struct Instance {
+    pub prototype: u32,
+    pub transform: Transform,
+    /// Replaces the materials of all the prototype's geometries.
+    pub material: Option<u32>,
+}
+
+#[derive(Clone, Debug, Default)]
+pub struct World {
+    pub prototypes: Vec<Prototype>,
+    pub instances: Vec<Instance>,
+}
+
+/// The address of a primitive.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct PrimRef {
+    pub instance: u32,
+    pub geometry: u32,
+    pub prim: u32,
+}
+
+/// A hit in the world: the primitive and its object-space surface hit
+/// (the ray parameter `t` is the same in both spaces).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Hit {
+    pub prim: PrimRef,
+    pub surface: SurfaceHit,
+}
+
+impl Hit {
+    pub fn t(&self) -> f64 {
+        self.surface.t
+    }
+}
+
+/// Relative padding of every box handed to a BVH builder: the f32 slab tests
+/// of Embree and obvhs must never cull a hit that the f64 code finds on the
+/// box surface.
+pub const BOX_PAD: f64 = 1.0 / (1u64 << 20) as f64;
+
+impl World {
+    pub fn instance_bounds(&self, instance: usize) -> Aabb {
+        let inst = &self.instances[instance];
+        self.prototypes[inst.prototype as usize]
+            .bounds()
+            .transformed(&inst.transform)
+    }
+
+    pub fn bounds(&self) -> Aabb {
+        (0..self.instances.len()).fold(Aabb::EMPTY, |b, i| b.union(self.instance_bounds(i)))
+    }
+
+    pub fn geometry(&self, prim: PrimRef) -> &Geometry {
+        let proto = self.instances[prim.instance as usize].prototype as usize;
+        &self.prototypes[proto].geometries[prim.geometry as usize]
+    }
+
+    pub fn material_of(&self, prim: PrimRef) -> u32 {
+        self.instances[prim.instance as usize]
+            .material
+            .unwrap_or_else(|| self.geometry(prim).material)
+    }
+
+    /// The world ray in the instance's object space, in f64 (never Embree's
+    /// f32 transform, so both backends see the same object-space ray).
+    #[inline]
+    pub fn object_ray(&self, instance: u32, ray: &Ray) -> Ray {
+        let xf = &self.instances[instance as usize].transform;
+        if xf.is_identity() {
+            *ray
+        } else {
+            xf.ray_to_object(ray)
+        }
+    }
+
+    /// The one primitive intersection both backends call.
+    #[inline]
+    pub fn intersect_primitive(
+        &self,
+        prim: PrimRef,
+        world_ray: &Ray,
+        t_min: f64,
+        t_max: f64,
+    ) -> Option<Hit> {
+        let ray = self.object_ray(prim.instance, world_ray);
+        self.geometry(prim)
+            .intersect(prim.prim as usize, &ray, t_min, t_max)
+            .map(|surface| Hit { prim, surface })
+    }
+
+    #[inline]
+    pub fn occluded_primitive(
+        &self,
+        prim: PrimRef,
+        world_ray: &Ray,
+        t_min: f64,
+        t_max: f64,
+    ) -> bool {
+        let ray = self.object_ray(prim.instance, world_ray);
+        self.geometry(prim)
+            .occluded(prim.prim as usize, &ray, t_min, t_max)
+    }
+
+    pub fn triangle_count(&self) -> (usize, usize) {
+        let per_proto: Vec<usize> = self
+            .prototypes
+            .iter()
+            .map(|p| {
+                p.geometries
+                    .iter()
+                    .map(|g| match &g.kind {
+                        GeometryKind::Mesh(m) => m.triangle_count(),
+                        GeometryKind::Shape(_) => 0,
+                    })
+                    .sum()
+            })
+            .collect();
+        let unique = per_proto.iter().sum();
+        let instanced = self
+            .instances
+            .iter()
+            .map(|i| per_proto[i.prototype as usize])
+            .sum();
+        (unique, instanced)
+    }
+}

@@ -1,0 +1,81 @@
+//! The `Shape` interface: what every non-polygon primitive offers to both
+//! acceleration backends (Embree user geometry, the obvhs BVH) and, later, to
+//! CSG. Shapes work in their own object space; instancing transforms rays.
+//!
+//! Triangle meshes are not a `Shape`: they are many primitives that Embree
+//! intersects natively; [`mesh::TriangleMesh`] offers the same per-triangle
+//! f64 test to the BVH backend and to hit refinement.
+
+pub mod mesh;
+pub mod plane;
+pub mod sphere;
+
+use std::fmt::Debug;
+
+use crate::math::{Aabb, DVec2, DVec3, Ray};
+
+/// A ray-surface intersection in object space.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SurfaceHit {
+    pub t: f64,
+    /// Geometric normal, not necessarily unit length, pointing outward for
+    /// solids.
+    pub normal: DVec3,
+    /// Shading normal (interpolated for meshes, = `normal` otherwise).
+    pub shading_normal: DVec3,
+    pub uv: DVec2,
+    /// Conservative bound on the absolute error of the hit point
+    /// (per component), used to offset secondary rays without magic epsilons.
+    pub error: f64,
+}
+
+/// One place where a ray crosses a solid's boundary (for CSG).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Crossing {
+    pub hit: SurfaceHit,
+    /// True where the ray goes from outside to inside.
+    pub entering: bool,
+}
+
+/// Returned by shapes that do not bound a volume (planes, open meshes).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct NotSolid;
+
+pub trait Shape: Send + Sync + Debug {
+    /// A short name for `info` and error messages ("sphere", "torus", ...).
+    fn kind(&self) -> &'static str;
+
+    /// Object-space bounds. Every hit lies inside them.
+    fn bounds(&self) -> Aabb;
+
+    /// Nearest hit with `t_min <= t <= t_max`.
+    fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<SurfaceHit>;
+
+    /// Any hit in `[t_min, t_max]` (shadow rays); shapes override it when they
+    /// can stop earlier than a closest-hit search.
+    fn occluded(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
+        self.intersect(ray, t_min, t_max).is_some()
+    }
+
+    /// Every boundary crossing in `[t_min, t_max]`, in increasing t (CSG needs
+    /// all of them). `Err(NotSolid)` for surfaces without an inside.
+    fn crossings(
+        &self,
+        _ray: &Ray,
+        _t_min: f64,
+        _t_max: f64,
+        _out: &mut Vec<Crossing>,
+    ) -> Result<(), NotSolid> {
+        Err(NotSolid)
+    }
+
+    /// Point membership; `None` for surfaces without an inside.
+    fn contains(&self, _p: DVec3) -> Option<bool> {
+        None
+    }
+
+    /// Heap and inline bytes, for `rootray info`.
+    fn memory_bytes(&self) -> usize {
+        std::mem::size_of_val(self)
+    }
+}

@@ -1,0 +1,122 @@
+//! Sphere of radius `r` about the origin (place it with a transform or a
+//! center). The quadratic is solved without cancellation (pbrt-v4, after
+//! Hearn & Baker): the discriminant is formed from `|o - (o.d̂)d̂|`, not from
+//! `b² - 4ac`, and the two roots from `q = -(b + sign(b) sqrt(disc))/2`, so a
+//! far or grazing ray keeps its digits and t never leaves the bounding box.
+
+use crate::math::float::gamma;
+use crate::math::{Aabb, DVec2, DVec3, Ray};
+use crate::shapes::{Crossing, NotSolid, Shape, SurfaceHit};
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Sphere {
+    pub center: DVec3,
+    pub radius: f64,
+}
+
+impl Sphere {
+    pub fn new(center: DVec3, radius: f64) -> Self {
+        Self { center, radius }
+    }
+
+    /// Both roots (t0 <= t1) of |o + t d - c|² = r², if real.
+    fn roots(&self, ray: &Ray) -> Option<(f64, f64)> {
+        let o = ray.origin - self.center;
+        let d = ray.dir;
+        let a = d.length_squared();
+        if a == 0.0 || !a.is_finite() {
+            return None;
+        }
+        let b = 2.0 * o.dot(d);
+        // disc = 4a (r² - |o - (o·d/|d|²) d|²): the perpendicular distance is
+        // formed directly, which avoids the cancellation in b² - 4ac.
+        let perp = o - (b / (2.0 * a)) * d;
+        let r = self.radius;
+        let disc = 4.0 * a * (r + perp.length()) * (r - perp.length());
+        if disc < 0.0 {
+            return None;
+        }
+        let root = disc.sqrt();
+        let q = if b < 0.0 {
+            -0.5 * (b - root)
+        } else {
+            -0.5 * (b + root)
+        };
+        let c = o.length_squared() - r * r;
+        let (mut t0, mut t1) = (q / a, if q != 0.0 { c / q } else { q / a });
+        if t0 > t1 {
+            std::mem::swap(&mut t0, &mut t1);
+        }
+        Some((t0, t1))
+    }
+
+    fn hit_at(&self, ray: &Ray, t: f64) -> SurfaceHit {
+        let mut p = ray.at(t) - self.center;
+        // Reproject onto the surface: the error of the point is then a few ulps
+        // of its magnitude (pbrt-v4 `gamma(5) |p|`).
+        let len = p.length();
+        if len > 0.0 {
+            p *= self.radius / len;
+        }
+        let n = p / self.radius;
+        let phi = n.y.atan2(n.x);
+        let theta = n.z.clamp(-1.0, 1.0).acos();
+        SurfaceHit {
+            t,
+            normal: n,
+            shading_normal: n,
+            uv: DVec2::new(
+                (phi / std::f64::consts::TAU).rem_euclid(1.0),
+                theta / std::f64::consts::PI,
+            ),
+            error: gamma(5) * (p.abs() + self.center.abs()).max_element(),
+        }
+    }
+}
+
+impl Shape for Sphere {
+    fn kind(&self) -> &'static str {
+        "sphere"
+    }
+
+    fn bounds(&self) -> Aabb {
+        let r = DVec3::splat(self.radius);
+        Aabb::new(self.center - r, self.center + r)
+    }
+
+    fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<SurfaceHit> {
+        let (t0, t1) = self.roots(ray)?;
+        let t = if t0 >= t_min && t0 <= t_max {
+            t0
+        } else if t1 >= t_min && t1 <= t_max {
+            t1
+        } else {
+            return None;
+        };
+        Some(self.hit_at(ray, t))
+    }
+
+    fn crossings(
+        &self,
+        ray: &Ray,
+        t_min: f64,
+        t_max: f64,
+        out: &mut Vec<Crossing>,
+    ) -> Result<(), NotSolid> {
+        if let Some((t0, t1)) = self.roots(ray) {
+            for (t, entering) in [(t0, true), (t1, false)] {
+                if t >= t_min && t <= t_max {
+                    out.push(Crossing {
+                        hit: self.hit_at(ray, t),
+                        entering,
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+
+    fn contains(&self, p: DVec3) -> Option<bool> {
+        Some((p - self.center).length_squared() <= self.radius * self.radius)
+    }
+}
