@@ -9,6 +9,7 @@
 //! - [`cli`]: the thin command-line layer over the library.
 
 pub mod accel;
+pub mod cli;
 pub mod math;
 pub mod render;
 pub mod scene;

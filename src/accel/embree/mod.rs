@@ -52,7 +52,9 @@ pub struct EmbreeAccel {
     device: Device,
     top: sys::RTCScene,
     prototypes: Vec<sys::RTCScene>,
-    /// Owned here so the pointers given to Embree stay valid.
+    /// Owned here so the pointers given to Embree stay valid; boxed so they
+    /// do not move while the vector grows.
+    #[allow(clippy::vec_box)]
     _user_data: Vec<Box<UserGeometry>>,
 }
 

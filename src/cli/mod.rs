@@ -1,0 +1,120 @@
+//! The command line: a thin layer over the library. Every failure is a
+//! [`CliError`]; bad input (scene, arguments, polynomial lines) exits with 2,
+//! other failures (I/O, backend) with 1. Never a panic or a backtrace.
+
+mod check;
+mod info;
+mod render;
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+use crate::accel::{AccelError, Backend};
+use crate::render::aov::Aov;
+use crate::render::driver::RenderError;
+use crate::render::film::FilmError;
+use crate::scene::SceneError;
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "rootray",
+    version,
+    about = "A ray tracer for modelling beyond polygons"
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Render a scene to a PNG.
+    Render(RenderArgs),
+    /// Print primitive, mesh, triangle and instance counts, bounds and memory.
+    Info { scene: PathBuf },
+    /// Parse and validate a scene only.
+    Check { scene: PathBuf },
+}
+
+#[derive(clap::Args, Debug, Clone)]
+pub struct RenderArgs {
+    pub scene: PathBuf,
+    /// Output PNG.
+    #[arg(short, long)]
+    pub output: PathBuf,
+    #[arg(long)]
+    pub width: Option<u32>,
+    #[arg(long)]
+    pub height: Option<u32>,
+    /// Samples per pixel (stratified, fixed seed).
+    #[arg(long)]
+    pub spp: Option<u32>,
+    #[arg(long, value_enum, default_value_t = Backend::default_available())]
+    pub backend: Backend,
+    /// Render threads (0 = all cores).
+    #[arg(long, default_value_t = 0)]
+    pub threads: usize,
+    #[arg(long, value_enum, default_value_t = Aov::Color)]
+    pub aov: Aov,
+    /// No progress bar and no closing line.
+    #[arg(short, long)]
+    pub quiet: bool,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum CliError {
+    #[error("{0}")]
+    Scene(#[from] SceneError),
+    #[error("{0}")]
+    Accel(#[from] AccelError),
+    #[error("{0}")]
+    Render(#[from] RenderError),
+    #[error("{0}")]
+    Film(#[from] FilmError),
+    #[error("{0}")]
+    BadInput(String),
+    #[error("{0}")]
+    Io(String),
+}
+
+impl CliError {
+    /// 2 for bad input, 1 for everything else.
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            CliError::Scene(_)
+            | CliError::BadInput(_)
+            | CliError::Render(RenderError::DegenerateCamera) => 2,
+            _ => 1,
+        }
+    }
+}
+
+pub fn run(cli: Cli) -> Result<(), CliError> {
+    match cli.command {
+        Command::Render(args) => render::run(&args),
+        Command::Info { scene } => info::run(&scene),
+        Command::Check { scene } => check::run(&scene),
+    }
+}
+
+/// Entry point of the binary.
+pub fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            // clap prints help/version to stdout (exit 0) and usage errors to
+            // stderr (exit 2).
+            let _ = e.print();
+            return ExitCode::from(if e.use_stderr() { 2 } else { 0 });
+        }
+    };
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(e.exit_code())
+        }
+    }
+}

@@ -1,0 +1,79 @@
+//! Arbitrary output variables for comparisons and tests: primary-hit depth,
+//! normal, object id and hit mask, from one ray through each pixel center.
+
+use crate::accel::Accel;
+use crate::math::DVec3;
+use crate::render::camera::CameraFrame;
+use crate::render::integrator::ShadingPoint;
+use crate::scene::world::Hit;
+use crate::scene::Scene;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Aov {
+    /// Shaded image (the default).
+    Color,
+    /// Primary-hit distance, near = white, far = black.
+    Depth,
+    /// World-space unit normal facing the camera, mapped to n * 0.5 + 0.5.
+    Normal,
+    /// A color per object (instance and geometry).
+    Id,
+    /// White where a primary ray hits, black elsewhere.
+    Hit,
+}
+
+/// The primary hit through the center of pixel (x, y).
+pub fn primary_hit(accel: &dyn Accel, frame: &CameraFrame, x: u32, y: u32) -> Option<Hit> {
+    let ray = frame.ray(x as f64 + 0.5, y as f64 + 0.5);
+    accel.intersect(&ray, 0.0, f64::INFINITY)
+}
+
+/// A stable, well-spread color for an id.
+pub fn id_color(instance: u32, geometry: u32) -> DVec3 {
+    let mut h = (instance as u64) << 32 | geometry as u64;
+    h = (h ^ (h >> 33)).wrapping_mul(0xff51_afd7_ed55_8ccd);
+    h = (h ^ (h >> 33)).wrapping_mul(0xc4ce_b9fe_1a85_ec53);
+    h ^= h >> 33;
+    let c = |s: u32| 0.2 + 0.8 * ((h >> s) & 0xff) as f64 / 255.0;
+    DVec3::new(c(0), c(8), c(16))
+}
+
+/// The display value of a non-color AOV for a pixel. Depth is returned raw
+/// (t, or infinity on a miss) and normalised over the image afterwards.
+pub fn aov_value(
+    aov: Aov,
+    scene: &Scene,
+    accel: &dyn Accel,
+    frame: &CameraFrame,
+    x: u32,
+    y: u32,
+) -> DVec3 {
+    let ray = frame.ray(x as f64 + 0.5, y as f64 + 0.5);
+    let hit = accel.intersect(&ray, 0.0, f64::INFINITY);
+    match (aov, hit) {
+        (Aov::Hit, h) => DVec3::splat(if h.is_some() { 1.0 } else { 0.0 }),
+        (Aov::Depth, Some(h)) => DVec3::splat(h.t()),
+        (Aov::Depth, None) => DVec3::splat(f64::INFINITY),
+        (Aov::Normal, Some(h)) => ShadingPoint::new(scene, &ray, &h).n * 0.5 + 0.5,
+        (Aov::Id, Some(h)) => id_color(h.prim.instance, h.prim.geometry),
+        (_, None) => DVec3::ZERO,
+        (Aov::Color, Some(_)) => unreachable!("color is shaded by the integrator"),
+    }
+}
+
+/// Maps raw depths to [0, 1]: nearest hit white, farthest dark gray, misses black.
+pub fn normalize_depth(pixels: &mut [DVec3]) {
+    let finite = pixels.iter().map(|p| p.x).filter(|t| t.is_finite());
+    let (lo, hi) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), t| {
+        (a.min(t), b.max(t))
+    });
+    for p in pixels.iter_mut() {
+        let t = p.x;
+        *p = if t.is_finite() {
+            let s = if hi > lo { (t - lo) / (hi - lo) } else { 0.0 };
+            DVec3::splat(1.0 - 0.8 * s)
+        } else {
+            DVec3::ZERO
+        };
+    }
+}

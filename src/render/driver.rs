@@ -1,0 +1,140 @@
+//! The parallel driver: the image is cut into tiles that rayon renders in any
+//! order; every pixel is a pure function of the scene and its coordinates, so
+//! the image is identical for any thread count. An indicatif bar on stderr
+//! shows progress (hidden when stderr is not a terminal or when quiet).
+
+use std::io::IsTerminal;
+use std::time::{Duration, Instant};
+
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use rayon::prelude::*;
+
+use crate::accel::Accel;
+use crate::math::DVec3;
+use crate::render::aov::{aov_value, normalize_depth, Aov};
+use crate::render::film::Film;
+use crate::render::integrator::{Integrator, RayCount};
+use crate::render::sampler::pixel_sample;
+use crate::scene::Scene;
+
+pub const TILE: u32 = 16;
+
+#[derive(Clone, Debug)]
+pub struct RenderRequest {
+    pub width: u32,
+    pub height: u32,
+    pub spp: u32,
+    pub aov: Aov,
+    /// 0 = rayon's default (all cores).
+    pub threads: usize,
+    pub progress: bool,
+}
+
+#[derive(Clone, Debug)]
+pub struct RenderStats {
+    pub elapsed: Duration,
+    pub rays: RayCount,
+    pub threads: usize,
+}
+
+impl RenderStats {
+    pub fn rays_per_second(&self) -> f64 {
+        self.rays.total() as f64 / self.elapsed.as_secs_f64().max(1e-9)
+    }
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum RenderError {
+    #[error("camera: position and look-at coincide, or up is parallel to the view direction")]
+    DegenerateCamera,
+    #[error("cannot start {0} render threads: {1}")]
+    Threads(usize, String),
+}
+
+pub fn render(
+    scene: &Scene,
+    accel: &dyn Accel,
+    req: &RenderRequest,
+) -> Result<(Film, RenderStats), RenderError> {
+    let frame = scene
+        .camera
+        .frame(req.width, req.height)
+        .ok_or(RenderError::DegenerateCamera)?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(req.threads)
+        .build()
+        .map_err(|e| RenderError::Threads(req.threads, e.to_string()))?;
+    let tiles_x = req.width.div_ceil(TILE);
+    let tiles_y = req.height.div_ceil(TILE);
+    let tiles: Vec<(u32, u32)> = (0..tiles_y)
+        .flat_map(|ty| (0..tiles_x).map(move |tx| (tx, ty)))
+        .collect();
+    let bar = if req.progress && std::io::stderr().is_terminal() {
+        ProgressBar::with_draw_target(Some(tiles.len() as u64), ProgressDrawTarget::stderr())
+    } else {
+        ProgressBar::hidden()
+    };
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{spinner} [{elapsed_precise}] {wide_bar} {pos}/{len} tiles, eta {eta}",
+        )
+        .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let integrator = Integrator { scene, accel };
+    let start = Instant::now();
+    let spp = req.spp.max(1);
+    let results: Vec<(Vec<DVec3>, RayCount)> = pool.install(|| {
+        tiles
+            .par_iter()
+            .map(|&(tx, ty)| {
+                let mut count = RayCount::default();
+                let (x0, y0) = (tx * TILE, ty * TILE);
+                let (x1, y1) = ((x0 + TILE).min(req.width), (y0 + TILE).min(req.height));
+                let mut out = Vec::with_capacity(((x1 - x0) * (y1 - y0)) as usize);
+                for y in y0..y1 {
+                    for x in x0..x1 {
+                        let value = if req.aov == Aov::Color {
+                            let mut sum = DVec3::ZERO;
+                            for i in 0..spp {
+                                let (dx, dy) = pixel_sample(x, y, i, spp);
+                                let ray = frame.ray(x as f64 + dx, y as f64 + dy);
+                                sum += integrator.li(&ray, &mut count);
+                            }
+                            sum / spp as f64
+                        } else {
+                            count.primary += 1;
+                            aov_value(req.aov, scene, accel, &frame, x, y)
+                        };
+                        out.push(value);
+                    }
+                }
+                bar.inc(1);
+                (out, count)
+            })
+            .collect()
+    });
+    let elapsed = start.elapsed();
+    bar.finish_and_clear();
+    let mut film = Film::new(req.width, req.height, req.aov == Aov::Color);
+    let mut rays = RayCount::default();
+    for (&(tx, ty), (pixels, count)) in tiles.iter().zip(&results) {
+        rays.add(count);
+        let (x0, y0) = (tx * TILE, ty * TILE);
+        let w = (x0 + TILE).min(req.width) - x0;
+        for (i, p) in pixels.iter().enumerate() {
+            let (x, y) = (x0 + i as u32 % w, y0 + i as u32 / w);
+            film.pixels[(y * req.width + x) as usize] = *p;
+        }
+    }
+    if req.aov == Aov::Depth {
+        normalize_depth(&mut film.pixels);
+    }
+    Ok((
+        film,
+        RenderStats {
+            elapsed,
+            rays,
+            threads: pool.current_num_threads(),
+        },
+    ))
+}

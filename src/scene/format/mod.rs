@@ -1,0 +1,350 @@
+//! The KDL scene format (reference: `docs/scene-format.md`).
+//!
+//! KDL because scenes are written by hand: it has comments, nests as deep as
+//! CSG trees will need, and every node and value carries its source span, so
+//! every error names `file:line:col` and the key.
+//!
+//! The decoder is typed and strict: unknown, repeated and missing keys are
+//! errors, numbers must be finite and sane, and nothing on any input panics.
+//! It reads the document in three passes, so the order of top-level nodes
+//! does not matter: scene-wide nodes and materials, then objects (and
+//! primitives written at top level), then instances.
+//!
+//! Layout: [`source`] (positions, errors, parsing), [`fields`] (typed values),
+//! [`settings`] (scene-wide nodes), [`materials`], [`primitives`] (the
+//! registry of geometry nodes), [`instance`] (transforms).
+
+mod fields;
+mod instance;
+mod materials;
+mod primitives;
+mod settings;
+mod source;
+
+use std::collections::{HashMap, HashSet};
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use kdl::KdlNode;
+
+use self::fields::Fields;
+use self::materials::Materials;
+use self::primitives::{Context, PrimitiveDesc, ShapeDesc};
+use self::source::Source;
+use crate::math::{DVec3, Transform};
+use crate::render::camera::Camera;
+use crate::render::light::Light;
+use crate::scene::world::{Geometry, GeometryKind, Instance, Prototype, World};
+use crate::scene::{import, RenderOptions, Scene, SceneError};
+use crate::shapes::mesh::TriangleMesh;
+
+pub use self::fields::MAX_COORD;
+pub use self::primitives::DEFAULT_PLANE_SIZE;
+pub use self::settings::{MAX_PIXELS, MAX_SPP};
+pub use self::source::MAX_NESTING;
+
+type Result<T> = std::result::Result<T, SceneError>;
+
+/// Instances are addressed by u32 in hits and by the backends; stay well
+/// inside that.
+pub const MAX_INSTANCES: usize = 1 << 31;
+
+/// Reads and decodes a scene file.
+pub fn load(path: &Path) -> Result<Scene> {
+    let text = std::fs::read_to_string(path).map_err(|e| SceneError {
+        file: path.to_path_buf(),
+        line: 0,
+        col: 0,
+        key: None,
+        message: format!("cannot read the scene: {e}"),
+    })?;
+    load_str(&text, path)
+}
+
+/// Decodes scene text; `path` names the file in errors and is the base of
+/// relative mesh paths.
+pub fn load_str(text: &str, path: &Path) -> Result<Scene> {
+    let src = Source::new(path, text);
+    let doc = src.parse()?;
+    let mut l = Loader::new(&src);
+    for node in doc.nodes() {
+        l.scene_node(node)?;
+    }
+    for node in doc.nodes() {
+        l.geometry_node(node)?;
+    }
+    for node in doc.nodes() {
+        if node.name().value() == "instance" {
+            l.instance(node)?;
+        }
+    }
+    Ok(l.finish())
+}
+
+/// Top-level keys besides the primitives.
+const TOP_LEVEL: &[&str] = &[
+    "settings",
+    "background",
+    "camera",
+    "point-light",
+    "directional-light",
+    "material",
+    "object",
+    "instance",
+];
+
+/// A mesh file's geometries, shared by every `mesh` node naming it.
+type MeshFile = Arc<Vec<(Arc<TriangleMesh>, Option<u32>)>>;
+
+struct Loader<'a> {
+    src: &'a Source<'a>,
+    options: Option<RenderOptions>,
+    background: Option<DVec3>,
+    camera: Option<Camera>,
+    lights: Vec<Light>,
+    materials: Materials,
+    /// Materials the scene defined (imported ones are not listed).
+    defined_materials: HashSet<&'a str>,
+    prototypes: Vec<Prototype>,
+    objects: HashMap<String, u32>,
+    instances: Vec<Instance>,
+    meshes: HashMap<PathBuf, MeshFile>,
+}
+
+impl<'a> Loader<'a> {
+    fn new(src: &'a Source<'a>) -> Self {
+        Self {
+            src,
+            options: None,
+            background: None,
+            camera: None,
+            lights: Vec::new(),
+            materials: Materials::default(),
+            defined_materials: HashSet::new(),
+            prototypes: Vec::new(),
+            objects: HashMap::new(),
+            instances: Vec::new(),
+            meshes: HashMap::new(),
+        }
+    }
+
+    fn error(&self, node: &KdlNode, message: impl Into<String>) -> SceneError {
+        self.src
+            .error(node.span().offset(), node.name().value(), message)
+    }
+
+    /// Pass 1: scene-wide nodes and materials; refuses unknown top-level keys.
+    fn scene_node(&mut self, node: &'a KdlNode) -> Result<()> {
+        let src = self.src;
+        let once = |set: bool| {
+            if set {
+                Err(self.error(node, format!("`{}` is given twice", node.name().value())))
+            } else {
+                Ok(())
+            }
+        };
+        match node.name().value() {
+            "settings" => {
+                once(self.options.is_some())?;
+                self.options = Some(settings::settings(src, node)?);
+            }
+            "background" => {
+                once(self.background.is_some())?;
+                self.background = Some(settings::background(src, node)?);
+            }
+            "camera" => {
+                once(self.camera.is_some())?;
+                self.camera = Some(settings::camera(src, node)?);
+            }
+            "point-light" => self.lights.push(settings::point_light(src, node)?),
+            "directional-light" => self.lights.push(settings::directional_light(src, node)?),
+            "material" => {
+                let (name, m) = settings::material(src, node)?;
+                // `default` is preset at index 0 and may be redefined once.
+                if !self.defined_materials.insert(name) {
+                    return Err(self.error(node, format!("material `{name}` is defined twice")));
+                }
+                self.materials.add(name.to_string(), m);
+            }
+            "object" | "instance" => {}
+            name if primitives::is_primitive(name) => {}
+            name => {
+                let expected: Vec<&str> = TOP_LEVEL
+                    .iter()
+                    .copied()
+                    .chain(primitives::names())
+                    .collect();
+                return Err(self.error(
+                    node,
+                    format!(
+                        "unknown key `{name}` at the top level; expected one of: {}",
+                        expected.join(", ")
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Pass 2: `object` definitions and top-level primitives.
+    fn geometry_node(&mut self, node: &'a KdlNode) -> Result<()> {
+        if node.name().value() == "object" {
+            return self.object(node);
+        }
+        let Some(desc) = self.decode_primitive(node) else {
+            return Ok(());
+        };
+        let geometries = self.build(desc?)?;
+        let (line, col) = self.src.position(node.span().offset());
+        let proto = self.add_prototype(format!("{}@{line}:{col}", node.name().value()), geometries);
+        self.add_instance(node, proto, Transform::IDENTITY, None)
+    }
+
+    fn decode_primitive(&self, node: &KdlNode) -> Option<Result<PrimitiveDesc>> {
+        let cx = Context {
+            src: self.src,
+            materials: &self.materials,
+        };
+        primitives::decode(&cx, node)
+    }
+
+    fn object(&mut self, node: &'a KdlNode) -> Result<()> {
+        let keys: Vec<&str> = primitives::names().collect();
+        let f = Fields::new_repeatable(self.src, node, &keys, 1, &keys)?;
+        let name = f.argument(0, "name")?;
+        if self.objects.contains_key(name) {
+            return Err(self.error(node, format!("object `{name}` is defined twice")));
+        }
+        let mut geometries = Vec::new();
+        for child in node.children().into_iter().flat_map(|d| d.nodes()) {
+            // Fields has already refused every non-primitive child.
+            if let Some(desc) = self.decode_primitive(child) {
+                geometries.extend(self.build(desc?)?);
+            }
+        }
+        if geometries.is_empty() {
+            return Err(self.error(node, format!("object `{name}` has no primitives")));
+        }
+        let proto = self.add_prototype(name.to_string(), geometries);
+        self.objects.insert(name.to_string(), proto);
+        Ok(())
+    }
+
+    /// Pass 3.
+    fn instance(&mut self, node: &'a KdlNode) -> Result<()> {
+        let desc = instance::decode(self.src, node)?;
+        let proto = *self.objects.get(desc.object).ok_or_else(|| {
+            let mut known: Vec<&str> = self.objects.keys().map(String::as_str).collect();
+            known.sort_unstable();
+            self.error(
+                node,
+                format!(
+                    "unknown object `{}`; defined: {}",
+                    desc.object,
+                    if known.is_empty() {
+                        "none".to_string()
+                    } else {
+                        known.join(", ")
+                    }
+                ),
+            )
+        })?;
+        let material = self.materials.resolve(&desc.fields, "material")?;
+        self.add_instance(node, proto, desc.transform, material)
+    }
+
+    /// Turns a description into geometry, loading mesh files.
+    fn build(&mut self, desc: PrimitiveDesc) -> Result<Vec<Geometry>> {
+        let material = desc.material.unwrap_or(0);
+        let shape = |kind: GeometryKind| vec![Geometry { kind, material }];
+        Ok(match desc.shape {
+            ShapeDesc::Sphere(s) => shape(GeometryKind::Shape(Arc::new(s))),
+            ShapeDesc::Plane(p) => shape(GeometryKind::Shape(Arc::new(p))),
+            ShapeDesc::Mesh { path } => self
+                .mesh_file(&path, desc.offset)?
+                .iter()
+                .map(|(mesh, own)| Geometry {
+                    kind: GeometryKind::Mesh(mesh.clone()),
+                    material: desc.material.or(*own).unwrap_or(0),
+                })
+                .collect(),
+        })
+    }
+
+    /// Imports a mesh file once and registers its materials as
+    /// `"<path from the scene's directory>:<material name>"`.
+    fn mesh_file(&mut self, path: &Path, offset: usize) -> Result<MeshFile> {
+        if let Some(m) = self.meshes.get(path) {
+            return Ok(m.clone());
+        }
+        let fail = |msg: String| self.src.error(offset, "mesh", msg);
+        if !path.is_file() {
+            return Err(fail(format!("mesh file `{}` not found", path.display())));
+        }
+        let imported = import::import(path)
+            .map_err(|e| fail(format!("cannot import `{}`: {e}", path.display())))?;
+        let dir = self.src.path.parent().unwrap_or(Path::new(""));
+        let shown = path.strip_prefix(dir).unwrap_or(path).display().to_string();
+        let ids: Vec<u32> = imported
+            .materials
+            .into_iter()
+            .map(|m| {
+                self.materials
+                    .add_unique(format!("{shown}:{}", m.name), m.material)
+            })
+            .collect();
+        let file: MeshFile = Arc::new(
+            imported
+                .meshes
+                .into_iter()
+                .map(|m| {
+                    (
+                        Arc::new(m.mesh),
+                        m.material.and_then(|i| ids.get(i).copied()),
+                    )
+                })
+                .collect(),
+        );
+        self.meshes.insert(path.to_path_buf(), file.clone());
+        Ok(file)
+    }
+
+    fn add_prototype(&mut self, name: String, geometries: Vec<Geometry>) -> u32 {
+        self.prototypes.push(Prototype { name, geometries });
+        (self.prototypes.len() - 1) as u32
+    }
+
+    fn add_instance(
+        &mut self,
+        node: &KdlNode,
+        prototype: u32,
+        transform: Transform,
+        material: Option<u32>,
+    ) -> Result<()> {
+        if self.instances.len() >= MAX_INSTANCES {
+            return Err(self.error(node, format!("more than {MAX_INSTANCES} instances")));
+        }
+        self.instances.push(Instance {
+            prototype,
+            transform,
+            material,
+        });
+        Ok(())
+    }
+
+    fn finish(self) -> Scene {
+        Scene {
+            path: self.src.path.to_path_buf(),
+            camera: self.camera.unwrap_or_default(),
+            lights: self.lights,
+            materials: self.materials.list,
+            material_names: self.materials.names,
+            background: self.background.unwrap_or(DVec3::ZERO),
+            options: self.options.unwrap_or_default(),
+            world: Arc::new(World {
+                prototypes: self.prototypes,
+                instances: self.instances,
+            }),
+        }
+    }
+}

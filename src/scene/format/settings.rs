@@ -1,0 +1,141 @@
+//! Decoders of the scene-wide nodes: `settings`, `background`, `camera`,
+//! the lights and `material`.
+
+use super::fields::Fields;
+use super::source::Source;
+use super::Result;
+use crate::math::DVec3;
+use crate::render::camera::{Camera, FovAxis};
+use crate::render::light::Light;
+use crate::render::material::Material;
+use crate::scene::RenderOptions;
+use kdl::KdlNode;
+
+/// At most 2^28 pixels (16k x 16k): beyond that the film alone would take
+/// gigabytes.
+pub const MAX_PIXELS: u64 = 1 << 28;
+pub const MAX_SIDE: u32 = 1 << 16;
+pub const MAX_SPP: u32 = 1 << 16;
+pub const MAX_DEPTH: u32 = 1024;
+
+pub fn settings(src: &Source, node: &KdlNode) -> Result<RenderOptions> {
+    let f = Fields::new(src, node, &["width", "height", "spp", "max-depth"], 0)?;
+    let d = RenderOptions::default();
+    let o = RenderOptions {
+        width: f.integer("width", 1, MAX_SIDE)?.unwrap_or(d.width),
+        height: f.integer("height", 1, MAX_SIDE)?.unwrap_or(d.height),
+        spp: f.integer("spp", 1, MAX_SPP)?.unwrap_or(d.spp),
+        max_depth: f.integer("max-depth", 0, MAX_DEPTH)?.unwrap_or(d.max_depth),
+    };
+    if o.width as u64 * o.height as u64 > MAX_PIXELS {
+        return Err(src.error(
+            node.span().offset(),
+            "settings",
+            format!("{}x{} is more than {MAX_PIXELS} pixels", o.width, o.height),
+        ));
+    }
+    Ok(o)
+}
+
+/// `background r g b`: the node itself is the value.
+pub fn background(src: &Source, node: &KdlNode) -> Result<DVec3> {
+    let c = DVec3::from_array(super::fields::Field::Child(node).array::<3>(src, "background")?);
+    if c.min_element() < 0.0 {
+        return Err(src.error(
+            node.span().offset(),
+            "background",
+            "`background` must be a color with non-negative components",
+        ));
+    }
+    Ok(c)
+}
+
+pub fn camera(src: &Source, node: &KdlNode) -> Result<Camera> {
+    let f = Fields::new(
+        src,
+        node,
+        &["position", "look-at", "up", "fov", "fov-axis"],
+        0,
+    )?;
+    let d = Camera::default();
+    let fov = f.number("fov")?.unwrap_or(d.fov);
+    f.check(
+        "fov",
+        fov > 0.0 && fov < 180.0,
+        "between 0 and 180 degrees (exclusive)",
+    )?;
+    let fov_axis = match f.string("fov-axis")? {
+        None => d.fov_axis,
+        Some("vertical") => FovAxis::Vertical,
+        Some("horizontal") => FovAxis::Horizontal,
+        Some(other) => {
+            return Err(f.error(
+                "fov-axis",
+                format!("`fov-axis` must be \"vertical\" or \"horizontal\", found \"{other}\""),
+            ))
+        }
+    };
+    let cam = Camera {
+        position: f.vec3("position")?.unwrap_or(d.position),
+        look_at: f.vec3("look-at")?.unwrap_or(d.look_at),
+        up: f.direction("up")?.unwrap_or(d.up),
+        fov,
+        fov_axis,
+    };
+    if cam.frame(1, 1).is_none() {
+        return Err(src.error(
+            node.span().offset(),
+            "camera",
+            "`position` equals `look-at`, or `up` is parallel to the view direction",
+        ));
+    }
+    Ok(cam)
+}
+
+/// `color` times `intensity` (default white, 1).
+fn light_color(f: &Fields) -> Result<DVec3> {
+    let color = f.color("color")?.unwrap_or(DVec3::ONE);
+    Ok(color * f.non_negative("intensity", 1.0)?)
+}
+
+pub fn point_light(src: &Source, node: &KdlNode) -> Result<Light> {
+    let f = Fields::new(src, node, &["position", "color", "intensity", "falloff"], 0)?;
+    Ok(Light::Point {
+        position: f.required("position", f.vec3("position")?)?,
+        color: light_color(&f)?,
+        falloff: f.boolean("falloff")?.unwrap_or(false),
+    })
+}
+
+pub fn directional_light(src: &Source, node: &KdlNode) -> Result<Light> {
+    let f = Fields::new(src, node, &["direction", "color", "intensity"], 0)?;
+    Ok(Light::Directional {
+        direction: f.required("direction", f.direction("direction")?)?,
+        color: light_color(&f)?,
+    })
+}
+
+/// `material "name" { ... }`: the name and the material.
+pub fn material<'a>(src: &'a Source, node: &'a KdlNode) -> Result<(&'a str, Material)> {
+    let keys = [
+        "color",
+        "ambient",
+        "diffuse",
+        "specular",
+        "shininess",
+        "reflect",
+    ];
+    let f = Fields::new(src, node, &keys, 1)?;
+    let d = Material::default();
+    let reflect = f.non_negative("reflect", d.reflect)?;
+    f.check("reflect", reflect <= 1.0, "in [0, 1]")?;
+    let m = Material {
+        color: f.color("color")?.unwrap_or(d.color),
+        ambient: f.non_negative("ambient", d.ambient)?,
+        diffuse: f.non_negative("diffuse", d.diffuse)?,
+        specular: f.non_negative("specular", d.specular)?,
+        shininess: f.non_negative("shininess", d.shininess)?,
+        reflect,
+    };
+    Ok((f.argument(0, "name")?, m))
+}
