@@ -10,7 +10,9 @@
 
 pub mod accel;
 pub mod cli;
+pub mod csg;
 pub mod math;
+pub mod poly;
 pub mod render;
 pub mod scene;
 pub mod shapes;

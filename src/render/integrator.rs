@@ -110,7 +110,7 @@ impl Integrator<'_> {
             return self.scene.background;
         };
         let sp = ShadingPoint::new(self.scene, ray, &hit);
-        let mat = &self.scene.materials[self.scene.world.material_of(hit.prim) as usize];
+        let mat = &self.scene.materials[self.scene.world.material_of(&hit) as usize];
         let view = -ray.dir.normalize();
         let mut color = mat.ambient * mat.color;
         for light in &self.scene.lights {

@@ -137,10 +137,17 @@ impl World {
         &self.prototypes[proto].geometries[prim.geometry as usize]
     }
 
-    pub fn material_of(&self, prim: PrimRef) -> u32 {
-        self.instances[prim.instance as usize]
+    /// The material of a hit: the instance's override, else the hit part's
+    /// own (CSG leaves), else the geometry's.
+    pub fn material_of(&self, hit: &Hit) -> u32 {
+        let geometry = self.geometry(hit.prim);
+        self.instances[hit.prim.instance as usize]
             .material
-            .unwrap_or_else(|| self.geometry(prim).material)
+            .or_else(|| match &geometry.kind {
+                GeometryKind::Shape(s) => s.part_material(hit.surface.part),
+                GeometryKind::Mesh(_) => None,
+            })
+            .unwrap_or(geometry.material)
     }
 
     /// The world ray in the instance's object space, in f64 (never Embree's

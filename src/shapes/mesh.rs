@@ -204,6 +204,7 @@ impl TriangleMesh {
             shading_normal: shading,
             uv: DVec2::new(b1, b2),
             error: gamma(7) * p_abs.max_element(),
+            part: 0,
         })
     }
 }

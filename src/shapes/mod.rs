@@ -6,7 +6,9 @@
 //! intersects natively; [`mesh::TriangleMesh`] offers the same per-triangle
 //! f64 test to the BVH backend and to hit refinement.
 
+pub mod cuboid;
 pub mod mesh;
+pub mod placed;
 pub mod plane;
 pub mod sphere;
 
@@ -15,7 +17,7 @@ use std::fmt::Debug;
 use crate::math::{Aabb, DVec2, DVec3, Ray};
 
 /// A ray-surface intersection in object space.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct SurfaceHit {
     pub t: f64,
     /// Geometric normal, not necessarily unit length, pointing outward for
@@ -27,6 +29,9 @@ pub struct SurfaceHit {
     /// Conservative bound on the absolute error of the hit point
     /// (per component), used to offset secondary rays without magic epsilons.
     pub error: f64,
+    /// Which part of a composite shape was hit (a CSG leaf, a blob group);
+    /// 0 for simple shapes. See [`Shape::part_material`].
+    pub part: u32,
 }
 
 /// One place where a ray crosses a solid's boundary (for CSG).
@@ -71,6 +76,17 @@ pub trait Shape: Send + Sync + Debug {
 
     /// Point membership; `None` for surfaces without an inside.
     fn contains(&self, _p: DVec3) -> Option<bool> {
+        None
+    }
+
+    /// How many parts [`SurfaceHit::part`] can name (CSG leaves).
+    fn part_count(&self) -> u32 {
+        1
+    }
+
+    /// The material of a part (see [`SurfaceHit::part`]), if the part has
+    /// its own; otherwise the geometry's material applies.
+    fn part_material(&self, _part: u32) -> Option<u32> {
         None
     }
 

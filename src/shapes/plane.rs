@@ -62,6 +62,7 @@ impl Shape for Plane {
             // Error of the dot products and the division, times the size of
             // the values involved.
             error: gamma(8) * (p.abs().max_element() + self.point.abs().max_element()),
+            part: 0,
         })
     }
 }

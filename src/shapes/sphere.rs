@@ -70,6 +70,7 @@ impl Sphere {
                 theta / std::f64::consts::PI,
             ),
             error: gamma(5) * (p.abs() + self.center.abs()).max_element(),
+            part: 0,
         }
     }
 }

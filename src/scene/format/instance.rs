@@ -21,6 +21,12 @@ pub const KEYS: &[&str] = &[
     "material",
 ];
 
+/// The transform lines (repeatable, applied in order).
+pub const TRANSFORM_KEYS: &[&str] = &["translate", "rotate", "rotate-x", "rotate-y", "rotate-z", "scale", "matrix"];
+
+/// The keys of a `transform` node besides its primitive child.
+pub const TRANSFORM_KEYS_AND_MATERIAL: &[&str] = KEYS;
+
 /// One transform line.
 fn step(src: &Source, node: &KdlNode) -> Result<Option<Transform>> {
     let key = node.name().value();
@@ -72,10 +78,9 @@ pub struct InstanceDesc<'a> {
     pub fields: Fields<'a>,
 }
 
-pub fn decode<'a>(src: &'a Source<'a>, node: &'a KdlNode) -> Result<InstanceDesc<'a>> {
-    // Fields checks the keys and the argument; the transform lines are
-    // repeatable, so they are then read in order from the children.
-    let fields = Fields::new_repeatable(src, node, KEYS, 1, &KEYS[..7])?;
+/// The transform lines among a node's children, composed in order (each
+/// applies after the ones above it); other children are ignored here.
+pub fn compose(src: &Source, node: &KdlNode) -> Result<Transform> {
     let mut transform = Transform::IDENTITY;
     for child in node.children().into_iter().flat_map(|d| d.nodes()) {
         if let Some(t) = step(src, child)? {
@@ -85,10 +90,18 @@ pub fn decode<'a>(src: &'a Source<'a>, node: &'a KdlNode) -> Result<InstanceDesc
     if Transform::from_affine(transform.m).is_none() {
         return Err(src.error(
             node.span().offset(),
-            "instance",
+            node.name().value(),
             "the composed transform is singular or not finite",
         ));
     }
+    Ok(transform)
+}
+
+pub fn decode<'a>(src: &'a Source<'a>, node: &'a KdlNode) -> Result<InstanceDesc<'a>> {
+    // Fields checks the keys and the argument; the transform lines are
+    // repeatable, so they are then read in order from the children.
+    let fields = Fields::new_repeatable(src, node, KEYS, 1, TRANSFORM_KEYS)?;
+    let transform = compose(src, node)?;
     Ok(InstanceDesc {
         object: fields.argument(0, "object name")?,
         transform,

@@ -36,7 +36,10 @@ use crate::render::camera::Camera;
 use crate::render::light::Light;
 use crate::scene::world::{Geometry, GeometryKind, Instance, Prototype, World};
 use crate::scene::{import, RenderOptions, Scene, SceneError};
+use crate::csg::Csg;
 use crate::shapes::mesh::TriangleMesh;
+use crate::shapes::placed::Placed;
+use crate::shapes::Shape;
 
 pub use self::fields::MAX_COORD;
 pub use self::primitives::DEFAULT_PLANE_SIZE;
@@ -258,8 +261,6 @@ impl<'a> Loader<'a> {
         let material = desc.material.unwrap_or(0);
         let shape = |kind: GeometryKind| vec![Geometry { kind, material }];
         Ok(match desc.shape {
-            ShapeDesc::Sphere(s) => shape(GeometryKind::Shape(Arc::new(s))),
-            ShapeDesc::Plane(p) => shape(GeometryKind::Shape(Arc::new(p))),
             ShapeDesc::Mesh { path } => self
                 .mesh_file(&path, desc.offset)?
                 .iter()
@@ -268,6 +269,52 @@ impl<'a> Loader<'a> {
                     material: desc.material.or(*own).unwrap_or(0),
                 })
                 .collect(),
+            other => shape(GeometryKind::Shape(self.shape_of(other, desc.material, desc.offset)?)),
+        })
+    }
+
+    /// Builds a non-mesh description into one shape: CSG trees and
+    /// transformed primitives recursively, each operand keeping its own
+    /// material as a part of the tree.
+    fn shape_of(&mut self, shape: ShapeDesc, material: Option<u32>, offset: usize) -> Result<Arc<dyn Shape>> {
+        let operand = |l: &mut Self, d: PrimitiveDesc| -> Result<Arc<dyn Shape>> {
+            let at = d.offset;
+            let s = l.shape_of(d.shape, d.material, at)?;
+            if Csg::check_solid(s.as_ref()).is_err() {
+                return Err(l.src.error(at, s.kind(), format!("`{}` has no inside, so it cannot be a CSG operand", s.kind())));
+            }
+            Ok(s)
+        };
+        Ok(match shape {
+            ShapeDesc::Shape(s) => match material {
+                Some(m) => Arc::new(Placed::new(s, Transform::IDENTITY, Some(m))),
+                None => s,
+            },
+            ShapeDesc::Transformed { transform, child } => {
+                let m = child.material.or(material);
+                let s = self.shape_of(child.shape, None, child.offset)?;
+                Arc::new(Placed::new(s, transform, m))
+            }
+            ShapeDesc::Csg { op, operands } => {
+                let mut it = operands.into_iter();
+                let first = it.next().ok_or_else(|| self.src.error(offset, "csg", "a CSG node needs operands"))?;
+                let mut acc = operand(self, first)?;
+                for d in it {
+                    let rhs = operand(self, d)?;
+                    acc = Arc::new(Csg::new(op, acc, rhs));
+                }
+                match material {
+                    Some(m) => Arc::new(Placed::new(acc, Transform::IDENTITY, Some(m))),
+                    None => acc,
+                }
+            }
+            ShapeDesc::Mesh { .. } => {
+                return Err(self.src.error(
+                    offset,
+                    "mesh",
+                    "meshes cannot be CSG operands or transformed primitives yet; use an object and an instance",
+                ))
+            }
         })
     }
 

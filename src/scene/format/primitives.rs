@@ -15,8 +15,14 @@ use super::fields::Fields;
 use super::materials::Materials;
 use super::source::Source;
 use super::Result;
+use std::sync::Arc;
+
+use crate::csg::CsgOp;
+use crate::math::Transform;
+use crate::shapes::cuboid::Cuboid;
 use crate::shapes::plane::Plane;
 use crate::shapes::sphere::Sphere;
+use crate::shapes::Shape;
 
 /// Default edge length of a `plane` (a plane must be finite to live in a BVH).
 pub const DEFAULT_PLANE_SIZE: f64 = 100.0;
@@ -24,12 +30,14 @@ pub const DEFAULT_PLANE_SIZE: f64 = 100.0;
 /// A decoded primitive, before building.
 #[derive(Clone, Debug)]
 pub enum ShapeDesc {
-    Sphere(Sphere),
-    Plane(Plane),
+    /// Any analytic shape, ready to use (most primitives decode to this).
+    Shape(Arc<dyn Shape>),
     /// A mesh file, resolved against the scene's directory.
-    Mesh {
-        path: PathBuf,
-    },
+    Mesh { path: PathBuf },
+    /// A CSG node over two or more operands (folded left to right).
+    Csg { op: CsgOp, operands: Vec<PrimitiveDesc> },
+    /// One primitive under a transform (`transform { translate ..; sphere {..} }`).
+    Transformed { transform: Transform, child: Box<PrimitiveDesc> },
 }
 
 #[derive(Clone, Debug)]
@@ -44,6 +52,9 @@ pub struct PrimitiveDesc {
 
 struct Kind {
     name: &'static str,
+    /// Composite nodes (CSG, `transform`) also take primitives as children,
+    /// any number of them, which their decoder reads in order.
+    composite: bool,
     /// Keys besides `material`, which every primitive takes.
     keys: &'static [&'static str],
     /// Positional arguments of the node itself (a path for `mesh`).
@@ -60,21 +71,59 @@ pub struct Context<'a> {
 const PRIMITIVES: &[Kind] = &[
     Kind {
         name: "sphere",
+        composite: false,
         keys: &["center", "radius", "material"],
         arity: 0,
         decode: sphere,
     },
     Kind {
         name: "plane",
+        composite: false,
         keys: &["point", "normal", "size", "material"],
         arity: 0,
         decode: plane,
     },
     Kind {
         name: "mesh",
+        composite: false,
         keys: &["material"],
         arity: 1,
         decode: mesh,
+    },
+    Kind {
+        name: "box",
+        composite: false,
+        keys: &["min", "max", "material"],
+        arity: 0,
+        decode: cuboid,
+    },
+    Kind {
+        name: "union",
+        composite: true,
+        keys: &["material"],
+        arity: 0,
+        decode: csg_union,
+    },
+    Kind {
+        name: "intersection",
+        composite: true,
+        keys: &["material"],
+        arity: 0,
+        decode: csg_intersection,
+    },
+    Kind {
+        name: "difference",
+        composite: true,
+        keys: &["material"],
+        arity: 0,
+        decode: csg_difference,
+    },
+    Kind {
+        name: "transform",
+        composite: true,
+        keys: super::instance::TRANSFORM_KEYS_AND_MATERIAL,
+        arity: 0,
+        decode: transformed,
     },
 ];
 
@@ -90,7 +139,13 @@ pub fn names() -> impl Iterator<Item = &'static str> {
 pub fn decode(cx: &Context, node: &KdlNode) -> Option<Result<PrimitiveDesc>> {
     let kind = PRIMITIVES.iter().find(|k| k.name == node.name().value())?;
     Some((|| {
-        let f = Fields::new(cx.src, node, kind.keys, kind.arity)?;
+        let f = if kind.composite {
+            let keys: Vec<&str> = kind.keys.iter().copied().chain(names()).collect();
+            let repeatable: Vec<&str> = names().chain(super::instance::TRANSFORM_KEYS.iter().copied()).collect();
+            Fields::new_repeatable(cx.src, node, &keys, kind.arity, &repeatable)?
+        } else {
+            Fields::new(cx.src, node, kind.keys, kind.arity)?
+        };
         Ok(PrimitiveDesc {
             shape: (kind.decode)(&f, cx)?,
             material: cx.materials.resolve(&f, "material")?,
@@ -103,7 +158,7 @@ fn sphere(f: &Fields, _: &Context) -> Result<ShapeDesc> {
     let center = f.vec3("center")?.unwrap_or_default();
     let radius = f.number("radius")?.unwrap_or(1.0);
     f.check("radius", radius > 0.0, "positive")?;
-    Ok(ShapeDesc::Sphere(Sphere::new(center, radius)))
+    Ok(ShapeDesc::Shape(Arc::new(Sphere::new(center, radius))))
 }
 
 fn plane(f: &Fields, _: &Context) -> Result<ShapeDesc> {
@@ -111,7 +166,7 @@ fn plane(f: &Fields, _: &Context) -> Result<ShapeDesc> {
     let normal = f.direction("normal")?.unwrap_or(crate::math::DVec3::Y);
     let size = f.number("size")?.unwrap_or(DEFAULT_PLANE_SIZE);
     f.check("size", size > 0.0, "positive")?;
-    Ok(ShapeDesc::Plane(Plane::new(point, normal, 0.5 * size)))
+    Ok(ShapeDesc::Shape(Arc::new(Plane::new(point, normal, 0.5 * size))))
 }
 
 fn mesh(f: &Fields, cx: &Context) -> Result<ShapeDesc> {
@@ -120,4 +175,52 @@ fn mesh(f: &Fields, cx: &Context) -> Result<ShapeDesc> {
     Ok(ShapeDesc::Mesh {
         path: dir.join(rel),
     })
+}
+
+fn cuboid(f: &Fields, _: &Context) -> Result<ShapeDesc> {
+    let min = f.vec3("min")?.unwrap_or(crate::math::DVec3::splat(-1.0));
+    let max = f.vec3("max")?.unwrap_or(crate::math::DVec3::splat(1.0));
+    f.check("max", min.cmplt(max).all(), "greater than `min` on every axis")?;
+    Ok(ShapeDesc::Shape(Arc::new(Cuboid::new(min, max))))
+}
+
+/// The primitive children of a composite node, in order.
+fn operands(f: &Fields, cx: &Context) -> Result<Vec<PrimitiveDesc>> {
+    f.node
+        .children()
+        .into_iter()
+        .flat_map(|d| d.nodes())
+        .filter_map(|child| decode(cx, child))
+        .collect()
+}
+
+fn csg(op: CsgOp, f: &Fields, cx: &Context) -> Result<ShapeDesc> {
+    let operands = operands(f, cx)?;
+    if operands.len() < 2 {
+        return Err(f.error(f.kind(), format!("`{}` needs at least two operands, found {}", f.kind(), operands.len())));
+    }
+    Ok(ShapeDesc::Csg { op, operands })
+}
+
+fn csg_union(f: &Fields, cx: &Context) -> Result<ShapeDesc> {
+    csg(CsgOp::Union, f, cx)
+}
+
+fn csg_intersection(f: &Fields, cx: &Context) -> Result<ShapeDesc> {
+    csg(CsgOp::Intersection, f, cx)
+}
+
+fn csg_difference(f: &Fields, cx: &Context) -> Result<ShapeDesc> {
+    csg(CsgOp::Difference, f, cx)
+}
+
+/// `transform { <transform lines>; <one primitive> }`: the lines compose as
+/// in an instance.
+fn transformed(f: &Fields, cx: &Context) -> Result<ShapeDesc> {
+    let transform = super::instance::compose(cx.src, f.node)?;
+    let mut children = operands(f, cx)?;
+    if children.len() != 1 {
+        return Err(f.error("transform", format!("`transform` takes exactly one primitive, found {}", children.len())));
+    }
+    Ok(ShapeDesc::Transformed { transform, child: Box::new(children.remove(0)) })
 }

@@ -1,0 +1,578 @@
+//! Run time against accuracy for every solver, degree and suite, with the
+//! third-party baselines (cargo feature `baselines`, on by default) measured
+//! side by side in the same run. Called by `rootray bench roots [--quick]`
+//! and by `benches/roots.rs`.
+//!
+//! Timing: `std::time::Instant` around repeated passes over a suite's
+//! pre-generated cases (results fed to `black_box`), repeated until the
+//! measurement lasts long enough; ns per solve is the total over all solves.
+//! Errors: relative, per matched reference root ([`Case::score`]).
+
+use super::suites::{generate, Case, SuiteKind};
+use super::{SolveMode, Solver};
+use std::hint::black_box;
+use std::time::Instant;
+
+/// Degrees measured by the benchmark.
+pub const DEGREES: [usize; 7] = [2, 3, 4, 6, 8, 10, 16];
+
+/// A root finder under test: ours or a baseline.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Method {
+    Ours(Solver),
+    /// `kurbo::common::solve_{quadratic,cubic,quartic}` (quartic: Alg. 1010).
+    #[cfg(feature = "baselines")]
+    Kurbo,
+    /// `polycool` (Yuksel's method; `Poly<N>` up to degree 9, `PolyDyn` above).
+    #[cfg(feature = "baselines")]
+    Polycool,
+    /// The `roots` crate (analytic to degree 4, its Sturm solver above).
+    #[cfg(feature = "baselines")]
+    RootsCrate,
+}
+
+impl Method {
+    pub fn all() -> Vec<Method> {
+        #[allow(unused_mut)]
+        let mut v: Vec<Method> = Solver::ALL.into_iter().map(Method::Ours).collect();
+        #[cfg(feature = "baselines")]
+        v.extend([Method::Kurbo, Method::Polycool, Method::RootsCrate]);
+        v
+    }
+
+    pub fn name(&self) -> String {
+        match self {
+            Method::Ours(s) => s.name().to_string(),
+            #[cfg(feature = "baselines")]
+            Method::Kurbo => "kurbo".into(),
+            #[cfg(feature = "baselines")]
+            Method::Polycool => "polycool".into(),
+            #[cfg(feature = "baselines")]
+            Method::RootsCrate => "roots-crate".into(),
+        }
+    }
+
+    pub fn supports(&self, degree: usize) -> bool {
+        match self {
+            Method::Ours(_) => true,
+            #[cfg(feature = "baselines")]
+            Method::Kurbo => degree <= 4,
+            #[cfg(feature = "baselines")]
+            _ => degree >= 1,
+        }
+    }
+
+    /// Solves one case; writes the roots (unmapped, sorted, in the interval)
+    /// into `out` and returns their number.
+    pub fn solve(&self, c: &Case, mode: SolveMode, out: &mut [f64; 16]) -> usize {
+        match self {
+            Method::Ours(s) => {
+                let r = s.solve(&c.poly, c.t0, c.t1, mode);
+                out[..r.len()].copy_from_slice(&r);
+                r.len()
+            }
+            #[cfg(feature = "baselines")]
+            _ => baselines::solve(*self, c, mode, out),
+        }
+    }
+}
+
+#[cfg(feature = "baselines")]
+mod baselines {
+    use super::{Case, Method, SolveMode};
+
+    /// Keeps the roots inside the case interval, sorted; `First` keeps one.
+    fn keep(
+        c: &Case,
+        mode: SolveMode,
+        roots: impl IntoIterator<Item = f64>,
+        out: &mut [f64; 16],
+    ) -> usize {
+        let mut n = 0;
+        for r in roots {
+            if n < 16 && r >= c.t0 && r <= c.t1 && r.is_finite() {
+                out[n] = r;
+                n += 1;
+            }
+        }
+        out[..n].sort_by(f64::total_cmp);
+        if mode == SolveMode::First {
+            n.min(1)
+        } else {
+            n
+        }
+    }
+
+    fn polycool_fixed<const N: usize>(c: &[f64], lo: f64, hi: f64, err: f64) -> Vec<f64> {
+        let mut a = [0.0; N];
+        a.copy_from_slice(&c[..N]);
+        let r: arrayvec_like::Roots = polycool_dispatch::<N>(a, lo, hi, err);
+        r
+    }
+
+    mod arrayvec_like {
+        pub type Roots = Vec<f64>;
+    }
+
+    fn polycool_dispatch<const N: usize>(a: [f64; N], lo: f64, hi: f64, err: f64) -> Vec<f64> {
+        macro_rules! fixed {
+            ($n:literal) => {{
+                let mut b = [0.0; $n];
+                b.copy_from_slice(&a[..$n]);
+                polycool::Poly::<$n>::new(b)
+                    .roots_between(lo, hi, err)
+                    .to_vec()
+            }};
+        }
+        match N {
+            4 => fixed!(4),
+            5 => fixed!(5),
+            6 => fixed!(6),
+            7 => fixed!(7),
+            8 => fixed!(8),
+            9 => fixed!(9),
+            10 => fixed!(10),
+            _ => polycool::PolyDyn::new(a).roots_between(lo, hi, err),
+        }
+    }
+
+    pub(super) fn solve(m: Method, c: &Case, mode: SolveMode, out: &mut [f64; 16]) -> usize {
+        let k = c.poly.coeffs();
+        let deg = c.poly.degree();
+        match m {
+            Method::Kurbo => {
+                use kurbo::common::{solve_cubic, solve_quadratic, solve_quartic};
+                match deg {
+                    1 => keep(c, mode, [-k[0] / k[1]], out),
+                    2 => keep(c, mode, solve_quadratic(k[0], k[1], k[2]), out),
+                    3 => keep(c, mode, solve_cubic(k[0], k[1], k[2], k[3]), out),
+                    4 => keep(c, mode, solve_quartic(k[0], k[1], k[2], k[3], k[4]), out),
+                    _ => 0,
+                }
+            }
+            Method::Polycool => {
+                // Absolute x tolerance: polycool's API has no relative one.
+                let err = 2.0 * f64::EPSILON * c.t0.abs().max(c.t1.abs());
+                match deg {
+                    1 => keep(c, mode, [-k[0] / k[1]], out),
+                    2 => keep(
+                        c,
+                        mode,
+                        polycool::Quadratic::new([k[0], k[1], k[2]]).roots(),
+                        out,
+                    ),
+                    3..=9 => {
+                        let r = match deg + 1 {
+                            4 => polycool_fixed::<4>(k, c.t0, c.t1, err),
+                            5 => polycool_fixed::<5>(k, c.t0, c.t1, err),
+                            6 => polycool_fixed::<6>(k, c.t0, c.t1, err),
+                            7 => polycool_fixed::<7>(k, c.t0, c.t1, err),
+                            8 => polycool_fixed::<8>(k, c.t0, c.t1, err),
+                            9 => polycool_fixed::<9>(k, c.t0, c.t1, err),
+                            _ => polycool_fixed::<10>(k, c.t0, c.t1, err),
+                        };
+                        keep(c, mode, r, out)
+                    }
+                    _ => keep(
+                        c,
+                        mode,
+                        polycool::PolyDyn::new(k.iter().copied()).roots_between(c.t0, c.t1, err),
+                        out,
+                    ),
+                }
+            }
+            Method::RootsCrate => {
+                use roots::{
+                    find_roots_cubic, find_roots_quadratic, find_roots_quartic, find_roots_sturm,
+                };
+                match deg {
+                    1 => keep(c, mode, [-k[0] / k[1]], out),
+                    2 => keep(
+                        c,
+                        mode,
+                        find_roots_quadratic(k[2], k[1], k[0])
+                            .as_ref()
+                            .iter()
+                            .copied(),
+                        out,
+                    ),
+                    3 => keep(
+                        c,
+                        mode,
+                        find_roots_cubic(k[3], k[2], k[1], k[0])
+                            .as_ref()
+                            .iter()
+                            .copied(),
+                        out,
+                    ),
+                    4 => keep(
+                        c,
+                        mode,
+                        find_roots_quartic(k[4], k[3], k[2], k[1], k[0])
+                            .as_ref()
+                            .iter()
+                            .copied(),
+                        out,
+                    ),
+                    _ => {
+                        // Monic, highest power first, leading 1 omitted.
+                        let monic: Vec<f64> = k[..deg].iter().rev().map(|v| v / k[deg]).collect();
+                        let r = find_roots_sturm(&monic, &mut 1e-14f64);
+                        keep(c, mode, r.into_iter().filter_map(Result::ok), out)
+                    }
+                }
+            }
+            Method::Ours(_) => unreachable!(),
+        }
+    }
+}
+
+/// One measured (method, degree, suite, mode) combination.
+#[derive(Clone, Debug)]
+pub struct BenchRow {
+    pub method: String,
+    pub degree: usize,
+    pub suite: String,
+    pub mode: SolveMode,
+    pub ns_per_solve: f64,
+    pub median_err: f64,
+    pub max_err: f64,
+    /// Missed reference roots per million reference roots.
+    pub missed_per_million: f64,
+    /// Spurious roots per million solves.
+    pub spurious_per_million: f64,
+    pub cases: usize,
+    pub reference_roots: usize,
+    /// All matched relative errors (for aggregate percentiles).
+    pub errors: Vec<f64>,
+    pub missed: usize,
+    pub spurious: usize,
+}
+
+/// Aggregate of one method over all suites of a degree (All mode).
+#[derive(Clone, Debug)]
+pub struct ParetoPoint {
+    pub method: String,
+    pub degree: usize,
+    pub mean_ns: f64,
+    pub median_err: f64,
+    pub p99_err: f64,
+    pub missed_per_million: f64,
+    pub spurious_per_million: f64,
+    pub pareto: bool,
+}
+
+#[derive(Clone, Debug)]
+pub struct BenchReport {
+    pub quick: bool,
+    pub rows: Vec<BenchRow>,
+}
+
+fn median(v: &mut [f64]) -> f64 {
+    quantile(v, 0.5)
+}
+
+fn quantile(v: &mut [f64], q: f64) -> f64 {
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    v.sort_by(f64::total_cmp);
+    v[((v.len() - 1) as f64 * q).round() as usize]
+}
+
+/// Measures one method on one suite.
+pub fn measure(
+    m: Method,
+    cases: &[Case],
+    mode: SolveMode,
+    min_secs: f64,
+) -> (f64, Vec<f64>, usize, usize, usize) {
+    let mut buf = [0.0; 16];
+    let mut errors = Vec::new();
+    let (mut missed, mut spurious, mut reference) = (0, 0, 0);
+    for c in cases {
+        let n = m.solve(c, mode, &mut buf);
+        let s = c.score(&buf[..n], mode);
+        errors.extend(s.errors);
+        missed += s.missed;
+        spurious += s.spurious;
+        reference += s.reference;
+    }
+    let mut pass = |reps: usize| {
+        let start = Instant::now();
+        let mut acc = 0usize;
+        for _ in 0..reps {
+            for c in cases {
+                acc += m.solve(black_box(c), mode, &mut buf);
+            }
+        }
+        black_box(acc);
+        start.elapsed().as_secs_f64()
+    };
+    let mut reps = 1;
+    let mut t = pass(reps);
+    while t < min_secs && reps < 1 << 20 {
+        reps = ((reps as f64 * (min_secs / t.max(1e-7)) * 1.2).ceil() as usize).max(reps * 2);
+        t = pass(reps);
+    }
+    let ns = t * 1e9 / (reps * cases.len()) as f64;
+    (ns, errors, missed, spurious, reference)
+}
+
+/// Runs the whole benchmark. `quick` uses fewer cases and shorter timing
+/// (a few seconds in release); the full run takes about a minute.
+pub fn run_roots_bench(quick: bool) -> BenchReport {
+    let (count, min_secs) = if quick { (60, 0.002) } else { (400, 0.02) };
+    let mut rows = Vec::new();
+    let mut plan: Vec<(SuiteKind, usize)> = Vec::new();
+    for &d in &DEGREES {
+        for k in SuiteKind::FROM_ROOTS {
+            if d >= k.min_degree() {
+                plan.push((k, d));
+            }
+        }
+    }
+    for shifted in [false, true] {
+        for k in SuiteKind::torus(shifted) {
+            plan.push((k, 4));
+        }
+    }
+    for (seed, &(kind, d)) in plan.iter().enumerate() {
+        let cases = generate(kind, d, count, 1000 + seed as u64);
+        let modes: &[SolveMode] = if kind == SuiteKind::Random || kind.is_torus() {
+            &[SolveMode::All, SolveMode::First]
+        } else {
+            &[SolveMode::All]
+        };
+        for &mode in modes {
+            for m in Method::all() {
+                if !m.supports(d) {
+                    continue;
+                }
+                let (ns, mut errors, missed, spurious, reference) =
+                    measure(m, &cases, mode, min_secs);
+                let max_err = errors.iter().fold(0.0f64, |a, &b| a.max(b));
+                let median_err = median(&mut errors);
+                rows.push(BenchRow {
+                    method: m.name(),
+                    degree: d,
+                    suite: kind.name(),
+                    mode,
+                    ns_per_solve: ns,
+                    median_err,
+                    max_err,
+                    missed_per_million: 1e6 * missed as f64 / reference.max(1) as f64,
+                    spurious_per_million: 1e6 * spurious as f64 / cases.len() as f64,
+                    cases: cases.len(),
+                    reference_roots: reference,
+                    errors,
+                    missed,
+                    spurious,
+                });
+            }
+        }
+    }
+    BenchReport { quick, rows }
+}
+
+fn fmt_e(x: f64) -> String {
+    if x.is_nan() {
+        "–".into()
+    } else if x == 0.0 {
+        "0".into()
+    } else {
+        format!("{x:.1e}")
+    }
+}
+
+impl BenchReport {
+    /// Rows for one method/degree/suite/mode, if measured.
+    pub fn row(
+        &self,
+        method: &str,
+        degree: usize,
+        suite: &str,
+        mode: SolveMode,
+    ) -> Option<&BenchRow> {
+        self.rows.iter().find(|r| {
+            r.method == method && r.degree == degree && r.suite == suite && r.mode == mode
+        })
+    }
+
+    /// Per degree and method, aggregated over all suites in `All` mode
+    /// (torus suites included at degree 4), with the Pareto front of mean
+    /// time against 99th-percentile error marked; a point is dominated if
+    /// another is no slower, no less accurate and misses no more roots.
+    pub fn pareto(&self) -> Vec<ParetoPoint> {
+        let mut pts = Vec::new();
+        for &d in &DEGREES {
+            let mut methods: Vec<String> = Vec::new();
+            for r in self
+                .rows
+                .iter()
+                .filter(|r| r.degree == d && r.mode == SolveMode::All)
+            {
+                if !methods.contains(&r.method) {
+                    methods.push(r.method.clone());
+                }
+            }
+            let start = pts.len();
+            for m in methods {
+                let rs: Vec<&BenchRow> = self
+                    .rows
+                    .iter()
+                    .filter(|r| r.degree == d && r.mode == SolveMode::All && r.method == m)
+                    .collect();
+                let mean_ns = rs.iter().map(|r| r.ns_per_solve).sum::<f64>() / rs.len() as f64;
+                let mut errs: Vec<f64> = rs.iter().flat_map(|r| r.errors.iter().copied()).collect();
+                let refs: usize = rs.iter().map(|r| r.reference_roots).sum();
+                let solves: usize = rs.iter().map(|r| r.cases).sum();
+                pts.push(ParetoPoint {
+                    method: m,
+                    degree: d,
+                    mean_ns,
+                    median_err: median(&mut errs),
+                    p99_err: quantile(&mut errs, 0.99),
+                    missed_per_million: 1e6 * rs.iter().map(|r| r.missed).sum::<usize>() as f64
+                        / refs.max(1) as f64,
+                    spurious_per_million: 1e6 * rs.iter().map(|r| r.spurious).sum::<usize>() as f64
+                        / solves.max(1) as f64,
+                    pareto: true,
+                });
+            }
+            let group: Vec<ParetoPoint> = pts[start..].to_vec();
+            for p in &mut pts[start..] {
+                p.pareto = !group.iter().any(|q| {
+                    q.method != p.method
+                        && q.mean_ns <= p.mean_ns
+                        && q.p99_err <= p.p99_err
+                        && q.missed_per_million <= p.missed_per_million
+                        && (q.mean_ns < p.mean_ns
+                            || q.p99_err < p.p99_err
+                            || q.missed_per_million < p.missed_per_million)
+                });
+            }
+        }
+        pts
+    }
+
+    /// The Pareto table (markdown), one block per degree, fastest first.
+    pub fn pareto_markdown(&self) -> String {
+        let mut s = String::from(
+            "| degree | method | mean ns/solve | median rel. err | p99 rel. err | missed /M roots | spurious /M solves | Pareto |\n\
+             | ---: | --- | ---: | ---: | ---: | ---: | ---: | :---: |\n",
+        );
+        let mut pts = self.pareto();
+        pts.sort_by(|a, b| {
+            a.degree
+                .cmp(&b.degree)
+                .then(a.mean_ns.total_cmp(&b.mean_ns))
+        });
+        for p in pts {
+            s += &format!(
+                "| {} | {} | {:.0} | {} | {} | {:.0} | {:.0} | {} |\n",
+                p.degree,
+                p.method,
+                p.mean_ns,
+                fmt_e(p.median_err),
+                fmt_e(p.p99_err),
+                p.missed_per_million,
+                p.spurious_per_million,
+                if p.pareto { "★" } else { "" }
+            );
+        }
+        s
+    }
+
+    /// Every measured row (markdown).
+    pub fn table_markdown(&self) -> String {
+        let mut s = String::from(
+            "| degree | suite | mode | method | ns/solve | median err | max err | missed /M | spurious /M |\n\
+             | ---: | --- | --- | --- | ---: | ---: | ---: | ---: | ---: |\n",
+        );
+        for r in &self.rows {
+            s += &format!(
+                "| {} | {} | {} | {} | {:.0} | {} | {} | {:.0} | {:.0} |\n",
+                r.degree,
+                r.suite,
+                if r.mode == SolveMode::All {
+                    "all"
+                } else {
+                    "first"
+                },
+                r.method,
+                r.ns_per_solve,
+                fmt_e(r.median_err),
+                fmt_e(r.max_err),
+                r.missed_per_million,
+                r.spurious_per_million
+            );
+        }
+        s
+    }
+
+    /// Scatter plot (SVG) of mean time against p99 error, one colour per
+    /// method, each point labelled with its degree.
+    pub fn write_svg(&self, path: &std::path::Path) -> Result<(), Box<dyn std::error::Error>> {
+        use plotters::prelude::*;
+        let pts = self.pareto();
+        let finite = |v: f64| v.is_finite() && v > 0.0;
+        let (mut xmin, mut xmax, mut ymin, mut ymax) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+        for p in pts.iter().filter(|p| finite(p.p99_err)) {
+            xmin = xmin.min(p.mean_ns);
+            xmax = xmax.max(p.mean_ns);
+            ymin = ymin.min(p.p99_err);
+            ymax = ymax.max(p.p99_err);
+        }
+        if xmin > xmax {
+            (xmin, xmax, ymin, ymax) = (1.0, 10.0, 1e-16, 1.0);
+        }
+        let root = SVGBackend::new(path, (960, 640)).into_drawing_area();
+        root.fill(&WHITE)?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(
+                "Root finders: time vs. p99 relative error (label = degree)",
+                ("sans-serif", 20),
+            )
+            .margin(15)
+            .x_label_area_size(45)
+            .y_label_area_size(70)
+            .build_cartesian_2d(
+                ((xmin * 0.7)..(xmax * 1.4)).log_scale(),
+                ((ymin * 0.3).max(1e-18)..(ymax * 3.0)).log_scale(),
+            )?;
+        chart
+            .configure_mesh()
+            .x_desc("mean ns per solve")
+            .y_desc("p99 relative root error")
+            .y_label_formatter(&|v| format!("{v:.0e}"))
+            .draw()?;
+        let methods: Vec<String> = Method::all().iter().map(Method::name).collect();
+        for (i, m) in methods.iter().enumerate() {
+            let color = Palette99::pick(i).to_rgba();
+            let mine: Vec<&ParetoPoint> = pts
+                .iter()
+                .filter(|p| &p.method == m && finite(p.p99_err))
+                .collect();
+            chart
+                .draw_series(mine.iter().map(|p| {
+                    EmptyElement::at((p.mean_ns, p.p99_err))
+                        + Circle::new((0, 0), 4, color.filled())
+                        + Text::new(
+                            format!("{}", p.degree),
+                            (6, -6),
+                            ("sans-serif", 11).into_font(),
+                        )
+                }))?
+                .label(m.as_str())
+                .legend(move |(x, y)| Circle::new((x, y), 4, color.filled()));
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()?;
+        root.present()?;
+        Ok(())
+    }
+}

@@ -1,0 +1,88 @@
+//! `rootray roots`: solve polynomials read from text, one per line.
+
+use super::{Poly, SolveMode, Solver, MAX_DEGREE};
+use std::io::{BufRead, Write};
+
+#[derive(Debug, thiserror::Error)]
+pub enum RootsInputError {
+    #[error("line {line}: `{token}` is not a number")]
+    BadNumber { line: usize, token: String },
+    #[error("line {line}: {count} coefficients, at most {max} allowed (degree {MAX_DEGREE})", max = MAX_DEGREE + 1)]
+    TooManyCoefficients { line: usize, count: usize },
+    #[error("I/O error: {0}")]
+    Io(#[from] std::io::Error),
+}
+
+/// Reads one polynomial per line (coefficients, constant term first,
+/// whitespace-separated; blank lines and `#` comments skipped) and writes
+/// the roots in `interval` of each as one space-separated line (empty if
+/// none). Stops at the first malformed line with its 1-based number.
+pub fn run_roots_cli(
+    input: impl BufRead,
+    mut out: impl Write,
+    solver: Solver,
+    interval: (f64, f64),
+    mode: SolveMode,
+) -> Result<(), RootsInputError> {
+    let mut coeffs = Vec::with_capacity(MAX_DEGREE + 1);
+    for (i, line) in input.lines().enumerate() {
+        let line = line?;
+        let text = line.split('#').next().unwrap_or("").trim();
+        if text.is_empty() {
+            continue;
+        }
+        coeffs.clear();
+        for token in text.split_whitespace() {
+            let v = token
+                .parse::<f64>()
+                .map_err(|_| RootsInputError::BadNumber {
+                    line: i + 1,
+                    token: token.to_string(),
+                })?;
+            coeffs.push(v);
+        }
+        let p = Poly::try_new(&coeffs).ok_or(RootsInputError::TooManyCoefficients {
+            line: i + 1,
+            count: coeffs.len(),
+        })?;
+        let roots = solver.solve(&p, interval.0, interval.1, mode);
+        let strs: Vec<String> = roots.iter().map(|r| r.to_string()).collect();
+        writeln!(out, "{}", strs.join(" "))?;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn run(input: &str) -> Result<String, RootsInputError> {
+        let mut out = Vec::new();
+        run_roots_cli(
+            input.as_bytes(),
+            &mut out,
+            Solver::Auto,
+            (-10.0, 10.0),
+            SolveMode::All,
+        )?;
+        Ok(String::from_utf8(out).unwrap())
+    }
+
+    #[test]
+    fn parses_and_solves() {
+        let s = run("# x^2 - 1\n-1 0 1\n\n  2 1  # linear\n1 0 1\n").unwrap();
+        assert_eq!(s, "-1 1\n-2\n\n");
+    }
+
+    #[test]
+    fn reports_line_numbers() {
+        let e = run("1 1\n\n1 x 2\n").unwrap_err();
+        assert!(matches!(e, RootsInputError::BadNumber { line: 3, .. }));
+        assert_eq!(e.to_string(), "line 3: `x` is not a number");
+        let e = run(&"1 ".repeat(18)).unwrap_err();
+        assert!(matches!(
+            e,
+            RootsInputError::TooManyCoefficients { line: 1, count: 18 }
+        ));
+    }
+}

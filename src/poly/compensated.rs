@@ -1,0 +1,280 @@
+//! Error-free transformations, double-double numbers and compensated Horner.
+//!
+//! The solvers converge to wherever the *computed* value of `p` changes sign.
+//! With plain Horner that point can be `cond(p, x) * u` away from the true
+//! root, so the last digits of a root come from one Newton step whose residual
+//! is evaluated with the compensated Horner scheme of Graillat, Langlois and
+//! Louvet (2005): it is as accurate as Horner run in twice the working
+//! precision and returns a running error bound at no extra cost.
+//!
+//! [`DoubleDouble`] (about 106 bits) is used where exactness matters more than
+//! speed: building coefficients from roots, Taylor shifts in
+//! [`Poly::compose_affine`](super::Poly::compose_affine) and the reference
+//! roots of the test suites.
+
+use super::polynomial::{gamma, Poly};
+use std::ops::{Add, Div, Mul, Neg, Sub};
+
+/// Unit roundoff of f64 (half an ulp of 1).
+pub const UNIT_ROUNDOFF: f64 = f64::EPSILON * 0.5;
+
+/// `a + b = s + e` exactly (Knuth's TwoSum, no branch on magnitudes).
+#[inline(always)]
+pub fn two_sum(a: f64, b: f64) -> (f64, f64) {
+    let s = a + b;
+    let bb = s - a;
+    let e = (a - (s - bb)) + (b - bb);
+    (s, e)
+}
+
+/// `a + b = s + e` exactly, valid when `|a| >= |b|` (or `a == 0`).
+#[inline(always)]
+fn fast_two_sum(a: f64, b: f64) -> (f64, f64) {
+    let s = a + b;
+    (s, b - (s - a))
+}
+
+/// `a * b = p + e` exactly; the fused multiply-add yields the rounding error
+/// of the product in one instruction (no Dekker splitting).
+#[inline(always)]
+pub fn two_prod(a: f64, b: f64) -> (f64, f64) {
+    let p = a * b;
+    (p, a.mul_add(b, -p))
+}
+
+/// Compensated Horner evaluation of `coeffs` (constant term first) at `x`.
+///
+/// Returns `(value, bound)` with `|value - p(x)| <= bound` (barring
+/// underflow). The bound is `u|value| + gamma(2n+1) * e(|x|)` where `e` is the
+/// Horner sum of the magnitudes of the captured rounding errors — the
+/// classic a-priori bound is evaluated "running" so it is tight.
+pub fn horner_compensated(coeffs: &[f64], x: f64) -> (f64, f64) {
+    let n = coeffs.len();
+    if n == 0 {
+        return (0.0, 0.0);
+    }
+    let ax = x.abs();
+    let mut s = coeffs[n - 1];
+    let mut c = 0.0f64;
+    let mut e = 0.0f64;
+    for &a in coeffs[..n - 1].iter().rev() {
+        let (p, pi) = two_prod(s, x);
+        let (sn, sigma) = two_sum(p, a);
+        s = sn;
+        c = c * x + (pi + sigma);
+        e = e * ax + (pi.abs() + sigma.abs());
+    }
+    let value = s + c;
+    let bound = UNIT_ROUNDOFF * value.abs() + gamma(2 * n + 1) * e;
+    (value, bound)
+}
+
+/// Compensated value of `coeffs` at `x` together with a plain Horner
+/// derivative (computed from the running high part in the same pass): what
+/// a Newton step needs, in one loop.
+pub fn horner_compensated_with_derivative(coeffs: &[f64], x: f64) -> (f64, f64) {
+    let n = coeffs.len();
+    let mut s = coeffs[n - 1];
+    let mut c = 0.0f64;
+    let mut d = 0.0f64;
+    for &a in coeffs[..n - 1].iter().rev() {
+        d = d * x + s;
+        let (p, pi) = two_prod(s, x);
+        let (sn, sigma) = two_sum(p, a);
+        s = sn;
+        c = c * x + (pi + sigma);
+    }
+    (s + c, d)
+}
+
+/// Polishes a root estimate of `p` with at most three Newton steps whose
+/// residual is computed by compensated Horner. Usually one step suffices:
+/// once a step is below `1e-11 |x|`, quadratic convergence puts the next one
+/// under an ulp, so the loop ends without evaluating again.
+///
+/// A step larger than `1e-3 |x|` is refused: the estimate is then not in
+/// Newton's basin (typically the vertex of a near-tangent conjugate pair,
+/// where `p'` vanishes) and the caller's estimate is kept.
+pub fn polish_root(p: &Poly, x: f64) -> f64 {
+    let c = p.coeffs();
+    let mut x = x;
+    for _ in 0..3 {
+        let (f, d) = horner_compensated_with_derivative(c, x);
+        if f == 0.0 {
+            break;
+        }
+        let step = f / d;
+        if !step.is_finite() || step.abs() > 1e-3 * x.abs() + f64::MIN_POSITIVE {
+            break;
+        }
+        x -= step;
+        if step.abs() <= 1e-11 * x.abs() {
+            break;
+        }
+    }
+    x
+}
+
+/// An unevaluated sum `hi + lo` with `|lo| <= ulp(hi)/2`: about 106 bits.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct DoubleDouble {
+    pub hi: f64,
+    pub lo: f64,
+}
+
+impl DoubleDouble {
+    pub const ZERO: DoubleDouble = DoubleDouble { hi: 0.0, lo: 0.0 };
+    pub const ONE: DoubleDouble = DoubleDouble { hi: 1.0, lo: 0.0 };
+
+    pub const fn new(x: f64) -> Self {
+        DoubleDouble { hi: x, lo: 0.0 }
+    }
+
+    pub fn to_f64(self) -> f64 {
+        self.hi + self.lo
+    }
+
+    pub fn abs(self) -> Self {
+        if self.hi < 0.0 || (self.hi == 0.0 && self.lo < 0.0) {
+            -self
+        } else {
+            self
+        }
+    }
+
+    pub fn is_sign_negative(self) -> bool {
+        self.hi < 0.0 || (self.hi == 0.0 && self.lo < 0.0)
+    }
+
+    /// Horner evaluation of double-double coefficients (constant first).
+    pub fn horner(coeffs: &[DoubleDouble], x: DoubleDouble) -> DoubleDouble {
+        coeffs
+            .iter()
+            .rev()
+            .fold(DoubleDouble::ZERO, |acc, &a| acc * x + a)
+    }
+}
+
+impl From<f64> for DoubleDouble {
+    fn from(x: f64) -> Self {
+        DoubleDouble::new(x)
+    }
+}
+
+impl Add for DoubleDouble {
+    type Output = Self;
+    fn add(self, b: Self) -> Self {
+        // Accurate (IEEE-style) double-double addition: both error terms kept.
+        let (s, e) = two_sum(self.hi, b.hi);
+        let (t, f) = two_sum(self.lo, b.lo);
+        let (s, e) = fast_two_sum(s, e + t);
+        let (hi, lo) = fast_two_sum(s, e + f);
+        DoubleDouble { hi, lo }
+    }
+}
+
+impl Neg for DoubleDouble {
+    type Output = Self;
+    fn neg(self) -> Self {
+        DoubleDouble {
+            hi: -self.hi,
+            lo: -self.lo,
+        }
+    }
+}
+
+impl Sub for DoubleDouble {
+    type Output = Self;
+    fn sub(self, b: Self) -> Self {
+        self + (-b)
+    }
+}
+
+impl Mul for DoubleDouble {
+    type Output = Self;
+    fn mul(self, b: Self) -> Self {
+        let (p, e) = two_prod(self.hi, b.hi);
+        let e = e + (self.hi * b.lo + self.lo * b.hi);
+        let (hi, lo) = fast_two_sum(p, e);
+        DoubleDouble { hi, lo }
+    }
+}
+
+impl Div for DoubleDouble {
+    type Output = Self;
+    fn div(self, b: Self) -> Self {
+        // Two correction steps of long division give a full double-double.
+        let q1 = self.hi / b.hi;
+        let r = self - b * DoubleDouble::new(q1);
+        let q2 = r.hi / b.hi;
+        let r = r - b * DoubleDouble::new(q2);
+        let q3 = r.hi / b.hi;
+        let (hi, lo) = fast_two_sum(q1, q2);
+        DoubleDouble { hi, lo } + DoubleDouble::new(q3)
+    }
+}
+
+/// Multiplies the double-double polynomial `c[0..=deg]` by `(x - r)` in place.
+pub(crate) fn dd_mul_linear(c: &mut [DoubleDouble], deg: usize, r: DoubleDouble) {
+    c[deg + 1] = c[deg];
+    for i in (1..=deg).rev() {
+        c[i] = c[i - 1] - r * c[i];
+    }
+    c[0] = -(r * c[0]);
+}
+
+/// Multiplies by the real quadratic `x^2 - 2 re x + (re^2 + im^2)` whose
+/// roots are `re ± i im`, in place.
+pub(crate) fn dd_mul_conjugate_pair(c: &mut [DoubleDouble], deg: usize, re: f64, im: f64) {
+    let re = DoubleDouble::new(re);
+    let im = DoubleDouble::new(im);
+    let b = -(re + re);
+    let q = re * re + im * im;
+    c[deg + 2] = DoubleDouble::ZERO;
+    c[deg + 1] = DoubleDouble::ZERO;
+    for i in (0..=deg + 2).rev() {
+        let mut v = if i >= 2 { c[i - 2] } else { DoubleDouble::ZERO };
+        if (1..=deg + 1).contains(&i) {
+            v = v + b * c[i - 1];
+        }
+        if i <= deg {
+            v = v + q * c[i];
+        }
+        c[i] = v;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn two_prod_is_exact() {
+        let a = 1.0 + f64::EPSILON;
+        let (p, e) = two_prod(a, a);
+        assert_eq!(p, 1.0 + 2.0 * f64::EPSILON);
+        assert_eq!(e, f64::EPSILON * f64::EPSILON);
+    }
+
+    #[test]
+    fn compensated_horner_beats_plain_near_a_triple_root() {
+        // (x - 1)^3 expanded: plain Horner returns noise of size ~1e-16 near
+        // x = 1, the compensated one the true 1e-15 * ... cube.
+        let c = [-1.0, 3.0, -3.0, 1.0];
+        let x = 1.0 + 1e-5;
+        let d = x - 1.0; // exact (Sterbenz)
+        let exact = d * d * d;
+        let (v, bound) = horner_compensated(&c, x);
+        assert!((v - exact).abs() <= bound + 4e-31, "{v} {bound}");
+        assert!((v - exact).abs() / exact < 1e-6);
+    }
+
+    #[test]
+    fn dd_division_roundtrip() {
+        let a = DoubleDouble::new(1.0);
+        let b = DoubleDouble::new(3.0);
+        let q = a / b;
+        let back = q * b - a;
+        assert!(back.to_f64().abs() < 1e-31);
+    }
+}

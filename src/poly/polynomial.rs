@@ -1,0 +1,429 @@
+//! The fixed-capacity univariate polynomial [`Poly`].
+//!
+//! Hot loops use `a * x + b`, not `f64::mul_add`: without `+fma` in the
+//! target features (the default x86-64 baseline) `mul_add` is a libm call,
+//! several times slower than the two instructions. The error bounds below
+//! assume unfused operations. Only the error-free transformations in
+//! `compensated.rs` require a true fma.
+
+use super::compensated::{
+    dd_mul_conjugate_pair, dd_mul_linear, horner_compensated, DoubleDouble, UNIT_ROUNDOFF,
+};
+
+/// Highest degree a [`Poly`] can hold.
+pub const MAX_DEGREE: usize = 16;
+
+/// `gamma(n) = n u / (1 - n u)`, Higham's constant bounding `n` roundings.
+#[inline(always)]
+pub(crate) fn gamma(n: usize) -> f64 {
+    let nu = n as f64 * UNIT_ROUNDOFF;
+    nu / (1.0 - nu)
+}
+
+/// How many times the plain-Horner error bound a local extremum of `p` may
+/// sit away from zero and still be reported as a tangent (double) root. The
+/// factor 2 also covers the rounding of the coefficients themselves (one `u`
+/// each), which is typically the larger source of uncertainty for ray
+/// polynomials.
+const TANGENT_SLACK: f64 = 2.0;
+
+/// A real polynomial of degree at most [`MAX_DEGREE`], stored inline
+/// (`[f64; 17]` plus the degree), so solving never touches the heap.
+///
+/// Invariant: `c[degree] != 0` unless the polynomial is zero (degree 0,
+/// `c[0] == 0`); coefficients above `degree` are zero.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Poly {
+    c: [f64; MAX_DEGREE + 1],
+    degree: usize,
+}
+
+impl Default for Poly {
+    fn default() -> Self {
+        Poly::zero()
+    }
+}
+
+impl Poly {
+    pub const fn zero() -> Self {
+        Poly {
+            c: [0.0; MAX_DEGREE + 1],
+            degree: 0,
+        }
+    }
+
+    /// Builds a polynomial from coefficients, constant term first; exactly
+    /// zero leading coefficients are dropped.
+    ///
+    /// # Panics
+    /// If more than `MAX_DEGREE + 1` coefficients are given; see
+    /// [`Poly::try_new`].
+    pub fn new(coeffs: &[f64]) -> Self {
+        Self::try_new(coeffs).expect("polynomial degree exceeds MAX_DEGREE")
+    }
+
+    /// Like [`Poly::new`] but returns `None` when the degree is too high
+    /// (after dropping exactly zero leading coefficients).
+    pub fn try_new(coeffs: &[f64]) -> Option<Self> {
+        let mut n = coeffs.len();
+        while n > 0 && coeffs[n - 1] == 0.0 {
+            n -= 1;
+        }
+        if n > MAX_DEGREE + 1 {
+            return None;
+        }
+        let mut p = Poly::zero();
+        p.c[..n].copy_from_slice(&coeffs[..n]);
+        p.degree = n.saturating_sub(1);
+        Some(p)
+    }
+
+    /// The monic polynomial with the given real roots (repeated entries give
+    /// multiple roots). The product is formed in double-double and rounded
+    /// once, so each coefficient is correctly rounded up to ~1e-32 and the
+    /// roots are "known by construction" to the accuracy the f64 coefficients
+    /// allow.
+    pub fn from_roots(roots: &[f64]) -> Self {
+        Self::from_roots_and_pairs(roots, &[])
+    }
+
+    /// Like [`Poly::from_roots`] with additional complex-conjugate root pairs
+    /// `re ± i im`, given as `(re, im)`.
+    ///
+    /// # Panics
+    /// If the resulting degree exceeds [`MAX_DEGREE`].
+    pub fn from_roots_and_pairs(roots: &[f64], pairs: &[(f64, f64)]) -> Self {
+        let n = roots.len() + 2 * pairs.len();
+        assert!(n <= MAX_DEGREE, "too many roots for a Poly");
+        let mut c = [DoubleDouble::ZERO; MAX_DEGREE + 1];
+        c[0] = DoubleDouble::ONE;
+        let mut deg = 0;
+        for &r in roots {
+            dd_mul_linear(&mut c, deg, DoubleDouble::new(r));
+            deg += 1;
+        }
+        for &(re, im) in pairs {
+            dd_mul_conjugate_pair(&mut c, deg, re, im);
+            deg += 2;
+        }
+        Self::from_dd(&c[..=deg])
+    }
+
+    /// Rounds double-double coefficients to a `Poly`.
+    pub(crate) fn from_dd(c: &[DoubleDouble]) -> Self {
+        let mut out = [0.0; MAX_DEGREE + 1];
+        for (o, v) in out.iter_mut().zip(c) {
+            *o = v.to_f64();
+        }
+        Poly::new(&out[..c.len()])
+    }
+
+    /// The coefficients `c[0..=degree]`, constant term first.
+    #[inline(always)]
+    pub fn coeffs(&self) -> &[f64] {
+        &self.c[..=self.degree]
+    }
+
+    #[inline(always)]
+    pub fn degree(&self) -> usize {
+        self.degree
+    }
+
+    #[inline(always)]
+    pub fn leading(&self) -> f64 {
+        self.c[self.degree]
+    }
+
+    pub fn is_zero(&self) -> bool {
+        self.degree == 0 && self.c[0] == 0.0
+    }
+
+    pub fn is_finite(&self) -> bool {
+        self.coeffs().iter().all(|c| c.is_finite())
+    }
+
+    /// Horner evaluation.
+    #[inline(always)]
+    pub fn eval(&self, x: f64) -> f64 {
+        let c = self.coeffs();
+        let mut s = c[self.degree];
+        for &a in c[..self.degree].iter().rev() {
+            s = s * x + a;
+        }
+        s
+    }
+
+    /// `(p(x), p'(x))` in one Horner pass.
+    #[inline(always)]
+    pub fn eval_with_derivative(&self, x: f64) -> (f64, f64) {
+        let c = self.coeffs();
+        let mut s = c[self.degree];
+        let mut d = 0.0f64;
+        for &a in c[..self.degree].iter().rev() {
+            d = d * x + s;
+            s = s * x + a;
+        }
+        (s, d)
+    }
+
+    /// `(p(x), p'(x), bound)` where `bound` is the Horner error bound of
+    /// `p(x)` (see [`Poly::eval_with_bound`]): iterations stop once `|p|`
+    /// is below it, since the computed sign is noise from there on.
+    #[inline(always)]
+    pub fn eval_with_derivative_and_bound(&self, x: f64) -> (f64, f64, f64) {
+        let c = self.coeffs();
+        let ax = x.abs();
+        let mut s = c[self.degree];
+        let mut d = 0.0f64;
+        let mut m = s.abs();
+        for &a in c[..self.degree].iter().rev() {
+            d = d * x + s;
+            s = s * x + a;
+            m = m * ax + a.abs();
+        }
+        (s, d, gamma(2 * self.degree.max(1)) * m)
+    }
+
+    /// Plain Horner value together with its a-priori error bound
+    /// `gamma(2n) * sum |c_i| |x|^i` (Higham, eq. 5.3).
+    #[inline]
+    pub fn eval_with_bound(&self, x: f64) -> (f64, f64) {
+        let c = self.coeffs();
+        let ax = x.abs();
+        let mut s = c[self.degree];
+        let mut m = s.abs();
+        for &a in c[..self.degree].iter().rev() {
+            s = s * x + a;
+            m = m * ax + a.abs();
+        }
+        (s, gamma(2 * self.degree.max(1)) * m)
+    }
+
+    /// Compensated Horner: `(value, error_bound)`, as accurate as Horner in
+    /// double-double. See [`horner_compensated`].
+    pub fn eval_compensated(&self, x: f64) -> (f64, f64) {
+        horner_compensated(self.coeffs(), x)
+    }
+
+    /// True if `p(x)` cannot be told apart from zero given the rounding
+    /// error of evaluating `p` in f64 (and of its coefficients). This is the
+    /// single criterion all solvers use to report a tangent root at a local
+    /// extremum that shows no sign change.
+    pub fn touches_zero(&self, x: f64) -> bool {
+        let (v, bound) = self.eval_with_bound(x);
+        v.abs() <= TANGENT_SLACK * bound
+    }
+
+    pub fn derivative(&self) -> Poly {
+        let mut d = Poly::zero();
+        if self.degree == 0 {
+            return d;
+        }
+        for i in 1..=self.degree {
+            d.c[i - 1] = i as f64 * self.c[i];
+        }
+        d.degree = self.degree - 1;
+        d
+    }
+
+    /// Sum of two polynomials (the degree drops if leading terms cancel).
+    pub fn add(&self, other: &Poly) -> Poly {
+        let mut c = [0.0; MAX_DEGREE + 1];
+        for (i, v) in c.iter_mut().enumerate() {
+            *v = self.c[i] + other.c[i];
+        }
+        Poly::new(&c)
+    }
+
+    /// Product, or `None` if the degree would exceed [`MAX_DEGREE`].
+    pub fn mul(&self, other: &Poly) -> Option<Poly> {
+        if self.is_zero() || other.is_zero() {
+            return Some(Poly::zero());
+        }
+        let deg = self.degree + other.degree;
+        if deg > MAX_DEGREE {
+            return None;
+        }
+        let mut c = [0.0; MAX_DEGREE + 1];
+        for i in 0..=self.degree {
+            for j in 0..=other.degree {
+                c[i + j] = self.c[i].mul_add(other.c[j], c[i + j]);
+            }
+        }
+        Some(Poly::new(&c[..=deg]))
+    }
+
+    /// Multiplies every coefficient by `k` (same roots).
+    pub fn scale(&self, k: f64) -> Poly {
+        let mut c = self.c;
+        for v in &mut c[..=self.degree] {
+            *v *= k;
+        }
+        Poly::new(&c[..=self.degree])
+    }
+
+    /// Scales the coefficients by a power of two so the largest magnitude is
+    /// in `[1, 2)`. Exact (no rounding), keeps the roots, and keeps later
+    /// arithmetic far from overflow and underflow.
+    pub fn normalized(&self) -> Poly {
+        let mut p = *self;
+        p.normalize();
+        p
+    }
+
+    /// In-place [`Poly::normalized`].
+    pub fn normalize(&mut self) {
+        let m = self.coeffs().iter().fold(0.0f64, |m, c| m.max(c.abs()));
+        if !m.is_finite() || m < f64::MIN_POSITIVE {
+            return;
+        }
+        // 2^-floor(log2 m) straight from the exponent bits (no libm call).
+        let e = ((m.to_bits() >> 52) & 0x7ff) as i64 - 1023;
+        let k = f64::from_bits(((1023 - e) as u64) << 52);
+        for v in &mut self.c[..=self.degree] {
+            *v *= k;
+        }
+    }
+
+    /// Drops leading coefficients that are negligible on `|x| <= x_max`:
+    /// `|c_k| x_max^k <= u * sum_{i<k} |c_i| x_max^i`. Such a term changes
+    /// `p` by less than its own rounding error there, but left in place it
+    /// would create a spurious huge root and, worse, make the monic
+    /// normalisation of the analytic solvers overflow.
+    pub fn trimmed_for(&self, x_max: f64) -> Poly {
+        let mut p = *self;
+        p.trim_for(x_max);
+        p
+    }
+
+    /// In-place [`Poly::trimmed_for`] (the solvers' hot path avoids copies).
+    pub fn trim_for(&mut self, x_max: f64) {
+        let x_max = if x_max.is_finite() && x_max > 0.0 {
+            x_max
+        } else {
+            1.0
+        };
+        // Terms c_i x_max^i, computed once (powers by repeated product).
+        let mut terms = [0.0; MAX_DEGREE + 1];
+        let mut pw = 1.0;
+        for (t, c) in terms.iter_mut().zip(self.coeffs()) {
+            *t = c.abs() * pw;
+            pw *= x_max;
+        }
+        let mut rest: f64 = terms[..self.degree].iter().sum();
+        while self.degree > 0 && terms[self.degree] <= UNIT_ROUNDOFF * rest {
+            self.c[self.degree] = 0.0;
+            self.degree -= 1;
+            rest -= terms[self.degree];
+        }
+    }
+
+    /// `p^(k)(x) / k!`, whose coefficients are `c_{j+k} C(j+k, k)`: the same
+    /// roots as the k-th derivative with far smaller coefficients (no `k!`
+    /// growth). The binomials are exact integers in f64 for degree <= 16.
+    pub fn scaled_derivative(&self, k: usize) -> Poly {
+        let mut d = Poly::zero();
+        if k > self.degree {
+            return d;
+        }
+        let mut binom = 1.0; // C(k, k)
+        for j in 0..=self.degree - k {
+            d.c[j] = self.c[j + k] * binom;
+            // C(j+1+k, k) = C(j+k, k) (j+k+1) / (j+1), exact.
+            binom = binom * (j + k + 1) as f64 / (j + 1) as f64;
+        }
+        d.degree = self.degree - k;
+        d
+    }
+
+    /// `q(s) = p(shift + scale * s)`.
+    ///
+    /// Done stably: the Taylor shift (repeated synthetic division, `n^2/2`
+    /// multiply-adds) runs in double-double so the cancellation between the
+    /// large terms it creates is exact, then `s^k` terms are scaled by
+    /// `scale^k` (in double-double as well) and rounded once.
+    pub fn compose_affine(&self, shift: f64, scale: f64) -> Poly {
+        let n = self.degree;
+        let mut c = [DoubleDouble::ZERO; MAX_DEGREE + 1];
+        for (d, &v) in c.iter_mut().zip(self.coeffs()) {
+            *d = DoubleDouble::new(v);
+        }
+        let h = DoubleDouble::new(shift);
+        for i in 0..n {
+            for j in (i..n).rev() {
+                c[j] = c[j] + h * c[j + 1];
+            }
+        }
+        let k = DoubleDouble::new(scale);
+        let mut pow = DoubleDouble::ONE;
+        for v in c.iter_mut().take(n + 1) {
+            *v = *v * pow;
+            pow = pow * k;
+        }
+        Poly::from_dd(&c[..=n])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn from_roots_and_eval() {
+        let p = Poly::from_roots(&[1.0, 2.0, 3.0]);
+        assert_eq!(p.coeffs(), &[-6.0, 11.0, -6.0, 1.0]);
+        assert_eq!(p.eval(2.0), 0.0);
+        let (v, d) = p.eval_with_derivative(0.0);
+        assert_eq!((v, d), (-6.0, 11.0));
+        let q = Poly::from_roots_and_pairs(&[], &[(1.0, 2.0)]);
+        assert_eq!(q.coeffs(), &[5.0, -2.0, 1.0]);
+    }
+
+    #[test]
+    fn degree_drop_and_zero() {
+        assert_eq!(Poly::new(&[1.0, 2.0, 0.0, 0.0]).degree(), 1);
+        assert!(Poly::new(&[0.0, 0.0]).is_zero());
+        let p = Poly::new(&[1.0, -1.0, 1e-30]);
+        assert_eq!(p.trimmed_for(1.0).degree(), 1);
+        assert_eq!(p.trimmed_for(1e20).degree(), 2);
+        assert!(Poly::try_new(&[1.0; 18]).is_none());
+    }
+
+    #[test]
+    fn compose_affine_matches_direct_evaluation() {
+        let p = Poly::from_roots(&[0.3, 1.7, -2.0, 5.0]);
+        let q = p.compose_affine(1.5, 0.25);
+        for s in [-1.0, 0.0, 0.3, 2.0] {
+            let direct = p.eval(1.5 + 0.25 * s);
+            assert!((q.eval(s) - direct).abs() < 1e-12 * (1.0 + direct.abs()));
+        }
+        assert_eq!(q.degree(), 4);
+    }
+
+    #[test]
+    fn mul_add_derivative() {
+        let a = Poly::new(&[1.0, 1.0]);
+        let b = Poly::new(&[-1.0, 1.0]);
+        assert_eq!(a.mul(&b).unwrap().coeffs(), &[-1.0, 0.0, 1.0]);
+        assert_eq!(a.add(&b).coeffs(), &[0.0, 2.0]);
+        assert_eq!(a.mul(&b).unwrap().derivative().coeffs(), &[0.0, 2.0]);
+        let big = Poly::new(&[1.0; 10]);
+        assert!(big.mul(&big).is_none());
+    }
+
+    #[test]
+    fn scaled_derivatives() {
+        let p = Poly::new(&[1.0, 2.0, 3.0, 4.0]);
+        assert_eq!(p.scaled_derivative(0), p);
+        assert_eq!(p.scaled_derivative(1), p.derivative());
+        assert_eq!(p.scaled_derivative(2).coeffs(), &[3.0, 12.0]);
+        assert!(p.scaled_derivative(4).is_zero());
+    }
+
+    #[test]
+    fn normalized_is_exact_power_of_two() {
+        let p = Poly::new(&[3e10, -1e9, 7.0]).normalized();
+        let m = p.coeffs().iter().fold(0.0f64, |m, c| m.max(c.abs()));
+        assert!((1.0..2.0).contains(&m));
+    }
+}

@@ -1,0 +1,95 @@
+//! [`Roots`]: the fixed-capacity, sorted result of a solve.
+
+use super::compensated::UNIT_ROUNDOFF;
+use super::polynomial::MAX_DEGREE;
+use super::SolveMode;
+use std::ops::Deref;
+
+/// Up to [`MAX_DEGREE`] real roots, stored inline. Dereferences to `&[f64]`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Roots {
+    r: [f64; MAX_DEGREE],
+    len: usize,
+}
+
+impl Default for Roots {
+    fn default() -> Self {
+        Roots::new()
+    }
+}
+
+impl Deref for Roots {
+    type Target = [f64];
+    fn deref(&self) -> &[f64] {
+        &self.r[..self.len]
+    }
+}
+
+impl Roots {
+    pub const fn new() -> Self {
+        Roots {
+            r: [0.0; MAX_DEGREE],
+            len: 0,
+        }
+    }
+
+    /// Appends a root; silently ignored when full (a degree-`n` polynomial
+    /// has at most `n` roots, so this only happens on numerical garbage).
+    #[inline]
+    pub fn push(&mut self, x: f64) {
+        if self.len < MAX_DEGREE {
+            self.r[self.len] = x;
+            self.len += 1;
+        }
+    }
+
+    pub fn clear(&mut self) {
+        self.len = 0;
+    }
+
+    /// The accepted slack at the interval ends: roots computed up to a few
+    /// ulps outside `[t0, t1]` (a root exactly at an end rarely survives the
+    /// rounding of the coefficients) are kept and clamped.
+    pub fn interval_slack(t0: f64, t1: f64) -> f64 {
+        8.0 * UNIT_ROUNDOFF * t0.abs().max(t1.abs())
+    }
+
+    /// Shared epilogue of every solver: drop non-finite values and roots
+    /// outside the slackened interval, clamp, sort, merge duplicates (equal
+    /// to a few ulps — e.g. both members of a conjugate pair collapsing onto
+    /// a tangent root) and keep only the nearest root in `First` mode.
+    pub fn finalize(&mut self, t0: f64, t1: f64, mode: SolveMode) {
+        let slack = Self::interval_slack(t0, t1);
+        let mut n = 0;
+        for i in 0..self.len {
+            let x = self.r[i];
+            if x.is_finite() && x >= t0 - slack && x <= t1 + slack {
+                self.r[n] = x.clamp(t0, t1);
+                n += 1;
+            }
+        }
+        self.len = n;
+        let s = &mut self.r[..n];
+        // Insertion sort: n <= 16 and usually nearly sorted already.
+        for i in 1..n {
+            let mut j = i;
+            while j > 0 && s[j - 1] > s[j] {
+                s.swap(j - 1, j);
+                j -= 1;
+            }
+        }
+        let mut m = 0;
+        for i in 0..n {
+            let x = self.r[i];
+            if m > 0 && x - self.r[m - 1] <= 4.0 * UNIT_ROUNDOFF * x.abs() {
+                continue;
+            }
+            self.r[m] = x;
+            m += 1;
+        }
+        self.len = m;
+        if mode == SolveMode::First && self.len > 1 {
+            self.len = 1;
+        }
+    }
+}

@@ -1,0 +1,82 @@
+//! A shape under an affine transform, optionally with its own material: the
+//! seed's instancing by ray transformation, for places where a transform must
+//! live inside one primitive (CSG operands). The ray goes into object space
+//! by the inverse (t is unchanged because the direction is not renormalised),
+//! normals come back by the inverse transpose.
+
+use std::sync::Arc;
+
+use crate::math::float::gamma;
+use crate::math::{Aabb, DVec3, Ray, Transform};
+use crate::shapes::{Crossing, NotSolid, Shape, SurfaceHit};
+
+#[derive(Debug)]
+pub struct Placed {
+    shape: Arc<dyn Shape>,
+    transform: Transform,
+    material: Option<u32>,
+    bounds: Aabb,
+    /// Max row sum of the matrix: how much an object-space error can grow.
+    error_scale: f64,
+}
+
+impl Placed {
+    pub fn new(shape: Arc<dyn Shape>, transform: Transform, material: Option<u32>) -> Self {
+        let bounds = shape.bounds().transformed(&transform);
+        let m = transform.m.matrix3;
+        let error_scale = (0..3).map(|r| m.row(r).abs().element_sum()).fold(0.0, f64::max);
+        Self { shape, transform, material, bounds, error_scale }
+    }
+
+    fn to_world(&self, ray: &Ray, mut hit: SurfaceHit) -> SurfaceHit {
+        hit.normal = self.transform.normal(hit.normal);
+        hit.shading_normal = self.transform.normal(hit.shading_normal);
+        let p = ray.at(hit.t);
+        hit.error = hit.error * self.error_scale + gamma(3) * p.abs().max_element();
+        hit
+    }
+}
+
+impl Shape for Placed {
+    fn kind(&self) -> &'static str {
+        self.shape.kind()
+    }
+
+    fn bounds(&self) -> Aabb {
+        self.bounds
+    }
+
+    fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<SurfaceHit> {
+        let local = self.transform.ray_to_object(ray);
+        self.shape.intersect(&local, t_min, t_max).map(|h| self.to_world(ray, h))
+    }
+
+    fn occluded(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
+        self.shape.occluded(&self.transform.ray_to_object(ray), t_min, t_max)
+    }
+
+    fn crossings(&self, ray: &Ray, t_min: f64, t_max: f64, out: &mut Vec<Crossing>) -> Result<(), NotSolid> {
+        let start = out.len();
+        self.shape.crossings(&self.transform.ray_to_object(ray), t_min, t_max, out)?;
+        for c in &mut out[start..] {
+            c.hit = self.to_world(ray, c.hit);
+        }
+        Ok(())
+    }
+
+    fn contains(&self, p: DVec3) -> Option<bool> {
+        self.shape.contains(self.transform.inv.transform_point3(p))
+    }
+
+    fn part_count(&self) -> u32 {
+        self.shape.part_count()
+    }
+
+    fn part_material(&self, part: u32) -> Option<u32> {
+        self.shape.part_material(part).or(self.material)
+    }
+
+    fn memory_bytes(&self) -> usize {
+        std::mem::size_of::<Self>() + self.shape.memory_bytes()
+    }
+}
