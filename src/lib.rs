@@ -10,6 +10,7 @@
 
 pub mod accel;
 pub mod cli;
+pub mod implicit;
 pub mod csg;
 pub mod math;
 pub mod poly;

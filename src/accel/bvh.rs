@@ -49,15 +49,28 @@ fn build_cwbvh(leaves: &[Leaf]) -> CwBvh {
     obvhs::cwbvh::builder::build_cwbvh(leaves, BvhBuildParams::medium_build(), &mut time)
 }
 
-fn to_bvh_ray(ray: &Ray, t_min: f64, t_max: f64) -> BvhRay {
-    let o = ray.origin.as_vec3();
-    let d = ray.dir.as_vec3();
-    BvhRay::new(
-        Vec3A::from(o),
+/// The f32 ray obvhs traverses with, and the factor from our t to its t.
+///
+/// The direction is normalised: obvhs 0.4's CWBVH node test was measured to
+/// miss a box containing the origin for a direction of length ~50 that it
+/// finds once normalised (tests/bvh_traversal.rs keeps the case), so t is
+/// rescaled by |dir| on the way in and culling bounds on the way back.
+fn to_bvh_ray(ray: &Ray, t_min: f64, t_max: f64) -> (BvhRay, f64) {
+    let len = ray.dir.length();
+    let d = (ray.dir / len).as_vec3();
+    let bvh_ray = BvhRay::new(
+        Vec3A::from(ray.origin.as_vec3()),
         Vec3A::from(d),
-        crate::math::float::next_down_f32(t_min).max(0.0),
-        next_up_f32(t_max),
-    )
+        crate::math::float::next_down_f32(t_min * len).max(0.0),
+        cull_bound(t_max, len),
+    );
+    (bvh_ray, len)
+}
+
+/// obvhs's culling bound for our t: rounded up, plus one f32 ulp for the
+/// rounding of the product.
+fn cull_bound(t: f64, len: f64) -> f32 {
+    next_up_f32(t * len).next_up()
 }
 
 impl BvhAccel {
@@ -107,7 +120,8 @@ impl BvhAccel {
         let Some(tlas) = &self.tlas else { return };
         let mut best = t_max;
         let mut top_hit = RayHit::none();
-        tlas.ray_traverse(to_bvh_ray(ray, t_min, t_max), &mut top_hit, |_, id| {
+        let (world_bvh_ray, world_len) = to_bvh_ray(ray, t_min, t_max);
+        tlas.ray_traverse(world_bvh_ray, &mut top_hit, |_, id| {
             let instance = tlas.primitive_indices[id];
             let inst = &self.world.instances[instance as usize];
             let Some(blas) = &self.blas[inst.prototype as usize] else {
@@ -116,8 +130,9 @@ impl BvhAccel {
             let object_ray = self.world.object_ray(instance, ray);
             let mut hit = RayHit::none();
             let mut found = false;
+            let (object_bvh_ray, object_len) = to_bvh_ray(&object_ray, t_min, best);
             blas.bvh
-                .ray_traverse(to_bvh_ray(&object_ray, t_min, best), &mut hit, |_, leaf| {
+                .ray_traverse(object_bvh_ray, &mut hit, |_, leaf| {
                     let (geometry, prim) = blas.prims[blas.bvh.primitive_indices[leaf] as usize];
                     match visit(
                         PrimRef {
@@ -130,13 +145,13 @@ impl BvhAccel {
                         Some(t) if t <= best => {
                             best = t;
                             found = true;
-                            next_up_f32(t)
+                            cull_bound(t, object_len)
                         }
                         _ => f32::INFINITY,
                     }
                 });
             if found {
-                next_up_f32(best)
+                cull_bound(best, world_len)
             } else {
                 f32::INFINITY
             }
@@ -179,7 +194,7 @@ impl Accel for BvhAccel {
         let Some(tlas) = &self.tlas else { return false };
         let mut occluded = false;
         // A miss-traversal stops at the first primitive that reports a hit.
-        tlas.ray_traverse_miss(to_bvh_ray(ray, t_min, t_max), |_, id| {
+        tlas.ray_traverse_miss(to_bvh_ray(ray, t_min, t_max).0, |_, id| {
             if occluded {
                 return 0.0;
             }
@@ -191,7 +206,7 @@ impl Accel for BvhAccel {
             let object_ray = self.world.object_ray(instance, ray);
             let miss =
                 blas.bvh
-                    .ray_traverse_miss(to_bvh_ray(&object_ray, t_min, t_max), |_, leaf| {
+                    .ray_traverse_miss(to_bvh_ray(&object_ray, t_min, t_max).0, |_, leaf| {
                         let (geometry, prim) =
                             blas.prims[blas.bvh.primitive_indices[leaf] as usize];
                         if self

@@ -6,11 +6,17 @@
 //! intersects natively; [`mesh::TriangleMesh`] offers the same per-triangle
 //! f64 test to the BVH backend and to hit refinement.
 
+pub mod algebraic;
 pub mod cuboid;
 pub mod mesh;
 pub mod placed;
 pub mod plane;
+pub mod quadric;
+pub mod ratioquadric;
+pub mod raypoly;
 pub mod sphere;
+pub mod superquadric;
+pub mod torus;
 
 use std::fmt::Debug;
 

@@ -10,9 +10,11 @@
 //!
 //! Numerical parity with the BVH backend: the user-geometry callbacks ignore
 //! the f32 object-space ray that Embree computed and re-derive it from the
-//! f64 world ray kept in the query context, and triangle hits are refined by
-//! the same f64 watertight test that the BVH backend uses. Embree's f32 `tfar`
-//! is only ever set to `next_up_f32(t)`, so it never culls a closer f64 hit.
+//! f64 world ray kept in the query context, and triangle candidates that
+//! Embree finds in f32 are confirmed (or rejected) by filter functions running
+//! the same f64 watertight test that the BVH backend uses; the f64 best hit
+//! lives in the context. Embree's f32 `tfar` is only ever set to
+//! `next_up_f32(t)`, so it never culls a closer f64 hit.
 
 mod callbacks;
 mod device;
@@ -25,7 +27,7 @@ use embree4_sys as sys;
 use crate::accel::{Accel, AccelError, Backend};
 use crate::math::float::{next_down_f32, next_up_f32};
 use crate::math::Ray;
-use crate::scene::world::{GeometryKind, Hit, PrimRef, World};
+use crate::scene::world::{GeometryKind, Hit, World};
 
 pub use device::Device;
 
@@ -48,7 +50,8 @@ pub(crate) struct QueryContext {
 }
 
 pub struct EmbreeAccel {
-    world: Arc<World>,
+    /// Kept alive here: the callbacks hold raw pointers into it.
+    _world: Arc<World>,
     device: Device,
     top: sys::RTCScene,
     prototypes: Vec<sys::RTCScene>,
@@ -107,6 +110,15 @@ impl EmbreeAccel {
                                 ib,
                                 mesh.indices.len(),
                             );
+                            let data = Box::new(UserGeometry {
+                                world: Arc::as_ptr(&world),
+                                prototype: pi as u32,
+                                geometry: gi as u32,
+                            });
+                            sys::rtcSetGeometryUserData(g, &*data as *const UserGeometry as *mut c_void);
+                            sys::rtcSetGeometryIntersectFilterFunction(g, Some(callbacks::triangle_intersect_filter));
+                            sys::rtcSetGeometryOccludedFilterFunction(g, Some(callbacks::triangle_occluded_filter));
+                            user_data.push(data);
                             g
                         }
                         GeometryKind::Shape(_) => {
@@ -160,7 +172,7 @@ impl EmbreeAccel {
                 return Err(AccelError::Embree(e));
             }
             Ok(Self {
-                world,
+                _world: world,
                 device,
                 top,
                 prototypes,
@@ -242,25 +254,8 @@ impl Accel for EmbreeAccel {
         let mut args = sys::rtc_init_intersect_arguments();
         args.context = &mut ctx.base;
         unsafe { sys::rtcIntersect1(self.top, &mut rayhit, &mut args) };
-        let h = rayhit.hit;
-        if h.geomID == sys::RTC_INVALID_GEOMETRY_ID {
-            return ctx.best;
-        }
-        let prim = PrimRef {
-            instance: h.instID[0],
-            geometry: h.geomID,
-            prim: h.primID,
-        };
-        if let GeometryKind::Mesh(_) = self.world.geometry(prim).kind {
-            // Refine Embree's f32 triangle hit with the shared f64 test; keep a
-            // user-geometry hit that is closer in f64.
-            let limit = ctx.best.map_or(t_max, |b| b.t());
-            if let Some(hit) = self.world.intersect_primitive(prim, ray, t_min, limit) {
-                if better(&hit, &ctx.best) {
-                    return Some(hit);
-                }
-            }
-        }
+        // Every accepted candidate, triangle (filter) or user geometry
+        // (callback), went through the shared f64 code into `ctx.best`.
         ctx.best
     }
 

@@ -108,3 +108,97 @@ pub fn decode<'a>(src: &'a Source<'a>, node: &'a KdlNode) -> Result<InstanceDesc
         fields,
     })
 }
+
+/// Largest `instance-array`: beyond this the flattened instance table alone
+/// would need tens of gigabytes.
+pub const MAX_ARRAY: u64 = 1 << 27;
+
+/// A decoded `instance-array "object" { count nx ny nz; spacing dx dy dz;
+/// origin x y z; jitter f; random-rotate-y #true; seed n; <transform lines>;
+/// material "m" }`: element (i, j, k) is the object under the transform
+/// lines, then (optionally) a random rotation about y, then moved to
+/// `origin + (i, j, k) * spacing` plus a random offset of up to `jitter`
+/// times the spacing. The randomness is a fixed function of `seed` and the
+/// element index.
+pub struct ArrayDesc<'a> {
+    pub object: &'a str,
+    pub transforms: Vec<Transform>,
+    pub fields: Fields<'a>,
+}
+
+const ARRAY_KEYS: &[&str] = &[
+    "translate",
+    "rotate",
+    "rotate-x",
+    "rotate-y",
+    "rotate-z",
+    "scale",
+    "matrix",
+    "material",
+    "count",
+    "spacing",
+    "origin",
+    "jitter",
+    "random-rotate-y",
+    "seed",
+];
+
+fn mix(mut z: u64) -> u64 {
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^ (z >> 31)
+}
+
+/// Uniform in [-1, 1) from a hash.
+fn signed_unit(h: u64) -> f64 {
+    (h >> 11) as f64 * (2.0 / (1u64 << 53) as f64) - 1.0
+}
+
+pub fn decode_array<'a>(src: &'a Source<'a>, node: &'a KdlNode) -> Result<ArrayDesc<'a>> {
+    let fields = Fields::new_repeatable(src, node, ARRAY_KEYS, 1, TRANSFORM_KEYS)?;
+    let base = compose(src, node)?;
+    let count = match fields.get("count") {
+        None => return Err(fields.error("count", "`instance-array` needs `count nx [ny nz]`")),
+        Some(c) => c.numbers(src, "count")?,
+    };
+    let counts: [f64; 3] = match count.as_slice() {
+        [n] => [*n, 1.0, 1.0],
+        [x, y, z] => [*x, *y, *z],
+        v => return Err(fields.error("count", format!("`count` takes 1 or 3 numbers, found {}", v.len()))),
+    };
+    if counts.iter().any(|&c| c < 1.0 || c.fract() != 0.0) {
+        return Err(fields.error("count", "`count` must be positive whole numbers"));
+    }
+    let total = counts.iter().product::<f64>();
+    if total > MAX_ARRAY as f64 {
+        return Err(fields.error("count", format!("`count` asks for {total:e} instances; at most {MAX_ARRAY}")));
+    }
+    let spacing = fields.vec3("spacing")?.unwrap_or(DVec3::ONE);
+    let origin = fields.vec3("origin")?.unwrap_or(DVec3::ZERO);
+    let jitter = fields.non_negative("jitter", 0.0)?;
+    let spin = fields.boolean("random-rotate-y")?.unwrap_or(false);
+    let seed = fields.integer("seed", 0, u32::MAX)?.unwrap_or(0) as u64;
+    let [nx, ny, nz] = counts.map(|c| c as u64);
+    let mut transforms = Vec::with_capacity(total as usize);
+    for k in 0..nz {
+        for j in 0..ny {
+            for i in 0..nx {
+                let index = (k * ny + j) * nx + i;
+                let h = mix(seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ index);
+                let offset = DVec3::new(signed_unit(h), signed_unit(mix(h ^ 1)), signed_unit(mix(h ^ 2)));
+                let at = origin + DVec3::new(i as f64, j as f64, k as f64) * spacing + jitter * offset * spacing;
+                let mut t = base;
+                if spin {
+                    let deg = 180.0 * signed_unit(mix(h ^ 3));
+                    t = Transform::rotate(DVec3::Y, deg).unwrap_or_default().then(&t);
+                }
+                transforms.push(Transform::translate(at).then(&t));
+            }
+        }
+    }
+    Ok(ArrayDesc {
+        object: fields.argument(0, "object name")?,
+        transforms,
+        fields,
+    })
+}

@@ -15,11 +15,13 @@
 //! registry of geometry nodes), [`instance`] (transforms).
 
 mod fields;
+mod implicits;
 mod instance;
 mod materials;
 mod primitives;
 mod settings;
 mod source;
+mod surfaces;
 
 use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
@@ -77,8 +79,8 @@ pub fn load_str(text: &str, path: &Path) -> Result<Scene> {
         l.geometry_node(node)?;
     }
     for node in doc.nodes() {
-        if node.name().value() == "instance" {
-            l.instance(node)?;
+        if PLACEMENTS.contains(&node.name().value()) {
+            l.placement(node)?;
         }
     }
     Ok(l.finish())
@@ -94,7 +96,21 @@ const TOP_LEVEL: &[&str] = &[
     "material",
     "object",
     "instance",
+    "instance-array",
 ];
+
+/// Nodes that place objects (at the top level, or inside an object to make
+/// a group).
+const PLACEMENTS: &[&str] = &["instance", "instance-array"];
+
+/// Deepest nesting of groups (objects placing objects).
+pub const MAX_GROUP_DEPTH: usize = 64;
+
+/// An object: its own geometry (if any) and the placements inside it.
+struct ObjectDef<'a> {
+    proto: Option<u32>,
+    children: Vec<&'a KdlNode>,
+}
 
 /// A mesh file's geometries, shared by every `mesh` node naming it.
 type MeshFile = Arc<Vec<(Arc<TriangleMesh>, Option<u32>)>>;
@@ -109,7 +125,7 @@ struct Loader<'a> {
     /// Materials the scene defined (imported ones are not listed).
     defined_materials: HashSet<&'a str>,
     prototypes: Vec<Prototype>,
-    objects: HashMap<String, u32>,
+    objects: HashMap<String, ObjectDef<'a>>,
     instances: Vec<Instance>,
     meshes: HashMap<PathBuf, MeshFile>,
 }
@@ -169,7 +185,7 @@ impl<'a> Loader<'a> {
                 }
                 self.materials.add(name.to_string(), m);
             }
-            "object" | "instance" => {}
+            "object" | "instance" | "instance-array" => {}
             name if primitives::is_primitive(name) => {}
             name => {
                 let expected: Vec<&str> = TOP_LEVEL
@@ -212,48 +228,92 @@ impl<'a> Loader<'a> {
     }
 
     fn object(&mut self, node: &'a KdlNode) -> Result<()> {
-        let keys: Vec<&str> = primitives::names().collect();
+        let keys: Vec<&str> = primitives::names().chain(PLACEMENTS.iter().copied()).collect();
         let f = Fields::new_repeatable(self.src, node, &keys, 1, &keys)?;
         let name = f.argument(0, "name")?;
         if self.objects.contains_key(name) {
             return Err(self.error(node, format!("object `{name}` is defined twice")));
         }
         let mut geometries = Vec::new();
+        let mut children = Vec::new();
         for child in node.children().into_iter().flat_map(|d| d.nodes()) {
-            // Fields has already refused every non-primitive child.
+            // Fields has already refused every other child.
             if let Some(desc) = self.decode_primitive(child) {
                 geometries.extend(self.build(desc?)?);
+            } else {
+                children.push(child);
             }
         }
-        if geometries.is_empty() {
-            return Err(self.error(node, format!("object `{name}` has no primitives")));
+        if geometries.is_empty() && children.is_empty() {
+            return Err(self.error(node, format!("object `{name}` has no primitives and no instances")));
         }
-        let proto = self.add_prototype(name.to_string(), geometries);
-        self.objects.insert(name.to_string(), proto);
+        let proto = (!geometries.is_empty()).then(|| self.add_prototype(name.to_string(), geometries));
+        self.objects.insert(name.to_string(), ObjectDef { proto, children });
         Ok(())
     }
 
-    /// Pass 3.
-    fn instance(&mut self, node: &'a KdlNode) -> Result<()> {
+    /// Pass 3: a top-level `instance` or `instance-array`.
+    fn placement(&mut self, node: &'a KdlNode) -> Result<()> {
+        let mut stack = Vec::new();
+        for (object, transform, material) in self.placements_of(node)? {
+            self.flatten(node, object, transform, material, &mut stack)?;
+        }
+        Ok(())
+    }
+
+    /// The (object, transform, material override) triples a placement node
+    /// stands for: one for `instance`, many for `instance-array`.
+    fn placements_of(&self, node: &'a KdlNode) -> Result<Vec<(&'a str, Transform, Option<u32>)>> {
+        if node.name().value() == "instance-array" {
+            let a = instance::decode_array(self.src, node)?;
+            let material = self.materials.resolve(&a.fields, "material")?;
+            if a.transforms.len() > MAX_INSTANCES {
+                return Err(self.error(node, format!("more than {MAX_INSTANCES} instances")));
+            }
+            return Ok(a.transforms.into_iter().map(|t| (a.object, t, material)).collect());
+        }
         let desc = instance::decode(self.src, node)?;
-        let proto = *self.objects.get(desc.object).ok_or_else(|| {
+        let material = self.materials.resolve(&desc.fields, "material")?;
+        Ok(vec![(desc.object, desc.transform, material)])
+    }
+
+    /// Places `object` with `transform`: its own geometry as one instance,
+    /// its nested placements recursively, composed into one level (this
+    /// Embree build allows a single instance level, and the BVH backend is
+    /// fastest on one level too). Inner material overrides win over outer.
+    fn flatten(
+        &mut self,
+        at: &'a KdlNode,
+        object: &'a str,
+        transform: Transform,
+        material: Option<u32>,
+        stack: &mut Vec<&'a str>,
+    ) -> Result<()> {
+        let Some(def) = self.objects.get(object) else {
             let mut known: Vec<&str> = self.objects.keys().map(String::as_str).collect();
             known.sort_unstable();
-            self.error(
-                node,
-                format!(
-                    "unknown object `{}`; defined: {}",
-                    desc.object,
-                    if known.is_empty() {
-                        "none".to_string()
-                    } else {
-                        known.join(", ")
-                    }
-                ),
-            )
-        })?;
-        let material = self.materials.resolve(&desc.fields, "material")?;
-        self.add_instance(node, proto, desc.transform, material)
+            let known = if known.is_empty() { "none".to_string() } else { known.join(", ") };
+            return Err(self.error(at, format!("unknown object `{object}`; defined: {known}")));
+        };
+        if stack.contains(&object) {
+            let cycle: Vec<&str> = stack.iter().copied().chain([object]).collect();
+            return Err(self.error(at, format!("instances form a cycle: {}", cycle.join(" -> "))));
+        }
+        if stack.len() >= MAX_GROUP_DEPTH {
+            return Err(self.error(at, format!("groups nest deeper than {MAX_GROUP_DEPTH} levels")));
+        }
+        let (proto, children) = (def.proto, def.children.clone());
+        if let Some(proto) = proto {
+            self.add_instance(at, proto, transform, material)?;
+        }
+        stack.push(object);
+        for child in children {
+            for (inner, t, m) in self.placements_of(child)? {
+                self.flatten(child, inner, transform.then(&t), m.or(material), stack)?;
+            }
+        }
+        stack.pop();
+        Ok(())
     }
 
     /// Turns a description into geometry, loading mesh files.

@@ -1,0 +1,24 @@
+//! General implicit surfaces `F(x, y, z) = 0` from expression strings.
+//!
+//! - [`parse`]: text to an expression tree (errors name the position);
+//! - [`tape`]: the tree compiled once to a flat SSA instruction list,
+//!   evaluated over any [`dual::Num`];
+//! - [`interval`]: outward-rounded interval arithmetic, domain-aware;
+//! - [`dual`]: forward-mode AD over f64 and over intervals;
+//! - [`solve`]: root isolation along a ray (interval bisection + safeguarded
+//!   Newton; optional Lipschitz sphere tracing with derived bounds);
+//! - [`surface`]: the [`surface::ImplicitSurface`] shape (`F < 0` inside);
+//! - [`extrude`]: 2D implicit curves extruded to solids (the Batman logo).
+
+pub mod dual;
+pub mod extrude;
+pub mod interval;
+pub mod parse;
+pub mod solve;
+pub mod surface;
+pub mod tape;
+
+pub use interval::Interval;
+pub use parse::{compile, ParseError};
+pub use surface::{ImplicitSurface, NormalMode};
+pub use tape::{Tape, TapeBuilder};

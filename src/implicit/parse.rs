@@ -1,0 +1,370 @@
+//! Expression parser: text to an [`Expr`] tree (compiled once to a
+//! [`Tape`]). Grammar, loosest first:
+//!
+//! ```text
+//! equation := expr ('=' expr)?          // `a = b` means a - b
+//! expr     := term (('+' | '-') term)*
+//! term     := unary (('*' | '/') unary)*
+//! unary    := ('-' | '+') unary | power
+//! power    := atom ('^' unary)?          // right-associative; -x^2 = -(x^2)
+//! atom     := number | name | name '(' expr (',' expr)* ')' | '(' expr ')'
+//! ```
+//!
+//! Names: `x`, `y`, `z`, `pi`, `e`, the caller's parameters, and the
+//! functions abs sqrt cbrt exp ln sin cos tan atan2 min max clamp hypot pow
+//! floor sign. Errors carry the byte offset of the offending token.
+
+use std::collections::HashMap;
+use std::fmt;
+
+use super::tape::{Node, Op, Tape, TapeBuilder};
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum Expr {
+    Num(f64),
+    Var(usize),
+    Neg(Box<Expr>),
+    Bin(char, Box<Expr>, Box<Expr>),
+    Call(&'static str, Vec<Expr>),
+}
+
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ParseError {
+    /// Byte offset into the expression.
+    pub pos: usize,
+    pub message: String,
+}
+
+impl fmt::Display for ParseError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "at character {}: {}", self.pos + 1, self.message)
+    }
+}
+
+impl std::error::Error for ParseError {}
+
+/// (name, arity); arity 0 marks a variadic min/max (at least 2).
+const FUNCTIONS: &[(&str, usize)] = &[
+    ("abs", 1),
+    ("sqrt", 1),
+    ("cbrt", 1),
+    ("exp", 1),
+    ("ln", 1),
+    ("sin", 1),
+    ("cos", 1),
+    ("tan", 1),
+    ("floor", 1),
+    ("sign", 1),
+    ("atan2", 2),
+    ("hypot", 2),
+    ("pow", 2),
+    ("min", 0),
+    ("max", 0),
+    ("clamp", 3),
+];
+
+struct Parser<'a> {
+    s: &'a [u8],
+    pos: usize,
+    params: &'a HashMap<String, f64>,
+}
+
+type Res<T> = Result<T, ParseError>;
+
+impl Parser<'_> {
+    fn err<T>(&self, pos: usize, message: impl Into<String>) -> Res<T> {
+        Err(ParseError {
+            pos,
+            message: message.into(),
+        })
+    }
+
+    fn skip(&mut self) {
+        while self.pos < self.s.len() && self.s[self.pos].is_ascii_whitespace() {
+            self.pos += 1;
+        }
+    }
+
+    fn peek(&mut self) -> Option<u8> {
+        self.skip();
+        self.s.get(self.pos).copied()
+    }
+
+    fn eat(&mut self, c: u8) -> bool {
+        if self.peek() == Some(c) {
+            self.pos += 1;
+            true
+        } else {
+            false
+        }
+    }
+
+    fn equation(&mut self) -> Res<Expr> {
+        let lhs = self.expr()?;
+        let e = if self.eat(b'=') {
+            let rhs = self.expr()?;
+            if rhs == Expr::Num(0.0) {
+                lhs
+            } else {
+                Expr::Bin('-', Box::new(lhs), Box::new(rhs))
+            }
+        } else {
+            lhs
+        };
+        if let Some(c) = self.peek() {
+            return self.err(self.pos, format!("unexpected `{}`", c as char));
+        }
+        Ok(e)
+    }
+
+    fn expr(&mut self) -> Res<Expr> {
+        let mut e = self.term()?;
+        loop {
+            let op = match self.peek() {
+                Some(b'+') => '+',
+                Some(b'-') => '-',
+                _ => return Ok(e),
+            };
+            self.pos += 1;
+            e = Expr::Bin(op, Box::new(e), Box::new(self.term()?));
+        }
+    }
+
+    fn term(&mut self) -> Res<Expr> {
+        let mut e = self.unary()?;
+        loop {
+            let op = match self.peek() {
+                Some(b'*') => '*',
+                Some(b'/') => '/',
+                _ => return Ok(e),
+            };
+            self.pos += 1;
+            e = Expr::Bin(op, Box::new(e), Box::new(self.unary()?));
+        }
+    }
+
+    fn unary(&mut self) -> Res<Expr> {
+        if self.eat(b'-') {
+            return Ok(Expr::Neg(Box::new(self.unary()?)));
+        }
+        if self.eat(b'+') {
+            return self.unary();
+        }
+        self.power()
+    }
+
+    fn power(&mut self) -> Res<Expr> {
+        let base = self.atom()?;
+        if self.eat(b'^') {
+            return Ok(Expr::Bin('^', Box::new(base), Box::new(self.unary()?)));
+        }
+        Ok(base)
+    }
+
+    fn atom(&mut self) -> Res<Expr> {
+        let start = match self.peek() {
+            None => return self.err(self.s.len(), "unexpected end of expression"),
+            Some(_) => self.pos,
+        };
+        let c = self.s[start];
+        if c == b'(' {
+            self.pos += 1;
+            let e = self.expr()?;
+            if !self.eat(b')') {
+                return self.err(self.pos, "expected `)`");
+            }
+            return Ok(e);
+        }
+        if c.is_ascii_digit() || c == b'.' {
+            return self.number(start);
+        }
+        if c.is_ascii_alphabetic() || c == b'_' {
+            while self.pos < self.s.len()
+                && (self.s[self.pos].is_ascii_alphanumeric() || self.s[self.pos] == b'_')
+            {
+                self.pos += 1;
+            }
+            let name = std::str::from_utf8(&self.s[start..self.pos]).unwrap_or("");
+            return self.name(name, start);
+        }
+        self.err(start, format!("unexpected `{}`", c as char))
+    }
+
+    fn number(&mut self, start: usize) -> Res<Expr> {
+        let s = self.s;
+        let mut i = start;
+        while i < s.len() && (s[i].is_ascii_digit() || s[i] == b'.') {
+            i += 1;
+        }
+        if i < s.len() && (s[i] == b'e' || s[i] == b'E') {
+            let mut j = i + 1;
+            if j < s.len() && (s[j] == b'+' || s[j] == b'-') {
+                j += 1;
+            }
+            if j < s.len() && s[j].is_ascii_digit() {
+                while j < s.len() && s[j].is_ascii_digit() {
+                    j += 1;
+                }
+                i = j;
+            }
+        }
+        let text = std::str::from_utf8(&s[start..i]).unwrap_or("");
+        self.pos = i;
+        match text.parse::<f64>() {
+            Ok(v) if v.is_finite() => Ok(Expr::Num(v)),
+            _ => self.err(start, format!("bad number `{text}`")),
+        }
+    }
+
+    fn name(&mut self, name: &str, start: usize) -> Res<Expr> {
+        match name {
+            "x" => return Ok(Expr::Var(0)),
+            "y" => return Ok(Expr::Var(1)),
+            "z" => return Ok(Expr::Var(2)),
+            _ => {}
+        }
+        if let Some(&(f, arity)) = FUNCTIONS.iter().find(|(f, _)| *f == name) {
+            if !self.eat(b'(') {
+                return self.err(self.pos, format!("expected `(` after `{f}`"));
+            }
+            let mut args = vec![self.expr()?];
+            while self.eat(b',') {
+                args.push(self.expr()?);
+            }
+            if !self.eat(b')') {
+                return self.err(self.pos, "expected `,` or `)`");
+            }
+            let ok = if arity == 0 {
+                args.len() >= 2
+            } else {
+                args.len() == arity
+            };
+            if !ok {
+                let want = if arity == 0 {
+                    "at least 2".to_string()
+                } else {
+                    arity.to_string()
+                };
+                return self.err(
+                    start,
+                    format!("`{f}` takes {want} arguments, got {}", args.len()),
+                );
+            }
+            return Ok(Expr::Call(f, args));
+        }
+        if let Some(&v) = self.params.get(name) {
+            return Ok(Expr::Num(v));
+        }
+        match name {
+            "pi" => Ok(Expr::Num(std::f64::consts::PI)),
+            "e" => Ok(Expr::Num(std::f64::consts::E)),
+            _ => {
+                let mut known: Vec<&str> = self.params.keys().map(String::as_str).collect();
+                known.sort_unstable();
+                self.err(
+                    start,
+                    format!(
+                        "unknown name `{name}` (variables x, y, z; constants pi, e; parameters: {})",
+                        if known.is_empty() {
+                            "none".to_string()
+                        } else {
+                            known.join(", ")
+                        }
+                    ),
+                )
+            }
+        }
+    }
+}
+
+/// Parses an expression or equation; parameters are substituted as
+/// constants.
+pub fn parse(text: &str, params: &HashMap<String, f64>) -> Result<Expr, ParseError> {
+    for (name, _) in params.iter() {
+        if ["x", "y", "z"].contains(&name.as_str()) || FUNCTIONS.iter().any(|(f, _)| f == name) {
+            return Err(ParseError {
+                pos: 0,
+                message: format!("parameter `{name}` shadows a variable or function"),
+            });
+        }
+    }
+    let mut p = Parser {
+        s: text.as_bytes(),
+        pos: 0,
+        params,
+    };
+    p.equation()
+}
+
+/// Emits `e` into `b`.
+pub fn emit(b: &mut TapeBuilder, e: &Expr) -> Node {
+    match e {
+        Expr::Num(v) => b.konst(*v),
+        Expr::Var(0) => b.x(),
+        Expr::Var(1) => b.y(),
+        Expr::Var(_) => b.z(),
+        Expr::Neg(a) => {
+            let a = emit(b, a);
+            b.neg(a)
+        }
+        Expr::Bin(op, l, r) => {
+            let (l, r) = (emit(b, l), emit(b, r));
+            match op {
+                '+' => b.add(l, r),
+                '-' => b.sub(l, r),
+                '*' => b.mul(l, r),
+                '/' => b.div(l, r),
+                _ => b.pow(l, r),
+            }
+        }
+        Expr::Call(f, args) => {
+            let a: Vec<Node> = args.iter().map(|x| emit(b, x)).collect();
+            match *f {
+                "abs" => b.abs(a[0]),
+                "sqrt" => b.sqrt(a[0]),
+                "cbrt" => b.push(Op::Cbrt(a[0].0)),
+                "exp" => b.push(Op::Exp(a[0].0)),
+                "ln" => b.push(Op::Ln(a[0].0)),
+                "sin" => b.push(Op::Sin(a[0].0)),
+                "cos" => b.push(Op::Cos(a[0].0)),
+                "tan" => b.push(Op::Tan(a[0].0)),
+                "floor" => b.push(Op::Floor(a[0].0)),
+                "sign" => b.push(Op::Sign(a[0].0)),
+                "atan2" => b.push(Op::Atan2(a[0].0, a[1].0)),
+                "hypot" => {
+                    let (x2, y2) = (b.powc(a[0], 2.0), b.powc(a[1], 2.0));
+                    let s = b.add(x2, y2);
+                    b.sqrt(s)
+                }
+                "pow" => b.pow(a[0], a[1]),
+                "min" => a[1..].iter().fold(a[0], |m, &n| b.min(m, n)),
+                "max" => a[1..].iter().fold(a[0], |m, &n| b.max(m, n)),
+                // clamp(v, lo, hi) = min(max(v, lo), hi)
+                _ => {
+                    let m = b.max(a[0], a[1]);
+                    b.min(m, a[2])
+                }
+            }
+        }
+    }
+}
+
+/// Parses and compiles in one go.
+pub fn compile(text: &str, params: &HashMap<String, f64>) -> Result<Tape, ParseError> {
+    let e = parse(text, params)?;
+    let mut b = TapeBuilder::new();
+    let out = emit(&mut b, &e);
+    Ok(b.finish(out))
+}
+
+/// The factors of a top-level product (`a * b * c`), else `[e]`.
+pub fn factors(e: &Expr) -> Vec<&Expr> {
+    match e {
+        Expr::Bin('*', l, r) => {
+            let mut v = factors(l);
+            v.extend(factors(r));
+            v
+        }
+        _ => vec![e],
+    }
+}

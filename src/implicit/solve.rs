@@ -1,0 +1,289 @@
+//! Root isolation of `g(t) = F(o + t d)` on a ray segment.
+//!
+//! Interval method (default; after Mitchell 1990 and Knoll et al. 2009):
+//! depth-first bisection of `[t0, t1]`, nearest half first. For a segment the
+//! tape is evaluated once over `Dual<Interval, 1>`, giving enclosures of `g`
+//! and `g'` at the same time:
+//!
+//! - `0 ∉ g([a, b])`: no root, drop the segment;
+//! - `0 ∉ g'([a, b])`: `g` is monotone, so it has a root iff the end values
+//!   differ in sign; the root is refined by Newton safeguarded by bisection
+//!   inside the bracket (at most one root: nothing can be missed);
+//! - otherwise split, down to the width `dt_min` (the t-step that moves the
+//!   point by a few ulps of the scene scale — see [`min_width`]). A segment
+//!   that narrow with a sign change holds a root; without one, it holds a
+//!   tangential touch iff `g` at its best point cannot be told apart from 0
+//!   (its rounding enclosure, the tape over a point interval, contains 0).
+//!
+//! Nothing is tuned per function: no step length, no gradient bound. The
+//! cost adapts: most segments are dropped after one or two evaluations.
+//!
+//! Lipschitz method (optional, for distance-like functions): sphere tracing
+//! with step `|g(t)| / L`, where `L` bounds `|g'|` on the window ahead and is
+//! computed by the same interval AD (so it is sound, and shrinks as the
+//! window does), not typed by the user.
+//!
+//! Both honour a budget of tape evaluations per ray ([`MAX_EVALS`]) so a
+//! pathological function (sin(1/x)) cannot hang a render; hitting it is
+//! counted in [`budget_exhausted`].
+
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use super::interval::Interval;
+use crate::math::float::EPS64;
+
+/// Per-ray cap on segment evaluations.
+pub const MAX_EVALS: u32 = 1 << 16;
+
+static EXHAUSTED: AtomicU64 = AtomicU64::new(0);
+
+/// How many ray searches stopped at [`MAX_EVALS`] since start-up.
+pub fn budget_exhausted() -> u64 {
+    EXHAUSTED.load(Ordering::Relaxed)
+}
+
+/// `g` along a ray, in the forms the solver needs.
+pub trait RayFunction {
+    fn value(&mut self, t: f64) -> f64;
+    /// `(g(t), g'(t))`.
+    fn value_deriv(&mut self, t: f64) -> (f64, f64);
+    /// Enclosures of `g` and `g'` over `[t.lo, t.hi]`.
+    fn enclose(&mut self, t: Interval) -> (Interval, Interval);
+    /// Enclosure of the computed `g(t)` including rounding: the tape over the
+    /// point `o + t d` as a degenerate interval.
+    fn rounding(&mut self, t: f64) -> Interval;
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum RootKind {
+    /// `g` goes from >= 0 to < 0 (outside to inside): `entering`.
+    Crossing { entering: bool },
+    /// `g` reaches 0 without changing sign.
+    Touch,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Root {
+    pub t: f64,
+    pub kind: RootKind,
+    /// Width of the final bracket (error in t).
+    pub width: f64,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Method {
+    Interval,
+    Lipschitz,
+}
+
+/// The narrowest segment worth splitting: where the point `o + t d` moves by
+/// 8 ulps of the largest coordinate involved (ray origin, segment ends,
+/// `scale` = the shape's box). Below it the tape cannot resolve anything.
+pub fn min_width(origin_mag: f64, dir_mag: f64, t_mag: f64, scale: f64) -> f64 {
+    let p = origin_mag + t_mag * dir_mag + scale;
+    (8.0 * EPS64 * p / dir_mag).max(f64::MIN_POSITIVE)
+}
+
+/// `s(v)`: inside (< 0) or not; NaN is "undefined".
+#[inline]
+fn inside(v: f64) -> bool {
+    v < 0.0
+}
+
+/// Newton in a bracket `[a, b]` with `inside(ga) != inside(gb)`.
+fn refine(g: &mut impl RayFunction, mut a: f64, mut b: f64, ga: f64, dt_min: f64) -> (f64, f64) {
+    let a_in = inside(ga);
+    let mut x = 0.5 * (a + b);
+    for _ in 0..200 {
+        let (v, dv) = g.value_deriv(x);
+        if v == 0.0 {
+            return (x, 0.0);
+        }
+        if v.is_nan() {
+            // Undefined inside the bracket: bisect toward the defined end.
+            b = x;
+        } else if inside(v) == a_in {
+            a = x;
+        } else {
+            b = x;
+        }
+        if b - a <= dt_min {
+            break;
+        }
+        let n = x - v / dv;
+        x = if n > a && n < b && n.is_finite() {
+            n
+        } else {
+            0.5 * (a + b)
+        };
+        // A Newton step that stays within dt_min of an end would creep: bisect.
+        if (x - a).min(b - x) < 0.25 * dt_min {
+            x = 0.5 * (a + b);
+        }
+    }
+    (0.5 * (a + b), b - a)
+}
+
+/// All roots (or the first) of `g` in `[t0, t1]`, in increasing `t`.
+pub fn find_roots(
+    g: &mut impl RayFunction,
+    t0: f64,
+    t1: f64,
+    dt_min: f64,
+    first_only: bool,
+    out: &mut Vec<Root>,
+) {
+    if !(t0 <= t1) {
+        return;
+    }
+    let mut stack: Vec<(f64, f64, f64, f64)> = Vec::with_capacity(64);
+    stack.push((t0, t1, g.value(t0), g.value(t1)));
+    let mut evals = 0u32;
+    while let Some((a, b, ga, gb)) = stack.pop() {
+        evals += 1;
+        if evals > MAX_EVALS {
+            EXHAUSTED.fetch_add(1, Ordering::Relaxed);
+            return;
+        }
+        let (v, dv) = g.enclose(Interval::new(a, b));
+        if v.is_empty() || !v.contains_zero() {
+            continue;
+        }
+        let defined = !ga.is_nan() && !gb.is_nan();
+        let narrow = b - a <= dt_min;
+        if defined && (!dv.contains_zero() || narrow) {
+            if inside(ga) != inside(gb) {
+                let (t, width) = refine(g, a, b, ga, dt_min);
+                out.push(Root {
+                    t,
+                    kind: RootKind::Crossing {
+                        entering: !inside(ga),
+                    },
+                    width,
+                });
+                if first_only {
+                    return;
+                }
+                continue;
+            }
+            if !dv.contains_zero() {
+                continue;
+            }
+        }
+        if narrow {
+            // A tangential touch: the best of the three points is
+            // indistinguishable from 0 up to rounding.
+            let m = 0.5 * (a + b);
+            let gm = g.value(m);
+            let best = [(a, ga), (m, gm), (b, gb)]
+                .into_iter()
+                .filter(|(_, v)| !v.is_nan())
+                .min_by(|x, y| x.1.abs().total_cmp(&y.1.abs()));
+            if let Some((t, _)) = best {
+                if g.rounding(t).contains_zero() {
+                    out.push(Root {
+                        t,
+                        kind: RootKind::Touch,
+                        width: b - a,
+                    });
+                    if first_only {
+                        return;
+                    }
+                }
+            }
+            continue;
+        }
+        let m = 0.5 * (a + b);
+        let gm = g.value(m);
+        stack.push((m, b, gm, gb));
+        stack.push((a, m, ga, gm));
+    }
+}
+
+/// Sphere tracing with interval-derived Lipschitz bounds.
+pub fn find_roots_lipschitz(
+    g: &mut impl RayFunction,
+    t0: f64,
+    t1: f64,
+    dt_min: f64,
+    first_only: bool,
+    out: &mut Vec<Root>,
+) {
+    if !(t0 <= t1) {
+        return;
+    }
+    let mut t = t0;
+    let mut gt = g.value(t);
+    let mut window = t1 - t0;
+    let mut evals = 0u32;
+    while t < t1 {
+        evals += 1;
+        if evals > MAX_EVALS {
+            EXHAUSTED.fetch_add(1, Ordering::Relaxed);
+            return;
+        }
+        let w = window.min(t1 - t).max(dt_min);
+        let (v, dv) = g.enclose(Interval::new(t, (t + w).min(t1)));
+        if !v.is_empty() && !v.contains_zero() {
+            // No root in the window at all.
+            t += w;
+            gt = g.value(t.min(t1));
+            window = 2.0 * w;
+            continue;
+        }
+        let lip = dv.mag();
+        let step = if gt.is_nan() {
+            // Undefined here: fall back to the interval method on the window.
+            let mut sub = Vec::new();
+            find_roots(g, t, (t + w).min(t1), dt_min, first_only, &mut sub);
+            let stop = first_only && !sub.is_empty();
+            out.extend(sub);
+            if stop {
+                return;
+            }
+            t += w;
+            gt = g.value(t.min(t1));
+            continue;
+        } else if lip > 0.0 {
+            gt.abs() / lip
+        } else {
+            w
+        };
+        if step >= w {
+            t += w;
+            gt = g.value(t.min(t1));
+            window = 2.0 * w;
+            continue;
+        }
+        if step <= dt_min {
+            // At the surface: bracket the crossing just ahead and refine.
+            let b = (t + 4.0 * dt_min).min(t1);
+            let gb = g.value(b);
+            let kind = if !gb.is_nan() && inside(gt) != inside(gb) {
+                RootKind::Crossing {
+                    entering: !inside(gt),
+                }
+            } else {
+                RootKind::Touch
+            };
+            out.push(Root {
+                t,
+                kind,
+                width: b - t,
+            });
+            if first_only {
+                return;
+            }
+            // Step past it.
+            t = b + dt_min;
+            gt = g.value(t.min(t1));
+            window = t1 - t;
+            continue;
+        }
+        t += step;
+        gt = g.value(t.min(t1));
+        // The bound holds on the window; shrink it toward the step size so
+        // the next bound is tighter.
+        window = (8.0 * step).min(w);
+    }
+}

@@ -1,0 +1,359 @@
+//! A solid bounded by an implicit function: `{ p in box : F(p) < 0 }`.
+//!
+//! Convention: `F < 0` inside, `F >= 0` outside (`F = 0` counts as outside,
+//! so [`Shape::contains`] and the crossing directions agree). The box is part
+//! of the definition: where it cuts through the inside, its faces are flat
+//! caps of the solid (a clipped super-hyperboloid, a gyroid in a box). A
+//! box that encloses the zero set strictly never shows a cap.
+//!
+//! Rays are clipped to the box first; the root search then runs on
+//! `[t_enter, t_exit]` with the methods of [`super::solve`]. Normals come
+//! from forward-mode AD over the tape (`Dual<f64, 3>`), or, on request,
+//! central differences with the step scaled to the box (`h = u^(1/3) L`,
+//! the step that balances truncation `O(h²)` against rounding `O(u/h)`).
+
+use std::sync::Arc;
+
+use super::dual::Dual;
+use super::interval::Interval;
+use super::solve::{self, Method, Root, RootKind, RayFunction};
+use super::tape::Tape;
+use crate::math::float::{gamma, EPS64};
+use crate::math::{Aabb, DVec2, DVec3, Ray};
+use crate::shapes::{Crossing, NotSolid, Shape, SurfaceHit};
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum NormalMode {
+    AutoDiff,
+    Central,
+}
+
+/// Scratch buffers of one tape evaluation per number type.
+#[derive(Default)]
+pub struct Buffers {
+    f: Vec<f64>,
+    d1: Vec<Dual<f64, 1>>,
+    i: Vec<Interval>,
+    id1: Vec<Dual<Interval, 1>>,
+}
+
+/// `g(t) = F(o + t d)` over a tape.
+pub struct TapeRay<'a> {
+    pub tape: &'a Tape,
+    pub o: DVec3,
+    pub d: DVec3,
+    pub buf: &'a mut Buffers,
+}
+
+impl RayFunction for TapeRay<'_> {
+    #[inline]
+    fn value(&mut self, t: f64) -> f64 {
+        let p = self.o + t * self.d;
+        self.tape.eval(p.x, p.y, p.z, &mut self.buf.f)
+    }
+
+    #[inline]
+    fn value_deriv(&mut self, t: f64) -> (f64, f64) {
+        let p = self.o + t * self.d;
+        let v = |a: f64, b: f64| Dual::var(a, [b]);
+        let r = self.tape.eval(
+            v(p.x, self.d.x),
+            v(p.y, self.d.y),
+            v(p.z, self.d.z),
+            &mut self.buf.d1,
+        );
+        (r.v, r.d[0])
+    }
+
+    #[inline]
+    fn enclose(&mut self, t: Interval) -> (Interval, Interval) {
+        let c = |o: f64, d: f64| {
+            let dd = Interval::point(d);
+            Dual::var(Interval::point(o).add(t.mul(dd)), [dd])
+        };
+        let r = self.tape.eval(
+            c(self.o.x, self.d.x),
+            c(self.o.y, self.d.y),
+            c(self.o.z, self.d.z),
+            &mut self.buf.id1,
+        );
+        (r.v, r.d[0])
+    }
+
+    #[inline]
+    fn rounding(&mut self, t: f64) -> Interval {
+        let p = self.o + t * self.d;
+        self.tape.eval(
+            Interval::point(p.x),
+            Interval::point(p.y),
+            Interval::point(p.z),
+            &mut self.buf.i,
+        )
+    }
+}
+
+/// Box slab entry/exit with the axis of each (for cap normals).
+pub fn slabs(b: &Aabb, ray: &Ray) -> Option<(f64, usize, f64, usize)> {
+    let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
+    let (mut ai, mut ao) = (0, 0);
+    for axis in 0..3 {
+        let inv = 1.0 / ray.dir[axis];
+        let mut tn = (b.min[axis] - ray.origin[axis]) * inv;
+        let mut tf = (b.max[axis] - ray.origin[axis]) * inv;
+        if tn > tf {
+            std::mem::swap(&mut tn, &mut tf);
+        }
+        tf *= 1.0 + 2.0 * gamma(3);
+        if tn > lo {
+            lo = tn;
+            ai = axis;
+        }
+        if tf < hi {
+            hi = tf;
+            ao = axis;
+        }
+    }
+    (lo <= hi).then_some((lo, ai, hi, ao))
+}
+
+#[derive(Clone, Debug)]
+pub struct ImplicitSurface {
+    pub name: &'static str,
+    pub tape: Arc<Tape>,
+    pub bounds: Aabb,
+    pub method: Method,
+    pub normals: NormalMode,
+}
+
+impl ImplicitSurface {
+    pub fn new(name: &'static str, tape: Tape, bounds: Aabb) -> Self {
+        Self {
+            name,
+            tape: Arc::new(tape),
+            bounds,
+            method: Method::Interval,
+            normals: NormalMode::AutoDiff,
+        }
+    }
+
+    pub fn with_method(mut self, m: Method) -> Self {
+        self.method = m;
+        self
+    }
+
+    pub fn with_normals(mut self, n: NormalMode) -> Self {
+        self.normals = n;
+        self
+    }
+
+    fn scale(&self) -> f64 {
+        self.bounds.min.abs().max(self.bounds.max.abs()).max_element()
+    }
+
+    pub fn value(&self, p: DVec3) -> f64 {
+        self.tape.eval(p.x, p.y, p.z, &mut Vec::new())
+    }
+
+    /// Gradient by forward-mode AD.
+    pub fn gradient(&self, p: DVec3) -> DVec3 {
+        let v = |a: f64, i: usize| {
+            let mut d = [0.0; 3];
+            d[i] = 1.0;
+            Dual::var(a, d)
+        };
+        let r = self
+            .tape
+            .eval(v(p.x, 0), v(p.y, 1), v(p.z, 2), &mut Vec::new());
+        DVec3::from_array(r.d)
+    }
+
+    /// Gradient by central differences (the seed's formula) with the step
+    /// scaled to the box.
+    pub fn gradient_central(&self, p: DVec3) -> DVec3 {
+        let h = EPS64.cbrt() * self.scale().max(f64::MIN_POSITIVE);
+        let f = |q: DVec3| self.value(q);
+        DVec3::new(
+            f(p + DVec3::X * h) - f(p - DVec3::X * h),
+            f(p + DVec3::Y * h) - f(p - DVec3::Y * h),
+            f(p + DVec3::Z * h) - f(p - DVec3::Z * h),
+        ) / (2.0 * h)
+    }
+
+    fn normal_at(&self, p: DVec3) -> DVec3 {
+        let g = match self.normals {
+            NormalMode::AutoDiff => self.gradient(p),
+            NormalMode::Central => self.gradient_central(p),
+        };
+        if g.is_finite() && g != DVec3::ZERO {
+            g
+        } else {
+            // A cusp or crease point: the one-sided gradient is infinite or
+            // undefined; the central difference still has a direction.
+            let c = self.gradient_central(p);
+            if c.is_finite() && c != DVec3::ZERO {
+                c
+            } else {
+                DVec3::Z
+            }
+        }
+    }
+
+    fn hit(&self, ray: &Ray, root: &Root, buf: &mut Buffers) -> SurfaceHit {
+        let p = ray.at(root.t);
+        let n = self.normal_at(p);
+        let mut g = TapeRay {
+            tape: &self.tape,
+            o: ray.origin,
+            d: ray.dir,
+            buf,
+        };
+        // Position error: the bracket, F's own rounding turned into a
+        // distance through |grad F|, and the rounding of o + t d.
+        let fr = g.rounding(root.t).width();
+        let fr = if fr.is_finite() { fr / n.length() } else { 0.0 };
+        let error = ray.dir.abs().max_element() * root.width
+            + if fr.is_finite() { fr } else { 0.0 }
+            + gamma(4) * (p.abs().max_element() + self.scale());
+        SurfaceHit {
+            t: root.t,
+            normal: n,
+            shading_normal: n,
+            uv: DVec2::ZERO,
+            error,
+            part: 0,
+        }
+    }
+
+    fn cap(&self, ray: &Ray, t: f64, axis: usize, entering: bool) -> SurfaceHit {
+        let mut n = DVec3::ZERO;
+        // Outward normal of the face: against the ray when entering.
+        n[axis] = if (ray.dir[axis] < 0.0) == entering {
+            1.0
+        } else {
+            -1.0
+        };
+        let p = ray.at(t);
+        SurfaceHit {
+            t,
+            normal: n,
+            shading_normal: n,
+            uv: DVec2::ZERO,
+            error: gamma(8) * (p.abs().max_element() + self.scale()),
+            part: 0,
+        }
+    }
+
+    /// Every boundary event in `[t_min, t_max]`: caps and roots.
+    fn events(
+        &self,
+        ray: &Ray,
+        t_min: f64,
+        t_max: f64,
+        first_only: bool,
+        out: &mut Vec<(SurfaceHit, RootKind)>,
+    ) {
+        let Some((t_in, ax_in, t_out, ax_out)) = slabs(&self.bounds, ray) else {
+            return;
+        };
+        let (a, b) = (t_in.max(t_min), t_out.min(t_max));
+        if !(a <= b) {
+            return;
+        }
+        let mut buf = Buffers::default();
+        let mut g = TapeRay {
+            tape: &self.tape,
+            o: ray.origin,
+            d: ray.dir,
+            buf: &mut buf,
+        };
+        if t_in >= t_min && inside_value(g.value(t_in)) {
+            out.push((
+                self.cap(ray, t_in, ax_in, true),
+                RootKind::Crossing { entering: true },
+            ));
+            if first_only {
+                return;
+            }
+        }
+        let dir_mag = ray.dir.abs().max_element();
+        let dt_min = solve::min_width(
+            ray.origin.abs().max_element(),
+            dir_mag,
+            a.abs().max(b.abs()),
+            self.scale(),
+        );
+        let mut roots = Vec::new();
+        match self.method {
+            Method::Interval => solve::find_roots(&mut g, a, b, dt_min, first_only, &mut roots),
+            Method::Lipschitz => {
+                solve::find_roots_lipschitz(&mut g, a, b, dt_min, first_only, &mut roots)
+            }
+        }
+        let found = !roots.is_empty();
+        for r in &roots {
+            out.push((self.hit(ray, r, &mut buf), r.kind));
+        }
+        if first_only && found {
+            return;
+        }
+        let mut g = TapeRay {
+            tape: &self.tape,
+            o: ray.origin,
+            d: ray.dir,
+            buf: &mut buf,
+        };
+        if t_out <= t_max && inside_value(g.value(t_out)) {
+            out.push((
+                self.cap(ray, t_out, ax_out, false),
+                RootKind::Crossing { entering: false },
+            ));
+        }
+    }
+}
+
+#[inline]
+fn inside_value(v: f64) -> bool {
+    v < 0.0
+}
+
+impl Shape for ImplicitSurface {
+    fn kind(&self) -> &'static str {
+        self.name
+    }
+
+    fn bounds(&self) -> Aabb {
+        self.bounds
+    }
+
+    fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<SurfaceHit> {
+        let mut ev = Vec::new();
+        self.events(ray, t_min, t_max, true, &mut ev);
+        ev.first().map(|e| e.0)
+    }
+
+    fn crossings(
+        &self,
+        ray: &Ray,
+        t_min: f64,
+        t_max: f64,
+        out: &mut Vec<Crossing>,
+    ) -> Result<(), NotSolid> {
+        let mut ev = Vec::new();
+        self.events(ray, t_min, t_max, false, &mut ev);
+        for (hit, kind) in ev {
+            // A touch does not change inside-ness: not a crossing.
+            if let RootKind::Crossing { entering } = kind {
+                out.push(Crossing { hit, entering });
+            }
+        }
+        Ok(())
+    }
+
+    fn contains(&self, p: DVec3) -> Option<bool> {
+        Some(self.bounds.contains(p) && inside_value(self.value(p)))
+    }
+
+    fn memory_bytes(&self) -> usize {
+        std::mem::size_of_val(self) + self.tape.memory_bytes()
+    }
+}

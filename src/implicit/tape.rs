@@ -1,0 +1,408 @@
+//! A compiled expression: a flat, SSA-ordered instruction list. Slot `i`
+//! holds the value of instruction `i`; operands always name earlier slots,
+//! so evaluation is one forward pass over a `Vec` with no tree walk and no
+//! allocation (the caller keeps the slot buffer). The builder folds
+//! constants and shares identical subexpressions (hash-consing), so
+//! `abs(u)/u` with two spellings of `u` still evaluates `u` once.
+
+use std::collections::HashMap;
+
+use super::dual::Num;
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Op {
+    Const(f64),
+    X,
+    Y,
+    Z,
+    Add(u32, u32),
+    Sub(u32, u32),
+    Mul(u32, u32),
+    Div(u32, u32),
+    Neg(u32),
+    Sqr(u32),
+    Abs(u32),
+    Sqrt(u32),
+    Cbrt(u32),
+    Exp(u32),
+    Ln(u32),
+    Sin(u32),
+    Cos(u32),
+    Tan(u32),
+    Floor(u32),
+    Sign(u32),
+    /// `x^p` for a constant `p`.
+    PowC(u32, f64),
+    Pow(u32, u32),
+    Atan2(u32, u32),
+    Min(u32, u32),
+    Max(u32, u32),
+    /// `|u| / u`: the sign of `u`, undefined (NaN) at 0. The builder turns
+    /// `abs(u)/u` into it so the interval knows the result is ±1.
+    Unit(u32),
+    /// `sqrt(|u| / u)`: 1 where `u > 0`, undefined elsewhere — the "mask"
+    /// idiom of plotted equations (the Batman equation).
+    Mask(u32),
+}
+
+/// Hashable key of an op (f64 by bits) for hash-consing.
+#[derive(Clone, Copy, PartialEq, Eq, Hash)]
+struct Key(u8, u32, u32, u64);
+
+fn key(op: &Op) -> Key {
+    use Op::*;
+    match *op {
+        Const(c) => Key(0, 0, 0, c.to_bits()),
+        X => Key(1, 0, 0, 0),
+        Y => Key(2, 0, 0, 0),
+        Z => Key(3, 0, 0, 0),
+        Add(a, b) => Key(4, a.min(b), a.max(b), 0),
+        Sub(a, b) => Key(5, a, b, 0),
+        Mul(a, b) => Key(6, a.min(b), a.max(b), 0),
+        Div(a, b) => Key(7, a, b, 0),
+        Neg(a) => Key(8, a, 0, 0),
+        Sqr(a) => Key(9, a, 0, 0),
+        Abs(a) => Key(10, a, 0, 0),
+        Sqrt(a) => Key(11, a, 0, 0),
+        Cbrt(a) => Key(12, a, 0, 0),
+        Exp(a) => Key(13, a, 0, 0),
+        Ln(a) => Key(14, a, 0, 0),
+        Sin(a) => Key(15, a, 0, 0),
+        Cos(a) => Key(16, a, 0, 0),
+        Tan(a) => Key(17, a, 0, 0),
+        Floor(a) => Key(18, a, 0, 0),
+        Sign(a) => Key(19, a, 0, 0),
+        PowC(a, p) => Key(20, a, 0, p.to_bits()),
+        Pow(a, b) => Key(21, a, b, 0),
+        Atan2(a, b) => Key(22, a, b, 0),
+        Min(a, b) => Key(23, a.min(b), a.max(b), 0),
+        Max(a, b) => Key(24, a.min(b), a.max(b), 0),
+        Unit(a) => Key(25, a, 0, 0),
+        Mask(a) => Key(26, a, 0, 0),
+    }
+}
+
+/// A handle to a builder slot.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Node(pub u32);
+
+#[derive(Default)]
+pub struct TapeBuilder {
+    ops: Vec<Op>,
+    seen: HashMap<Key, u32>,
+}
+
+impl TapeBuilder {
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    fn constant_of(&self, n: Node) -> Option<f64> {
+        match self.ops[n.0 as usize] {
+            Op::Const(c) => Some(c),
+            _ => None,
+        }
+    }
+
+    fn op(&self, n: u32) -> Op {
+        self.ops[n as usize]
+    }
+
+    /// Sign-normalising rewrites, exact in IEEE arithmetic: `c - w` becomes
+    /// `-(w - c)`, negations move out of products and quotients, then
+    /// `|u| / u` is `Unit(u)` and `sqrt(Unit(u))` is `Mask(u)`. So
+    /// `|(a-1)(a-.75)| / ((1-a)(a-.75))` is recognised as `-Unit(u)` and its
+    /// square root as `Mask(-u)`.
+    fn rewrite(&mut self, op: Op) -> Option<Node> {
+        use Op::*;
+        let is_const = |b: &Self, n: u32| matches!(b.op(n), Const(_));
+        match op {
+            Neg(a) => {
+                if let Neg(x) = self.op(a) {
+                    return Some(Node(x));
+                }
+            }
+            Sub(a, b) if is_const(self, a) && !is_const(self, b) => {
+                let s = self.push(Sub(b, a));
+                return Some(self.push(Neg(s.0)));
+            }
+            Mul(a, b) | Div(a, b) => {
+                let rebuild = |x: u32, y: u32| match op {
+                    Mul(..) => Mul(x, y),
+                    _ => Div(x, y),
+                };
+                if let Neg(x) = self.op(a) {
+                    let m = self.push(rebuild(x, b));
+                    return Some(self.push(Neg(m.0)));
+                }
+                if let Neg(y) = self.op(b) {
+                    let m = self.push(rebuild(a, y));
+                    return Some(self.push(Neg(m.0)));
+                }
+                if let (Div(..), Abs(x)) = (op, self.op(a)) {
+                    if x == b {
+                        return Some(self.push(Unit(b)));
+                    }
+                }
+            }
+            Sqrt(a) => match self.op(a) {
+                Unit(u) => return Some(self.push(Mask(u))),
+                Neg(n) => {
+                    if let Unit(u) = self.op(n) {
+                        let m = self.push(Neg(u));
+                        return Some(self.push(Mask(m.0)));
+                    }
+                }
+                _ => {}
+            },
+            _ => {}
+        }
+        None
+    }
+
+    /// Appends an op, folding it if all operands are constants.
+    pub fn push(&mut self, op: Op) -> Node {
+        if let Some(n) = self.rewrite(op) {
+            return n;
+        }
+        if let Some(c) = self.fold(&op) {
+            if !c.is_nan() {
+                return self.push_raw(Op::Const(c));
+            }
+        }
+        self.push_raw(op)
+    }
+
+    fn push_raw(&mut self, op: Op) -> Node {
+        let k = key(&op);
+        if let Some(&i) = self.seen.get(&k) {
+            return Node(i);
+        }
+        let i = self.ops.len() as u32;
+        self.ops.push(op);
+        self.seen.insert(k, i);
+        Node(i)
+    }
+
+    fn fold(&self, op: &Op) -> Option<f64> {
+        let c = |i: u32| self.constant_of(Node(i));
+        let mut args = [0u32; 2];
+        let n = operands(op, &mut args);
+        if n == 0 {
+            return None;
+        }
+        for &a in &args[..n] {
+            c(a)?;
+        }
+        let slots: Vec<f64> = self
+            .ops
+            .iter()
+            .map(|o| if let Op::Const(v) = o { *v } else { 0.0 })
+            .collect();
+        Some(eval_op(op, &slots, [0.0; 3]))
+    }
+
+    pub fn konst(&mut self, c: f64) -> Node {
+        self.push(Op::Const(c))
+    }
+    pub fn x(&mut self) -> Node {
+        self.push(Op::X)
+    }
+    pub fn y(&mut self) -> Node {
+        self.push(Op::Y)
+    }
+    pub fn z(&mut self) -> Node {
+        self.push(Op::Z)
+    }
+    pub fn add(&mut self, a: Node, b: Node) -> Node {
+        self.push(Op::Add(a.0, b.0))
+    }
+    pub fn sub(&mut self, a: Node, b: Node) -> Node {
+        self.push(Op::Sub(a.0, b.0))
+    }
+    pub fn mul(&mut self, a: Node, b: Node) -> Node {
+        self.push(Op::Mul(a.0, b.0))
+    }
+    pub fn div(&mut self, a: Node, b: Node) -> Node {
+        self.push(Op::Div(a.0, b.0))
+    }
+    pub fn neg(&mut self, a: Node) -> Node {
+        self.push(Op::Neg(a.0))
+    }
+    pub fn abs(&mut self, a: Node) -> Node {
+        self.push(Op::Abs(a.0))
+    }
+    pub fn sqrt(&mut self, a: Node) -> Node {
+        self.push(Op::Sqrt(a.0))
+    }
+    pub fn min(&mut self, a: Node, b: Node) -> Node {
+        self.push(Op::Min(a.0, b.0))
+    }
+    pub fn max(&mut self, a: Node, b: Node) -> Node {
+        self.push(Op::Max(a.0, b.0))
+    }
+    /// `a^p` for constant `p`; `p = 2` becomes the tighter `Sqr`.
+    pub fn powc(&mut self, a: Node, p: f64) -> Node {
+        if p == 1.0 {
+            a
+        } else if p == 2.0 {
+            self.push(Op::Sqr(a.0))
+        } else {
+            self.push(Op::PowC(a.0, p))
+        }
+    }
+    /// `a^b`, with a constant exponent compiled to `PowC`.
+    pub fn pow(&mut self, a: Node, b: Node) -> Node {
+        match self.constant_of(b) {
+            Some(p) => self.powc(a, p),
+            None => self.push(Op::Pow(a.0, b.0)),
+        }
+    }
+
+    /// Finishes the tape with `out` as its result; drops dead ops.
+    pub fn finish(self, out: Node) -> Tape {
+        let mut live = vec![false; self.ops.len()];
+        live[out.0 as usize] = true;
+        for i in (0..self.ops.len()).rev() {
+            if live[i] {
+                let mut args = [0u32; 2];
+                let n = operands(&self.ops[i], &mut args);
+                for &a in &args[..n] {
+                    live[a as usize] = true;
+                }
+            }
+        }
+        let mut remap = vec![u32::MAX; self.ops.len()];
+        let mut ops = Vec::new();
+        for (i, op) in self.ops.iter().enumerate() {
+            if !live[i] {
+                continue;
+            }
+            let r = |a: u32| remap[a as usize];
+            use Op::*;
+            let new = match *op {
+                Add(a, b) => Add(r(a), r(b)),
+                Sub(a, b) => Sub(r(a), r(b)),
+                Mul(a, b) => Mul(r(a), r(b)),
+                Div(a, b) => Div(r(a), r(b)),
+                Pow(a, b) => Pow(r(a), r(b)),
+                Atan2(a, b) => Atan2(r(a), r(b)),
+                Min(a, b) => Min(r(a), r(b)),
+                Max(a, b) => Max(r(a), r(b)),
+                Neg(a) => Neg(r(a)),
+                Sqr(a) => Sqr(r(a)),
+                Abs(a) => Abs(r(a)),
+                Sqrt(a) => Sqrt(r(a)),
+                Cbrt(a) => Cbrt(r(a)),
+                Exp(a) => Exp(r(a)),
+                Ln(a) => Ln(r(a)),
+                Sin(a) => Sin(r(a)),
+                Cos(a) => Cos(r(a)),
+                Tan(a) => Tan(r(a)),
+                Floor(a) => Floor(r(a)),
+                Sign(a) => Sign(r(a)),
+                PowC(a, p) => PowC(r(a), p),
+                Unit(a) => Unit(r(a)),
+                Mask(a) => Mask(r(a)),
+                o @ (Const(_) | X | Y | Z) => o,
+            };
+            remap[i] = ops.len() as u32;
+            ops.push(new);
+        }
+        Tape { ops }
+    }
+}
+
+fn operands(op: &Op, out: &mut [u32; 2]) -> usize {
+    use Op::*;
+    match *op {
+        Const(_) | X | Y | Z => 0,
+        Add(a, b) | Sub(a, b) | Mul(a, b) | Div(a, b) | Pow(a, b) | Atan2(a, b) | Min(a, b)
+        | Max(a, b) => {
+            *out = [a, b];
+            2
+        }
+        Neg(a) | Sqr(a) | Abs(a) | Sqrt(a) | Cbrt(a) | Exp(a) | Ln(a) | Sin(a) | Cos(a)
+        | Tan(a) | Floor(a) | Sign(a) | PowC(a, _) | Unit(a) | Mask(a) => {
+            out[0] = a;
+            1
+        }
+    }
+}
+
+#[inline(always)]
+fn eval_op<T: Num>(op: &Op, s: &[T], xyz: [T; 3]) -> T {
+    use Op::*;
+    let g = |i: u32| s[i as usize];
+    match *op {
+        Const(c) => T::konst(c),
+        X => xyz[0],
+        Y => xyz[1],
+        Z => xyz[2],
+        Add(a, b) => g(a).add(g(b)),
+        Sub(a, b) => g(a).sub(g(b)),
+        Mul(a, b) => g(a).mul(g(b)),
+        Div(a, b) => g(a).div(g(b)),
+        Neg(a) => g(a).neg(),
+        Sqr(a) => g(a).sqr(),
+        Abs(a) => g(a).abs(),
+        Sqrt(a) => g(a).sqrt(),
+        Cbrt(a) => g(a).cbrt(),
+        Exp(a) => g(a).exp(),
+        Ln(a) => g(a).ln(),
+        Sin(a) => g(a).sin(),
+        Cos(a) => g(a).cos(),
+        Tan(a) => g(a).tan(),
+        Floor(a) => g(a).floor(),
+        Sign(a) => g(a).sign(),
+        PowC(a, p) => g(a).powf(p),
+        Pow(a, b) => g(a).pow(g(b)),
+        Atan2(a, b) => g(a).atan2(g(b)),
+        Min(a, b) => g(a).min(g(b)),
+        Max(a, b) => g(a).max(g(b)),
+        Unit(a) => g(a).unit(),
+        Mask(a) => g(a).mask(),
+    }
+}
+
+/// A compiled function `F(x, y, z)`; the result is the last slot.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Tape {
+    ops: Vec<Op>,
+}
+
+impl Tape {
+    pub fn ops(&self) -> &[Op] {
+        &self.ops
+    }
+
+    pub fn len(&self) -> usize {
+        self.ops.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.ops.is_empty()
+    }
+
+    /// Evaluates over any [`Num`]; `slots` is reused scratch space.
+    #[inline]
+    pub fn eval<T: Num>(&self, x: T, y: T, z: T, slots: &mut Vec<T>) -> T {
+        slots.clear();
+        slots.reserve(self.ops.len());
+        let xyz = [x, y, z];
+        for op in &self.ops {
+            let v = eval_op(op, slots, xyz);
+            slots.push(v);
+        }
+        *slots.last().expect("a tape has at least one op")
+    }
+
+    /// Point evaluation with a throwaway buffer (tests, tools).
+    pub fn eval_point(&self, x: f64, y: f64, z: f64) -> f64 {
+        self.eval(x, y, z, &mut Vec::new())
+    }
+
+    pub fn memory_bytes(&self) -> usize {
+        std::mem::size_of::<Self>() + self.ops.capacity() * std::mem::size_of::<Op>()
+    }
+}

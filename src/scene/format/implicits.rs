@@ -1,0 +1,227 @@
+//! Decoders of the non-polynomial implicit primitives: `superellipsoid`,
+//! `superhyperboloid`, `supertoroid`, `ratioellipsoid`, `implicit`,
+//! `implicit-2d` (rows in `primitives::PRIMITIVES`; keys in
+//! `docs/scene-format.md`).
+
+use std::collections::HashMap;
+use std::sync::Arc;
+
+use kdl::KdlValue;
+
+use super::fields::{Field, Fields, MAX_COORD};
+use super::primitives::{Context, ShapeDesc};
+use super::Result;
+use crate::implicit::extrude::Extruded2d;
+use crate::implicit::solve::Method;
+use crate::implicit::{parse, NormalMode};
+use crate::math::{Aabb, DVec2, DVec3};
+use crate::shapes::ratioquadric::RatioEllipsoid;
+use crate::shapes::superquadric::{self, Supertoroid, MAX_EXPONENT, MIN_EXPONENT};
+
+pub const SUPERELLIPSOID_KEYS: &[&str] = &["radii", "exponents", "shape", "material"];
+pub const RATIOELLIPSOID_KEYS: &[&str] = &["radii", "exponents", "material"];
+pub const SUPERHYPERBOLOID_KEYS: &[&str] = &["radii", "exponents", "box", "material"];
+pub const SUPERTOROID_KEYS: &[&str] = &["radii", "m", "n", "q", "r", "p", "d", "e", "material"];
+pub const IMPLICIT_KEYS: &[&str] = &["equation", "params", "bounds", "method", "normal", "material"];
+pub const IMPLICIT_2D_KEYS: &[&str] = &["equation", "params", "bounds", "depth", "material"];
+
+fn radii(f: &Fields) -> Result<DVec3> {
+    let r = f.vec3("radii")?.unwrap_or(DVec3::ONE);
+    f.check("radii", r.min_element() > 0.0, "three positive numbers")?;
+    Ok(r)
+}
+
+fn exponent_ok(p: f64) -> bool {
+    (MIN_EXPONENT..=MAX_EXPONENT).contains(&p)
+}
+
+fn exponents(f: &Fields) -> Result<DVec3> {
+    let p = f.vec3("exponents")?;
+    let p = f.required("exponents", p)?;
+    f.check(
+        "exponents",
+        p.to_array().iter().all(|&v| exponent_ok(v)),
+        "three numbers in [0.01, 100]",
+    )?;
+    Ok(p)
+}
+
+fn exponent(f: &Fields, key: &str, default: f64) -> Result<f64> {
+    let v = f.number(key)?.unwrap_or(default);
+    f.check(key, exponent_ok(v), "in [0.01, 100]")?;
+    Ok(v)
+}
+
+/// `key x0 y0 z0 x1 y1 z1`: a box with min < max on every axis.
+fn aabb(f: &Fields, key: &str) -> Result<Option<Aabb>> {
+    let Some(v) = f.array::<6>(key)? else {
+        return Ok(None);
+    };
+    let (lo, hi) = (DVec3::new(v[0], v[1], v[2]), DVec3::new(v[3], v[4], v[5]));
+    f.check(
+        key,
+        lo.cmplt(hi).all(),
+        "`min.x min.y min.z max.x max.y max.z` with min < max",
+    )?;
+    Ok(Some(Aabb::new(lo, hi)))
+}
+
+pub fn superellipsoid(f: &Fields, _: &Context) -> Result<ShapeDesc> {
+    let s = match (f.get("exponents"), f.array::<2>("shape")?) {
+        (Some(_), Some(_)) => {
+            return Err(f.error("shape", "give `exponents p q r` or `shape e n`, not both"))
+        }
+        (None, Some([e, n])) => {
+            f.check(
+                "shape",
+                exponent_ok(2.0 / e) && exponent_ok(2.0 / n),
+                "two numbers in [0.02, 200] (Barr's e n)",
+            )?;
+            superquadric::superellipsoid_en(radii(f)?, e, n)
+        }
+        _ => superquadric::superellipsoid(radii(f)?, exponents(f)?),
+    };
+    Ok(ShapeDesc::Shape(Arc::new(s)))
+}
+
+pub fn superhyperboloid(f: &Fields, _: &Context) -> Result<ShapeDesc> {
+    let clip = aabb(f, "box")?;
+    let clip = f.required("box", clip).map_err(|mut e| {
+        e.message
+            .push_str(" (`box x0 y0 z0 x1 y1 z1`: a super-hyperboloid is unbounded; the box clips and caps it)");
+        e
+    })?;
+    let s = superquadric::superhyperboloid(radii(f)?, exponents(f)?, clip);
+    Ok(ShapeDesc::Shape(Arc::new(s)))
+}
+
+pub fn supertoroid(f: &Fields, _: &Context) -> Result<ShapeDesc> {
+    let t = Supertoroid {
+        radii: radii(f)?,
+        m: exponent(f, "m", 2.0)?,
+        n: exponent(f, "n", 2.0)?,
+        q: exponent(f, "q", 0.5)?,
+        r: exponent(f, "r", 2.0)?,
+        p: exponent(f, "p", 2.0)?,
+        d: f.number("d")?.unwrap_or(1.0),
+        e: f.number("e")?.unwrap_or(0.25),
+    };
+    f.check("d", t.d > 0.0, "positive")?;
+    f.check("e", t.e > 0.0, "positive")?;
+    Ok(ShapeDesc::Shape(Arc::new(superquadric::supertoroid(&t))))
+}
+
+pub fn ratioellipsoid(f: &Fields, _: &Context) -> Result<ShapeDesc> {
+    let r = RatioEllipsoid::new(radii(f)?, exponents(f)?);
+    Ok(ShapeDesc::Shape(Arc::new(r)))
+}
+
+/// `params a=1 b=0.5 ...`: named numbers for the equation.
+fn params(f: &Fields) -> Result<HashMap<String, f64>> {
+    let mut out = HashMap::new();
+    let Some(field) = f.get("params") else {
+        return Ok(out);
+    };
+    let Field::Child(node) = field else {
+        return Err(f.error("params", "write `params a=1 b=2` as a child node"));
+    };
+    for e in node.entries() {
+        let at = e.span().offset();
+        let Some(name) = e.name() else {
+            return Err(f.src.error(at, "params", "`params` takes named numbers, e.g. `params a=1 k=0.5`"));
+        };
+        let name = name.value();
+        let valid = name.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_')
+            && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
+        if !valid {
+            return Err(f.src.error(at, "params", format!("`{name}` cannot be a parameter name")));
+        }
+        let v = match e.value() {
+            KdlValue::Integer(i) => *i as f64,
+            KdlValue::Float(v) => *v,
+            _ => return Err(f.src.error(at, "params", format!("parameter `{name}` must be a number"))),
+        };
+        if !v.is_finite() || v.abs() > MAX_COORD {
+            return Err(f.src.error(at, "params", format!("parameter `{name}` must be finite and at most 1e30")));
+        }
+        if out.insert(name.to_string(), v).is_some() {
+            return Err(f.src.error(at, "params", format!("parameter `{name}` is given twice")));
+        }
+    }
+    Ok(out)
+}
+
+/// Byte offset of the first character of the string value of `key`, so a
+/// parse error points into the equation (the entry itself when escapes make
+/// the source text differ from the value).
+fn string_start(f: &Fields, key: &str, value: &str) -> usize {
+    let Some(field) = f.get(key) else {
+        return f.node.span().offset();
+    };
+    let entry = match field {
+        Field::Prop(e) => Some(e),
+        Field::Child(n) => n.entries().first(),
+    };
+    let Some(e) = entry else {
+        return field.offset();
+    };
+    let (start, len) = (e.span().offset(), e.span().len());
+    let text = f.src.text.get(start..start + len).unwrap_or("");
+    match text.find(value) {
+        Some(i) if !value.is_empty() => start + i,
+        _ => start,
+    }
+}
+
+fn equation(f: &Fields) -> Result<parse::Expr> {
+    let eq = f.string("equation")?;
+    let eq = f.required("equation", eq)?;
+    let params = params(f)?;
+    parse::parse(eq, &params).map_err(|e| {
+        let at = string_start(f, "equation", eq) + e.pos;
+        f.src.error(at, "equation", e.message)
+    })
+}
+
+pub fn implicit(f: &Fields, _: &Context) -> Result<ShapeDesc> {
+    let expr = equation(f)?;
+    let bounds = aabb(f, "bounds")?;
+    let bounds = f.required("bounds", bounds).map_err(|mut e| {
+        e.message
+            .push_str(" (`bounds x0 y0 z0 x1 y1 z1`: the solid is { F < 0 } inside this box)");
+        e
+    })?;
+    let method = match f.string("method")?.unwrap_or("interval") {
+        "interval" => Method::Interval,
+        "lipschitz" => Method::Lipschitz,
+        other => {
+            return Err(f.error("method", format!("unknown method `{other}` (interval|lipschitz)")))
+        }
+    };
+    let normals = match f.string("normal")?.unwrap_or("autodiff") {
+        "autodiff" => NormalMode::AutoDiff,
+        "central" => NormalMode::Central,
+        other => {
+            return Err(f.error("normal", format!("unknown normal `{other}` (autodiff|central)")))
+        }
+    };
+    let mut b = crate::implicit::TapeBuilder::new();
+    let out = parse::emit(&mut b, &expr);
+    let s = crate::implicit::ImplicitSurface::new("implicit", b.finish(out), bounds)
+        .with_method(method)
+        .with_normals(normals);
+    Ok(ShapeDesc::Shape(Arc::new(s)))
+}
+
+pub fn implicit_2d(f: &Fields, _: &Context) -> Result<ShapeDesc> {
+    let expr = equation(f)?;
+    let v = f.array::<4>("bounds")?;
+    let v = f.required("bounds", v)?;
+    let (lo, hi) = (DVec2::new(v[0], v[1]), DVec2::new(v[2], v[3]));
+    f.check("bounds", lo.cmplt(hi).all(), "`x0 y0 x1 y1` with x0 < x1, y0 < y1")?;
+    let depth = f.number("depth")?.unwrap_or(1.0);
+    f.check("depth", depth > 0.0, "positive")?;
+    let s = Extruded2d::new(&expr, lo, hi, depth);
+    f.check("equation", s.piece_count() > 0, "a curve that meets `bounds`")?;
+    Ok(ShapeDesc::Shape(Arc::new(s)))
+}

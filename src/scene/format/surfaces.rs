@@ -1,0 +1,257 @@
+//! Decoders of the polynomial primitives: `quadric`, `torus`, `algebraic`
+//! (rows in `primitives::PRIMITIVES`; keys in `docs/scene-format.md`).
+
+use std::sync::Arc;
+
+use kdl::KdlValue;
+
+use super::fields::{Field, Fields, MAX_COORD};
+use super::primitives::{Context, ShapeDesc};
+use super::Result;
+use crate::math::{Aabb, DVec3};
+use crate::poly::Solver;
+use crate::shapes::algebraic::{parse, Algebraic, NormalMethod};
+use crate::shapes::quadric::{Quadric, QuadricError, QuadricForm};
+use crate::shapes::torus::Torus;
+
+pub const QUADRIC_KEYS: &[&str] = &[
+    "form",
+    "center",
+    "radii",
+    "radius",
+    "matrix",
+    "coefficients",
+    "clip",
+    "clip-z",
+    "material",
+];
+pub const TORUS_KEYS: &[&str] = &["major", "minor", "solver", "material"];
+pub const ALGEBRAIC_KEYS: &[&str] = &[
+    "equation",
+    "params",
+    "bounds",
+    "clip-radius",
+    "solver",
+    "normal",
+    "normal-step",
+    "material",
+];
+
+/// `key x0 y0 z0 x1 y1 z1`: a box with min < max on every axis.
+fn aabb(f: &Fields, key: &str) -> Result<Option<Aabb>> {
+    let Some(v) = f.array::<6>(key)? else {
+        return Ok(None);
+    };
+    let (lo, hi) = (DVec3::new(v[0], v[1], v[2]), DVec3::new(v[3], v[4], v[5]));
+    f.check(
+        key,
+        lo.cmplt(hi).all(),
+        "`min.x min.y min.z max.x max.y max.z` with min < max",
+    )?;
+    Ok(Some(Aabb::new(lo, hi)))
+}
+
+fn solver(f: &Fields) -> Result<Solver> {
+    match f.string("solver")? {
+        None => Ok(Solver::Auto),
+        Some(s) => s.parse().map_err(|e: String| f.error("solver", e)),
+    }
+}
+
+pub fn quadric(f: &Fields, _: &Context) -> Result<ShapeDesc> {
+    let clip = aabb(f, "clip")?;
+    let clip_z = f.array::<2>("clip-z")?;
+    if let Some([z0, z1]) = clip_z {
+        f.check("clip-z", z0 < z1, "`z0 z1` with z0 < z1")?;
+    }
+    let general = f.get("matrix").is_some() || f.get("coefficients").is_some();
+    let form_name = f
+        .string("form")?
+        .unwrap_or(if general { "general" } else { "sphere" });
+    let form = QuadricForm::NAMED
+        .iter()
+        .find(|(n, _)| *n == form_name)
+        .map(|&(_, v)| v)
+        .ok_or_else(|| {
+            let names: Vec<&str> = QuadricForm::NAMED.iter().map(|(n, _)| *n).collect();
+            f.error(
+                "form",
+                format!("unknown form `{form_name}`; expected one of: {}", names.join(", ")),
+            )
+        })?;
+    let built = if form == QuadricForm::General {
+        for k in ["center", "radii", "radius", "clip-z"] {
+            if f.get(k).is_some() {
+                return Err(f.error(k, format!("`{k}` is for the named forms, not `general`")));
+            }
+        }
+        match (f.array::<16>("matrix")?, f.array::<10>("coefficients")?) {
+            (Some(m), None) => {
+                let rows = [
+                    [m[0], m[1], m[2], m[3]],
+                    [m[4], m[5], m[6], m[7]],
+                    [m[8], m[9], m[10], m[11]],
+                    [m[12], m[13], m[14], m[15]],
+                ];
+                Quadric::from_matrix(rows, clip)
+            }
+            (None, Some(k)) => Quadric::from_coefficients(k, clip),
+            (Some(_), Some(_)) => {
+                return Err(f.error("coefficients", "give `matrix` or `coefficients`, not both"))
+            }
+            (None, None) => {
+                return Err(f.error("form", "`general` needs `matrix` or `coefficients`"))
+            }
+        }
+    } else {
+        for k in ["matrix", "coefficients"] {
+            if f.get(k).is_some() {
+                return Err(f.error(k, format!("`{k}` needs form \"general\"")));
+            }
+        }
+        let center = f.vec3("center")?.unwrap_or_default();
+        let radii = match (f.vec3("radii")?, f.number("radius")?) {
+            (Some(_), Some(_)) => return Err(f.error("radius", "give `radius` or `radii`, not both")),
+            (Some(r), None) => r,
+            (None, Some(r)) => DVec3::splat(r),
+            (None, None) => DVec3::ONE,
+        };
+        let key = if f.get("radii").is_some() { "radii" } else { "radius" };
+        f.check(key, radii.min_element() > 0.0, "positive")?;
+        if form_name == "sphere" && (radii.x != radii.y || radii.y != radii.z) {
+            return Err(f.error("radii", "a sphere has one radius; use form \"ellipsoid\""));
+        }
+        Quadric::named(form, center, radii, clip, clip_z.map(|[a, b]| (a, b)))
+    };
+    match built {
+        Ok(q) => Ok(ShapeDesc::Shape(Arc::new(q))),
+        Err(QuadricError::Unbounded) => Err(f.error(
+            "clip",
+            format!(
+                "`quadric` form \"{form_name}\" is unbounded: give `clip x0 y0 z0 x1 y1 z1`{}",
+                if form == QuadricForm::General { "" } else { " or `clip-z z0 z1`" }
+            ),
+        )),
+        Err(QuadricError::Empty) => Err(f.error(
+            if clip.is_some() { "clip" } else { "form" },
+            "nothing of the quadric lies inside its clip region (or it has no real points)",
+        )),
+    }
+}
+
+pub fn torus(f: &Fields, _: &Context) -> Result<ShapeDesc> {
+    let major = f.number("major")?.unwrap_or(1.0);
+    let minor = f.number("minor")?.unwrap_or(0.25);
+    f.check("major", major > 0.0, "positive")?;
+    f.check("minor", minor > 0.0, "positive")?;
+    Ok(ShapeDesc::Shape(Arc::new(Torus::new(major, minor, solver(f)?))))
+}
+
+/// `params a=1 b=0.5 ...`: named numbers for the equation.
+fn params(f: &Fields) -> Result<Vec<(String, f64)>> {
+    let Some(field) = f.get("params") else {
+        return Ok(Vec::new());
+    };
+    let Field::Child(node) = field else {
+        return Err(f.error("params", "write `params a=1 b=2` as a child node"));
+    };
+    let mut out: Vec<(String, f64)> = Vec::new();
+    for e in node.entries() {
+        let at = e.span().offset();
+        let Some(name) = e.name() else {
+            return Err(f.src.error(at, "params", "`params` takes named numbers, e.g. `params a=1 k=0.5`"));
+        };
+        let name = name.value();
+        let valid = name.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_')
+            && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
+        if !valid || matches!(name, "x" | "y" | "z") {
+            return Err(f.src.error(at, "params", format!("`{name}` cannot be a parameter name")));
+        }
+        let v = match e.value() {
+            KdlValue::Integer(i) => *i as f64,
+            KdlValue::Float(v) => *v,
+            _ => return Err(f.src.error(at, "params", format!("parameter `{name}` must be a number"))),
+        };
+        if !v.is_finite() || v.abs() > MAX_COORD {
+            return Err(f.src.error(at, "params", format!("parameter `{name}` must be finite and at most 1e30")));
+        }
+        if out.iter().any(|(n, _)| n == name) {
+            return Err(f.src.error(at, "params", format!("parameter `{name}` is given twice")));
+        }
+        out.push((name.to_string(), v));
+    }
+    Ok(out)
+}
+
+/// Byte offset in the scene text of the first character of the string
+/// value of `key` (so parse errors point into the equation), or of the
+/// value's entry when escapes make the text differ from the value.
+fn string_start(f: &Fields, key: &str, value: &str) -> usize {
+    let Some(field) = f.get(key) else {
+        return f.node.span().offset();
+    };
+    let entry = match field {
+        Field::Prop(e) => Some(e),
+        Field::Child(n) => n.entries().first(),
+    };
+    let Some(e) = entry else {
+        return field.offset();
+    };
+    let (start, len) = (e.span().offset(), e.span().len());
+    let text = f.src.text.get(start..start + len).unwrap_or("");
+    match text.find(value) {
+        Some(i) if !value.is_empty() => start + i,
+        _ => start,
+    }
+}
+
+pub fn algebraic(f: &Fields, _: &Context) -> Result<ShapeDesc> {
+    let equation = f.string("equation")?;
+    let equation = f.required("equation", equation)?;
+    let params = params(f)?;
+    let poly = parse::parse(equation, &params).map_err(|e| {
+        let at = string_start(f, "equation", equation) + e.offset;
+        f.src.error(at, "equation", e.message)
+    })?;
+    let bounds = aabb(f, "bounds")?;
+    let bounds = f.required("bounds", bounds).map_err(|mut e| {
+        e.message.push_str(
+            " (`bounds x0 y0 z0 x1 y1 z1`: an algebraic surface's extent is not derived; it clips the surface)",
+        );
+        e
+    })?;
+    let clip_radius = f.number("clip-radius")?;
+    if let Some(r) = clip_radius {
+        f.check("clip-radius", r > 0.0, "positive")?;
+        let inter = bounds.intersection(Aabb::new(DVec3::splat(-r), DVec3::splat(r)));
+        f.check("clip-radius", !inter.is_empty(), "large enough to meet `bounds`")?;
+    }
+    let normals = match f.string("normal")?.unwrap_or("gradient") {
+        "gradient" => {
+            if f.get("normal-step").is_some() {
+                return Err(f.error("normal-step", "`normal-step` needs normal \"central-difference\""));
+            }
+            NormalMethod::Gradient
+        }
+        "central-difference" => {
+            let h = f
+                .number("normal-step")?
+                .unwrap_or_else(|| NormalMethod::default_step(&bounds));
+            f.check("normal-step", h > 0.0, "positive")?;
+            NormalMethod::CentralDifference { h }
+        }
+        other => {
+            return Err(f.error(
+                "normal",
+                format!("unknown normal `{other}`; expected gradient or central-difference"),
+            ))
+        }
+    };
+    Ok(ShapeDesc::Shape(Arc::new(Algebraic::new(
+        poly,
+        bounds,
+        clip_radius,
+        solver(f)?,
+        normals,
+    ))))
+}

@@ -1,0 +1,222 @@
+//! What the primitives whose ray equation is a polynomial share (quadrics,
+//! torus, algebraic surfaces): the ray is clipped to the bounding box and
+//! *conditioned* ([`RayConditioning`]) before any coefficient is formed, so a
+//! far eye does not produce huge, cancelling coefficients; roots are found by
+//! the poly engine on `s in [0, 1]` of the box; crossings for CSG are
+//! classified from the sign of the polynomial; and the error bound of a hit
+//! point is the width of the band where `F` cannot be told from zero.
+//!
+//! Convention for every implicit solid here: **`F < 0` is inside**, so the
+//! outward normal is `grad F`.
+
+use crate::math::float::gamma;
+use crate::math::{Aabb, DVec2, DVec3, Ray};
+use crate::poly::{Poly, RayConditioning, Roots, SolveMode, Solver};
+use crate::shapes::{Crossing, SurfaceHit};
+
+/// The piece of a ray inside a bounding box, conditioned: the point
+/// `o + s d` for `s in [0, 1]` is the ray at `t = lo + s (hi - lo)`.
+#[derive(Clone, Copy, Debug)]
+pub struct RaySegment {
+    pub cond: RayConditioning,
+    /// The conditioned origin (the ray at `lo`) and direction (`(hi-lo) dir`).
+    pub o: DVec3,
+    pub d: DVec3,
+    pub lo: f64,
+    pub hi: f64,
+    /// Whether `lo` / `hi` are box faces (not `t_min` / `t_max`): a clipped
+    /// solid has a crossing there when `F < 0` at that end.
+    pub lo_is_box: bool,
+    pub hi_is_box: bool,
+}
+
+impl RaySegment {
+    /// The part of `[t_min, t_max]` inside `bounds`, or `None`.
+    pub fn new(bounds: &Aabb, ray: &Ray, t_min: f64, t_max: f64) -> Option<Self> {
+        let (lo, hi) = bounds.ray_range(ray, t_min, t_max)?;
+        if !(lo.is_finite() && hi.is_finite()) {
+            return None;
+        }
+        Some(Self::from_range(ray, lo, hi, lo > t_min, hi < t_max))
+    }
+
+    pub fn from_range(ray: &Ray, lo: f64, hi: f64, lo_is_box: bool, hi_is_box: bool) -> Self {
+        let cond = RayConditioning::from_interval(lo, hi);
+        let (o, d) = cond.ray(ray.origin.to_array(), ray.dir.to_array());
+        Self {
+            cond,
+            o: DVec3::from_array(o),
+            d: DVec3::from_array(d),
+            lo,
+            hi,
+            lo_is_box,
+            hi_is_box,
+        }
+    }
+
+    /// The s-range of the segment: `[0, 1]`, or `[0, 0]` for a segment of
+    /// zero length (conditioning then uses unit scale).
+    pub fn s_range(&self) -> (f64, f64) {
+        if self.hi > self.lo {
+            (0.0, 1.0)
+        } else {
+            (0.0, 0.0)
+        }
+    }
+
+    /// Ray parameter of `s`, kept inside the segment (the affine map may
+    /// round an ulp outside it).
+    #[inline]
+    pub fn t(&self, s: f64) -> f64 {
+        self.cond.to_t(s).clamp(self.lo, self.hi)
+    }
+
+    /// Narrows the segment to `[s0, s1]` (in this segment's `s`), e.g. to a
+    /// clipping sphere; the ends become box-like ends.
+    pub fn narrowed(&self, ray: &Ray, s0: f64, s1: f64) -> Option<Self> {
+        let (a, b) = (self.t(s0.max(0.0)), self.t(s1.min(1.0)));
+        (a <= b).then(|| {
+            Self::from_range(
+                ray,
+                a,
+                b,
+                self.lo_is_box || s0 > 0.0,
+                self.hi_is_box || s1 < 1.0,
+            )
+        })
+    }
+
+    /// The roots of `p(s)` on the segment, as ray parameters.
+    pub fn solve(&self, solver: Solver, p: &Poly, mode: SolveMode) -> Roots {
+        let (s0, s1) = self.s_range();
+        let mut out = Roots::new();
+        for &s in solver.solve(p, s0, s1, mode).iter() {
+            out.push(self.t(s));
+        }
+        out
+    }
+}
+
+/// `F` evaluated with its running error bound, and its gradient, at a point:
+/// what the hit-point error and the normal need.
+#[derive(Clone, Copy, Debug)]
+pub struct Eval {
+    pub f: f64,
+    /// Bound on `|computed F - exact F|` at the (exactly given) point.
+    pub f_bound: f64,
+    pub grad: DVec3,
+}
+
+/// Bound on the distance of the computed point `ray.at(t)` from the surface:
+/// the first-order width `(|F| + bound) / |grad F|` of the band where `F`
+/// is not distinguishable from zero (doubled, to cover the first-order
+/// approximation), plus the rounding of `o + t d` itself.
+pub fn hit_error(e: &Eval, ray: &Ray, t: f64) -> f64 {
+    let g = e.grad.length();
+    let band = if g > 0.0 && g.is_finite() {
+        2.0 * (e.f.abs() + e.f_bound) / g
+    } else {
+        0.0
+    };
+    band + gamma(3) * (ray.origin.abs() + (t * ray.dir).abs()).max_element()
+}
+
+/// Spherical (u, v) of a direction, for shapes without a natural
+/// parametrisation.
+pub fn spherical_uv(n: DVec3) -> DVec2 {
+    let n = n.normalize_or_zero();
+    let phi = n.y.atan2(n.x);
+    let theta = n.z.clamp(-1.0, 1.0).acos();
+    DVec2::new(
+        (phi / std::f64::consts::TAU).rem_euclid(1.0),
+        theta / std::f64::consts::PI,
+    )
+}
+
+/// The CSG crossings among `roots` (ray parameters, increasing) of the
+/// polynomial `p(s)` of `seg`: a root is entering where `F` goes from
+/// positive to negative. The sign on each side is read at the midpoint
+/// between neighbouring roots (or segment ends), which is robust where the
+/// derivative vanishes; roots without a sign change (tangent touches) are no
+/// crossings. With `clipped`, the box ends of the segment where `F < 0` are
+/// crossings too (the solid is `{F < 0}` cut by the box), with the box-face
+/// normal.
+pub fn push_crossings(
+    p: &Poly,
+    seg: &RaySegment,
+    roots: &Roots,
+    clipped: Option<&Aabb>,
+    ray: &Ray,
+    mut hit: impl FnMut(f64) -> SurfaceHit,
+    out: &mut Vec<Crossing>,
+) {
+    let s_of = |t: f64| seg.cond.to_s(t);
+    let sign_at = |s: f64| p.eval(s);
+    let (s_lo, s_hi) = seg.s_range();
+    let ss: Vec<f64> = roots.iter().map(|&t| s_of(t)).collect();
+    let before_lo = sign_at(s_lo);
+    if let Some(b) = clipped {
+        if seg.lo_is_box && before_lo < 0.0 && ss.first().is_none_or(|&s| s > s_lo) {
+            out.push(box_crossing(b, ray, seg.lo, true));
+        }
+    }
+    for (i, &s) in ss.iter().enumerate() {
+        let prev = if i == 0 { s_lo } else { ss[i - 1] };
+        let next = if i + 1 == ss.len() { s_hi } else { ss[i + 1] };
+        let entering = if s > prev && s < next {
+            let (fa, fb) = (sign_at(0.5 * (prev + s)), sign_at(0.5 * (s + next)));
+            if fa > 0.0 && fb < 0.0 {
+                true
+            } else if fa < 0.0 && fb > 0.0 {
+                false
+            } else {
+                // No sign change: a tangent touch, not a crossing.
+                continue;
+            }
+        } else {
+            // A root at a segment end (or merged with a neighbour): the
+            // derivative decides; F decreasing means going inside.
+            let (_, dp) = p.eval_with_derivative(s);
+            if dp == 0.0 {
+                continue;
+            }
+            dp < 0.0
+        };
+        out.push(Crossing {
+            hit: hit(roots[i]),
+            entering,
+        });
+    }
+    if let Some(b) = clipped {
+        if seg.hi_is_box && sign_at(s_hi) < 0.0 && ss.last().is_none_or(|&s| s < s_hi) {
+            out.push(box_crossing(b, ray, seg.hi, false));
+        }
+    }
+}
+
+/// A crossing on a face of `b` at `t`, with the outward face normal.
+fn box_crossing(b: &Aabb, ray: &Ray, t: f64, entering: bool) -> Crossing {
+    let p = ray.at(t);
+    let mut best = (f64::INFINITY, DVec3::X);
+    for axis in 0..3 {
+        let e = DVec3::AXES[axis];
+        for (dist, n) in [(p[axis] - b.min[axis], -e), (b.max[axis] - p[axis], e)] {
+            if dist.abs() < best.0 {
+                best = (dist.abs(), n);
+            }
+        }
+    }
+    let n = best.1;
+    Crossing {
+        hit: SurfaceHit {
+            t,
+            normal: n,
+            shading_normal: n,
+            uv: DVec2::ZERO,
+            error: gamma(3) * (ray.origin.abs() + (t * ray.dir).abs()).max_element()
+                + best.0,
+            part: 0,
+        },
+        entering,
+    }
+}

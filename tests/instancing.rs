@@ -1,0 +1,180 @@
+//! Instancing by ray transformation: hits on a transformed instance match the
+//! same object built in world space (non-uniform scale and shear), t is the
+//! world-space t, normals go by the inverse transpose; nested groups flatten
+//! with composed transforms; cycles are refused.
+
+mod common;
+
+use std::path::Path;
+use std::sync::Arc;
+
+use rootray::accel::{self, Backend};
+use rootray::math::{DMat3, DVec3, Ray, Transform};
+use rootray::render::integrator::ShadingPoint;
+use rootray::scene::world::{Geometry, GeometryKind, Instance, Prototype, World};
+use rootray::shapes::mesh::TriangleMesh;
+use rootray::shapes::sphere::Sphere;
+
+fn sheared() -> Transform {
+    let rows = [[1.5, 0.4, 0.0, 0.3], [0.0, 0.7, 0.2, 1.0], [0.1, 0.0, 1.1, -0.5], [0.0, 0.0, 0.0, 1.0]];
+    Transform::from_rows(rows).unwrap()
+}
+
+fn world_of(geometry: GeometryKind, transform: Transform) -> Arc<World> {
+    Arc::new(World {
+        prototypes: vec![Prototype { name: "p".into(), geometries: vec![Geometry { kind: geometry, material: 0 }] }],
+        instances: vec![Instance { prototype: 0, transform, material: None }],
+    })
+}
+
+/// The world-space ellipsoid {p : |M⁻¹(p - c)| = 1} as a quadric
+/// (p - c)ᵀ Q (p - c) = 1 with Q = M⁻ᵀ M⁻¹, intersected directly.
+fn ellipsoid_oracle(xf: &Transform, ray: &Ray) -> Option<(f64, DVec3)> {
+    let minv: DMat3 = xf.inv.matrix3;
+    let q = minv.transpose() * minv;
+    let c = xf.m.translation;
+    let oc = ray.origin - c;
+    let a = ray.dir.dot(q * ray.dir);
+    let b = 2.0 * ray.dir.dot(q * oc);
+    let cc = oc.dot(q * oc) - 1.0;
+    let disc = b * b - 4.0 * a * cc;
+    if disc < 0.0 {
+        return None;
+    }
+    let t = (-b - disc.sqrt()) / (2.0 * a);
+    let p = ray.at(t);
+    Some((t, (q * (p - c)).normalize()))
+}
+
+#[test]
+fn transformed_sphere_matches_the_world_space_ellipsoid() {
+    let xf = sheared();
+    let world = world_of(GeometryKind::Shape(Arc::new(Sphere::new(DVec3::ZERO, 1.0))), xf);
+    let scene = common::scene_of((*world).clone());
+    let mut checked = 0;
+    for &backend in Backend::available() {
+        let accel = accel::build(world.clone(), backend).unwrap();
+        for i in 0..40 {
+            for j in 0..40 {
+                let o = DVec3::new(0.0, 0.0, 6.0);
+                let target = xf.m.translation + DVec3::new(-2.0 + 0.1 * i as f64, -2.0 + 0.1 * j as f64, 0.0);
+                let ray = Ray::new(o, target - o).rounded_to_f32();
+                let oracle = ellipsoid_oracle(&xf, &ray);
+                let hit = accel.intersect(&ray, 0.0, f64::INFINITY);
+                match (oracle, hit) {
+                    (None, None) => {}
+                    (Some((t, n)), Some(h)) => {
+                        assert!((h.t() - t).abs() <= 1e-9 * t, "{backend}: t {} vs oracle {t}", h.t());
+                        let sp = ShadingPoint::new(&scene, &ray, &h);
+                        assert!(sp.n.dot(n) > 1.0 - 1e-9, "{backend}: normal {:?} vs {n:?}", sp.n);
+                        checked += 1;
+                    }
+                    // Grazing rays: the two may disagree within rounding.
+                    (Some((t, _)), None) | (None, Some(rootray::scene::world::Hit { surface: rootray::shapes::SurfaceHit { t, .. }, .. })) => {
+                        let p = ray.at(t);
+                        let r = xf.inv.transform_point3(p).length();
+                        assert!((r - 1.0).abs() < 1e-6, "{backend}: only grazing rays may disagree");
+                    }
+                }
+            }
+        }
+    }
+    assert!(checked > 400, "{checked}");
+}
+
+#[test]
+fn instanced_mesh_matches_the_mesh_with_the_transform_baked_in() {
+    let xf = sheared();
+    let mesh = common::icosahedron();
+    let baked = TriangleMesh {
+        positions: mesh
+            .positions
+            .iter()
+            .map(|p| {
+                let q = xf.point(DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64));
+                [q.x as f32, q.y as f32, q.z as f32]
+            })
+            .collect(),
+        ..mesh.clone()
+    };
+    let instanced = world_of(GeometryKind::Mesh(Arc::new(mesh)), xf);
+    let flat = world_of(GeometryKind::Mesh(Arc::new(baked)), Transform::IDENTITY);
+    for &backend in Backend::available() {
+        let a = accel::build(instanced.clone(), backend).unwrap();
+        let b = accel::build(flat.clone(), backend).unwrap();
+        let mut hits = 0;
+        for i in 0..30 {
+            for j in 0..30 {
+                let o = DVec3::new(0.3, 1.0, 6.0);
+                let ray = Ray::new(o, DVec3::new(-1.5 + 0.1 * i as f64, -1.0 + 0.1 * j as f64, 0.0) - o).rounded_to_f32();
+                match (a.intersect(&ray, 0.0, f64::INFINITY), b.intersect(&ray, 0.0, f64::INFINITY)) {
+                    (Some(x), Some(y)) => {
+                        // Baked vertices are rounded to f32: agreement to f32 precision.
+                        assert!((x.t() - y.t()).abs() < 1e-5 * x.t(), "{backend}");
+                        hits += 1;
+                    }
+                    (None, None) => {}
+                    (x, y) => {
+                        // Only silhouette rays may differ, by the vertex rounding.
+                        let t = x.or(y).unwrap().t();
+                        let p = ray.at(t);
+                        let r = xf.inv.transform_point3(p).length();
+                        assert!(r > 0.7, "{backend}: interior ray differs ({x:?} vs {y:?})");
+                    }
+                }
+            }
+        }
+        assert!(hits > 200, "{hits}");
+    }
+}
+
+#[test]
+fn uniform_scale_keeps_world_space_t() {
+    let xf = Transform::translate(DVec3::new(0.0, 0.0, -3.0)).then(&Transform::scale(DVec3::splat(2.0)).unwrap());
+    let world = world_of(GeometryKind::Shape(Arc::new(Sphere::new(DVec3::ZERO, 1.0))), xf);
+    for &backend in Backend::available() {
+        let accel = accel::build(world.clone(), backend).unwrap();
+        let ray = Ray::new(DVec3::new(0.0, 0.0, 7.0), DVec3::new(0.0, 0.0, -1.0));
+        assert_eq!(accel.intersect(&ray, 0.0, f64::INFINITY).unwrap().t(), 8.0, "{backend}");
+        // Direction of length 4: t is in units of the ray's own direction.
+        let ray = Ray::new(DVec3::new(0.0, 0.0, 7.0), DVec3::new(0.0, 0.0, -4.0));
+        assert_eq!(accel.intersect(&ray, 0.0, f64::INFINITY).unwrap().t(), 2.0, "{backend}");
+    }
+}
+
+#[test]
+fn nested_groups_flatten_with_composed_transforms() {
+    let text = r#"
+        object "ball" { sphere { radius 0.5 } }
+        object "pair" { instance "ball" { translate 1 0 0 }; instance "ball" { translate -1 0 0 } }
+        object "quad" { instance "pair" { translate 0 2 0 }; instance "pair" { translate 0 -2 0 } }
+        object "top" { instance "quad" { scale 2 } }
+        instance "top" { translate 0 0 -10 }
+    "#;
+    let scene = rootray::scene::format::load_str(text, Path::new("groups.kdl")).unwrap();
+    assert_eq!(scene.world.instances.len(), 4, "three levels of groups flatten to 4 balls");
+    for &backend in Backend::available() {
+        let accel = accel::build(scene.world.clone(), backend).unwrap();
+        // The ball at (2, 4, -10) after scale 2: radius 1.
+        let ray = Ray::new(DVec3::new(2.0, 4.0, 0.0), DVec3::new(0.0, 0.0, -1.0));
+        assert_eq!(accel.intersect(&ray, 0.0, f64::INFINITY).unwrap().t(), 9.0, "{backend}");
+        let miss = Ray::new(DVec3::new(0.0, 0.0, 0.0), DVec3::new(0.0, 0.0, -1.0));
+        assert!(accel.intersect(&miss, 0.0, f64::INFINITY).is_none());
+    }
+}
+
+#[test]
+fn instance_cycles_are_refused_with_the_position() {
+    let text = "object \"a\" { sphere; instance \"b\" }\nobject \"b\" { instance \"a\" }\ninstance \"a\"\n";
+    let err = rootray::scene::format::load_str(text, Path::new("cycle.kdl")).unwrap_err();
+    assert!(err.message.contains("cycle: a -> b -> a"), "{err}");
+    assert_eq!(err.line, 2, "{err}");
+}
+
+#[test]
+fn the_100k_scene_holds_each_definition_once() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/instances-100k.kdl");
+    let scene = rootray::scene::load(&path).unwrap();
+    assert_eq!(scene.world.prototypes.len(), 3, "plane, thing, gem: defined once");
+    assert_eq!(scene.world.instances.len(), 1 + 2 * 100_000);
+}

@@ -1,0 +1,130 @@
+//! For every shipped scene, both backends return the same object and t
+//! (relative 1e-6) for every pixel, primary and shadow rays, and every hit
+//! lies inside its primitive's own bounds.
+//!
+//! Triangle-edge ties: Embree's f32 triangle test and our f64 watertight test
+//! may pick different triangles of one mesh for a ray through a shared edge
+//! (measured: a handful per 100k rays). Such a pixel still has the same mesh
+//! and the same t within 1e-6; the test allows at most 0.1 % of them.
+#![cfg(feature = "embree")]
+
+use std::path::{Path, PathBuf};
+
+use rootray::accel::{self, Backend};
+use rootray::math::{DVec3, Ray};
+use rootray::render::aov::primary_hit;
+use rootray::render::integrator::ShadingPoint;
+use rootray::render::light::Light;
+use rootray::scene::world::{Hit, BOX_PAD};
+use rootray::scene::Scene;
+
+fn shipped_scenes() -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    let mut stack = vec![Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes")];
+    while let Some(dir) = stack.pop() {
+        for e in std::fs::read_dir(&dir).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                stack.push(p);
+            } else if p.extension().is_some_and(|x| x == "kdl") {
+                out.push(p);
+            }
+        }
+    }
+    out.retain(|p| std::env::var("ONLY").map_or(true, |o| o.split(",").any(|n| p.ends_with(n))));
+    out.sort();
+    out
+}
+
+/// Scenes written to fail (documented bad inputs) live under scenes/bad/.
+fn is_bad_example(p: &Path) -> bool {
+    p.components().any(|c| c.as_os_str() == "bad")
+}
+
+fn assert_inside_bounds(scene: &Scene, ray: &Ray, hit: &Hit, what: &str) {
+    let geom = scene.world.geometry(hit.prim);
+    let object_ray = scene.world.object_ray(hit.prim.instance, ray);
+    let p = object_ray.at(hit.t());
+    let b = geom
+        .prim_bounds(hit.prim.prim as usize)
+        .padded(BOX_PAD, 0.0);
+    assert!(
+        b.contains(p),
+        "{what}: hit point {p:?} outside its bounds {b:?}"
+    );
+}
+
+fn compare(path: &Path) -> (usize, usize) {
+    let scene = rootray::scene::load(path).unwrap_or_else(|e| panic!("{e}"));
+    let embree = accel::build(scene.world.clone(), Backend::Embree).unwrap();
+    let bvh = accel::build(scene.world.clone(), Backend::Bvh).unwrap();
+    let (w, h) = (160u32, 120u32);
+    let frame = scene.camera.frame(w, h).unwrap();
+    let (mut hits, mut ties) = (0, 0);
+    for y in 0..h {
+        for x in 0..w {
+            let what = format!("{}: pixel {x},{y}", path.display());
+            let a = primary_hit(embree.as_ref(), &frame, x, y);
+            let b = primary_hit(bvh.as_ref(), &frame, x, y);
+            let (a, b) = match (a, b) {
+                (None, None) => continue,
+                (Some(a), Some(b)) => (a, b),
+                (a, b) => panic!("{what}: embree {a:?} vs bvh {b:?}"),
+            };
+            hits += 1;
+            let rel = (a.t() - b.t()).abs() / a.t().abs().max(1e-300);
+            assert!(rel <= 1e-6, "{what}: t {} vs {}", a.t(), b.t());
+            if a.prim != b.prim {
+                assert_eq!(
+                    (a.prim.instance, a.prim.geometry),
+                    (b.prim.instance, b.prim.geometry),
+                    "{what}: different objects"
+                );
+                ties += 1;
+            }
+            let ray = frame.ray(x as f64 + 0.5, y as f64 + 0.5);
+            assert_inside_bounds(&scene, &ray, &a, &what);
+            assert_inside_bounds(&scene, &ray, &b, &what);
+            // Shadow rays toward every light agree too.
+            let sp = ShadingPoint::new(&scene, &ray, &b);
+            for light in &scene.lights {
+                let (dir, t_max) = match light {
+                    Light::Point { position, .. } => (*position - sp.p, 1.0),
+                    Light::Directional { direction, .. } => (-*direction, f64::INFINITY),
+                };
+                if dir == DVec3::ZERO {
+                    continue;
+                }
+                let shadow = Ray::new(sp.spawn_origin(dir), dir).rounded_to_f32();
+                assert_eq!(
+                    embree.occluded(&shadow, 0.0, t_max),
+                    bvh.occluded(&shadow, 0.0, t_max),
+                    "{what}: shadow ray"
+                );
+            }
+        }
+    }
+    (hits, ties)
+}
+
+#[test]
+fn every_shipped_scene_gives_the_same_hits_on_both_backends() {
+    let scenes: Vec<_> = shipped_scenes()
+        .into_iter()
+        .filter(|p| !is_bad_example(p))
+        .collect();
+    assert!(
+        scenes.len() >= 1,
+        "expected the shipped scenes, found {scenes:?}"
+    );
+    for path in scenes {
+        let (hits, ties) = compare(&path);
+        assert!(hits > 0, "{}: nothing visible", path.display());
+        assert!(
+            ties * 1000 <= hits,
+            "{}: {ties} edge ties in {hits} hits",
+            path.display()
+        );
+        eprintln!("{}: {hits} hits, {ties} triangle-edge ties", path.display());
+    }
+}
