@@ -1,26 +1,34 @@
-use rootray::math::{DVec3, Ray};
-use rootray::shapes::Shape;
+use rootray::accel::{self, Backend};
+use rootray::render::aov::primary_hit;
+use rootray::scene::world::GeometryKind;
 fn main() {
     let s = rootray::scene::load(std::path::Path::new("scenes/batman.kdl")).unwrap();
-    let g = s.world.prototypes.iter().find(|p| p.name.starts_with("implicit-2d")).unwrap();
-    let rootray::scene::world::GeometryKind::Shape(sh) = &g.geometries[0].kind else { panic!() };
+    let acc = accel::build(s.world.clone(), Backend::Bvh).unwrap();
+    let frame = s.camera.frame(320, 240).unwrap();
+    let g = s
+        .world
+        .prototypes
+        .iter()
+        .find(|p| p.name.starts_with("implicit-2d"))
+        .unwrap();
+    let GeometryKind::Shape(sh) = &g.geometries[0].kind else {
+        panic!()
+    };
     let mut bad = 0;
-    let n = 20000;
-    let o = DVec3::new(3.0, 4.0, 16.0);
-    for k in 0..n {
-        let x = -2.0 + 4.0 * ((k * 7919) % n) as f64 / n as f64 + 1e-7;
-        let y = -1.0 + 1.5 * ((k * 104729) % n) as f64 / n as f64;
-        let p = DVec3::new(x, y, 0.75);
-        let r = Ray::new(o, p - o);
-        match sh.intersect(&r, 0.0, f64::INFINITY) {
-            Some(h) if (h.t - 1.0).abs() < 1e-9 && h.normal.z > 0.0 => {}
-            h => {
+    for y in 0..240 {
+        for x in 0..320 {
+            let ray = frame.ray(x as f64 + 0.5, y as f64 + 0.5);
+            let t = (0.75 - ray.origin.z) / ray.dir.z;
+            let p = ray.at(t);
+            let inside = sh.contains(p - rootray::math::DVec3::Z * 1e-9).unwrap();
+            let h = primary_hit(acc.as_ref(), &frame, x, y);
+            if inside && h.map(|h| h.surface.normal.z) != Some(1.0) {
                 bad += 1;
-                if bad < 10 {
-                    println!("{x} {y}: {h:?}");
+                if bad < 5 {
+                    println!("{x},{y} p={p:?} tcap={t} {:?}", h.map(|h| h.surface));
                 }
             }
         }
     }
-    println!("bad {bad} of {n}");
+    println!("bad {bad}");
 }

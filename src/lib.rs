@@ -10,8 +10,8 @@
 
 pub mod accel;
 pub mod cli;
-pub mod implicit;
 pub mod csg;
+pub mod implicit;
 pub mod math;
 pub mod poly;
 pub mod render;

@@ -17,7 +17,10 @@ struct Gen(u64);
 
 impl Gen {
     fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         (self.0 >> 11) as f64 / (1u64 << 53) as f64
     }
     fn range(&mut self, lo: f64, hi: f64) -> f64 {
@@ -40,7 +43,14 @@ fn leaf(g: &mut Gen) -> Arc<dyn Shape> {
         // Non-uniform scale and rotation: exercises the normal and t mapping.
         let xf = Transform::rotate(g.vec(1.0) + DVec3::X * 0.01, g.range(0.0, 180.0))
             .unwrap()
-            .then(&Transform::scale(DVec3::new(g.range(0.5, 1.5), g.range(0.5, 1.5), g.range(0.5, 1.5))).unwrap());
+            .then(
+                &Transform::scale(DVec3::new(
+                    g.range(0.5, 1.5),
+                    g.range(0.5, 1.5),
+                    g.range(0.5, 1.5),
+                ))
+                .unwrap(),
+            );
         Arc::new(Placed::new(s, xf, None))
     } else {
         s
@@ -53,7 +63,11 @@ fn tree(g: &mut Gen, depth: u32) -> Arc<dyn Shape> {
     }
     let op = [CsgOp::Union, CsgOp::Intersection, CsgOp::Difference][(g.next() * 3.0) as usize % 3];
     // Unbalanced trees reach the full depth with few leaves.
-    let (l, r) = if g.next() < 0.5 { (tree(g, depth - 1), leaf(g)) } else { (leaf(g), tree(g, depth - 1)) };
+    let (l, r) = if g.next() < 0.5 {
+        (tree(g, depth - 1), leaf(g))
+    } else {
+        (leaf(g), tree(g, depth - 1))
+    };
     Arc::new(Csg::new(op, l, r))
 }
 
@@ -151,7 +165,10 @@ fn seed_figure_sphere_and_box() {
     // Through the middle: the sphere bulges out of the box face.
     assert!((union.intersect(&down, 0.0, f64::INFINITY).unwrap().t - 3.75).abs() < 1e-12);
     assert!((inter.intersect(&down, 0.0, f64::INFINITY).unwrap().t - 4.0).abs() < 1e-12);
-    assert!(diff.intersect(&down, 0.0, f64::INFINITY).is_none(), "the ball removes the middle");
+    assert!(
+        diff.intersect(&down, 0.0, f64::INFINITY).is_none(),
+        "the ball removes the middle"
+    );
     // At a corner the sphere is absent: box only.
     assert!((union.intersect(&corner, 0.0, f64::INFINITY).unwrap().t - 4.0).abs() < 1e-12);
     assert!(inter.intersect(&corner, 0.0, f64::INFINITY).is_none());
@@ -162,7 +179,10 @@ fn seed_figure_sphere_and_box() {
     let two = Csg::new(
         CsgOp::Difference,
         unit_box(),
-        Arc::new(Cuboid::new(DVec3::new(-0.2, -2.0, -2.0), DVec3::new(0.2, 2.0, 2.0))),
+        Arc::new(Cuboid::new(
+            DVec3::new(-0.2, -2.0, -2.0),
+            DVec3::new(0.2, 2.0, 2.0),
+        )),
     );
     let along = Ray::new(DVec3::new(-5.0, 0.0, 0.0), DVec3::X);
     let s = two.spans(&along);
@@ -177,7 +197,10 @@ fn seed_figure_sphere_and_box() {
 #[test]
 fn coincident_faces_leave_no_sliver() {
     // B shares A's faces at y = ±1 and z = ±1 and covers x in [0, 2].
-    let b: Arc<dyn Shape> = Arc::new(Cuboid::new(DVec3::new(0.0, -1.0, -1.0), DVec3::new(2.0, 1.0, 1.0)));
+    let b: Arc<dyn Shape> = Arc::new(Cuboid::new(
+        DVec3::new(0.0, -1.0, -1.0),
+        DVec3::new(2.0, 1.0, 1.0),
+    ));
     let diff = Csg::new(CsgOp::Difference, unit_box(), b.clone());
     let inter = Csg::new(CsgOp::Intersection, unit_box(), b.clone());
     let union = Csg::new(CsgOp::Union, unit_box(), b);
@@ -197,7 +220,11 @@ fn coincident_faces_leave_no_sliver() {
 #[test]
 fn leaf_materials_follow_the_contributing_leaf() {
     let a = Arc::new(Placed::new(unit_box(), Transform::IDENTITY, Some(3)));
-    let b = Arc::new(Placed::new(Arc::new(Sphere::new(DVec3::ZERO, 1.25)), Transform::IDENTITY, Some(5)));
+    let b = Arc::new(Placed::new(
+        Arc::new(Sphere::new(DVec3::ZERO, 1.25)),
+        Transform::IDENTITY,
+        Some(5),
+    ));
     let diff = Csg::new(CsgOp::Difference, a, b);
     let corner = Ray::new(DVec3::new(0.95, 0.95, 5.0), DVec3::new(0.0, 0.0, -1.0));
     let h = diff.intersect(&corner, 0.0, f64::INFINITY).unwrap();
@@ -207,7 +234,10 @@ fn leaf_materials_follow_the_contributing_leaf() {
     let bite = Ray::new(DVec3::new(0.0, 0.0, 5.0), DVec3::new(0.7, 0.7, -6.0));
     let h = diff.intersect(&bite, 0.0, f64::INFINITY).unwrap();
     assert_eq!(diff.part_material(h.part), Some(5), "sphere wall");
-    assert!(h.normal.dot(bite.dir) < 0.0, "flipped normal of the subtracted sphere faces the ray");
+    assert!(
+        h.normal.dot(bite.dir) < 0.0,
+        "flipped normal of the subtracted sphere faces the ray"
+    );
 }
 
 #[test]
@@ -224,6 +254,12 @@ fn random_trees_are_not_trivially_empty() {
             multi += (n > 1) as u32;
         }
     }
-    assert!(nonempty * 4 > rays, "{nonempty} of {rays} rays meet their tree");
-    assert!(multi * 50 > rays, "{multi} of {rays} rays see non-contiguous spans");
+    assert!(
+        nonempty * 4 > rays,
+        "{nonempty} of {rays} rays meet their tree"
+    );
+    assert!(
+        multi * 50 > rays,
+        "{multi} of {rays} rays see non-contiguous spans"
+    );
 }

@@ -16,14 +16,29 @@ use rootray::shapes::mesh::TriangleMesh;
 use rootray::shapes::sphere::Sphere;
 
 fn sheared() -> Transform {
-    let rows = [[1.5, 0.4, 0.0, 0.3], [0.0, 0.7, 0.2, 1.0], [0.1, 0.0, 1.1, -0.5], [0.0, 0.0, 0.0, 1.0]];
+    let rows = [
+        [1.5, 0.4, 0.0, 0.3],
+        [0.0, 0.7, 0.2, 1.0],
+        [0.1, 0.0, 1.1, -0.5],
+        [0.0, 0.0, 0.0, 1.0],
+    ];
     Transform::from_rows(rows).unwrap()
 }
 
 fn world_of(geometry: GeometryKind, transform: Transform) -> Arc<World> {
     Arc::new(World {
-        prototypes: vec![Prototype { name: "p".into(), geometries: vec![Geometry { kind: geometry, material: 0 }] }],
-        instances: vec![Instance { prototype: 0, transform, material: None }],
+        prototypes: vec![Prototype {
+            name: "p".into(),
+            geometries: vec![Geometry {
+                kind: geometry,
+                material: 0,
+            }],
+        }],
+        instances: vec![Instance {
+            prototype: 0,
+            transform,
+            material: None,
+        }],
     })
 }
 
@@ -49,7 +64,10 @@ fn ellipsoid_oracle(xf: &Transform, ray: &Ray) -> Option<(f64, DVec3)> {
 #[test]
 fn transformed_sphere_matches_the_world_space_ellipsoid() {
     let xf = sheared();
-    let world = world_of(GeometryKind::Shape(Arc::new(Sphere::new(DVec3::ZERO, 1.0))), xf);
+    let world = world_of(
+        GeometryKind::Shape(Arc::new(Sphere::new(DVec3::ZERO, 1.0))),
+        xf,
+    );
     let scene = common::scene_of((*world).clone());
     let mut checked = 0;
     for &backend in Backend::available() {
@@ -57,23 +75,42 @@ fn transformed_sphere_matches_the_world_space_ellipsoid() {
         for i in 0..40 {
             for j in 0..40 {
                 let o = DVec3::new(0.0, 0.0, 6.0);
-                let target = xf.m.translation + DVec3::new(-2.0 + 0.1 * i as f64, -2.0 + 0.1 * j as f64, 0.0);
+                let target = xf.m.translation
+                    + DVec3::new(-2.0 + 0.1 * i as f64, -2.0 + 0.1 * j as f64, 0.0);
                 let ray = Ray::new(o, target - o).rounded_to_f32();
                 let oracle = ellipsoid_oracle(&xf, &ray);
                 let hit = accel.intersect(&ray, 0.0, f64::INFINITY);
                 match (oracle, hit) {
                     (None, None) => {}
                     (Some((t, n)), Some(h)) => {
-                        assert!((h.t() - t).abs() <= 1e-9 * t, "{backend}: t {} vs oracle {t}", h.t());
+                        assert!(
+                            (h.t() - t).abs() <= 1e-9 * t,
+                            "{backend}: t {} vs oracle {t}",
+                            h.t()
+                        );
                         let sp = ShadingPoint::new(&scene, &ray, &h);
-                        assert!(sp.n.dot(n) > 1.0 - 1e-9, "{backend}: normal {:?} vs {n:?}", sp.n);
+                        assert!(
+                            sp.n.dot(n) > 1.0 - 1e-9,
+                            "{backend}: normal {:?} vs {n:?}",
+                            sp.n
+                        );
                         checked += 1;
                     }
                     // Grazing rays: the two may disagree within rounding.
-                    (Some((t, _)), None) | (None, Some(rootray::scene::world::Hit { surface: rootray::shapes::SurfaceHit { t, .. }, .. })) => {
+                    (Some((t, _)), None)
+                    | (
+                        None,
+                        Some(rootray::scene::world::Hit {
+                            surface: rootray::shapes::SurfaceHit { t, .. },
+                            ..
+                        }),
+                    ) => {
                         let p = ray.at(t);
                         let r = xf.inv.transform_point3(p).length();
-                        assert!((r - 1.0).abs() < 1e-6, "{backend}: only grazing rays may disagree");
+                        assert!(
+                            (r - 1.0).abs() < 1e-6,
+                            "{backend}: only grazing rays may disagree"
+                        );
                     }
                 }
             }
@@ -106,8 +143,15 @@ fn instanced_mesh_matches_the_mesh_with_the_transform_baked_in() {
         for i in 0..30 {
             for j in 0..30 {
                 let o = DVec3::new(0.3, 1.0, 6.0);
-                let ray = Ray::new(o, DVec3::new(-1.5 + 0.1 * i as f64, -1.0 + 0.1 * j as f64, 0.0) - o).rounded_to_f32();
-                match (a.intersect(&ray, 0.0, f64::INFINITY), b.intersect(&ray, 0.0, f64::INFINITY)) {
+                let ray = Ray::new(
+                    o,
+                    DVec3::new(-1.5 + 0.1 * i as f64, -1.0 + 0.1 * j as f64, 0.0) - o,
+                )
+                .rounded_to_f32();
+                match (
+                    a.intersect(&ray, 0.0, f64::INFINITY),
+                    b.intersect(&ray, 0.0, f64::INFINITY),
+                ) {
                     (Some(x), Some(y)) => {
                         // Baked vertices are rounded to f32: agreement to f32 precision.
                         assert!((x.t() - y.t()).abs() < 1e-5 * x.t(), "{backend}");
@@ -130,15 +174,27 @@ fn instanced_mesh_matches_the_mesh_with_the_transform_baked_in() {
 
 #[test]
 fn uniform_scale_keeps_world_space_t() {
-    let xf = Transform::translate(DVec3::new(0.0, 0.0, -3.0)).then(&Transform::scale(DVec3::splat(2.0)).unwrap());
-    let world = world_of(GeometryKind::Shape(Arc::new(Sphere::new(DVec3::ZERO, 1.0))), xf);
+    let xf = Transform::translate(DVec3::new(0.0, 0.0, -3.0))
+        .then(&Transform::scale(DVec3::splat(2.0)).unwrap());
+    let world = world_of(
+        GeometryKind::Shape(Arc::new(Sphere::new(DVec3::ZERO, 1.0))),
+        xf,
+    );
     for &backend in Backend::available() {
         let accel = accel::build(world.clone(), backend).unwrap();
         let ray = Ray::new(DVec3::new(0.0, 0.0, 7.0), DVec3::new(0.0, 0.0, -1.0));
-        assert_eq!(accel.intersect(&ray, 0.0, f64::INFINITY).unwrap().t(), 8.0, "{backend}");
+        assert_eq!(
+            accel.intersect(&ray, 0.0, f64::INFINITY).unwrap().t(),
+            8.0,
+            "{backend}"
+        );
         // Direction of length 4: t is in units of the ray's own direction.
         let ray = Ray::new(DVec3::new(0.0, 0.0, 7.0), DVec3::new(0.0, 0.0, -4.0));
-        assert_eq!(accel.intersect(&ray, 0.0, f64::INFINITY).unwrap().t(), 2.0, "{backend}");
+        assert_eq!(
+            accel.intersect(&ray, 0.0, f64::INFINITY).unwrap().t(),
+            2.0,
+            "{backend}"
+        );
     }
 }
 
@@ -152,12 +208,20 @@ fn nested_groups_flatten_with_composed_transforms() {
         instance "top" { translate 0 0 -10 }
     "#;
     let scene = rootray::scene::format::load_str(text, Path::new("groups.kdl")).unwrap();
-    assert_eq!(scene.world.instances.len(), 4, "three levels of groups flatten to 4 balls");
+    assert_eq!(
+        scene.world.instances.len(),
+        4,
+        "three levels of groups flatten to 4 balls"
+    );
     for &backend in Backend::available() {
         let accel = accel::build(scene.world.clone(), backend).unwrap();
         // The ball at (2, 4, -10) after scale 2: radius 1.
         let ray = Ray::new(DVec3::new(2.0, 4.0, 0.0), DVec3::new(0.0, 0.0, -1.0));
-        assert_eq!(accel.intersect(&ray, 0.0, f64::INFINITY).unwrap().t(), 9.0, "{backend}");
+        assert_eq!(
+            accel.intersect(&ray, 0.0, f64::INFINITY).unwrap().t(),
+            9.0,
+            "{backend}"
+        );
         let miss = Ray::new(DVec3::new(0.0, 0.0, 0.0), DVec3::new(0.0, 0.0, -1.0));
         assert!(accel.intersect(&miss, 0.0, f64::INFINITY).is_none());
     }
@@ -175,6 +239,74 @@ fn instance_cycles_are_refused_with_the_position() {
 fn the_100k_scene_holds_each_definition_once() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/instances-100k.kdl");
     let scene = rootray::scene::load(&path).unwrap();
-    assert_eq!(scene.world.prototypes.len(), 3, "plane, thing, gem: defined once");
+    assert_eq!(
+        scene.world.prototypes.len(),
+        3,
+        "plane, thing, gem: defined once"
+    );
     assert_eq!(scene.world.instances.len(), 1 + 2 * 100_000);
+}
+
+#[test]
+fn forwarded_groups_give_the_same_hits_as_flattened_ones() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/groups.kdl");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let forwarded = text
+        .replace(
+            "object \"grove\" {",
+            "object \"grove\" nesting=\"forward\" {",
+        )
+        .replace("object \"tree\" {", "object \"tree\" nesting=\"forward\" {");
+    assert_ne!(text, forwarded);
+    let flat = rootray::scene::format::load_str(&text, &path).unwrap();
+    let nested = rootray::scene::format::load_str(&forwarded, &path).unwrap();
+    assert!(
+        nested.world.instances.len() < 10,
+        "the grove is one group: {}",
+        nested.world.instances.len()
+    );
+    assert!(
+        flat.world.instances.len() > 200,
+        "flattened: {}",
+        flat.world.instances.len()
+    );
+    let frame = flat.camera.frame(120, 80).unwrap();
+    for &backend in Backend::available() {
+        let a = accel::build(flat.world.clone(), backend).unwrap();
+        let b = accel::build(nested.world.clone(), backend).unwrap();
+        let mut hits = 0;
+        for y in 0..80 {
+            for x in 0..120 {
+                let ray = frame.ray(x as f64 + 0.5, y as f64 + 0.5);
+                let (ha, hb) = (
+                    a.intersect(&ray, 0.0, f64::INFINITY),
+                    b.intersect(&ray, 0.0, f64::INFINITY),
+                );
+                match (ha, hb) {
+                    (Some(p), Some(q)) => {
+                        assert!(
+                            (p.t() - q.t()).abs() <= 1e-9 * p.t(),
+                            "{backend} {x},{y}: {} vs {}",
+                            p.t(),
+                            q.t()
+                        );
+                        assert_eq!(
+                            flat.world.material_of(&p),
+                            nested.world.material_of(&q),
+                            "{backend} {x},{y}"
+                        );
+                        hits += 1;
+                    }
+                    (None, None) => {}
+                    (p, q) => panic!("{backend} {x},{y}: {p:?} vs {q:?}"),
+                }
+                let shadow = Ray::new(ray.origin, ray.dir);
+                assert_eq!(
+                    a.occluded(&shadow, 0.0, 100.0),
+                    b.occluded(&shadow, 0.0, 100.0)
+                );
+            }
+        }
+        assert!(hits > 5000, "{hits}");
+    }
 }

@@ -38,22 +38,60 @@ fn known_rays_hit_at_known_t() {
     let side = |y: f64, z: f64| Ray::new(DVec3::new(10.0, y, z), DVec3::new(-1.0, 0.0, 0.0));
     let cases: Vec<(Quadric, Ray, f64)> = vec![
         (
-            Quadric::named(QuadricForm::Ellipsoid, DVec3::new(1.0, 2.0, 3.0), DVec3::splat(2.0), None, None).unwrap(),
+            Quadric::named(
+                QuadricForm::Ellipsoid,
+                DVec3::new(1.0, 2.0, 3.0),
+                DVec3::splat(2.0),
+                None,
+                None,
+            )
+            .unwrap(),
             Ray::new(DVec3::new(1.0, 2.0, 13.0), DVec3::new(0.0, 0.0, -2.0)),
             4.0,
         ),
-        (named(QuadricForm::Cylinder, DVec3::ONE, Some((-1.0, 1.0))), side(0.0, 0.5), 9.0),
+        (
+            named(QuadricForm::Cylinder, DVec3::ONE, Some((-1.0, 1.0))),
+            side(0.0, 0.5),
+            9.0,
+        ),
         // Cone x² + y² = z²/4 at z = 1: x = 0.5.
-        (named(QuadricForm::Cone, DVec3::new(0.5, 0.5, 1.0), Some((0.0, 2.0))), side(0.0, 1.0), 9.5),
+        (
+            named(
+                QuadricForm::Cone,
+                DVec3::new(0.5, 0.5, 1.0),
+                Some((0.0, 2.0)),
+            ),
+            side(0.0, 1.0),
+            9.5,
+        ),
         // Paraboloid x² + y² = z at (0.5, 0): z = 0.25.
-        (named(QuadricForm::Paraboloid, DVec3::ONE, Some((0.0, 4.0))), down(0.5, 0.0), 9.75),
-        (named(QuadricForm::Hyperboloid, DVec3::ONE, Some((-1.0, 1.0))), side(0.0, 0.0), 9.0),
+        (
+            named(QuadricForm::Paraboloid, DVec3::ONE, Some((0.0, 4.0))),
+            down(0.5, 0.0),
+            9.75,
+        ),
+        (
+            named(QuadricForm::Hyperboloid, DVec3::ONE, Some((-1.0, 1.0))),
+            side(0.0, 0.0),
+            9.0,
+        ),
         // Two sheets: on the axis z = 1 (upper cup).
-        (named(QuadricForm::Hyperboloid2, DVec3::ONE, Some((-3.0, 3.0))), down(0.0, 0.0), 9.0),
+        (
+            named(QuadricForm::Hyperboloid2, DVec3::ONE, Some((-3.0, 3.0))),
+            down(0.0, 0.0),
+            9.0,
+        ),
     ];
     for (q, ray, t) in cases {
-        let hit = q.intersect(&ray, 0.0, f64::INFINITY).unwrap_or_else(|| panic!("{:?} misses", q.form));
-        assert!((hit.t - t).abs() < 1e-12, "{:?}: t = {} want {t}", q.form, hit.t);
+        let hit = q
+            .intersect(&ray, 0.0, f64::INFINITY)
+            .unwrap_or_else(|| panic!("{:?} misses", q.form));
+        assert!(
+            (hit.t - t).abs() < 1e-12,
+            "{:?}: t = {} want {t}",
+            q.form,
+            hit.t
+        );
         // The normal is the outward gradient: against the ray when it comes
         // from outside, along it from inside.
         let inside = q.eval(ray.origin).f < 0.0;
@@ -75,9 +113,22 @@ fn hit_points_lie_on_the_surface_and_in_the_bounds() {
                 let e = q.eval(p);
                 let dist = e.f.abs() / e.grad.length();
                 // Relative to the scene scale (1) and the eye distance.
-                assert!(dist <= 1e-12 * ray.origin.length().max(1.0), "{:?}: |F|/|grad F| = {dist:e}", q.form);
-                assert!(dist <= h.error, "{:?}: error bound {:e} < {dist:e}", q.form, h.error);
-                assert!(q.bounds().padded(1e-9, 0.0).contains(p), "{:?}: {p} outside", q.form);
+                assert!(
+                    dist <= 1e-12 * ray.origin.length().max(1.0),
+                    "{:?}: |F|/|grad F| = {dist:e}",
+                    q.form
+                );
+                assert!(
+                    dist <= h.error,
+                    "{:?}: error bound {:e} < {dist:e}",
+                    q.form,
+                    h.error
+                );
+                assert!(
+                    q.bounds().padded(1e-9, 0.0).contains(p),
+                    "{:?}: {p} outside",
+                    q.form
+                );
             }
         }
         assert!(hits > 400, "{:?}: only {hits} hits", q.form);
@@ -86,17 +137,33 @@ fn hit_points_lie_on_the_surface_and_in_the_bounds() {
 
 #[test]
 fn tangent_and_near_tangent_rays_on_a_sphere() {
-    let s = Quadric::named(QuadricForm::Ellipsoid, DVec3::ZERO, DVec3::splat(1.0), None, None).unwrap();
+    let s = Quadric::named(
+        QuadricForm::Ellipsoid,
+        DVec3::ZERO,
+        DVec3::splat(1.0),
+        None,
+        None,
+    )
+    .unwrap();
     for &dist in &[5.0, 1e3, 1e6] {
         let ray = |y: f64| Ray::new(DVec3::new(0.0, y, dist), DVec3::new(0.0, 0.0, -1.0));
         // Exactly tangent: reported once, at the tangent point.
-        let h = s.intersect(&ray(1.0), 0.0, f64::INFINITY).expect("tangent ray hits");
+        let h = s
+            .intersect(&ray(1.0), 0.0, f64::INFINITY)
+            .expect("tangent ray hits");
         assert!((h.t - dist).abs() <= 1e-6 * dist, "t = {} at {dist}", h.t);
         assert!(s.intersect(&ray(1.0 + 1e-6), 0.0, f64::INFINITY).is_none());
-        let h = s.intersect(&ray(1.0 - 1e-6), 0.0, f64::INFINITY).expect("just inside hits");
+        let h = s
+            .intersect(&ray(1.0 - 1e-6), 0.0, f64::INFINITY)
+            .expect("just inside hits");
         // Near-tangent entry: z = sqrt(1 - y²) ≈ 1.414e-3.
         let z = (1.0f64 - (1.0 - 1e-6f64).powi(2)).sqrt();
-        assert!((h.t - (dist - z)).abs() <= 1e-9 * dist, "t = {} want {}", h.t, dist - z);
+        assert!(
+            (h.t - (dist - z)).abs() <= 1e-9 * dist,
+            "t = {} want {}",
+            h.t,
+            dist - z
+        );
     }
 }
 
@@ -105,8 +172,18 @@ fn far_rays_keep_their_digits() {
     // A unit sphere seen from 1e8: t = D - 1 to a few ulps of D.
     let s = Quadric::named(QuadricForm::Ellipsoid, DVec3::ZERO, DVec3::ONE, None, None).unwrap();
     let d = 1e8;
-    let h = s.intersect(&Ray::new(DVec3::new(0.0, 0.0, d), -DVec3::Z), 0.0, f64::INFINITY).unwrap();
-    assert!((h.t - (d - 1.0)).abs() <= 4.0 * f64::EPSILON * d, "t = {}", h.t);
+    let h = s
+        .intersect(
+            &Ray::new(DVec3::new(0.0, 0.0, d), -DVec3::Z),
+            0.0,
+            f64::INFINITY,
+        )
+        .unwrap();
+    assert!(
+        (h.t - (d - 1.0)).abs() <= 4.0 * f64::EPSILON * d,
+        "t = {}",
+        h.t
+    );
 }
 
 #[test]
@@ -121,23 +198,35 @@ fn general_matrix_equals_the_named_form() {
     let g = Quadric::from_matrix(m, None).unwrap();
     let n = named(QuadricForm::Ellipsoid, DVec3::new(2.0, 1.0, 3.0), None);
     let (gb, nb) = (g.bounds(), n.bounds());
-    assert!((gb.min - nb.min).abs().max_element() < 1e-8 && (gb.max - nb.max).abs().max_element() < 1e-8);
+    assert!(
+        (gb.min - nb.min).abs().max_element() < 1e-8
+            && (gb.max - nb.max).abs().max_element() < 1e-8
+    );
     let mut rng = Rng(3);
     for _ in 0..2000 {
         let ray = rng.ray_at(10.0, 3.0);
-        let (a, b) = (g.intersect(&ray, 0.0, f64::INFINITY), n.intersect(&ray, 0.0, f64::INFINITY));
+        let (a, b) = (
+            g.intersect(&ray, 0.0, f64::INFINITY),
+            n.intersect(&ray, 0.0, f64::INFINITY),
+        );
         match (a, b) {
             (Some(a), Some(b)) => assert!((a.t - b.t).abs() < 1e-12 * a.t),
             (None, None) => {}
             (a, b) => {
                 // Only a grazing ray may differ.
                 let h = a.or(b).unwrap();
-                assert!(h.normal.normalize().dot(ray.dir.normalize()).abs() < 1e-3, "{a:?} vs {b:?}");
+                assert!(
+                    h.normal.normalize().dot(ray.dir.normalize()).abs() < 1e-3,
+                    "{a:?} vs {b:?}"
+                );
             }
         }
     }
     // Indefinite A without a clip box is refused.
-    assert!(Quadric::from_coefficients([1.0, 1.0, -1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -1.0], None).is_err());
+    assert!(
+        Quadric::from_coefficients([1.0, 1.0, -1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -1.0], None)
+            .is_err()
+    );
 }
 
 #[test]
@@ -152,7 +241,13 @@ fn crossings_agree_with_contains() {
     // slab faces (the solid is {F < 0} cut by the bounds).
     let c = named(QuadricForm::Cylinder, DVec3::ONE, Some((-1.0, 1.0)));
     let mut out = Vec::new();
-    c.crossings(&Ray::new(DVec3::new(0.0, 0.0, 5.0), -DVec3::Z), 0.0, f64::INFINITY, &mut out).unwrap();
+    c.crossings(
+        &Ray::new(DVec3::new(0.0, 0.0, 5.0), -DVec3::Z),
+        0.0,
+        f64::INFINITY,
+        &mut out,
+    )
+    .unwrap();
     assert_eq!(out.len(), 2);
     assert!(out[0].entering && !out[1].entering);
     assert!((out[0].hit.t - 4.0).abs() < 1e-12 && (out[1].hit.t - 6.0).abs() < 1e-12);
@@ -166,7 +261,11 @@ fn scene_error(text: &str) -> rootray::scene::SceneError {
 #[test]
 fn unbounded_forms_need_a_clip_region() {
     let e = scene_error("quadric { form \"cylinder\" }\n");
-    assert_eq!((e.line, e.col, e.key.as_deref()), (1, 1, Some("clip")), "{e}");
+    assert_eq!(
+        (e.line, e.col, e.key.as_deref()),
+        (1, 1, Some("clip")),
+        "{e}"
+    );
     assert!(e.message.contains("unbounded"), "{e}");
     let e = scene_error("\n  quadric { coefficients 1 1 -1 0 0 0 0 0 0 -1 }\n");
     assert_eq!((e.line, e.col), (2, 3), "{e}");
@@ -181,6 +280,7 @@ fn unbounded_forms_need_a_clip_region() {
         "quadric { form \"ellipsoid\"; radii 1 2 3; center 0 1 0 }",
         "quadric { matrix 1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 -1 }",
     ] {
-        rootray::scene::format::load_str(ok, Path::new("t.kdl")).unwrap_or_else(|e| panic!("{ok}: {e}"));
+        rootray::scene::format::load_str(ok, Path::new("t.kdl"))
+            .unwrap_or_else(|e| panic!("{ok}: {e}"));
     }
 }

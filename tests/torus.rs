@@ -21,7 +21,11 @@ fn known_ray_hits_and_crosses_four_times() {
         let ray = Ray::new(DVec3::new(5.0, 0.0, 0.0), DVec3::new(-1.0, 0.0, 0.0));
         let h = t.intersect(&ray, 0.0, f64::INFINITY).unwrap();
         assert!((h.t - 3.75).abs() < 1e-12, "{solver}: {}", h.t);
-        assert!((h.normal - DVec3::X).length() < 1e-12, "{solver}: {:?}", h.normal);
+        assert!(
+            (h.normal - DVec3::X).length() < 1e-12,
+            "{solver}: {:?}",
+            h.normal
+        );
         let mut out = Vec::new();
         t.crossings(&ray, 0.0, f64::INFINITY, &mut out).unwrap();
         let got: Vec<(f64, bool)> = out.iter().map(|c| (c.hit.t, c.entering)).collect();
@@ -43,15 +47,27 @@ fn rays_through_the_hole_miss_and_the_tube_is_hit() {
         for &dist in &[3.0, 1e4] {
             let down = |rho: f64| Ray::new(DVec3::new(rho, 0.0, dist), DVec3::new(0.0, 0.0, -1.0));
             for rho in [0.0, 0.3, 0.7, 0.75 - 1e-6] {
-                assert!(t.intersect(&down(rho), 0.0, f64::INFINITY).is_none(), "{solver}: rho {rho} at {dist}");
+                assert!(
+                    t.intersect(&down(rho), 0.0, f64::INFINITY).is_none(),
+                    "{solver}: rho {rho} at {dist}"
+                );
             }
             for rho in [0.75 + 1e-6, 0.8, 1.0, 1.2, 1.25 - 1e-6] {
                 let h = t.intersect(&down(rho), 0.0, f64::INFINITY);
                 let h = h.unwrap_or_else(|| panic!("{solver}: rho {rho} at {dist} misses"));
                 let z = (0.0625 - (rho - 1.0f64).powi(2)).sqrt();
-                assert!((h.t - (dist - z)).abs() < 1e-9 * dist, "{solver}: t {} want {}", h.t, dist - z);
+                assert!(
+                    (h.t - (dist - z)).abs() < 1e-9 * dist,
+                    "{solver}: t {} want {}",
+                    h.t,
+                    dist - z
+                );
             }
-            assert!(t.intersect(&down(1.25 + 1e-6), 0.0, f64::INFINITY).is_none(), "{solver}");
+            assert!(
+                t.intersect(&down(1.25 + 1e-6), 0.0, f64::INFINITY)
+                    .is_none(),
+                "{solver}"
+            );
         }
         // A slanted ray through the hole at 45 degrees misses (it passes the
         // axis at z = 0 and clears the tube).
@@ -71,9 +87,15 @@ fn grazing_rays_over_the_top_of_the_tube() {
             assert!((h.t - 3.0).abs() < 1e-3, "{solver}: t {}", h.t);
         }
         // Exactly tangent to the top circle: reported (double root at x = -1).
-        let h = t.intersect(&along(0.25), 0.0, f64::INFINITY).unwrap_or_else(|| panic!("{solver}: tangent misses"));
+        let h = t
+            .intersect(&along(0.25), 0.0, f64::INFINITY)
+            .unwrap_or_else(|| panic!("{solver}: tangent misses"));
         assert!((h.t - 3.0).abs() < 1e-6, "{solver}: tangent t {}", h.t);
-        assert!(t.intersect(&along(0.25 * (1.0 + 1e-6)), 0.0, f64::INFINITY).is_none(), "{solver}");
+        assert!(
+            t.intersect(&along(0.25 * (1.0 + 1e-6)), 0.0, f64::INFINITY)
+                .is_none(),
+            "{solver}"
+        );
     }
 }
 
@@ -91,8 +113,15 @@ fn hit_points_lie_on_the_surface_for_every_solver() {
                     hits += 1;
                     let e = t.eval(ray.at(h.t));
                     let dist = e.f.abs() / e.grad.length();
-                    assert!(dist <= 1e-11 * ray.origin.length(), "{solver} c={c} a={a}: {dist:e}");
-                    assert!(dist <= h.error, "{solver}: error bound {:e} < {dist:e}", h.error);
+                    assert!(
+                        dist <= 1e-11 * ray.origin.length(),
+                        "{solver} c={c} a={a}: {dist:e}"
+                    );
+                    assert!(
+                        dist <= h.error,
+                        "{solver}: error bound {:e} < {dist:e}",
+                        h.error
+                    );
                 }
             }
             assert!(hits > 100, "{solver}: {hits}");
@@ -115,7 +144,9 @@ fn crossings_agree_with_contains() {
 fn reference_poly(t: &Torus, seg: &RaySegment, ray: &Ray) -> Poly {
     let dd = |x: f64| DD::new(x);
     let (lo, w) = (dd(seg.lo), dd(seg.hi) - dd(seg.lo));
-    let o: Vec<DD> = (0..3).map(|i| dd(ray.origin[i]) + lo * dd(ray.dir[i])).collect();
+    let o: Vec<DD> = (0..3)
+        .map(|i| dd(ray.origin[i]) + lo * dd(ray.dir[i]))
+        .collect();
     let d: Vec<DD> = (0..3).map(|i| w * dd(ray.dir[i])).collect();
     let (c, a) = (dd(t.major), dd(t.minor));
     let dot = |u: &[DD], v: &[DD]| u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
@@ -158,10 +189,14 @@ fn far_view(scale: f64, dist: f64, solver: Solver) -> (usize, usize, usize, usiz
                 None => (false, false),
                 Some(seg) => {
                     let p = reference_poly(&t, &seg, &ray);
-                    let want = !Solver::Sturm.solve(&p, 0.0, 1.0, SolveMode::First).is_empty();
+                    let want = !Solver::Sturm
+                        .solve(&p, 0.0, 1.0, SolveMode::First)
+                        .is_empty();
                     // Control: the same quartic formed from the raw ray.
                     let raw = t.ray_poly(ray.origin, ray.dir);
-                    let control = !solver.solve(&raw, seg.lo, seg.hi, SolveMode::First).is_empty();
+                    let control = !solver
+                        .solve(&raw, seg.lo, seg.hi, SolveMode::First)
+                        .is_empty();
                     (want, control)
                 }
             };
@@ -184,7 +219,10 @@ fn scaled_tori_seen_from_afar_have_no_holes_or_speckles() {
             assert!(diff == 0, "scale {scale:e} {solver}: {diff} pixels differ");
             // The test can fail: without conditioning the tiny torus breaks up.
             if scale == 1e-3 {
-                assert!(control > 100, "scale {scale:e} {solver}: control differs in only {control}");
+                assert!(
+                    control > 100,
+                    "scale {scale:e} {solver}: control differs in only {control}"
+                );
             }
         }
     }

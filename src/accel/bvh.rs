@@ -131,25 +131,24 @@ impl BvhAccel {
             let mut hit = RayHit::none();
             let mut found = false;
             let (object_bvh_ray, object_len) = to_bvh_ray(&object_ray, t_min, best);
-            blas.bvh
-                .ray_traverse(object_bvh_ray, &mut hit, |_, leaf| {
-                    let (geometry, prim) = blas.prims[blas.bvh.primitive_indices[leaf] as usize];
-                    match visit(
-                        PrimRef {
-                            instance,
-                            geometry,
-                            prim,
-                        },
-                        &object_ray,
-                    ) {
-                        Some(t) if t <= best => {
-                            best = t;
-                            found = true;
-                            cull_bound(t, object_len)
-                        }
-                        _ => f32::INFINITY,
+            blas.bvh.ray_traverse(object_bvh_ray, &mut hit, |_, leaf| {
+                let (geometry, prim) = blas.prims[blas.bvh.primitive_indices[leaf] as usize];
+                match visit(
+                    PrimRef {
+                        instance,
+                        geometry,
+                        prim,
+                    },
+                    &object_ray,
+                ) {
+                    Some(t) if t <= best => {
+                        best = t;
+                        found = true;
+                        cull_bound(t, object_len)
                     }
-                });
+                    _ => f32::INFINITY,
+                }
+            });
             if found {
                 cull_bound(best, world_len)
             } else {

@@ -49,7 +49,13 @@ impl Csg {
             Op::Difference => lb,
         };
         let left_parts = left.part_count();
-        Self { op, left, right, bounds, left_parts }
+        Self {
+            op,
+            left,
+            right,
+            bounds,
+            left_parts,
+        }
     }
 
     /// Whether a shape can be a CSG operand.
@@ -62,7 +68,10 @@ impl Csg {
     /// Spans of one operand along the whole line within its box, its parts
     /// renumbered into this node's part range.
     fn child_spans(&self, child: &dyn Shape, part_offset: u32, ray: &Ray) -> SpanList {
-        let Some((lo, hi)) = child.bounds().ray_range(ray, f64::NEG_INFINITY, f64::INFINITY) else {
+        let Some((lo, hi)) = child
+            .bounds()
+            .ray_range(ray, f64::NEG_INFINITY, f64::INFINITY)
+        else {
             return SpanList::new();
         };
         with_scratch(|buf| {
@@ -80,7 +89,12 @@ impl Csg {
 
     /// The result's spans along the ray (empty when the ray misses the box).
     pub fn spans(&self, ray: &Ray) -> SpanList {
-        if self.bounds.is_empty() || self.bounds.ray_range(ray, f64::NEG_INFINITY, f64::INFINITY).is_none() {
+        if self.bounds.is_empty()
+            || self
+                .bounds
+                .ray_range(ray, f64::NEG_INFINITY, f64::INFINITY)
+                .is_none()
+        {
             return SpanList::new();
         }
         let a = self.child_spans(self.left.as_ref(), 0, ray);
@@ -124,7 +138,13 @@ impl Shape for Csg {
         self.first_boundary(ray, t_min, t_max)
     }
 
-    fn crossings(&self, ray: &Ray, t_min: f64, t_max: f64, out: &mut Vec<Crossing>) -> Result<(), NotSolid> {
+    fn crossings(
+        &self,
+        ray: &Ray,
+        t_min: f64,
+        t_max: f64,
+        out: &mut Vec<Crossing>,
+    ) -> Result<(), NotSolid> {
         for s in self.spans(ray) {
             for (b, entering) in [(s.enter, true), (s.exit, false)] {
                 if let Some(hit) = b.outward_hit() {

@@ -27,13 +27,18 @@ pub struct Boundary {
 
 impl Boundary {
     pub fn clip(t: f64) -> Self {
-        Self { t, hit: None, flip: false }
+        Self {
+            t,
+            hit: None,
+            flip: false,
+        }
     }
 
     /// Error bound of `t`, from the hit point's error along a ray of
     /// direction length `dir_len`.
     fn t_error(&self, dir_len: f64) -> f64 {
-        self.hit.map_or(0.0, |h| h.error / dir_len.max(f64::MIN_POSITIVE))
+        self.hit
+            .map_or(0.0, |h| h.error / dir_len.max(f64::MIN_POSITIVE))
     }
 
     /// The hit as it bounds the result: outward normal.
@@ -64,21 +69,31 @@ pub fn from_crossings(crossings: &[Crossing], t_lo: f64, t_hi: f64) -> SpanList 
     let mut out = SpanList::new();
     let mut open: Option<Boundary> = None;
     for c in crossings {
-        let b = Boundary { t: c.hit.t, hit: Some(c.hit), flip: false };
+        let b = Boundary {
+            t: c.hit.t,
+            hit: Some(c.hit),
+            flip: false,
+        };
         match (c.entering, open) {
             (true, None) => open = Some(b),
             (false, Some(enter)) => {
                 out.push(Span { enter, exit: b });
                 open = None;
             }
-            (false, None) if out.is_empty() => out.push(Span { enter: Boundary::clip(t_lo), exit: b }),
+            (false, None) if out.is_empty() => out.push(Span {
+                enter: Boundary::clip(t_lo),
+                exit: b,
+            }),
             // A repeated entry or exit (a tangent touch reported once):
             // keep the state, ignore the event.
             _ => {}
         }
     }
     if let Some(enter) = open {
-        out.push(Span { enter, exit: Boundary::clip(t_hi) });
+        out.push(Span {
+            enter,
+            exit: Boundary::clip(t_hi),
+        });
     }
     out
 }
@@ -139,7 +154,10 @@ pub fn combine(op: Op, a: &[Span], b: &[Span]) -> SpanList {
         if now {
             open = Some(boundary);
         } else if let Some(enter) = open.take() {
-            out.push(Span { enter, exit: boundary });
+            out.push(Span {
+                enter,
+                exit: boundary,
+            });
         }
         inside = now;
     }

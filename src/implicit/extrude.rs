@@ -69,7 +69,11 @@ impl Extruded2d {
     }
 
     fn scale(&self) -> f64 {
-        self.bounds.min.abs().max(self.bounds.max.abs()).max_element()
+        self.bounds
+            .min
+            .abs()
+            .max(self.bounds.max.abs())
+            .max_element()
     }
 
     /// Parity of the curve crossings on the half-line above `(x, y)`.
@@ -136,11 +140,17 @@ impl Extruded2d {
     }
 
     /// Boundary events in increasing t: (hit, entering).
-    fn events(&self, ray: &Ray, t_min: f64, t_max: f64, first_only: bool) -> Vec<(SurfaceHit, bool)> {
+    fn events(
+        &self,
+        ray: &Ray,
+        t_min: f64,
+        t_max: f64,
+        first_only: bool,
+    ) -> Vec<(SurfaceHit, bool)> {
         let mut out: Vec<(SurfaceHit, bool)> = Vec::new();
-        let Some((t_in, _, t_out, _)) = slabs(&self.bounds, ray) else {
+        if slabs(&self.bounds, ray).is_none() {
             return out;
-        };
+        }
         let mut buf = Buffers::default();
         let mut roots = Vec::new();
         let scale = self.scale();
@@ -188,7 +198,9 @@ impl Extruded2d {
         if ray.dir.z != 0.0 {
             for (zc, nz) in [(-self.half_depth, -1.0), (self.half_depth, 1.0)] {
                 let t = (zc - ray.origin.z) / ray.dir.z;
-                if !(t >= t_min && t <= t_max && t >= t_in && t <= t_out) {
+                // Not compared with the slab range: `(h - o) / d` and the
+                // slab's `(h - o) * (1 / d)` round differently.
+                if !(t >= t_min && t <= t_max) {
                     continue;
                 }
                 let p = ray.at(t);

@@ -85,7 +85,11 @@ impl Interval {
     /// Rounded outward by one ulp; NaN ends (inf - inf) become infinite.
     #[inline]
     fn out(lo: f64, hi: f64) -> Self {
-        let lo = if lo.is_nan() { f64::NEG_INFINITY } else { down(lo) };
+        let lo = if lo.is_nan() {
+            f64::NEG_INFINITY
+        } else {
+            down(lo)
+        };
         let hi = if hi.is_nan() { f64::INFINITY } else { up(hi) };
         Self { lo, hi }
     }
@@ -362,8 +366,7 @@ impl Interval {
         if self.is_empty() {
             return self;
         }
-        if !(self.width() < std::f64::consts::TAU) || !self.lo.is_finite() || !self.hi.is_finite()
-        {
+        if !(self.width() < std::f64::consts::TAU) || !self.lo.is_finite() || !self.hi.is_finite() {
             return Self::new(-1.0, 1.0);
         }
         let pi = std::f64::consts::PI;

@@ -16,7 +16,7 @@ use std::sync::Arc;
 
 use super::dual::Dual;
 use super::interval::Interval;
-use super::solve::{self, Method, Root, RootKind, RayFunction};
+use super::solve::{self, Method, RayFunction, Root, RootKind};
 use super::tape::Tape;
 use crate::math::float::{gamma, EPS64};
 use crate::math::{Aabb, DVec2, DVec3, Ray};
@@ -147,7 +147,11 @@ impl ImplicitSurface {
     }
 
     fn scale(&self) -> f64 {
-        self.bounds.min.abs().max(self.bounds.max.abs()).max_element()
+        self.bounds
+            .min
+            .abs()
+            .max(self.bounds.max.abs())
+            .max_element()
     }
 
     pub fn value(&self, p: DVec3) -> f64 {

@@ -317,13 +317,32 @@ fn operands(op: &Op, out: &mut [u32; 2]) -> usize {
     use Op::*;
     match *op {
         Const(_) | X | Y | Z => 0,
-        Add(a, b) | Sub(a, b) | Mul(a, b) | Div(a, b) | Pow(a, b) | Atan2(a, b) | Min(a, b)
+        Add(a, b)
+        | Sub(a, b)
+        | Mul(a, b)
+        | Div(a, b)
+        | Pow(a, b)
+        | Atan2(a, b)
+        | Min(a, b)
         | Max(a, b) => {
             *out = [a, b];
             2
         }
-        Neg(a) | Sqr(a) | Abs(a) | Sqrt(a) | Cbrt(a) | Exp(a) | Ln(a) | Sin(a) | Cos(a)
-        | Tan(a) | Floor(a) | Sign(a) | PowC(a, _) | Unit(a) | Mask(a) => {
+        Neg(a)
+        | Sqr(a)
+        | Abs(a)
+        | Sqrt(a)
+        | Cbrt(a)
+        | Exp(a)
+        | Ln(a)
+        | Sin(a)
+        | Cos(a)
+        | Tan(a)
+        | Floor(a)
+        | Sign(a)
+        | PowC(a, _)
+        | Unit(a)
+        | Mask(a) => {
             out[0] = a;
             1
         }

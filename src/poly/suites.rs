@@ -271,7 +271,10 @@ fn from_roots_case(kind: SuiteKind, d: usize, rng: &mut Rng) -> Case {
     let mut roots: Vec<f64> = real.into_iter().filter(|&x| x >= t0 && x <= t1).collect();
     roots.sort_by(f64::total_cmp);
     roots.dedup();
-    let match_tol = roots.iter().map(|&r| conditioned_tol(&poly, r, match_tol)).collect();
+    let match_tol = roots
+        .iter()
+        .map(|&r| conditioned_tol(&poly, r, match_tol))
+        .collect();
     Case {
         poly,
         t0,
@@ -288,7 +291,11 @@ fn from_roots_case(kind: SuiteKind, d: usize, rng: &mut Rng) -> Case {
 /// where `base` is kept).
 fn conditioned_tol(p: &Poly, r: f64, base: f64) -> f64 {
     let (_, d) = p.eval_with_derivative(r);
-    let m: f64 = p.coeffs().iter().rev().fold(0.0, |acc, c| acc * r.abs() + c.abs());
+    let m: f64 = p
+        .coeffs()
+        .iter()
+        .rev()
+        .fold(0.0, |acc, c| acc * r.abs() + c.abs());
     let cond = m / (r.abs().max(f64::MIN_POSITIVE) * d.abs());
     if cond.is_finite() {
         base.max((16.0 * f64::EPSILON * 0.5 * cond).min(1e-3))

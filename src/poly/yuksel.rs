@@ -55,7 +55,15 @@ pub fn solve(p: &Poly, t0: f64, t1: f64, mode: SolveMode) -> Roots {
             }
         }
         for k in (1..n - 2).rev() {
-            bracket_roots(&p.scaled_derivative(k), &crit, t0, t1, SolveMode::All, false, &mut next);
+            bracket_roots(
+                &p.scaled_derivative(k),
+                &crit,
+                t0,
+                t1,
+                SolveMode::All,
+                false,
+                &mut next,
+            );
             std::mem::swap(&mut crit, &mut next);
         }
     }

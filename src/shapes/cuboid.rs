@@ -52,7 +52,11 @@ impl Cuboid {
         let mut p = ray.at(t);
         // Reproject onto the face and clamp into the box: the point then lies
         // inside the bounds exactly.
-        p[axis] = if side < 0.0 { self.min[axis] } else { self.max[axis] };
+        p[axis] = if side < 0.0 {
+            self.min[axis]
+        } else {
+            self.max[axis]
+        };
         let p = p.clamp(self.min, self.max);
         let mut n = DVec3::ZERO;
         n[axis] = side;
@@ -62,7 +66,10 @@ impl Cuboid {
             t,
             normal: n,
             shading_normal: n,
-            uv: DVec2::new((p[u] - self.min[u]) / size[u], (p[v] - self.min[v]) / size[v]),
+            uv: DVec2::new(
+                (p[u] - self.min[u]) / size[u],
+                (p[v] - self.min[v]) / size[v],
+            ),
             error: gamma(3) * p.abs().max_element(),
             part: 0,
         }
@@ -86,11 +93,20 @@ impl Shape for Cuboid {
             .map(|e| self.hit(ray, e))
     }
 
-    fn crossings(&self, ray: &Ray, t_min: f64, t_max: f64, out: &mut Vec<Crossing>) -> Result<(), NotSolid> {
+    fn crossings(
+        &self,
+        ray: &Ray,
+        t_min: f64,
+        t_max: f64,
+        out: &mut Vec<Crossing>,
+    ) -> Result<(), NotSolid> {
         if let Some((near, far)) = self.slabs(ray) {
             for (e, entering) in [(near, true), (far, false)] {
                 if e.0 >= t_min && e.0 <= t_max {
-                    out.push(Crossing { hit: self.hit(ray, e), entering });
+                    out.push(Crossing {
+                        hit: self.hit(ray, e),
+                        entering,
+                    });
                 }
             }
         }

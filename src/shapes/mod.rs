@@ -8,6 +8,7 @@
 
 pub mod algebraic;
 pub mod cuboid;
+pub mod group;
 pub mod mesh;
 pub mod placed;
 pub mod plane;

@@ -24,8 +24,16 @@ impl Placed {
     pub fn new(shape: Arc<dyn Shape>, transform: Transform, material: Option<u32>) -> Self {
         let bounds = shape.bounds().transformed(&transform);
         let m = transform.m.matrix3;
-        let error_scale = (0..3).map(|r| m.row(r).abs().element_sum()).fold(0.0, f64::max);
-        Self { shape, transform, material, bounds, error_scale }
+        let error_scale = (0..3)
+            .map(|r| m.row(r).abs().element_sum())
+            .fold(0.0, f64::max);
+        Self {
+            shape,
+            transform,
+            material,
+            bounds,
+            error_scale,
+        }
     }
 
     fn to_world(&self, ray: &Ray, mut hit: SurfaceHit) -> SurfaceHit {
@@ -48,16 +56,26 @@ impl Shape for Placed {
 
     fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<SurfaceHit> {
         let local = self.transform.ray_to_object(ray);
-        self.shape.intersect(&local, t_min, t_max).map(|h| self.to_world(ray, h))
+        self.shape
+            .intersect(&local, t_min, t_max)
+            .map(|h| self.to_world(ray, h))
     }
 
     fn occluded(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
-        self.shape.occluded(&self.transform.ray_to_object(ray), t_min, t_max)
+        self.shape
+            .occluded(&self.transform.ray_to_object(ray), t_min, t_max)
     }
 
-    fn crossings(&self, ray: &Ray, t_min: f64, t_max: f64, out: &mut Vec<Crossing>) -> Result<(), NotSolid> {
+    fn crossings(
+        &self,
+        ray: &Ray,
+        t_min: f64,
+        t_max: f64,
+        out: &mut Vec<Crossing>,
+    ) -> Result<(), NotSolid> {
         let start = out.len();
-        self.shape.crossings(&self.transform.ray_to_object(ray), t_min, t_max, out)?;
+        self.shape
+            .crossings(&self.transform.ray_to_object(ray), t_min, t_max, out)?;
         for c in &mut out[start..] {
             c.hit = self.to_world(ray, c.hit);
         }

@@ -14,10 +14,10 @@
 //! gradient `2 (A p + b)`; `F < 0` is inside.
 
 use crate::math::{Aabb, DMat3, DMat4, DVec3, Ray};
-use glam::DVec4;
 use crate::poly::{Poly, SolveMode, Solver};
 use crate::shapes::raypoly::{self, Eval, RaySegment};
 use crate::shapes::{Crossing, NotSolid, Shape, SurfaceHit};
+use glam::DVec4;
 
 /// The named forms, in unit coordinates `(u, v, w)`; each is `F < 0` inside.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -286,7 +286,11 @@ fn ellipsoid_bounds(a: &DMat3, b: DVec3, c: f64) -> Option<Aabb> {
         return None;
     }
     let h = DVec3::new(inv.x_axis.x, inv.y_axis.y, inv.z_axis.z) * k;
-    let h = DVec3::new(h.x.max(0.0).sqrt(), h.y.max(0.0).sqrt(), h.z.max(0.0).sqrt());
+    let h = DVec3::new(
+        h.x.max(0.0).sqrt(),
+        h.y.max(0.0).sqrt(),
+        h.z.max(0.0).sqrt(),
+    );
     Some(Aabb::new(x0 - h, x0 + h).padded(1e-9, 0.0))
 }
 

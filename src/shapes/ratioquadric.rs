@@ -55,8 +55,7 @@ impl RatioEllipsoid {
         let u = (p / self.radii).powf(2.0);
         let k = self.k();
         let dg = |u: f64, k: f64| k / (k + (1.0 - k) * u).powi(2);
-        DVec3::new(dg(u.x, k.x), dg(u.y, k.y), dg(u.z, k.z)) * 2.0 * p
-            / (self.radii * self.radii)
+        DVec3::new(dg(u.x, k.x), dg(u.y, k.y), dg(u.z, k.z)) * 2.0 * p / (self.radii * self.radii)
     }
 
     /// Roots in `[t0, t1]` (inside the box).
@@ -74,7 +73,11 @@ impl RatioEllipsoid {
             let (oi, di) = (o[i] / r[i], d[i] / r[i]);
             // u = (oi + s di)², D = k + (1-k) u.
             n[i] = Poly::new(&[oi * oi, 2.0 * oi * di, di * di]);
-            den[i] = Poly::new(&[k[i] + (1.0 - k[i]) * oi * oi, (1.0 - k[i]) * 2.0 * oi * di, (1.0 - k[i]) * di * di]);
+            den[i] = Poly::new(&[
+                k[i] + (1.0 - k[i]) * oi * oi,
+                (1.0 - k[i]) * 2.0 * oi * di,
+                (1.0 - k[i]) * di * di,
+            ]);
         }
         let mul = |a: &Poly, b: &Poly| a.mul(b).unwrap_or_default();
         let d01 = mul(&den[0], &den[1]);

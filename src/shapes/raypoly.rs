@@ -213,8 +213,7 @@ fn box_crossing(b: &Aabb, ray: &Ray, t: f64, entering: bool) -> Crossing {
             normal: n,
             shading_normal: n,
             uv: DVec2::ZERO,
-            error: gamma(3) * (ray.origin.abs() + (t * ray.dir).abs()).max_element()
-                + best.0,
+            error: gamma(3) * (ray.origin.abs() + (t * ray.dir).abs()).max_element() + best.0,
             part: 0,
         },
         entering,

@@ -87,13 +87,11 @@ impl Torus {
         } else {
             DVec3::new(self.major, 0.0, 0.0)
         };
-        let n = (p - ring).try_normalize().unwrap_or_else(|| e.grad.normalize_or_zero());
+        let n = (p - ring)
+            .try_normalize()
+            .unwrap_or_else(|| e.grad.normalize_or_zero());
         // Same side as the gradient (which points outward).
-        let n = if n.dot(e.grad) < 0.0 {
-            -n
-        } else {
-            n
-        };
+        let n = if n.dot(e.grad) < 0.0 { -n } else { n };
         let phi = p.y.atan2(p.x);
         let theta = n.z.atan2(n.x * phi.cos() + n.y * phi.sin());
         SurfaceHit {

@@ -60,7 +60,8 @@ pub fn check_crossings_vs_contains(shape: &dyn Shape, rays: &[Ray]) -> usize {
         for w in out.windows(2) {
             assert!(w[0].hit.t <= w[1].hit.t, "crossings not sorted: {out:?}");
             assert_ne!(
-                w[0].entering, w[1].entering,
+                w[0].entering,
+                w[1].entering,
                 "{}: crossings must alternate: {out:?} ray {ray:?}",
                 shape.kind()
             );

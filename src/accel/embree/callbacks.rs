@@ -92,7 +92,11 @@ pub(super) unsafe extern "C" fn occluded(args: *const sys::RTCOccludedFunctionNA
 }
 
 /// The primitive a triangle candidate names, in our addressing.
-unsafe fn filter_prim(args: &sys::RTCFilterFunctionNArguments, user: &UserGeometry, lane: usize) -> PrimRef {
+unsafe fn filter_prim(
+    args: &sys::RTCFilterFunctionNArguments,
+    user: &UserGeometry,
+    lane: usize,
+) -> PrimRef {
     let n = args.N as usize;
     let ids = args.hit as *const u32;
     PrimRef {
@@ -105,7 +109,9 @@ unsafe fn filter_prim(args: &sys::RTCFilterFunctionNArguments, user: &UserGeomet
 /// Triangle candidates of a closest-hit query: Embree found them in f32; the
 /// shared f64 watertight test decides, and the f64 best hit is kept in the
 /// context, exactly as the BVH backend does. Rejected lanes get `valid = 0`.
-pub(super) unsafe extern "C" fn triangle_intersect_filter(args: *const sys::RTCFilterFunctionNArguments) {
+pub(super) unsafe extern "C" fn triangle_intersect_filter(
+    args: *const sys::RTCFilterFunctionNArguments,
+) {
     let args = &*args;
     let user = &*(args.geometryUserPtr as *const UserGeometry);
     let world = &*user.world;
@@ -125,14 +131,23 @@ pub(super) unsafe extern "C" fn triangle_intersect_filter(args: *const sys::RTCF
 }
 
 /// Triangle candidates of an occlusion query, confirmed by the f64 test.
-pub(super) unsafe extern "C" fn triangle_occluded_filter(args: *const sys::RTCFilterFunctionNArguments) {
+pub(super) unsafe extern "C" fn triangle_occluded_filter(
+    args: *const sys::RTCFilterFunctionNArguments,
+) {
     let args = &*args;
     let user = &*(args.geometryUserPtr as *const UserGeometry);
     let world = &*user.world;
     let ctx = &*(args.context as *const QueryContext);
     for lane in 0..args.N as usize {
         let valid = args.valid.add(lane);
-        if *valid != 0 && !world.occluded_primitive(filter_prim(args, user, lane), &ctx.world_ray, ctx.t_min, ctx.t_max) {
+        if *valid != 0
+            && !world.occluded_primitive(
+                filter_prim(args, user, lane),
+                &ctx.world_ray,
+                ctx.t_min,
+                ctx.t_max,
+            )
+        {
             *valid = 0;
         }
     }

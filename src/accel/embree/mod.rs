@@ -115,9 +115,18 @@ impl EmbreeAccel {
                                 prototype: pi as u32,
                                 geometry: gi as u32,
                             });
-                            sys::rtcSetGeometryUserData(g, &*data as *const UserGeometry as *mut c_void);
-                            sys::rtcSetGeometryIntersectFilterFunction(g, Some(callbacks::triangle_intersect_filter));
-                            sys::rtcSetGeometryOccludedFilterFunction(g, Some(callbacks::triangle_occluded_filter));
+                            sys::rtcSetGeometryUserData(
+                                g,
+                                &*data as *const UserGeometry as *mut c_void,
+                            );
+                            sys::rtcSetGeometryIntersectFilterFunction(
+                                g,
+                                Some(callbacks::triangle_intersect_filter),
+                            );
+                            sys::rtcSetGeometryOccludedFilterFunction(
+                                g,
+                                Some(callbacks::triangle_occluded_filter),
+                            );
                             user_data.push(data);
                             g
                         }

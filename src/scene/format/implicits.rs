@@ -22,7 +22,9 @@ pub const SUPERELLIPSOID_KEYS: &[&str] = &["radii", "exponents", "shape", "mater
 pub const RATIOELLIPSOID_KEYS: &[&str] = &["radii", "exponents", "material"];
 pub const SUPERHYPERBOLOID_KEYS: &[&str] = &["radii", "exponents", "box", "material"];
 pub const SUPERTOROID_KEYS: &[&str] = &["radii", "m", "n", "q", "r", "p", "d", "e", "material"];
-pub const IMPLICIT_KEYS: &[&str] = &["equation", "params", "bounds", "method", "normal", "material"];
+pub const IMPLICIT_KEYS: &[&str] = &[
+    "equation", "params", "bounds", "method", "normal", "material",
+];
 pub const IMPLICIT_2D_KEYS: &[&str] = &["equation", "params", "bounds", "depth", "material"];
 
 fn radii(f: &Fields) -> Result<DVec3> {
@@ -128,24 +130,42 @@ fn params(f: &Fields) -> Result<HashMap<String, f64>> {
     for e in node.entries() {
         let at = e.span().offset();
         let Some(name) = e.name() else {
-            return Err(f.src.error(at, "params", "`params` takes named numbers, e.g. `params a=1 k=0.5`"));
+            return Err(f.src.error(
+                at,
+                "params",
+                "`params` takes named numbers, e.g. `params a=1 k=0.5`",
+            ));
         };
         let name = name.value();
         let valid = name.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_')
             && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
         if !valid {
-            return Err(f.src.error(at, "params", format!("`{name}` cannot be a parameter name")));
+            return Err(f
+                .src
+                .error(at, "params", format!("`{name}` cannot be a parameter name")));
         }
         let v = match e.value() {
             KdlValue::Integer(i) => *i as f64,
             KdlValue::Float(v) => *v,
-            _ => return Err(f.src.error(at, "params", format!("parameter `{name}` must be a number"))),
+            _ => {
+                return Err(f.src.error(
+                    at,
+                    "params",
+                    format!("parameter `{name}` must be a number"),
+                ))
+            }
         };
         if !v.is_finite() || v.abs() > MAX_COORD {
-            return Err(f.src.error(at, "params", format!("parameter `{name}` must be finite and at most 1e30")));
+            return Err(f.src.error(
+                at,
+                "params",
+                format!("parameter `{name}` must be finite and at most 1e30"),
+            ));
         }
         if out.insert(name.to_string(), v).is_some() {
-            return Err(f.src.error(at, "params", format!("parameter `{name}` is given twice")));
+            return Err(f
+                .src
+                .error(at, "params", format!("parameter `{name}` is given twice")));
         }
     }
     Ok(out)
@@ -195,14 +215,20 @@ pub fn implicit(f: &Fields, _: &Context) -> Result<ShapeDesc> {
         "interval" => Method::Interval,
         "lipschitz" => Method::Lipschitz,
         other => {
-            return Err(f.error("method", format!("unknown method `{other}` (interval|lipschitz)")))
+            return Err(f.error(
+                "method",
+                format!("unknown method `{other}` (interval|lipschitz)"),
+            ))
         }
     };
     let normals = match f.string("normal")?.unwrap_or("autodiff") {
         "autodiff" => NormalMode::AutoDiff,
         "central" => NormalMode::Central,
         other => {
-            return Err(f.error("normal", format!("unknown normal `{other}` (autodiff|central)")))
+            return Err(f.error(
+                "normal",
+                format!("unknown normal `{other}` (autodiff|central)"),
+            ))
         }
     };
     let mut b = crate::implicit::TapeBuilder::new();
@@ -218,10 +244,18 @@ pub fn implicit_2d(f: &Fields, _: &Context) -> Result<ShapeDesc> {
     let v = f.array::<4>("bounds")?;
     let v = f.required("bounds", v)?;
     let (lo, hi) = (DVec2::new(v[0], v[1]), DVec2::new(v[2], v[3]));
-    f.check("bounds", lo.cmplt(hi).all(), "`x0 y0 x1 y1` with x0 < x1, y0 < y1")?;
+    f.check(
+        "bounds",
+        lo.cmplt(hi).all(),
+        "`x0 y0 x1 y1` with x0 < x1, y0 < y1",
+    )?;
     let depth = f.number("depth")?.unwrap_or(1.0);
     f.check("depth", depth > 0.0, "positive")?;
     let s = Extruded2d::new(&expr, lo, hi, depth);
-    f.check("equation", s.piece_count() > 0, "a curve that meets `bounds`")?;
+    f.check(
+        "equation",
+        s.piece_count() > 0,
+        "a curve that meets `bounds`",
+    )?;
     Ok(ShapeDesc::Shape(Arc::new(s)))
 }

@@ -22,7 +22,15 @@ pub const KEYS: &[&str] = &[
 ];
 
 /// The transform lines (repeatable, applied in order).
-pub const TRANSFORM_KEYS: &[&str] = &["translate", "rotate", "rotate-x", "rotate-y", "rotate-z", "scale", "matrix"];
+pub const TRANSFORM_KEYS: &[&str] = &[
+    "translate",
+    "rotate",
+    "rotate-x",
+    "rotate-y",
+    "rotate-z",
+    "scale",
+    "matrix",
+];
 
 /// The keys of a `transform` node besides its primitive child.
 pub const TRANSFORM_KEYS_AND_MATERIAL: &[&str] = KEYS;
@@ -164,14 +172,22 @@ pub fn decode_array<'a>(src: &'a Source<'a>, node: &'a KdlNode) -> Result<ArrayD
     let counts: [f64; 3] = match count.as_slice() {
         [n] => [*n, 1.0, 1.0],
         [x, y, z] => [*x, *y, *z],
-        v => return Err(fields.error("count", format!("`count` takes 1 or 3 numbers, found {}", v.len()))),
+        v => {
+            return Err(fields.error(
+                "count",
+                format!("`count` takes 1 or 3 numbers, found {}", v.len()),
+            ))
+        }
     };
     if counts.iter().any(|&c| c < 1.0 || c.fract() != 0.0) {
         return Err(fields.error("count", "`count` must be positive whole numbers"));
     }
     let total = counts.iter().product::<f64>();
     if total > MAX_ARRAY as f64 {
-        return Err(fields.error("count", format!("`count` asks for {total:e} instances; at most {MAX_ARRAY}")));
+        return Err(fields.error(
+            "count",
+            format!("`count` asks for {total:e} instances; at most {MAX_ARRAY}"),
+        ));
     }
     let spacing = fields.vec3("spacing")?.unwrap_or(DVec3::ONE);
     let origin = fields.vec3("origin")?.unwrap_or(DVec3::ZERO);
@@ -185,12 +201,20 @@ pub fn decode_array<'a>(src: &'a Source<'a>, node: &'a KdlNode) -> Result<ArrayD
             for i in 0..nx {
                 let index = (k * ny + j) * nx + i;
                 let h = mix(seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ index);
-                let offset = DVec3::new(signed_unit(h), signed_unit(mix(h ^ 1)), signed_unit(mix(h ^ 2)));
-                let at = origin + DVec3::new(i as f64, j as f64, k as f64) * spacing + jitter * offset * spacing;
+                let offset = DVec3::new(
+                    signed_unit(h),
+                    signed_unit(mix(h ^ 1)),
+                    signed_unit(mix(h ^ 2)),
+                );
+                let at = origin
+                    + DVec3::new(i as f64, j as f64, k as f64) * spacing
+                    + jitter * offset * spacing;
                 let mut t = base;
                 if spin {
                     let deg = 180.0 * signed_unit(mix(h ^ 3));
-                    t = Transform::rotate(DVec3::Y, deg).unwrap_or_default().then(&t);
+                    t = Transform::rotate(DVec3::Y, deg)
+                        .unwrap_or_default()
+                        .then(&t);
                 }
                 transforms.push(Transform::translate(at).then(&t));
             }

@@ -33,12 +33,13 @@ use self::fields::Fields;
 use self::materials::Materials;
 use self::primitives::{Context, PrimitiveDesc, ShapeDesc};
 use self::source::Source;
+use crate::csg::Csg;
 use crate::math::{DVec3, Transform};
 use crate::render::camera::Camera;
 use crate::render::light::Light;
 use crate::scene::world::{Geometry, GeometryKind, Instance, Prototype, World};
 use crate::scene::{import, RenderOptions, Scene, SceneError};
-use crate::csg::Csg;
+use crate::shapes::group::Group;
 use crate::shapes::mesh::TriangleMesh;
 use crate::shapes::placed::Placed;
 use crate::shapes::Shape;
@@ -110,6 +111,9 @@ pub const MAX_GROUP_DEPTH: usize = 64;
 struct ObjectDef<'a> {
     proto: Option<u32>,
     children: Vec<&'a KdlNode>,
+    /// `nesting="forward"`: placed as one [`Group`] primitive whose inner
+    /// BVH holds its contents once, instead of being flattened.
+    forward: bool,
 }
 
 /// A mesh file's geometries, shared by every `mesh` node naming it.
@@ -126,6 +130,8 @@ struct Loader<'a> {
     defined_materials: HashSet<&'a str>,
     prototypes: Vec<Prototype>,
     objects: HashMap<String, ObjectDef<'a>>,
+    /// Prototypes of forwarded groups, by object name.
+    groups: HashMap<String, u32>,
     instances: Vec<Instance>,
     meshes: HashMap<PathBuf, MeshFile>,
 }
@@ -142,6 +148,7 @@ impl<'a> Loader<'a> {
             defined_materials: HashSet::new(),
             prototypes: Vec::new(),
             objects: HashMap::new(),
+            groups: HashMap::new(),
             instances: Vec::new(),
             meshes: HashMap::new(),
         }
@@ -228,9 +235,22 @@ impl<'a> Loader<'a> {
     }
 
     fn object(&mut self, node: &'a KdlNode) -> Result<()> {
-        let keys: Vec<&str> = primitives::names().chain(PLACEMENTS.iter().copied()).collect();
-        let f = Fields::new_repeatable(self.src, node, &keys, 1, &keys)?;
+        let repeatable: Vec<&str> = primitives::names()
+            .chain(PLACEMENTS.iter().copied())
+            .collect();
+        let keys: Vec<&str> = repeatable.iter().copied().chain(["nesting"]).collect();
+        let f = Fields::new_repeatable(self.src, node, &keys, 1, &repeatable)?;
         let name = f.argument(0, "name")?;
+        let forward = match f.string("nesting")? {
+            None | Some("flatten") => false,
+            Some("forward") => true,
+            Some(other) => {
+                return Err(f.error(
+                    "nesting",
+                    format!("`nesting` is \"flatten\" or \"forward\", not `{other}`"),
+                ))
+            }
+        };
         if self.objects.contains_key(name) {
             return Err(self.error(node, format!("object `{name}` is defined twice")));
         }
@@ -245,10 +265,21 @@ impl<'a> Loader<'a> {
             }
         }
         if geometries.is_empty() && children.is_empty() {
-            return Err(self.error(node, format!("object `{name}` has no primitives and no instances")));
+            return Err(self.error(
+                node,
+                format!("object `{name}` has no primitives and no instances"),
+            ));
         }
-        let proto = (!geometries.is_empty()).then(|| self.add_prototype(name.to_string(), geometries));
-        self.objects.insert(name.to_string(), ObjectDef { proto, children });
+        let proto =
+            (!geometries.is_empty()).then(|| self.add_prototype(name.to_string(), geometries));
+        self.objects.insert(
+            name.to_string(),
+            ObjectDef {
+                proto,
+                children,
+                forward,
+            },
+        );
         Ok(())
     }
 
@@ -270,7 +301,11 @@ impl<'a> Loader<'a> {
             if a.transforms.len() > MAX_INSTANCES {
                 return Err(self.error(node, format!("more than {MAX_INSTANCES} instances")));
             }
-            return Ok(a.transforms.into_iter().map(|t| (a.object, t, material)).collect());
+            return Ok(a
+                .transforms
+                .into_iter()
+                .map(|t| (a.object, t, material))
+                .collect());
         }
         let desc = instance::decode(self.src, node)?;
         let material = self.materials.resolve(&desc.fields, "material")?;
@@ -292,16 +327,43 @@ impl<'a> Loader<'a> {
         let Some(def) = self.objects.get(object) else {
             let mut known: Vec<&str> = self.objects.keys().map(String::as_str).collect();
             known.sort_unstable();
-            let known = if known.is_empty() { "none".to_string() } else { known.join(", ") };
+            let known = if known.is_empty() {
+                "none".to_string()
+            } else {
+                known.join(", ")
+            };
             return Err(self.error(at, format!("unknown object `{object}`; defined: {known}")));
         };
         if stack.contains(&object) {
             let cycle: Vec<&str> = stack.iter().copied().chain([object]).collect();
-            return Err(self.error(at, format!("instances form a cycle: {}", cycle.join(" -> "))));
+            return Err(self.error(
+                at,
+                format!("instances form a cycle: {}", cycle.join(" -> ")),
+            ));
         }
         if stack.len() >= MAX_GROUP_DEPTH {
-            return Err(self.error(at, format!("groups nest deeper than {MAX_GROUP_DEPTH} levels")));
+            return Err(self.error(
+                at,
+                format!("groups nest deeper than {MAX_GROUP_DEPTH} levels"),
+            ));
         }
+        if def.forward {
+            let group = self.group_prototype(at, object, stack)?;
+            return self.add_instance(at, group, transform, material);
+        }
+        self.flatten_contents(at, object, transform, material, stack)
+    }
+
+    /// The object's own geometry and its placements, flattened.
+    fn flatten_contents(
+        &mut self,
+        at: &'a KdlNode,
+        object: &'a str,
+        transform: Transform,
+        material: Option<u32>,
+        stack: &mut Vec<&'a str>,
+    ) -> Result<()> {
+        let def = &self.objects[object];
         let (proto, children) = (def.proto, def.children.clone());
         if let Some(proto) = proto {
             self.add_instance(at, proto, transform, material)?;
@@ -314,6 +376,39 @@ impl<'a> Loader<'a> {
         }
         stack.pop();
         Ok(())
+    }
+
+    /// The prototype holding a forwarded group (built once per object): its
+    /// contents flattened into an inner world with its own BVH.
+    fn group_prototype(
+        &mut self,
+        at: &'a KdlNode,
+        object: &'a str,
+        stack: &mut Vec<&'a str>,
+    ) -> Result<u32> {
+        if let Some(&p) = self.groups.get(object) {
+            return Ok(p);
+        }
+        let outer = std::mem::take(&mut self.instances);
+        stack.push(object);
+        let inner = self.flatten_contents(at, object, Transform::IDENTITY, None, stack);
+        stack.pop();
+        let inner_instances = std::mem::replace(&mut self.instances, outer);
+        inner?;
+        let world = Arc::new(World {
+            prototypes: self.prototypes.clone(),
+            instances: inner_instances,
+        });
+        let group: Arc<dyn Shape> = Arc::new(Group::new(world));
+        let proto = self.add_prototype(
+            format!("{object} (group)"),
+            vec![Geometry {
+                kind: GeometryKind::Shape(group),
+                material: 0,
+            }],
+        );
+        self.groups.insert(object.to_string(), proto);
+        Ok(proto)
     }
 
     /// Turns a description into geometry, loading mesh files.
@@ -329,19 +424,35 @@ impl<'a> Loader<'a> {
                     material: desc.material.or(*own).unwrap_or(0),
                 })
                 .collect(),
-            other => shape(GeometryKind::Shape(self.shape_of(other, desc.material, desc.offset)?)),
+            other => shape(GeometryKind::Shape(self.shape_of(
+                other,
+                desc.material,
+                desc.offset,
+            )?)),
         })
     }
 
     /// Builds a non-mesh description into one shape: CSG trees and
     /// transformed primitives recursively, each operand keeping its own
     /// material as a part of the tree.
-    fn shape_of(&mut self, shape: ShapeDesc, material: Option<u32>, offset: usize) -> Result<Arc<dyn Shape>> {
+    fn shape_of(
+        &mut self,
+        shape: ShapeDesc,
+        material: Option<u32>,
+        offset: usize,
+    ) -> Result<Arc<dyn Shape>> {
         let operand = |l: &mut Self, d: PrimitiveDesc| -> Result<Arc<dyn Shape>> {
             let at = d.offset;
             let s = l.shape_of(d.shape, d.material, at)?;
             if Csg::check_solid(s.as_ref()).is_err() {
-                return Err(l.src.error(at, s.kind(), format!("`{}` has no inside, so it cannot be a CSG operand", s.kind())));
+                return Err(l.src.error(
+                    at,
+                    s.kind(),
+                    format!(
+                        "`{}` has no inside, so it cannot be a CSG operand",
+                        s.kind()
+                    ),
+                ));
             }
             Ok(s)
         };

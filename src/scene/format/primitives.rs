@@ -35,9 +35,15 @@ pub enum ShapeDesc {
     /// A mesh file, resolved against the scene's directory.
     Mesh { path: PathBuf },
     /// A CSG node over two or more operands (folded left to right).
-    Csg { op: CsgOp, operands: Vec<PrimitiveDesc> },
+    Csg {
+        op: CsgOp,
+        operands: Vec<PrimitiveDesc>,
+    },
     /// One primitive under a transform (`transform { translate ..; sphere {..} }`).
-    Transformed { transform: Transform, child: Box<PrimitiveDesc> },
+    Transformed {
+        transform: Transform,
+        child: Box<PrimitiveDesc>,
+    },
 }
 
 #[derive(Clone, Debug)]
@@ -204,7 +210,9 @@ pub fn decode(cx: &Context, node: &KdlNode) -> Option<Result<PrimitiveDesc>> {
     Some((|| {
         let f = if kind.composite {
             let keys: Vec<&str> = kind.keys.iter().copied().chain(names()).collect();
-            let repeatable: Vec<&str> = names().chain(super::instance::TRANSFORM_KEYS.iter().copied()).collect();
+            let repeatable: Vec<&str> = names()
+                .chain(super::instance::TRANSFORM_KEYS.iter().copied())
+                .collect();
             Fields::new_repeatable(cx.src, node, &keys, kind.arity, &repeatable)?
         } else {
             Fields::new(cx.src, node, kind.keys, kind.arity)?
@@ -229,7 +237,11 @@ fn plane(f: &Fields, _: &Context) -> Result<ShapeDesc> {
     let normal = f.direction("normal")?.unwrap_or(crate::math::DVec3::Y);
     let size = f.number("size")?.unwrap_or(DEFAULT_PLANE_SIZE);
     f.check("size", size > 0.0, "positive")?;
-    Ok(ShapeDesc::Shape(Arc::new(Plane::new(point, normal, 0.5 * size))))
+    Ok(ShapeDesc::Shape(Arc::new(Plane::new(
+        point,
+        normal,
+        0.5 * size,
+    ))))
 }
 
 fn mesh(f: &Fields, cx: &Context) -> Result<ShapeDesc> {
@@ -243,7 +255,11 @@ fn mesh(f: &Fields, cx: &Context) -> Result<ShapeDesc> {
 fn cuboid(f: &Fields, _: &Context) -> Result<ShapeDesc> {
     let min = f.vec3("min")?.unwrap_or(crate::math::DVec3::splat(-1.0));
     let max = f.vec3("max")?.unwrap_or(crate::math::DVec3::splat(1.0));
-    f.check("max", min.cmplt(max).all(), "greater than `min` on every axis")?;
+    f.check(
+        "max",
+        min.cmplt(max).all(),
+        "greater than `min` on every axis",
+    )?;
     Ok(ShapeDesc::Shape(Arc::new(Cuboid::new(min, max))))
 }
 
@@ -260,7 +276,14 @@ fn operands(f: &Fields, cx: &Context) -> Result<Vec<PrimitiveDesc>> {
 fn csg(op: CsgOp, f: &Fields, cx: &Context) -> Result<ShapeDesc> {
     let operands = operands(f, cx)?;
     if operands.len() < 2 {
-        return Err(f.error(f.kind(), format!("`{}` needs at least two operands, found {}", f.kind(), operands.len())));
+        return Err(f.error(
+            f.kind(),
+            format!(
+                "`{}` needs at least two operands, found {}",
+                f.kind(),
+                operands.len()
+            ),
+        ));
     }
     Ok(ShapeDesc::Csg { op, operands })
 }
@@ -283,7 +306,16 @@ fn transformed(f: &Fields, cx: &Context) -> Result<ShapeDesc> {
     let transform = super::instance::compose(cx.src, f.node)?;
     let mut children = operands(f, cx)?;
     if children.len() != 1 {
-        return Err(f.error("transform", format!("`transform` takes exactly one primitive, found {}", children.len())));
+        return Err(f.error(
+            "transform",
+            format!(
+                "`transform` takes exactly one primitive, found {}",
+                children.len()
+            ),
+        ));
     }
-    Ok(ShapeDesc::Transformed { transform, child: Box::new(children.remove(0)) })
+    Ok(ShapeDesc::Transformed {
+        transform,
+        child: Box::new(children.remove(0)),
+    })
 }

@@ -76,7 +76,10 @@ pub fn quadric(f: &Fields, _: &Context) -> Result<ShapeDesc> {
             let names: Vec<&str> = QuadricForm::NAMED.iter().map(|(n, _)| *n).collect();
             f.error(
                 "form",
-                format!("unknown form `{form_name}`; expected one of: {}", names.join(", ")),
+                format!(
+                    "unknown form `{form_name}`; expected one of: {}",
+                    names.join(", ")
+                ),
             )
         })?;
     let built = if form == QuadricForm::General {
@@ -111,12 +114,18 @@ pub fn quadric(f: &Fields, _: &Context) -> Result<ShapeDesc> {
         }
         let center = f.vec3("center")?.unwrap_or_default();
         let radii = match (f.vec3("radii")?, f.number("radius")?) {
-            (Some(_), Some(_)) => return Err(f.error("radius", "give `radius` or `radii`, not both")),
+            (Some(_), Some(_)) => {
+                return Err(f.error("radius", "give `radius` or `radii`, not both"))
+            }
             (Some(r), None) => r,
             (None, Some(r)) => DVec3::splat(r),
             (None, None) => DVec3::ONE,
         };
-        let key = if f.get("radii").is_some() { "radii" } else { "radius" };
+        let key = if f.get("radii").is_some() {
+            "radii"
+        } else {
+            "radius"
+        };
         f.check(key, radii.min_element() > 0.0, "positive")?;
         if form_name == "sphere" && (radii.x != radii.y || radii.y != radii.z) {
             return Err(f.error("radii", "a sphere has one radius; use form \"ellipsoid\""));
@@ -129,7 +138,11 @@ pub fn quadric(f: &Fields, _: &Context) -> Result<ShapeDesc> {
             "clip",
             format!(
                 "`quadric` form \"{form_name}\" is unbounded: give `clip x0 y0 z0 x1 y1 z1`{}",
-                if form == QuadricForm::General { "" } else { " or `clip-z z0 z1`" }
+                if form == QuadricForm::General {
+                    ""
+                } else {
+                    " or `clip-z z0 z1`"
+                }
             ),
         )),
         Err(QuadricError::Empty) => Err(f.error(
@@ -144,7 +157,11 @@ pub fn torus(f: &Fields, _: &Context) -> Result<ShapeDesc> {
     let minor = f.number("minor")?.unwrap_or(0.25);
     f.check("major", major > 0.0, "positive")?;
     f.check("minor", minor > 0.0, "positive")?;
-    Ok(ShapeDesc::Shape(Arc::new(Torus::new(major, minor, solver(f)?))))
+    Ok(ShapeDesc::Shape(Arc::new(Torus::new(
+        major,
+        minor,
+        solver(f)?,
+    ))))
 }
 
 /// `params a=1 b=0.5 ...`: named numbers for the equation.
@@ -159,24 +176,42 @@ fn params(f: &Fields) -> Result<Vec<(String, f64)>> {
     for e in node.entries() {
         let at = e.span().offset();
         let Some(name) = e.name() else {
-            return Err(f.src.error(at, "params", "`params` takes named numbers, e.g. `params a=1 k=0.5`"));
+            return Err(f.src.error(
+                at,
+                "params",
+                "`params` takes named numbers, e.g. `params a=1 k=0.5`",
+            ));
         };
         let name = name.value();
         let valid = name.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_')
             && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
         if !valid || matches!(name, "x" | "y" | "z") {
-            return Err(f.src.error(at, "params", format!("`{name}` cannot be a parameter name")));
+            return Err(f
+                .src
+                .error(at, "params", format!("`{name}` cannot be a parameter name")));
         }
         let v = match e.value() {
             KdlValue::Integer(i) => *i as f64,
             KdlValue::Float(v) => *v,
-            _ => return Err(f.src.error(at, "params", format!("parameter `{name}` must be a number"))),
+            _ => {
+                return Err(f.src.error(
+                    at,
+                    "params",
+                    format!("parameter `{name}` must be a number"),
+                ))
+            }
         };
         if !v.is_finite() || v.abs() > MAX_COORD {
-            return Err(f.src.error(at, "params", format!("parameter `{name}` must be finite and at most 1e30")));
+            return Err(f.src.error(
+                at,
+                "params",
+                format!("parameter `{name}` must be finite and at most 1e30"),
+            ));
         }
         if out.iter().any(|(n, _)| n == name) {
-            return Err(f.src.error(at, "params", format!("parameter `{name}` is given twice")));
+            return Err(f
+                .src
+                .error(at, "params", format!("parameter `{name}` is given twice")));
         }
         out.push((name.to_string(), v));
     }
@@ -224,12 +259,19 @@ pub fn algebraic(f: &Fields, _: &Context) -> Result<ShapeDesc> {
     if let Some(r) = clip_radius {
         f.check("clip-radius", r > 0.0, "positive")?;
         let inter = bounds.intersection(Aabb::new(DVec3::splat(-r), DVec3::splat(r)));
-        f.check("clip-radius", !inter.is_empty(), "large enough to meet `bounds`")?;
+        f.check(
+            "clip-radius",
+            !inter.is_empty(),
+            "large enough to meet `bounds`",
+        )?;
     }
     let normals = match f.string("normal")?.unwrap_or("gradient") {
         "gradient" => {
             if f.get("normal-step").is_some() {
-                return Err(f.error("normal-step", "`normal-step` needs normal \"central-difference\""));
+                return Err(f.error(
+                    "normal-step",
+                    "`normal-step` needs normal \"central-difference\"",
+                ));
             }
             NormalMethod::Gradient
         }

@@ -80,6 +80,12 @@ impl Algebraic {
         }
     }
 
+    /// The same surface with another normal method.
+    pub fn with_normals(mut self, normals: NormalMethod) -> Self {
+        self.normals = normals;
+        self
+    }
+
     pub fn polynomial(&self) -> &Trivariate {
         &self.f
     }
@@ -117,7 +123,11 @@ impl Algebraic {
         if let Some(r) = self.clip_radius {
             // |o + s d|² = r² on the conditioned segment.
             let (o, d) = (seg.o, seg.d);
-            let q = Poly::new(&[o.length_squared() - r * r, 2.0 * o.dot(d), d.length_squared()]);
+            let q = Poly::new(&[
+                o.length_squared() - r * r,
+                2.0 * o.dot(d),
+                d.length_squared(),
+            ]);
             let inside0 = q.eval(0.0) <= 0.0;
             let roots = Solver::Analytic.solve(&q, 0.0, 1.0, SolveMode::All);
             let (s0, s1) = match (inside0, roots.len()) {
@@ -192,10 +202,8 @@ impl Shape for Algebraic {
     }
 
     fn contains(&self, p: DVec3) -> Option<bool> {
-        let in_clip = self.bounds.contains(p)
-            && self
-                .clip_radius
-                .is_none_or(|r| p.length_squared() <= r * r);
+        let in_clip =
+            self.bounds.contains(p) && self.clip_radius.is_none_or(|r| p.length_squared() <= r * r);
         Some(in_clip && self.f.eval(p) <= 0.0)
     }
 

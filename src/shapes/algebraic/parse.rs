@@ -223,7 +223,10 @@ impl Parser<'_> {
         if !p.is_finite() {
             return Err(self.err(at, "the power overflows"));
         }
-        Ok(Val { p, deg: deg as usize })
+        Ok(Val {
+            p,
+            deg: deg as usize,
+        })
     }
 
     fn atom(&mut self) -> R<Val> {
@@ -344,7 +347,11 @@ mod tests {
 
     #[test]
     fn slide_equations_expand_correctly() {
-        let params = vec![("a".to_string(), 0.5), ("b".to_string(), 1.0), ("k".to_string(), 1.2)];
+        let params = vec![
+            ("a".to_string(), 0.5),
+            ("b".to_string(), 1.0),
+            ("k".to_string(), 1.2),
+        ];
         let f = parse(
             "(x^2+y^2+z^2-a*k^2)^2 - b*((z-k)^2-2*x^2)*((z+k)^2-2*y^2)",
             &params,

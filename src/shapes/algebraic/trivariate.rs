@@ -326,7 +326,10 @@ mod tests {
             .add(&Trivariate::variable(1).scale(2.0))
             .add(&Trivariate::variable(2).scale(-1.0));
         l.pow(3)
-            .add(&Trivariate::from_terms([([1, 2, 1], 3.0), ([0, 0, 2], -5.0)]))
+            .add(&Trivariate::from_terms([
+                ([1, 2, 1], 3.0),
+                ([0, 0, 2], -5.0),
+            ]))
             .add(&Trivariate::constant(0.5))
     }
 

@@ -1,0 +1,232 @@
+//! The command line: exit codes, messages and outputs of `render`, `info`,
+//! `check`. Bad input exits with 2 and one line naming file:line:col and the
+//! key; never a panic or a backtrace.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn rootray(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_rootray"))
+        .args(args)
+        .env_remove("RUST_BACKTRACE")
+        .output()
+        .expect("run rootray")
+}
+
+fn scene(name: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scenes")
+        .join(name)
+        .display()
+        .to_string()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn write_temp(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+#[test]
+fn render_writes_a_png_and_a_closing_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("s.png");
+    let o = rootray(&[
+        "render",
+        &scene("spheres.kdl"),
+        "-o",
+        out.to_str().unwrap(),
+        "--width",
+        "64",
+        "--height",
+        "48",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let img = image::open(&out).unwrap();
+    assert_eq!((img.width(), img.height()), (64, 48));
+    let err = stderr(&o);
+    assert!(
+        err.contains("rays") && err.contains("Mrays/s"),
+        "closing line: {err}"
+    );
+    // --quiet prints nothing.
+    let o = rootray(&[
+        "render",
+        &scene("spheres.kdl"),
+        "-o",
+        out.to_str().unwrap(),
+        "--width",
+        "8",
+        "--height",
+        "8",
+        "--quiet",
+    ]);
+    assert!(o.status.success() && o.stderr.is_empty(), "{}", stderr(&o));
+}
+
+#[test]
+fn every_aov_and_backend_renders() {
+    let dir = tempfile::tempdir().unwrap();
+    for backend in rootray::accel::Backend::available() {
+        for aov in ["color", "depth", "normal", "id", "hit"] {
+            let out = dir.path().join(format!("{backend}-{aov}.png"));
+            let b = backend.to_string();
+            let o = rootray(&[
+                "render",
+                &scene("csg.kdl"),
+                "-o",
+                out.to_str().unwrap(),
+                "--width",
+                "40",
+                "--height",
+                "30",
+                "--backend",
+                &b,
+                "--aov",
+                aov,
+                "--quiet",
+            ]);
+            assert!(o.status.success(), "{b} {aov}: {}", stderr(&o));
+            assert!(out.exists());
+        }
+    }
+}
+
+#[test]
+fn thread_count_does_not_change_the_image() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut images = Vec::new();
+    for threads in ["1", "2", "5"] {
+        let out = dir.path().join(format!("t{threads}.png"));
+        let o = rootray(&[
+            "render",
+            &scene("showcase.kdl"),
+            "-o",
+            out.to_str().unwrap(),
+            "--width",
+            "96",
+            "--height",
+            "64",
+            "--spp",
+            "4",
+            "--threads",
+            threads,
+            "--quiet",
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        images.push(std::fs::read(&out).unwrap());
+    }
+    assert_eq!(images[0], images[1]);
+    assert_eq!(images[0], images[2]);
+}
+
+#[test]
+fn bad_scene_exits_2_naming_file_line_col_and_key() {
+    let dir = tempfile::tempdir().unwrap();
+    let bad = write_temp(
+        dir.path(),
+        "bad.kdl",
+        "camera { fov 40 }\nsphere { radius -1 }\n",
+    );
+    let out = dir.path().join("x.png");
+    for args in [
+        vec!["render", bad.to_str().unwrap(), "-o", out.to_str().unwrap()],
+        vec!["check", bad.to_str().unwrap()],
+        vec!["info", bad.to_str().unwrap()],
+    ] {
+        let o = rootray(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        let err = stderr(&o);
+        assert!(err.contains("bad.kdl:2:"), "{err}");
+        assert!(err.contains("radius"), "{err}");
+        assert!(
+            !err.contains("panicked") && !err.contains("backtrace"),
+            "{err}"
+        );
+        assert_eq!(err.trim().lines().count(), 1, "one line: {err}");
+    }
+    assert!(!out.exists(), "no output on failure");
+}
+
+#[test]
+fn absurd_sizes_and_missing_files_exit_2() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("x.png");
+    let o = rootray(&[
+        "render",
+        &scene("spheres.kdl"),
+        "-o",
+        out.to_str().unwrap(),
+        "--width",
+        "100000",
+        "--height",
+        "100000",
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let o = rootray(&[
+        "render",
+        &scene("spheres.kdl"),
+        "-o",
+        out.to_str().unwrap(),
+        "--spp",
+        "0",
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let o = rootray(&["check", "/nonexistent/scene.kdl"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("/nonexistent/scene.kdl"));
+    let o = rootray(&[
+        "render",
+        "--backend",
+        "nope",
+        &scene("spheres.kdl"),
+        "-o",
+        "x.png",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    // An unwritable output is an I/O failure (1), with no partial file.
+    let o = rootray(&[
+        "render",
+        &scene("spheres.kdl"),
+        "-o",
+        "/nonexistent/dir/x.png",
+        "--width",
+        "8",
+        "--height",
+        "8",
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(!stderr(&o).contains("panicked"));
+}
+
+#[test]
+fn info_and_check_report_counts() {
+    let o = rootray(&["info", &scene("instances-100k.kdl")]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(text.contains("200001 instances"), "{text}");
+    assert!(text.contains("B/instance"), "{text}");
+    assert!(text.contains("instanced"), "{text}");
+    let o = rootray(&["check", &scene("showcase.kdl")]);
+    assert!(o.status.success());
+    assert!(String::from_utf8_lossy(&o.stdout).contains("ok"));
+}
+
+#[cfg(not(feature = "embree"))]
+#[test]
+fn embree_backend_is_refused_when_not_built() {
+    let o = rootray(&[
+        "render",
+        &scene("spheres.kdl"),
+        "-o",
+        "/tmp/never.png",
+        "--backend",
+        "embree",
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("no Embree backend"), "{}", stderr(&o));
+}
