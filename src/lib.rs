@@ -9,6 +9,7 @@
 //! - [`cli`]: the thin command-line layer over the library.
 
 pub mod accel;
+pub mod blob;
 pub mod cli;
 pub mod csg;
 pub mod implicit;

@@ -2,6 +2,9 @@
 //! random trees (depth up to 12) of transformed spheres and boxes; the seed's
 //! sphere/box figure at known pixels; coincident faces.
 
+mod common;
+
+use std::path::Path;
 use std::sync::Arc;
 
 use proptest::prelude::*;
@@ -262,4 +265,39 @@ fn random_trees_are_not_trivially_empty() {
         multi * 50 > rays,
         "{multi} of {rays} rays see non-contiguous spans"
     );
+}
+
+#[test]
+fn closed_meshes_are_solids_and_match_the_oracle() {
+    use rootray::shapes::mesh_solid::MeshSolid;
+    let ico: Arc<dyn Shape> = Arc::new(MeshSolid::new(Arc::new(common::icosahedron())).unwrap());
+    let csg = Csg::new(CsgOp::Difference, ico, Arc::new(Sphere::new(DVec3::new(0.0, 0.0, 0.9), 0.5)));
+    let mut g = Gen(7);
+    let mut nonempty = 0;
+    for _ in 0..300 {
+        let ray = random_ray(&mut g);
+        check_against_oracle(&csg, &ray).unwrap();
+        nonempty += (!csg.spans(&ray).is_empty()) as u32;
+    }
+    assert!(nonempty > 100, "{nonempty}");
+}
+
+#[test]
+fn open_or_misoriented_meshes_are_refused_in_csg() {
+    use rootray::shapes::mesh_solid::{MeshSolid, SolidMeshError};
+    let mut open = common::icosahedron();
+    open.indices.pop();
+    assert!(matches!(MeshSolid::new(Arc::new(open)), Err(SolidMeshError::Open { .. })));
+    let mut flipped = common::icosahedron();
+    flipped.indices[0].swap(1, 2);
+    assert!(matches!(MeshSolid::new(Arc::new(flipped)), Err(SolidMeshError::Orientation { .. })));
+    // In a scene: the error names the file, line and column of the mesh node.
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
+    let text = "difference {\n    sphere\n    mesh \"meshes/triangle.obj\"\n}\n";
+    let err = rootray::scene::format::load_str(text, &dir.join("inline.kdl")).unwrap_err();
+    assert_eq!((err.line, err.col), (3, 5), "{err}");
+    assert!(err.to_string().contains("not closed"), "{err}");
+    // A closed mesh file works.
+    let ok = "difference {\n    mesh \"meshes/icosphere.obj\"\n    sphere { center 0 0 1; radius 0.5 }\n}\n";
+    rootray::scene::format::load_str(ok, &dir.join("inline.kdl")).unwrap();
 }

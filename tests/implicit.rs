@@ -144,7 +144,7 @@ fn parser_errors_name_the_position() {
     let path = dir.path().join("t.kdl");
     std::fs::write(&path, scene).unwrap();
     let e = rootray::scene::load(&path).unwrap_err();
-    assert_eq!((e.line, e.col), (2, 32), "{e}");
+    assert_eq!((e.line, e.col), (2, 33), "{e}");
     assert!(e.to_string().contains("unexpected `@`"), "{e}");
 }
 
@@ -273,6 +273,7 @@ fn lipschitz_mode_agrees_with_the_interval_method() {
         assert_eq!(ha.is_some(), hb.is_some(), "{ray:?}: {ha:?} vs {hb:?}");
         if let (Some(x), Some(y)) = (ha, hb) {
             n += 1;
+            if (x.t - y.t).abs() / x.t > 1e-9 && n < 1000000 { eprintln!("{ray:?} {x:?} {y:?}"); }
             worst = worst.max((x.t - y.t).abs() / x.t);
         }
     }

@@ -137,6 +137,8 @@ pub struct Scratch {
     pub active: Vec<u32>,
     /// Per active slot: is the component polynomial on the current span.
     pub poly: Vec<bool>,
+    /// The active set sorted (sums in a fixed order).
+    pub sorted: Vec<u32>,
 }
 
 /// Collects the events of the components the ray meets in `[t_min, t_max]`.

@@ -16,7 +16,7 @@
 
 use smallvec::SmallVec;
 
-use crate::blob::field::FieldVal;
+use crate::blob::field::{Component, FieldVal};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum BlendOp {
@@ -106,4 +106,59 @@ impl Tree {
         }
         root
     }
+}
+
+/// A BlobTree as written (nested), before flattening into post-order.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Operand {
+    Component(Component),
+    Node(NodeDesc),
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct NodeDesc {
+    pub op: BlendOp,
+    pub weight: f64,
+    pub operands: Vec<Operand>,
+}
+
+impl NodeDesc {
+    /// A sum node of weight 1 over components (a plain metaball group).
+    pub fn sum(components: impl IntoIterator<Item = Component>) -> Self {
+        NodeDesc { op: BlendOp::Sum, weight: 1.0, operands: components.into_iter().map(Operand::Component).collect() }
+    }
+}
+
+/// Flattens a nested tree into components and post-order nodes.
+pub fn flatten(root: NodeDesc, tau: f64) -> (Vec<Component>, Tree) {
+    fn walk(n: NodeDesc, nodes: &mut Vec<Node>, comps: &mut Vec<Component>) -> u32 {
+        let mut mine: Vec<(usize, u32)> = Vec::new();
+        let mut kids: Vec<(u32, u32)> = Vec::new();
+        let first_is_component = matches!(n.operands.first(), Some(Operand::Component(_)));
+        let mut count = 0;
+        for (pos, op) in n.operands.into_iter().enumerate() {
+            match op {
+                Operand::Component(c) => {
+                    comps.push(c);
+                    mine.push((comps.len() - 1, pos as u32));
+                    count += 1;
+                }
+                Operand::Node(d) => kids.push((walk(d, nodes, comps), pos as u32)),
+            }
+        }
+        let me = nodes.len() as u32;
+        nodes.push(Node { op: n.op, weight: n.weight, parent: None, component_operands: count, first_is_component });
+        for (c, pos) in mine {
+            comps[c].parent = me;
+            comps[c].position = pos;
+        }
+        for (k, pos) in kids {
+            nodes[k as usize].parent = Some((me, pos));
+        }
+        me
+    }
+    let (mut nodes, mut comps) = (Vec::new(), Vec::new());
+    walk(root, &mut nodes, &mut comps);
+    let linear = nodes.iter().all(|n| n.op == BlendOp::Sum);
+    (comps, Tree { nodes, linear, tau })
 }

@@ -5,6 +5,7 @@
 mod check;
 mod info;
 mod render;
+mod roots;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -36,6 +37,18 @@ pub enum Command {
     Info { scene: PathBuf },
     /// Parse and validate a scene only.
     Check { scene: PathBuf },
+    /// Real roots of polynomials read one per line (coefficients, constant term first).
+    Roots(roots::RootsArgs),
+    /// Benchmarks with accuracy: run time against error.
+    #[command(subcommand)]
+    Bench(BenchCommand),
+}
+
+#[derive(Subcommand, Debug)]
+pub enum BenchCommand {
+    /// Every root finder on every suite and degree: ns per solve, errors,
+    /// missed and spurious roots, a Pareto table and plot.
+    Roots(roots::BenchRootsArgs),
 }
 
 #[derive(clap::Args, Debug, Clone)]
@@ -61,6 +74,10 @@ pub struct RenderArgs {
     /// No progress bar and no closing line.
     #[arg(short, long)]
     pub quiet: bool,
+    /// Render frames A..B (inclusive) of an animation: frame n is the scene
+    /// at time n / fps (settings `fps`), written to OUT_nnnn.png.
+    #[arg(long, value_name = "A..B")]
+    pub frames: Option<String>,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -96,6 +113,8 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Render(args) => render::run(&args),
         Command::Info { scene } => info::run(&scene),
         Command::Check { scene } => check::run(&scene),
+        Command::Roots(args) => roots::run(&args),
+        Command::Bench(BenchCommand::Roots(args)) => roots::bench(&args),
     }
 }
 

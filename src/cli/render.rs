@@ -8,7 +8,39 @@ pub const MAX_PIXELS: u64 = 1 << 28;
 pub const MAX_SPP: u32 = 1 << 16;
 
 pub fn run(args: &RenderArgs) -> Result<(), CliError> {
-    let scene = crate::scene::load(&args.scene)?;
+    let Some(frames) = &args.frames else {
+        let scene = crate::scene::load(&args.scene)?;
+        return render_scene(args, &scene, &args.output);
+    };
+    let (a, b) = parse_frames(frames)?;
+    let fps = crate::scene::load(&args.scene)?.options.fps;
+    for n in a..=b {
+        let scene = crate::scene::format::load_at(&args.scene, n as f64 / fps)?;
+        render_scene(args, &scene, &frame_path(&args.output, n))?;
+    }
+    Ok(())
+}
+
+/// `A..B` (inclusive, A <= B, at most 100,000 frames).
+pub fn parse_frames(s: &str) -> Result<(u32, u32), CliError> {
+    let bad = || CliError::BadInput(format!("--frames {s}: expected A..B with integers 0 <= A <= B, at most 100000 frames"));
+    let (a, b) = s.split_once("..").ok_or_else(bad)?;
+    let (a, b): (u32, u32) = (a.trim().parse().map_err(|_| bad())?, b.trim().parse().map_err(|_| bad())?);
+    if a > b || b - a >= 100_000 {
+        return Err(bad());
+    }
+    Ok((a, b))
+}
+
+/// `out.png` -> `out_0007.png`.
+pub fn frame_path(out: &std::path::Path, n: u32) -> std::path::PathBuf {
+    let stem = out.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    let ext = out.extension().map(|e| e.to_string_lossy().into_owned()).unwrap_or_else(|| "png".into());
+    out.with_file_name(format!("{stem}_{n:04}.{ext}"))
+}
+
+fn render_scene(args: &RenderArgs, scene: &crate::scene::Scene, output: &std::path::Path) -> Result<(), CliError> {
+    let scene = scene.clone();
     let width = args.width.unwrap_or(scene.options.width);
     let height = args.height.unwrap_or(scene.options.height);
     let spp = args.spp.unwrap_or(scene.options.spp);
@@ -32,11 +64,11 @@ pub fn run(args: &RenderArgs) -> Result<(), CliError> {
         progress: !args.quiet,
     };
     let (film, stats) = render(&scene, accel.as_ref(), &req)?;
-    film.write_png(&args.output)?;
+    film.write_png(output)?;
     if !args.quiet {
         eprintln!(
             "{}: {width}x{height}, {spp} spp, {} backend, {} threads: {:.3} s, {} rays ({} primary, {} shadow, {} reflection), {:.2} Mrays/s",
-            args.output.display(),
+            output.display(),
             args.backend,
             stats.threads,
             stats.elapsed.as_secs_f64(),

@@ -216,12 +216,29 @@ pub fn find_roots_lipschitz(
     let mut gt = g.value(t);
     let mut window = t1 - t0;
     let mut evals = 0u32;
+    let (mut tp, mut gp) = (t, gt);
     while t < t1 {
         evals += 1;
         if evals > MAX_EVALS {
             EXHAUSTED.fetch_add(1, Ordering::Relaxed);
             return;
         }
+        // A step that rounding carried just past a crossing: refine it in
+        // the bracket behind.
+        if t > tp && !gt.is_nan() && !gp.is_nan() && inside(gt) != inside(gp) {
+            let (rt, width) = refine(g, tp, t, gp, dt_min);
+            out.push(Root {
+                t: rt,
+                kind: RootKind::Crossing {
+                    entering: !inside(gp),
+                },
+                width,
+            });
+            if first_only {
+                return;
+            }
+        }
+        (tp, gp) = (t, gt);
         let w = window.min(t1 - t).max(dt_min);
         let (v, dv) = g.enclose(Interval::new(t, (t + w).min(t1)));
         if !v.is_empty() && !v.contains_zero() {
@@ -256,27 +273,43 @@ pub fn find_roots_lipschitz(
             continue;
         }
         if step <= dt_min {
+            if w > 4.0 * dt_min {
+                // The bound is too coarse to tell (an unbounded derivative
+                // somewhere in a wide window): halve the window, stay put.
+                window = 0.5 * w;
+                continue;
+            }
             // At the surface: bracket the crossing just ahead and refine.
-            let b = (t + 4.0 * dt_min).min(t1);
+            let b = (t + w).min(t1);
             let gb = g.value(b);
-            let kind = if !gb.is_nan() && inside(gt) != inside(gb) {
-                RootKind::Crossing {
-                    entering: !inside(gt),
-                }
+            let root = if !gb.is_nan() && inside(gt) != inside(gb) {
+                let (rt, width) = refine(g, t, b, gt, dt_min);
+                Some(Root {
+                    t: rt,
+                    kind: RootKind::Crossing {
+                        entering: !inside(gt),
+                    },
+                    width,
+                })
+            } else if g.rounding(t).contains_zero() {
+                Some(Root {
+                    t,
+                    kind: RootKind::Touch,
+                    width: w,
+                })
             } else {
-                RootKind::Touch
+                None
             };
-            out.push(Root {
-                t,
-                kind,
-                width: b - t,
-            });
-            if first_only {
-                return;
+            if let Some(r) = root {
+                out.push(r);
+                if first_only {
+                    return;
+                }
             }
             // Step past it.
             t = b + dt_min;
             gt = g.value(t.min(t1));
+            (tp, gp) = (t, gt);
             window = t1 - t;
             continue;
         }

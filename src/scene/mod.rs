@@ -27,6 +27,9 @@ pub struct RenderOptions {
     pub spp: u32,
     /// Mirror reflection depth limit.
     pub max_depth: u32,
+    /// Frames per second of an animation: frame `n` is the scene at time
+    /// `n / fps` (keyframed blob values, `render --frames`).
+    pub fps: f64,
 }
 
 impl Default for RenderOptions {
@@ -36,6 +39,7 @@ impl Default for RenderOptions {
             height: 480,
             spp: 1,
             max_depth: 4,
+            fps: 24.0,
         }
     }
 }

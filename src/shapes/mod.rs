@@ -10,6 +10,7 @@ pub mod algebraic;
 pub mod cuboid;
 pub mod group;
 pub mod mesh;
+pub mod mesh_solid;
 pub mod placed;
 pub mod plane;
 pub mod quadric;

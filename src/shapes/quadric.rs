@@ -282,7 +282,7 @@ fn ellipsoid_bounds(a: &DMat3, b: DVec3, c: f64) -> Option<Aabb> {
     let inv = a.inverse();
     let x0 = -(inv * b);
     let k = b.dot(inv * b) - c;
-    if !(k > 0.0) {
+    if k.is_nan() || k <= 0.0 {
         return None;
     }
     let h = DVec3::new(inv.x_axis.x, inv.y_axis.y, inv.z_axis.z) * k;

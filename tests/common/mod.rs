@@ -156,6 +156,7 @@ pub fn scene_of(world: World) -> Scene {
             height: 72,
             spp: 1,
             max_depth: 3,
+            ..RenderOptions::default()
         },
         world: Arc::new(world),
     }

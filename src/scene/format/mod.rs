@@ -14,6 +14,7 @@
 //! [`settings`] (scene-wide nodes), [`materials`], [`primitives`] (the
 //! registry of geometry nodes), [`instance`] (transforms).
 
+mod blobs;
 mod fields;
 mod implicits;
 mod instance;
@@ -40,6 +41,7 @@ use crate::render::light::Light;
 use crate::scene::world::{Geometry, GeometryKind, Instance, Prototype, World};
 use crate::scene::{import, RenderOptions, Scene, SceneError};
 use crate::shapes::group::Group;
+use crate::shapes::mesh_solid::MeshSolid;
 use crate::shapes::mesh::TriangleMesh;
 use crate::shapes::placed::Placed;
 use crate::shapes::Shape;
@@ -55,8 +57,8 @@ type Result<T> = std::result::Result<T, SceneError>;
 /// inside that.
 pub const MAX_INSTANCES: usize = 1 << 31;
 
-/// Reads and decodes a scene file.
-pub fn load(path: &Path) -> Result<Scene> {
+/// Reads and decodes a scene file at scene time `time` (seconds).
+pub fn load_at(path: &Path, time: f64) -> Result<Scene> {
     let text = std::fs::read_to_string(path).map_err(|e| SceneError {
         file: path.to_path_buf(),
         line: 0,
@@ -64,15 +66,27 @@ pub fn load(path: &Path) -> Result<Scene> {
         key: None,
         message: format!("cannot read the scene: {e}"),
     })?;
-    load_str(&text, path)
+    load_str_at(&text, path, time)
 }
 
-/// Decodes scene text; `path` names the file in errors and is the base of
-/// relative mesh paths.
+/// Reads and decodes a scene file at scene time 0.
+pub fn load(path: &Path) -> Result<Scene> {
+    load_at(path, 0.0)
+}
+
+/// Decodes scene text at scene time 0; `path` names the file in errors and
+/// is the base of relative mesh paths.
 pub fn load_str(text: &str, path: &Path) -> Result<Scene> {
+    load_str_at(text, path, 0.0)
+}
+
+/// Decodes scene text with keyframed values (blobs) sampled at `time`
+/// seconds (an animation frame is at `frame / fps`).
+pub fn load_str_at(text: &str, path: &Path, time: f64) -> Result<Scene> {
     let src = Source::new(path, text);
     let doc = src.parse()?;
     let mut l = Loader::new(&src);
+    l.time = time;
     for node in doc.nodes() {
         l.scene_node(node)?;
     }
@@ -134,6 +148,8 @@ struct Loader<'a> {
     groups: HashMap<String, u32>,
     instances: Vec<Instance>,
     meshes: HashMap<PathBuf, MeshFile>,
+    /// Scene time for keyframed values.
+    time: f64,
 }
 
 impl<'a> Loader<'a> {
@@ -151,6 +167,7 @@ impl<'a> Loader<'a> {
             groups: HashMap::new(),
             instances: Vec::new(),
             meshes: HashMap::new(),
+            time: 0.0,
         }
     }
 
@@ -230,6 +247,7 @@ impl<'a> Loader<'a> {
         let cx = Context {
             src: self.src,
             materials: &self.materials,
+            time: self.time,
         };
         primitives::decode(&cx, node)
     }
@@ -479,12 +497,20 @@ impl<'a> Loader<'a> {
                     None => acc,
                 }
             }
-            ShapeDesc::Mesh { .. } => {
-                return Err(self.src.error(
-                    offset,
-                    "mesh",
-                    "meshes cannot be CSG operands or transformed primitives yet; use an object and an instance",
-                ))
+            ShapeDesc::Mesh { path } => {
+                // A mesh as a solid (a CSG operand or a transformed
+                // primitive): the file's meshes merged, closed and oriented.
+                let file = self.mesh_file(&path, offset)?;
+                let mut merged = TriangleMesh { name: path.display().to_string(), ..TriangleMesh::default() };
+                for (m, _) in file.iter() {
+                    let base = merged.positions.len() as u32;
+                    merged.positions.extend_from_slice(&m.positions);
+                    merged.indices.extend(m.indices.iter().map(|t| t.map(|i| i + base)));
+                }
+                let file_material = file.first().and_then(|(_, own)| *own);
+                let solid = MeshSolid::new(Arc::new(merged))
+                    .map_err(|e| self.src.error(offset, "mesh", format!("cannot use the mesh as a solid: {e}")))?;
+                Arc::new(Placed::new(Arc::new(solid), Transform::IDENTITY, material.or(file_material)))
             }
         })
     }

@@ -72,6 +72,8 @@ struct Kind {
 pub struct Context<'a> {
     pub src: &'a Source<'a>,
     pub materials: &'a Materials,
+    /// Scene time in seconds (`frame / fps`), for keyframed values.
+    pub time: f64,
 }
 
 const PRIMITIVES: &[Kind] = &[
@@ -188,6 +190,13 @@ const PRIMITIVES: &[Kind] = &[
         decode: csg_difference,
     },
     Kind {
+        name: "blob",
+        composite: false,
+        keys: super::blobs::BLOB_KEYS,
+        arity: 0,
+        decode: super::blobs::blob,
+    },
+    Kind {
         name: "transform",
         composite: true,
         keys: super::instance::TRANSFORM_KEYS_AND_MATERIAL,
@@ -214,6 +223,8 @@ pub fn decode(cx: &Context, node: &KdlNode) -> Option<Result<PrimitiveDesc>> {
                 .chain(super::instance::TRANSFORM_KEYS.iter().copied())
                 .collect();
             Fields::new_repeatable(cx.src, node, &keys, kind.arity, &repeatable)?
+        } else if kind.name == "blob" {
+            Fields::new_repeatable(cx.src, node, kind.keys, kind.arity, super::blobs::BLOB_REPEATABLE)?
         } else {
             Fields::new(cx.src, node, kind.keys, kind.arity)?
         };

@@ -19,14 +19,16 @@ pub const MAX_SPP: u32 = 1 << 16;
 pub const MAX_DEPTH: u32 = 1024;
 
 pub fn settings(src: &Source, node: &KdlNode) -> Result<RenderOptions> {
-    let f = Fields::new(src, node, &["width", "height", "spp", "max-depth"], 0)?;
+    let f = Fields::new(src, node, &["width", "height", "spp", "max-depth", "fps"], 0)?;
     let d = RenderOptions::default();
     let o = RenderOptions {
         width: f.integer("width", 1, MAX_SIDE)?.unwrap_or(d.width),
         height: f.integer("height", 1, MAX_SIDE)?.unwrap_or(d.height),
         spp: f.integer("spp", 1, MAX_SPP)?.unwrap_or(d.spp),
         max_depth: f.integer("max-depth", 0, MAX_DEPTH)?.unwrap_or(d.max_depth),
+        fps: f.number("fps")?.unwrap_or(d.fps),
     };
+    f.check("fps", o.fps > 0.0 && o.fps <= 1000.0, "in (0, 1000]")?;
     if o.width as u64 * o.height as u64 > MAX_PIXELS {
         return Err(src.error(
             node.span().offset(),

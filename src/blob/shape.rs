@@ -1,0 +1,443 @@
+//! The blob as a [`Shape`]: isosurface `P(x) = τ` of a BlobTree, solid
+//! where `P > τ` (`τ > 0`, so far from every skeleton, where `P = 0`, is
+//! outside).
+//!
+//! Per ray ([`Blob::sweep`]): the component BVH gives the supports the ray
+//! crosses, sorted into spans with a constant active set
+//! ([`super::spans`]). On each span:
+//!
+//! 1. **Cull**: the enclosure of the field over the span (kernel bounds,
+//!    [`super::field`]) is compared with `τ`; if it excludes `τ` the span has
+//!    no crossing and its inside/outside state is known.
+//! 2. **Exact** (all-sum tree, every active component a point or ellipsoid
+//!    with a kernel polynomial in `q` there): the field along the span is a
+//!    polynomial of degree <= 6 in the span parameter `s in [0, 1]`, formed
+//!    from the ray conditioned to the span (origin at its start, direction
+//!    times its length, [`RayConditioning`]), and solved by
+//!    `Solver::Auto` in `All` mode.
+//! 3. **Robust isolation** otherwise (rational and exponential kernels,
+//!    segments, polygons, the outer piece of the three-piece kernel,
+//!    max/min/difference nodes): recursive bisection driven by the span's
+//!    own Lipschitz bounds — a sub-segment is discarded when the value
+//!    enclosure excludes `τ`, and a bracketed sign change on a sub-segment
+//!    whose derivative enclosure excludes 0 is a single simple root, refined
+//!    by the Illinois method. There is no fixed step: the bounds decide the
+//!    subdivision, which only bottoms out (at 2^-40 of the span) next to
+//!    tangencies, where a touching ray reports nothing.
+//!
+//! Crossings are the changes of the inside state between consecutive
+//! sub-intervals, so tangent (double) roots produce no crossing and every
+//! reported crossing alternates entering/leaving. Normals are `-∇P` from
+//! the analytic gradient. `contains(p)` is `P(p) > τ`.
+
+use std::cell::RefCell;
+
+use smallvec::SmallVec;
+
+use crate::blob::field::{Component, FieldVal, Iv, PointVal, RangeVal};
+use crate::blob::spans::{self, ComponentBvh, EventKind, Scratch};
+use crate::blob::tree::{BlendOp, Tree};
+use crate::math::float::gamma;
+use crate::math::{Aabb, DVec2, DVec3, Ray};
+use crate::poly::{Poly, RayConditioning, SolveMode, Solver};
+use crate::shapes::{Crossing, NotSolid, Shape, SurfaceHit};
+
+/// Deepest bisection of a span in the robust path (2^-40 of its length).
+const MAX_DEPTH: u32 = 40;
+const MAX_ILLINOIS: u32 = 100;
+
+#[derive(Debug)]
+pub struct Blob {
+    comps: Vec<Component>,
+    tree: Tree,
+    bvh: ComponentBvh,
+    /// Per component: `d²` is a quadratic along rays and the kernel has a
+    /// polynomial piece.
+    quadratic: Vec<bool>,
+    bounds: Aabb,
+}
+
+thread_local! {
+    static SCRATCH: RefCell<Vec<Scratch>> = const { RefCell::new(Vec::new()) };
+}
+
+fn with_scratch<R>(f: impl FnOnce(&mut Scratch) -> R) -> R {
+    let mut s = SCRATCH.with(|p| p.borrow_mut().pop()).unwrap_or_default();
+    let r = f(&mut s);
+    SCRATCH.with(|p| p.borrow_mut().push(s));
+    r
+}
+
+/// What a span solve found: roots strictly inside, and the inside state of
+/// each sub-interval between them (`roots.len() + 1` states).
+#[derive(Default)]
+struct SpanResult {
+    roots: SmallVec<[f64; 8]>,
+    states: SmallVec<[bool; 9]>,
+}
+
+impl Blob {
+    /// A blob from its components and tree. When the tree is all sums the
+    /// sum weights are folded into the component weights. Fails on an
+    /// empty blob or a non-positive threshold.
+    pub fn new(mut comps: Vec<Component>, mut tree: Tree) -> Result<Self, String> {
+        if comps.is_empty() {
+            return Err("a blob needs at least one component".into());
+        }
+        if !(tree.tau > 0.0 && tree.tau.is_finite()) {
+            return Err("the threshold must be positive".into());
+        }
+        tree.linear = tree.nodes.iter().all(|n| n.op == BlendOp::Sum);
+        if tree.linear {
+            for c in &mut comps {
+                let mut w = 1.0;
+                let mut at = Some(c.parent);
+                while let Some(i) = at {
+                    let n = &tree.nodes[i as usize];
+                    if n.parent.is_some() {
+                        w *= n.weight;
+                    }
+                    at = n.parent.map(|(p, _)| p);
+                }
+                c.weight *= w;
+            }
+        }
+        let boxes: Vec<Aabb> = comps.iter().map(|c| c.skeleton.support_box(c.radius())).collect();
+        let bounds = boxes.iter().fold(Aabb::EMPTY, |b, x| b.union(*x));
+        let quadratic = comps
+            .iter()
+            .map(|c| c.kernel.poly_in_q().is_some() && c.skeleton.quadratic(DVec3::ZERO, DVec3::X).is_some())
+            .collect();
+        Ok(Blob { bvh: ComponentBvh::build(&boxes), comps, tree, quadratic, bounds })
+    }
+
+    /// A blob from a nested tree and its threshold.
+    pub fn from_tree(root: crate::blob::tree::NodeDesc, tau: f64) -> Result<Self, String> {
+        let (comps, tree) = crate::blob::tree::flatten(root, tau);
+        Self::new(comps, tree)
+    }
+
+    pub fn components(&self) -> &[Component] {
+        &self.comps
+    }
+
+    pub fn threshold(&self) -> f64 {
+        self.tree.tau
+    }
+
+    /// The field `P(x)` with its gradient (all components, via the BVH).
+    pub fn field(&self, x: DVec3) -> PointVal {
+        let mut active: SmallVec<[u32; 32]> = SmallVec::new();
+        self.bvh.visit_point(x, |i| active.push(i));
+        active.sort_unstable();
+        self.point(&active, x, DVec3::ZERO)
+    }
+
+    fn point(&self, active: &[u32], x: DVec3, dir: DVec3) -> PointVal {
+        if self.tree.linear {
+            active.iter().fold(PointVal::zero(), |acc, &i| acc.add(self.comps[i as usize].point(x, dir)))
+        } else {
+            self.tree.eval(active.iter().map(|&i| {
+                let c = &self.comps[i as usize];
+                (c.parent, c.position, c.point(x, dir))
+            }))
+        }
+    }
+
+    fn range(&self, active: &[u32], xm: DVec3, dir: DVec3, dir_len: f64, h: f64) -> RangeVal {
+        if self.tree.linear {
+            active
+                .iter()
+                .fold(RangeVal::zero(), |acc, &i| acc.add(self.comps[i as usize].range(xm, dir, dir_len, h)))
+        } else {
+            self.tree.eval(active.iter().map(|&i| {
+                let c = &self.comps[i as usize];
+                (c.parent, c.position, c.range(xm, dir, dir_len, h))
+            }))
+        }
+    }
+
+    /// `P(o + t d) - τ`.
+    fn g(&self, active: &[u32], ray: &Ray, t: f64) -> f64 {
+        self.point(active, ray.at(t), ray.dir).v - self.tree.tau
+    }
+
+    /// The exact path: the span's field as a polynomial in `s in [0, 1]`.
+    fn solve_polynomial(&self, active: &[u32], ray: &Ray, t0: f64, t1: f64, out: &mut SpanResult) {
+        let cond = RayConditioning::from_interval(t0, t1);
+        let o = ray.at(cond.t_offset);
+        let v = ray.dir * cond.t_scale;
+        let mut c = [0.0f64; 7];
+        c[0] = -self.tree.tau;
+        let mut degree = 0;
+        for &i in active {
+            let comp = &self.comps[i as usize];
+            let Some(q) = comp.skeleton.quadratic(o, v) else { continue };
+            let q = q.map(|x| x * comp.inv_r2);
+            let f = comp.kernel.poly_in_q().unwrap_or(&[]);
+            // Σ f_k q(s)^k with q(s) = q0 + q1 s + q2 s².
+            let mut pw = [0.0f64; 7];
+            pw[0] = 1.0;
+            let mut pw_deg = 0;
+            for (k, &fk) in f.iter().enumerate() {
+                if k > 0 {
+                    let mut next = [0.0f64; 7];
+                    for j in 0..=pw_deg {
+                        for (l, &ql) in q.iter().enumerate() {
+                            if j + l < 7 {
+                                next[j + l] += pw[j] * ql;
+                            }
+                        }
+                    }
+                    pw = next;
+                    pw_deg += 2;
+                }
+                for j in 0..=pw_deg.min(6) {
+                    c[j] += comp.weight * fk * pw[j];
+                }
+            }
+            degree = degree.max(pw_deg.min(6));
+        }
+        let p = Poly::new(&c[..=degree]);
+        let roots = Solver::Auto.solve(&p, 0.0, 1.0, SolveMode::All);
+        let mut prev = 0.0;
+        for &s in roots.iter().filter(|&&s| s > 0.0 && s < 1.0) {
+            out.states.push(p.eval(0.5 * (prev + s)) > 0.0);
+            out.roots.push(cond.to_t(s));
+            prev = s;
+        }
+        out.states.push(p.eval(0.5 * (prev + 1.0)) > 0.0);
+    }
+
+    /// The robust path on `[a, b]` with known `g(a)`, `g(b)`.
+    #[allow(clippy::too_many_arguments)]
+    fn isolate(&self, active: &[u32], ray: &Ray, dir_len: f64, a: f64, b: f64, ga: f64, gb: f64, depth: u32, roots: &mut SmallVec<[f64; 8]>) {
+        let m = 0.5 * (a + b);
+        let h = 0.5 * (b - a);
+        let r = self.range(active, ray.at(m), ray.dir, dir_len, h);
+        let v = Iv::new(r.v.lo - self.tree.tau, r.v.hi - self.tree.tau);
+        if !v.contains_zero() {
+            return;
+        }
+        let change = (ga > 0.0) != (gb > 0.0);
+        if !r.d.contains_zero() || depth >= MAX_DEPTH || m <= a || m >= b {
+            // Monotone (at most one simple root), or as deep as we go.
+            if change {
+                roots.push(self.illinois(active, ray, a, b, ga, gb));
+            }
+            return;
+        }
+        let gm = self.g(active, ray, m);
+        self.isolate(active, ray, dir_len, a, m, ga, gm, depth + 1, roots);
+        self.isolate(active, ray, dir_len, m, b, gm, gb, depth + 1, roots);
+    }
+
+    /// Illinois (modified regula falsi) on a bracket with a sign change.
+    fn illinois(&self, active: &[u32], ray: &Ray, mut a: f64, mut b: f64, mut ga: f64, mut gb: f64) -> f64 {
+        let mut side = 0i8;
+        for _ in 0..MAX_ILLINOIS {
+            if b - a <= 4.0 * f64::EPSILON * a.abs().max(b.abs()) {
+                break;
+            }
+            let mut t = (a * gb - b * ga) / (gb - ga);
+            if !(t > a && t < b) {
+                t = 0.5 * (a + b);
+            }
+            let gt = self.g(active, ray, t);
+            if gt == 0.0 {
+                return t;
+            }
+            if (gt > 0.0) == (ga > 0.0) {
+                a = t;
+                ga = gt;
+                if side == -1 {
+                    gb *= 0.5;
+                }
+                side = -1;
+            } else {
+                b = t;
+                gb = gt;
+                if side == 1 {
+                    ga *= 0.5;
+                }
+                side = 1;
+            }
+        }
+        0.5 * (a + b)
+    }
+
+    fn solve_span(&self, active: &[u32], ray: &Ray, dir_len: f64, t0: f64, t1: f64, all_poly: bool, out: &mut SpanResult) {
+        out.roots.clear();
+        out.states.clear();
+        let h = 0.5 * (t1 - t0);
+        let r = self.range(active, ray.at(t0 + h), ray.dir, dir_len, h);
+        let tau = self.tree.tau;
+        if r.v.lo > tau || r.v.hi < tau {
+            out.states.push(r.v.lo > tau);
+            return;
+        }
+        if all_poly && self.tree.linear {
+            return self.solve_polynomial(active, ray, t0, t1, out);
+        }
+        let (ga, gb) = (self.g(active, ray, t0), self.g(active, ray, t1));
+        self.isolate(active, ray, dir_len, t0, t1, ga, gb, 0, &mut out.roots);
+        let mut inside = ga > 0.0;
+        out.states.push(inside);
+        for _ in 0..out.roots.len() {
+            inside = !inside;
+            out.states.push(inside);
+        }
+    }
+
+    fn hit_at(&self, active: &[u32], ray: &Ray, t: f64, span: f64) -> SurfaceHit {
+        let x = ray.at(t);
+        let pv = self.point(active, x, ray.dir);
+        let n = -pv.grad;
+        // Error in t from the residual and the rounding of the field sum,
+        // over the slope; plus the rounding of o + t d.
+        let resid = (pv.v - self.tree.tau).abs() + 8.0 * f64::EPSILON * (pv.mag + self.tree.tau);
+        let err_t = if pv.dv != 0.0 { (resid / pv.dv.abs()).min(span) } else { span };
+        let error = ray.dir.length() * err_t + gamma(3) * (ray.origin.abs() + (t * ray.dir).abs()).max_element();
+        SurfaceHit { t, normal: n, shading_normal: n, uv: DVec2::ZERO, error, part: 0 }
+    }
+
+    /// Walks the ray's spans from `t_min`, calling `emit` for every crossing
+    /// in `[t_min, t_max]` in order until it returns false.
+    pub fn sweep(&self, ray: &Ray, t_min: f64, t_max: f64, mut emit: impl FnMut(Crossing) -> bool) {
+        let dir_len = ray.dir.length();
+        if !(dir_len > 0.0) || !(t_min <= t_max) {
+            return;
+        }
+        with_scratch(|s| {
+            let clipped = spans::collect(&self.comps, &self.bvh, &self.quadratic, ray, t_min, t_max, &mut s.events);
+            s.active.clear();
+            s.poly.clear();
+            let mut state = if clipped { None } else { Some(false) };
+            let mut non_poly = 0usize;
+            let mut res = SpanResult::default();
+            let events = std::mem::take(&mut s.events);
+            let mut i = 0;
+            let n = events.len();
+            'spans: while i < n {
+                let t0 = events[i].t;
+                while i < n && events[i].t == t0 {
+                    let e = events[i];
+                    let comp = e.comp;
+                    match e.kind {
+                        EventKind::Enter => {
+                            let c = &self.comps[comp as usize];
+                            let p = self.quadratic[comp as usize] && c.kernel.polynomial_below() >= 1.0;
+                            s.active.push(comp);
+                            s.poly.push(p);
+                            non_poly += !p as usize;
+                        }
+                        EventKind::Exit => {
+                            if let Some(k) = s.active.iter().position(|&a| a == comp) {
+                                non_poly -= !s.poly[k] as usize;
+                                s.active.swap_remove(k);
+                                s.poly.swap_remove(k);
+                            }
+                        }
+                        EventKind::CoreEnter | EventKind::CoreExit => {
+                            if let Some(k) = s.active.iter().position(|&a| a == comp) {
+                                let p = e.kind == EventKind::CoreEnter;
+                                if s.poly[k] != p {
+                                    s.poly[k] = p;
+                                    if p {
+                                        non_poly -= 1;
+                                    } else {
+                                        non_poly += 1;
+                                    }
+                                }
+                            }
+                        }
+                    }
+                    i += 1;
+                }
+                if i >= n || t0 > t_max {
+                    break;
+                }
+                let t1 = events[i].t;
+                if s.active.is_empty() {
+                    if state == Some(true) {
+                        // Only rounding gets here (the field is 0 < τ on an
+                        // empty span): leave with the last span's normal.
+                        let hit = self.hit_at(&s.sorted, ray, t0, t1 - t0);
+                        if t0 >= t_min && !emit(Crossing { hit, entering: false }) {
+                            break;
+                        }
+                    }
+                    state = Some(false);
+                    continue;
+                }
+                // A sorted copy makes the sums independent of event order.
+                let mut sorted = std::mem::take(&mut s.sorted);
+                sorted.clear();
+                sorted.extend_from_slice(&s.active);
+                sorted.sort_unstable();
+                self.solve_span(&sorted, ray, dir_len, t0, t1, non_poly == 0, &mut res);
+                let mut at = t0;
+                for (k, &inside) in res.states.iter().enumerate() {
+                    let changed = state.is_some_and(|st| st != inside);
+                    if changed && at >= t_min {
+                        if at > t_max {
+                            s.sorted = sorted;
+                            break 'spans;
+                        }
+                        let hit = self.hit_at(&sorted, ray, at, t1 - t0);
+                        if !emit(Crossing { hit, entering: inside }) {
+                            s.sorted = sorted;
+                            break 'spans;
+                        }
+                    }
+                    state = Some(inside);
+                    if k < res.roots.len() {
+                        at = res.roots[k];
+                    }
+                }
+                s.sorted = sorted;
+            }
+            s.events = events;
+        });
+    }
+}
+
+impl Shape for Blob {
+    fn kind(&self) -> &'static str {
+        "blob"
+    }
+
+    fn bounds(&self) -> Aabb {
+        self.bounds
+    }
+
+    fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<SurfaceHit> {
+        let mut first = None;
+        self.sweep(ray, t_min, t_max, |c| {
+            first = Some(c.hit);
+            false
+        });
+        first
+    }
+
+    fn crossings(&self, ray: &Ray, t_min: f64, t_max: f64, out: &mut Vec<Crossing>) -> Result<(), NotSolid> {
+        self.sweep(ray, t_min, t_max, |c| {
+            out.push(c);
+            true
+        });
+        Ok(())
+    }
+
+    /// Inside where `P(p) > τ`.
+    fn contains(&self, p: DVec3) -> Option<bool> {
+        Some(self.field(p).v > self.tree.tau)
+    }
+
+    fn memory_bytes(&self) -> usize {
+        std::mem::size_of::<Self>()
+            + self.comps.len() * std::mem::size_of::<Component>()
+            + self.tree.nodes.len() * std::mem::size_of::<crate::blob::tree::Node>()
+            + self.bvh.memory_bytes()
+            + self.quadratic.len()
+    }
+}
