@@ -172,6 +172,28 @@ fn crossings_agree_with_contains() {
     }
 }
 
+#[test]
+fn clipped_solids_cross_at_the_clip_boundary() {
+    // The half-space z < 0 cut by a ±2 box and a unit sphere: a ray at
+    // z = -0.5 enters and leaves through the sphere, with its normal.
+    let s = surface("z", &[], 2.0, Some(1.0), Solver::Auto);
+    let ray = Ray::new(DVec3::new(5.0, 0.0, -0.5), -DVec3::X);
+    let mut out = Vec::new();
+    s.crossings(&ray, 0.0, f64::INFINITY, &mut out).unwrap();
+    assert_eq!(out.len(), 2, "{out:?}");
+    let x = 0.75f64.sqrt();
+    assert!(out[0].entering && !out[1].entering);
+    assert!((out[0].hit.t - (5.0 - x)).abs() < 1e-12 && (out[1].hit.t - (5.0 + x)).abs() < 1e-12);
+    assert!(
+        (out[0].hit.normal - DVec3::new(x, 0.0, -0.5)).length() < 1e-9,
+        "{:?}",
+        out[0].hit.normal
+    );
+    assert_eq!(s.contains(DVec3::new(0.0, 0.0, -0.5)), Some(true));
+    assert_eq!(s.contains(DVec3::new(0.0, 0.0, 0.5)), Some(false));
+    assert_eq!(s.contains(DVec3::new(0.0, 0.0, -1.5)), Some(false));
+}
+
 /// The lecture's central-difference normal against the exact gradient on
 /// the smooth gallery surfaces: measured max angle 3.0e-8 rad (default
 /// step); asserted below 1e-7 rad. A much coarser step shows the

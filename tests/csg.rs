@@ -271,7 +271,11 @@ fn random_trees_are_not_trivially_empty() {
 fn closed_meshes_are_solids_and_match_the_oracle() {
     use rootray::shapes::mesh_solid::MeshSolid;
     let ico: Arc<dyn Shape> = Arc::new(MeshSolid::new(Arc::new(common::icosahedron())).unwrap());
-    let csg = Csg::new(CsgOp::Difference, ico, Arc::new(Sphere::new(DVec3::new(0.0, 0.0, 0.9), 0.5)));
+    let csg = Csg::new(
+        CsgOp::Difference,
+        ico,
+        Arc::new(Sphere::new(DVec3::new(0.0, 0.0, 0.9), 0.5)),
+    );
     let mut g = Gen(7);
     let mut nonempty = 0;
     for _ in 0..300 {
@@ -287,10 +291,16 @@ fn open_or_misoriented_meshes_are_refused_in_csg() {
     use rootray::shapes::mesh_solid::{MeshSolid, SolidMeshError};
     let mut open = common::icosahedron();
     open.indices.pop();
-    assert!(matches!(MeshSolid::new(Arc::new(open)), Err(SolidMeshError::Open { .. })));
+    assert!(matches!(
+        MeshSolid::new(Arc::new(open)),
+        Err(SolidMeshError::Open { .. })
+    ));
     let mut flipped = common::icosahedron();
     flipped.indices[0].swap(1, 2);
-    assert!(matches!(MeshSolid::new(Arc::new(flipped)), Err(SolidMeshError::Orientation { .. })));
+    assert!(matches!(
+        MeshSolid::new(Arc::new(flipped)),
+        Err(SolidMeshError::Orientation { .. })
+    ));
     // In a scene: the error names the file, line and column of the mesh node.
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
     let text = "difference {\n    sphere\n    mesh \"meshes/triangle.obj\"\n}\n";

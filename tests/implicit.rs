@@ -273,7 +273,9 @@ fn lipschitz_mode_agrees_with_the_interval_method() {
         assert_eq!(ha.is_some(), hb.is_some(), "{ray:?}: {ha:?} vs {hb:?}");
         if let (Some(x), Some(y)) = (ha, hb) {
             n += 1;
-            if (x.t - y.t).abs() / x.t > 1e-9 && n < 1000000 { eprintln!("{ray:?} {x:?} {y:?}"); }
+            if (x.t - y.t).abs() / x.t > 1e-9 && n < 1000000 {
+                eprintln!("{ray:?} {x:?} {y:?}");
+            }
             worst = worst.max((x.t - y.t).abs() / x.t);
         }
     }

@@ -65,7 +65,12 @@ impl Track {
                 let tangent = |j: usize| -> Vec<f64> {
                     let (lo, hi) = (j.saturating_sub(1), (j + 1).min(last));
                     let span = k[hi].0 - k[lo].0;
-                    k[hi].1.iter().zip(&k[lo].1).map(|(b, a)| (b - a) / span).collect()
+                    k[hi]
+                        .1
+                        .iter()
+                        .zip(&k[lo].1)
+                        .map(|(b, a)| (b - a) / span)
+                        .collect()
                 };
                 let (m0, m1) = (tangent(i), tangent(i + 1));
                 let (u2, u3) = (u * u, u * u * u);
@@ -87,7 +92,11 @@ mod tests {
 
     #[test]
     fn interpolates_through_keys() {
-        let keys = vec![(0.0, vec![0.0, 1.0]), (1.0, vec![1.0, 1.0]), (3.0, vec![0.0, 2.0])];
+        let keys = vec![
+            (0.0, vec![0.0, 1.0]),
+            (1.0, vec![1.0, 1.0]),
+            (3.0, vec![0.0, 2.0]),
+        ];
         for interp in [Interp::Linear, Interp::CatmullRom, Interp::Step] {
             let tr = Track::new(interp, keys.clone());
             for (t, v) in &keys {

@@ -32,7 +32,10 @@ impl Iv {
     }
 
     pub fn around(m: f64, r: f64) -> Self {
-        Iv { lo: m - r, hi: m + r }
+        Iv {
+            lo: m - r,
+            hi: m + r,
+        }
     }
 
     /// The overlap (never empty: a valid enclosure intersected with
@@ -48,18 +51,30 @@ impl Iv {
     }
 
     pub fn hull(self, o: Iv) -> Iv {
-        Iv { lo: self.lo.min(o.lo), hi: self.hi.max(o.hi) }
+        Iv {
+            lo: self.lo.min(o.lo),
+            hi: self.hi.max(o.hi),
+        }
     }
 
-    pub fn add(self, o: Iv) -> Iv {
-        Iv { lo: self.lo + o.lo, hi: self.hi + o.hi }
+    pub fn plus(self, o: Iv) -> Iv {
+        Iv {
+            lo: self.lo + o.lo,
+            hi: self.hi + o.hi,
+        }
     }
 
     pub fn scale(self, w: f64) -> Iv {
         if w >= 0.0 {
-            Iv { lo: self.lo * w, hi: self.hi * w }
+            Iv {
+                lo: self.lo * w,
+                hi: self.hi * w,
+            }
         } else {
-            Iv { lo: self.hi * w, hi: self.lo * w }
+            Iv {
+                lo: self.hi * w,
+                hi: self.lo * w,
+            }
         }
     }
 
@@ -98,13 +113,28 @@ pub trait FieldVal: Copy {
 
 impl FieldVal for PointVal {
     fn zero() -> Self {
-        PointVal { v: 0.0, dv: 0.0, grad: DVec3::ZERO, mag: 0.0 }
+        PointVal {
+            v: 0.0,
+            dv: 0.0,
+            grad: DVec3::ZERO,
+            mag: 0.0,
+        }
     }
     fn scaled(self, w: f64) -> Self {
-        PointVal { v: self.v * w, dv: self.dv * w, grad: self.grad * w, mag: self.mag * w.abs() }
+        PointVal {
+            v: self.v * w,
+            dv: self.dv * w,
+            grad: self.grad * w,
+            mag: self.mag * w.abs(),
+        }
     }
     fn add(self, o: Self) -> Self {
-        PointVal { v: self.v + o.v, dv: self.dv + o.dv, grad: self.grad + o.grad, mag: self.mag + o.mag }
+        PointVal {
+            v: self.v + o.v,
+            dv: self.dv + o.dv,
+            grad: self.grad + o.grad,
+            mag: self.mag + o.mag,
+        }
     }
     fn max(self, o: Self) -> Self {
         if o.v > self.v {
@@ -121,19 +151,33 @@ impl FieldVal for PointVal {
         }
     }
     fn reflect(self, c: f64) -> Self {
-        PointVal { v: c - self.v, dv: -self.dv, grad: -self.grad, mag: self.mag + c.abs() }
+        PointVal {
+            v: c - self.v,
+            dv: -self.dv,
+            grad: -self.grad,
+            mag: self.mag + c.abs(),
+        }
     }
 }
 
 impl FieldVal for RangeVal {
     fn zero() -> Self {
-        RangeVal { v: Iv::ZERO, d: Iv::ZERO }
+        RangeVal {
+            v: Iv::ZERO,
+            d: Iv::ZERO,
+        }
     }
     fn scaled(self, w: f64) -> Self {
-        RangeVal { v: self.v.scale(w), d: self.d.scale(w) }
+        RangeVal {
+            v: self.v.scale(w),
+            d: self.d.scale(w),
+        }
     }
     fn add(self, o: Self) -> Self {
-        RangeVal { v: self.v.add(o.v), d: self.d.add(o.d) }
+        RangeVal {
+            v: self.v.plus(o.v),
+            d: self.d.plus(o.d),
+        }
     }
     /// Where one operand dominates on the whole segment the result is that
     /// operand; otherwise the derivative enclosure is the hull (the max of
@@ -163,7 +207,10 @@ impl FieldVal for RangeVal {
         }
     }
     fn reflect(self, c: f64) -> Self {
-        RangeVal { v: Iv::new(c - self.v.hi, c - self.v.lo), d: Iv::new(-self.d.hi, -self.d.lo) }
+        RangeVal {
+            v: Iv::new(c - self.v.hi, c - self.v.lo),
+            d: Iv::new(-self.d.hi, -self.d.lo),
+        }
     }
 }
 
@@ -185,7 +232,15 @@ impl Component {
     pub fn new(skeleton: Skeleton, kernel: Kernel, weight: f64) -> Self {
         let r = kernel.radius();
         let lip = skeleton.lip();
-        Component { skeleton, kernel, weight, parent: 0, position: 0, inv_r2: 1.0 / (r * r), lip }
+        Component {
+            skeleton,
+            kernel,
+            weight,
+            parent: 0,
+            position: 0,
+            inv_r2: 1.0 / (r * r),
+            lip,
+        }
     }
 
     #[inline]
@@ -203,7 +258,12 @@ impl Component {
         }
         let (f, fp) = self.kernel.eval(q);
         let grad = (self.weight * fp * self.inv_r2) * g2;
-        PointVal { v: self.weight * f, dv: grad.dot(dir), grad, mag: (self.weight * f).abs() }
+        PointVal {
+            v: self.weight * f,
+            dv: grad.dot(dir),
+            grad,
+            mag: (self.weight * f).abs(),
+        }
     }
 
     /// Enclosures over `t in [m - h, m + h]`, with `xm` the point at `m`

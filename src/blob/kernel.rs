@@ -74,10 +74,16 @@ impl Kernel {
     pub fn scaled(&self, s: f64) -> Kernel {
         match *self {
             Kernel::InverseSquare { radius } => Kernel::InverseSquare { radius: radius * s },
-            Kernel::Gaussian { b, cutoff } => Kernel::Gaussian { b: b / (s * s), cutoff },
+            Kernel::Gaussian { b, cutoff } => Kernel::Gaussian {
+                b: b / (s * s),
+                cutoff,
+            },
             Kernel::Wyvill { radius } => Kernel::Wyvill { radius: radius * s },
             Kernel::SoftObject { radius } => Kernel::SoftObject { radius: radius * s },
-            Kernel::Rational { radius, d } => Kernel::Rational { radius: radius * s, d },
+            Kernel::Rational { radius, d } => Kernel::Rational {
+                radius: radius * s,
+                d,
+            },
             Kernel::Quartic { radius } => Kernel::Quartic { radius: radius * s },
         }
     }
@@ -87,7 +93,7 @@ impl Kernel {
     pub fn polynomial_below(&self) -> f64 {
         match *self {
             Kernel::SoftObject { .. } | Kernel::Quartic { .. } => 1.0,
-            Kernel::Rational { d, .. } if d == 0.0 => 1.0,
+            Kernel::Rational { d: 0.0, .. } => 1.0,
             Kernel::Wyvill { .. } => 1.0 / 9.0,
             _ => 0.0,
         }
@@ -99,7 +105,7 @@ impl Kernel {
         match *self {
             Kernel::SoftObject { .. } => Some(&[1.0, -22.0 / 9.0, 17.0 / 9.0, -4.0 / 9.0]),
             Kernel::Quartic { .. } => Some(&[1.0, -2.0, 1.0]),
-            Kernel::Rational { d, .. } if d == 0.0 => Some(&[1.0, -2.0, 1.0]),
+            Kernel::Rational { d: 0.0, .. } => Some(&[1.0, -2.0, 1.0]),
             Kernel::Wyvill { .. } => Some(&[1.0, -3.0]),
             _ => None,
         }
@@ -163,7 +169,12 @@ impl Kernel {
     pub fn bounds(&self, q0: f64, q1: f64) -> KernelBounds {
         let q0 = q0.max(0.0);
         if q0 >= 1.0 {
-            return KernelBounds { f_min: 0.0, f_max: 0.0, d1: 0.0, d2: 0.0 };
+            return KernelBounds {
+                f_min: 0.0,
+                f_max: 0.0,
+                d1: 0.0,
+                d2: 0.0,
+            };
         }
         let q1 = q1.min(1.0);
         let f_max = self.eval(q0).0;
@@ -182,7 +193,11 @@ impl Kernel {
             Kernel::Wyvill { .. } => {
                 // |F'| = 3 on the inner piece, 3/2 (1-√q)/√q (decreasing,
                 // 3 at q = 1/9) beyond; F'' = 0 inside, 3/4 q^{-3/2} beyond.
-                let d1 = if q0 <= 1.0 / 9.0 { 3.0 } else { self.eval(q0).1.abs() };
+                let d1 = if q0 <= 1.0 / 9.0 {
+                    3.0
+                } else {
+                    self.eval(q0).1.abs()
+                };
                 let d2 = if q1 <= 1.0 / 9.0 {
                     0.0
                 } else {
@@ -229,11 +244,20 @@ mod tests {
     fn all() -> Vec<Kernel> {
         vec![
             Kernel::InverseSquare { radius: 1.5 },
-            Kernel::Gaussian { b: 2.0, cutoff: 0.01 },
+            Kernel::Gaussian {
+                b: 2.0,
+                cutoff: 0.01,
+            },
             Kernel::Wyvill { radius: 1.2 },
             Kernel::SoftObject { radius: 1.0 },
-            Kernel::Rational { radius: 1.0, d: 100.0 },
-            Kernel::Rational { radius: 1.0, d: 0.0 },
+            Kernel::Rational {
+                radius: 1.0,
+                d: 100.0,
+            },
+            Kernel::Rational {
+                radius: 1.0,
+                d: 0.0,
+            },
             Kernel::Quartic { radius: 2.0 },
         ]
     }
@@ -248,7 +272,10 @@ mod tests {
                 let h = 1e-7;
                 let fd = (k.eval(q + h).0 - k.eval(q - h).0) / (2.0 * h);
                 let d = k.eval(q).1;
-                assert!((fd - d).abs() <= 1e-5 * (1.0 + d.abs()), "{k:?} q={q}: {fd} vs {d}");
+                assert!(
+                    (fd - d).abs() <= 1e-5 * (1.0 + d.abs()),
+                    "{k:?} q={q}: {fd} vs {d}"
+                );
             }
         }
     }
@@ -256,7 +283,13 @@ mod tests {
     #[test]
     fn bounds_enclose_samples() {
         for k in all() {
-            for &(q0, q1) in &[(0.0, 1.0), (0.01, 0.3), (0.1, 0.12), (0.5, 2.0), (0.0, 0.05)] {
+            for &(q0, q1) in &[
+                (0.0, 1.0),
+                (0.01, 0.3),
+                (0.1, 0.12),
+                (0.5, 2.0),
+                (0.0, 0.05),
+            ] {
                 let b = k.bounds(q0, q1);
                 for i in 0..=200 {
                     let q = q0 + (q1 - q0) * i as f64 / 200.0;
@@ -265,7 +298,11 @@ mod tests {
                     assert!(d.abs() <= b.d1 + 1e-9, "{k:?} {q}: {d} > {}", b.d1);
                     if q > 1e-3 && q < 0.999 && (q - 1.0 / 9.0).abs() > 1e-4 {
                         let d2 = k.second_derivative(q);
-                        assert!(d2.abs() <= b.d2 * 1.001 + 1e-6, "{k:?} {q}: {d2} > {}", b.d2);
+                        assert!(
+                            d2.abs() <= b.d2 * 1.001 + 1e-6,
+                            "{k:?} {q}: {d2} > {}",
+                            b.d2
+                        );
                     }
                 }
             }

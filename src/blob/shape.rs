@@ -102,13 +102,25 @@ impl Blob {
                 c.weight *= w;
             }
         }
-        let boxes: Vec<Aabb> = comps.iter().map(|c| c.skeleton.support_box(c.radius())).collect();
+        let boxes: Vec<Aabb> = comps
+            .iter()
+            .map(|c| c.skeleton.support_box(c.radius()))
+            .collect();
         let bounds = boxes.iter().fold(Aabb::EMPTY, |b, x| b.union(*x));
         let quadratic = comps
             .iter()
-            .map(|c| c.kernel.poly_in_q().is_some() && c.skeleton.quadratic(DVec3::ZERO, DVec3::X).is_some())
+            .map(|c| {
+                c.kernel.poly_in_q().is_some()
+                    && c.skeleton.quadratic(DVec3::ZERO, DVec3::X).is_some()
+            })
             .collect();
-        Ok(Blob { bvh: ComponentBvh::build(&boxes), comps, tree, quadratic, bounds })
+        Ok(Blob {
+            bvh: ComponentBvh::build(&boxes),
+            comps,
+            tree,
+            quadratic,
+            bounds,
+        })
     }
 
     /// A blob from a nested tree and its threshold.
@@ -135,7 +147,9 @@ impl Blob {
 
     fn point(&self, active: &[u32], x: DVec3, dir: DVec3) -> PointVal {
         if self.tree.linear {
-            active.iter().fold(PointVal::zero(), |acc, &i| acc.add(self.comps[i as usize].point(x, dir)))
+            active.iter().fold(PointVal::zero(), |acc, &i| {
+                acc.add(self.comps[i as usize].point(x, dir))
+            })
         } else {
             self.tree.eval(active.iter().map(|&i| {
                 let c = &self.comps[i as usize];
@@ -146,9 +160,9 @@ impl Blob {
 
     fn range(&self, active: &[u32], xm: DVec3, dir: DVec3, dir_len: f64, h: f64) -> RangeVal {
         if self.tree.linear {
-            active
-                .iter()
-                .fold(RangeVal::zero(), |acc, &i| acc.add(self.comps[i as usize].range(xm, dir, dir_len, h)))
+            active.iter().fold(RangeVal::zero(), |acc, &i| {
+                acc.add(self.comps[i as usize].range(xm, dir, dir_len, h))
+            })
         } else {
             self.tree.eval(active.iter().map(|&i| {
                 let c = &self.comps[i as usize];
@@ -172,7 +186,9 @@ impl Blob {
         let mut degree = 0;
         for &i in active {
             let comp = &self.comps[i as usize];
-            let Some(q) = comp.skeleton.quadratic(o, v) else { continue };
+            let Some(q) = comp.skeleton.quadratic(o, v) else {
+                continue;
+            };
             let q = q.map(|x| x * comp.inv_r2);
             let f = comp.kernel.poly_in_q().unwrap_or(&[]);
             // Σ f_k q(s)^k with q(s) = q0 + q1 s + q2 s².
@@ -211,7 +227,18 @@ impl Blob {
 
     /// The robust path on `[a, b]` with known `g(a)`, `g(b)`.
     #[allow(clippy::too_many_arguments)]
-    fn isolate(&self, active: &[u32], ray: &Ray, dir_len: f64, a: f64, b: f64, ga: f64, gb: f64, depth: u32, roots: &mut SmallVec<[f64; 8]>) {
+    fn isolate(
+        &self,
+        active: &[u32],
+        ray: &Ray,
+        dir_len: f64,
+        a: f64,
+        b: f64,
+        ga: f64,
+        gb: f64,
+        depth: u32,
+        roots: &mut SmallVec<[f64; 8]>,
+    ) {
         let m = 0.5 * (a + b);
         let h = 0.5 * (b - a);
         let r = self.range(active, ray.at(m), ray.dir, dir_len, h);
@@ -233,7 +260,15 @@ impl Blob {
     }
 
     /// Illinois (modified regula falsi) on a bracket with a sign change.
-    fn illinois(&self, active: &[u32], ray: &Ray, mut a: f64, mut b: f64, mut ga: f64, mut gb: f64) -> f64 {
+    fn illinois(
+        &self,
+        active: &[u32],
+        ray: &Ray,
+        mut a: f64,
+        mut b: f64,
+        mut ga: f64,
+        mut gb: f64,
+    ) -> f64 {
         let mut side = 0i8;
         for _ in 0..MAX_ILLINOIS {
             if b - a <= 4.0 * f64::EPSILON * a.abs().max(b.abs()) {
@@ -266,7 +301,17 @@ impl Blob {
         0.5 * (a + b)
     }
 
-    fn solve_span(&self, active: &[u32], ray: &Ray, dir_len: f64, t0: f64, t1: f64, all_poly: bool, out: &mut SpanResult) {
+    #[allow(clippy::too_many_arguments)]
+    fn solve_span(
+        &self,
+        active: &[u32],
+        ray: &Ray,
+        dir_len: f64,
+        t0: f64,
+        t1: f64,
+        all_poly: bool,
+        out: &mut SpanResult,
+    ) {
         out.roots.clear();
         out.states.clear();
         let h = 0.5 * (t1 - t0);
@@ -296,20 +341,41 @@ impl Blob {
         // Error in t from the residual and the rounding of the field sum,
         // over the slope; plus the rounding of o + t d.
         let resid = (pv.v - self.tree.tau).abs() + 8.0 * f64::EPSILON * (pv.mag + self.tree.tau);
-        let err_t = if pv.dv != 0.0 { (resid / pv.dv.abs()).min(span) } else { span };
-        let error = ray.dir.length() * err_t + gamma(3) * (ray.origin.abs() + (t * ray.dir).abs()).max_element();
-        SurfaceHit { t, normal: n, shading_normal: n, uv: DVec2::ZERO, error, part: 0 }
+        let err_t = if pv.dv != 0.0 {
+            (resid / pv.dv.abs()).min(span)
+        } else {
+            span
+        };
+        let error = ray.dir.length() * err_t
+            + gamma(3) * (ray.origin.abs() + (t * ray.dir).abs()).max_element();
+        SurfaceHit {
+            t,
+            normal: n,
+            shading_normal: n,
+            uv: DVec2::ZERO,
+            error,
+            part: 0,
+        }
     }
 
     /// Walks the ray's spans from `t_min`, calling `emit` for every crossing
     /// in `[t_min, t_max]` in order until it returns false.
     pub fn sweep(&self, ray: &Ray, t_min: f64, t_max: f64, mut emit: impl FnMut(Crossing) -> bool) {
         let dir_len = ray.dir.length();
-        if !(dir_len > 0.0) || !(t_min <= t_max) {
+        let degenerate = dir_len.is_nan() || dir_len <= 0.0 || t_min.is_nan() || t_max.is_nan() || t_min > t_max;
+        if degenerate {
             return;
         }
         with_scratch(|s| {
-            let clipped = spans::collect(&self.comps, &self.bvh, &self.quadratic, ray, t_min, t_max, &mut s.events);
+            let clipped = spans::collect(
+                &self.comps,
+                &self.bvh,
+                &self.quadratic,
+                ray,
+                t_min,
+                t_max,
+                &mut s.events,
+            );
             s.active.clear();
             s.poly.clear();
             let mut state = if clipped { None } else { Some(false) };
@@ -326,7 +392,8 @@ impl Blob {
                     match e.kind {
                         EventKind::Enter => {
                             let c = &self.comps[comp as usize];
-                            let p = self.quadratic[comp as usize] && c.kernel.polynomial_below() >= 1.0;
+                            let p =
+                                self.quadratic[comp as usize] && c.kernel.polynomial_below() >= 1.0;
                             s.active.push(comp);
                             s.poly.push(p);
                             non_poly += !p as usize;
@@ -363,7 +430,12 @@ impl Blob {
                         // Only rounding gets here (the field is 0 < τ on an
                         // empty span): leave with the last span's normal.
                         let hit = self.hit_at(&s.sorted, ray, t0, t1 - t0);
-                        if t0 >= t_min && !emit(Crossing { hit, entering: false }) {
+                        if t0 >= t_min
+                            && !emit(Crossing {
+                                hit,
+                                entering: false,
+                            })
+                        {
                             break;
                         }
                     }
@@ -385,7 +457,10 @@ impl Blob {
                             break 'spans;
                         }
                         let hit = self.hit_at(&sorted, ray, at, t1 - t0);
-                        if !emit(Crossing { hit, entering: inside }) {
+                        if !emit(Crossing {
+                            hit,
+                            entering: inside,
+                        }) {
                             s.sorted = sorted;
                             break 'spans;
                         }
@@ -420,7 +495,13 @@ impl Shape for Blob {
         first
     }
 
-    fn crossings(&self, ray: &Ray, t_min: f64, t_max: f64, out: &mut Vec<Crossing>) -> Result<(), NotSolid> {
+    fn crossings(
+        &self,
+        ray: &Ray,
+        t_min: f64,
+        t_max: f64,
+        out: &mut Vec<Crossing>,
+    ) -> Result<(), NotSolid> {
         self.sweep(ray, t_min, t_max, |c| {
             out.push(c);
             true

@@ -25,7 +25,11 @@ pub enum Skeleton {
     /// (a triangle is a polygon of three vertices).
     Polygon(Vec<DVec3>),
     /// Center, rotation (columns: the local axes in world space), semi-axes.
-    Ellipsoid { center: DVec3, axes: DMat3, radii: DVec3 },
+    Ellipsoid {
+        center: DVec3,
+        axes: DMat3,
+        radii: DVec3,
+    },
 }
 
 /// A similarity transform `x -> scale * rot * x + translate` (blob node
@@ -139,7 +143,11 @@ impl Skeleton {
                 }
                 best
             }
-            Skeleton::Ellipsoid { center, axes, radii } => {
+            Skeleton::Ellipsoid {
+                center,
+                axes,
+                radii,
+            } => {
                 let y = (axes.transpose() * (x - *center)) / *radii;
                 // ∇|y|² = 2 Aᵀ y with A = diag(1/radii) Rᵀ.
                 return (y.length_squared(), 2.0 * (*axes * (y / *radii)));
@@ -166,10 +174,15 @@ impl Skeleton {
                 let b = Aabb::from_points(v.iter().copied());
                 Aabb::new(b.min - r, b.max + r)
             }
-            Skeleton::Ellipsoid { center, axes, radii } => {
+            Skeleton::Ellipsoid {
+                center,
+                axes,
+                radii,
+            } => {
                 // Half extent along world axis i: R |row_i(axes · diag(radii))|.
                 let m = *axes * DMat3::from_diagonal(*radii);
-                let h = DVec3::new(m.row(0).length(), m.row(1).length(), m.row(2).length()) * radius;
+                let h =
+                    DVec3::new(m.row(0).length(), m.row(1).length(), m.row(2).length()) * radius;
                 Aabb::new(*center - h, *center + h)
             }
         }
@@ -196,7 +209,11 @@ impl Skeleton {
     pub fn support_interval(&self, ray: &Ray, radius: f64) -> Option<(f64, f64)> {
         match self {
             Skeleton::Point(c) => sphere_interval(ray, *c, radius),
-            Skeleton::Ellipsoid { center, axes, radii } => {
+            Skeleton::Ellipsoid {
+                center,
+                axes,
+                radii,
+            } => {
                 // In local coordinates scaled by radius·radii the support is
                 // the unit sphere.
                 let s = *radii * radius;
@@ -222,7 +239,11 @@ impl Skeleton {
                 let y = o - *c;
                 Some([y.length_squared(), 2.0 * y.dot(v), v.length_squared()])
             }
-            Skeleton::Ellipsoid { center, axes, radii } => {
+            Skeleton::Ellipsoid {
+                center,
+                axes,
+                radii,
+            } => {
                 let y = (axes.transpose() * (o - *center)) / *radii;
                 let w = (axes.transpose() * v) / *radii;
                 Some([y.length_squared(), 2.0 * y.dot(w), w.length_squared()])
@@ -236,7 +257,11 @@ impl Skeleton {
             Skeleton::Point(c) => Skeleton::Point(t.point(*c)),
             Skeleton::Segment(a, b) => Skeleton::Segment(t.point(*a), t.point(*b)),
             Skeleton::Polygon(v) => Skeleton::Polygon(v.iter().map(|p| t.point(*p)).collect()),
-            Skeleton::Ellipsoid { center, axes, radii } => Skeleton::Ellipsoid {
+            Skeleton::Ellipsoid {
+                center,
+                axes,
+                radii,
+            } => Skeleton::Ellipsoid {
                 center: t.point(*center),
                 axes: t.rot * *axes,
                 radii: *radii * t.scale,
@@ -285,11 +310,17 @@ mod tests {
 
     #[test]
     fn triangle_distance_matches_brute_force() {
-        let (a, b, c) = (DVec3::ZERO, DVec3::new(2.0, 0.0, 0.0), DVec3::new(0.5, 1.5, 0.3));
+        let (a, b, c) = (
+            DVec3::ZERO,
+            DVec3::new(2.0, 0.0, 0.0),
+            DVec3::new(0.5, 1.5, 0.3),
+        );
         let s = Skeleton::Polygon(vec![a, b, c]);
         let mut seed = 12345u64;
         let mut rnd = || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             (seed >> 11) as f64 / (1u64 << 53) as f64 * 4.0 - 1.5
         };
         for _ in 0..200 {
@@ -303,14 +334,21 @@ mod tests {
                     best = best.min((p - q).length_squared());
                 }
             }
-            assert!(d2 <= best + 1e-12 && best.sqrt() - d2.sqrt() < 0.03, "{p:?}: {d2} vs {best}");
+            assert!(
+                d2 <= best + 1e-12 && best.sqrt() - d2.sqrt() < 0.03,
+                "{p:?}: {d2} vs {best}"
+            );
         }
     }
 
     #[test]
     fn ellipsoid_support_box_and_interval() {
         let axes = DMat3::from_axis_angle(DVec3::new(1.0, 1.0, 0.0).normalize(), 0.7);
-        let s = Skeleton::Ellipsoid { center: DVec3::new(1.0, 2.0, 3.0), axes, radii: DVec3::new(2.0, 1.0, 0.5) };
+        let s = Skeleton::Ellipsoid {
+            center: DVec3::new(1.0, 2.0, 3.0),
+            axes,
+            radii: DVec3::new(2.0, 1.0, 0.5),
+        };
         let b = s.support_box(1.5);
         let ray = Ray::new(DVec3::new(-10.0, 2.1, 3.0), DVec3::X);
         let (t0, t1) = s.support_interval(&ray, 1.5).unwrap();

@@ -35,29 +35,66 @@ impl ComponentBvh {
         let mut order: Vec<u32> = (0..boxes.len() as u32).collect();
         let mut nodes = Vec::with_capacity(2 * boxes.len() / LEAF + 1);
         if !boxes.is_empty() {
-            nodes.push(BvhNode { bounds: Aabb::EMPTY, first: 0, count: 0 });
+            nodes.push(BvhNode {
+                bounds: Aabb::EMPTY,
+                first: 0,
+                count: 0,
+            });
             Self::split(boxes, &mut order, 0, boxes.len(), 0, &mut nodes);
         }
         ComponentBvh { nodes, order }
     }
 
-    fn split(boxes: &[Aabb], order: &mut [u32], lo: usize, hi: usize, at: usize, nodes: &mut Vec<BvhNode>) {
-        let bounds = order[lo..hi].iter().fold(Aabb::EMPTY, |b, &i| b.union(boxes[i as usize]));
+    fn split(
+        boxes: &[Aabb],
+        order: &mut [u32],
+        lo: usize,
+        hi: usize,
+        at: usize,
+        nodes: &mut Vec<BvhNode>,
+    ) {
+        let bounds = order[lo..hi]
+            .iter()
+            .fold(Aabb::EMPTY, |b, &i| b.union(boxes[i as usize]));
         if hi - lo <= LEAF {
-            nodes[at] = BvhNode { bounds, first: lo as u32, count: (hi - lo) as u32 };
+            nodes[at] = BvhNode {
+                bounds,
+                first: lo as u32,
+                count: (hi - lo) as u32,
+            };
             return;
         }
-        let cb = order[lo..hi].iter().fold(Aabb::EMPTY, |b, &i| b.with_point(boxes[i as usize].center()));
+        let cb = order[lo..hi].iter().fold(Aabb::EMPTY, |b, &i| {
+            b.with_point(boxes[i as usize].center())
+        });
         let ext = cb.diagonal();
-        let axis = if ext.x >= ext.y && ext.x >= ext.z { 0 } else if ext.y >= ext.z { 1 } else { 2 };
+        let axis = if ext.x >= ext.y && ext.x >= ext.z {
+            0
+        } else if ext.y >= ext.z {
+            1
+        } else {
+            2
+        };
         let mid = (lo + hi) / 2;
         order[lo..hi].select_nth_unstable_by(mid - lo, |&a, &b| {
             boxes[a as usize].center()[axis].total_cmp(&boxes[b as usize].center()[axis])
         });
         let first = nodes.len();
-        nodes.push(BvhNode { bounds: Aabb::EMPTY, first: 0, count: 0 });
-        nodes.push(BvhNode { bounds: Aabb::EMPTY, first: 0, count: 0 });
-        nodes[at] = BvhNode { bounds, first: first as u32, count: 0 };
+        nodes.push(BvhNode {
+            bounds: Aabb::EMPTY,
+            first: 0,
+            count: 0,
+        });
+        nodes.push(BvhNode {
+            bounds: Aabb::EMPTY,
+            first: 0,
+            count: 0,
+        });
+        nodes[at] = BvhNode {
+            bounds,
+            first: first as u32,
+            count: 0,
+        };
         Self::split(boxes, order, lo, mid, first, nodes);
         Self::split(boxes, order, mid, hi, first + 1, nodes);
     }
@@ -145,7 +182,15 @@ pub struct Scratch {
 /// Entries before `t_min` are clipped to it; exits are kept as they are
 /// (independent of `t_max`, so the spans before `t_max` do not depend on
 /// it). Returns whether any support contains the ray at `t_min`.
-pub fn collect(comps: &[Component], bvh: &ComponentBvh, quadratic_ok: &[bool], ray: &Ray, t_min: f64, t_max: f64, out: &mut Vec<Event>) -> bool {
+pub fn collect(
+    comps: &[Component],
+    bvh: &ComponentBvh,
+    quadratic_ok: &[bool],
+    ray: &Ray,
+    t_min: f64,
+    t_max: f64,
+    out: &mut Vec<Event>,
+) -> bool {
     out.clear();
     let mut clipped = false;
     bvh.visit(ray, t_min, t_max, |i| {
@@ -160,18 +205,38 @@ pub fn collect(comps: &[Component], bvh: &ComponentBvh, quadratic_ok: &[bool], r
         if e <= t_min {
             clipped = true;
         }
-        out.push(Event { t: e.max(t_min), kind: EventKind::Enter, comp: i });
-        out.push(Event { t: x, kind: EventKind::Exit, comp: i });
+        out.push(Event {
+            t: e.max(t_min),
+            kind: EventKind::Enter,
+            comp: i,
+        });
+        out.push(Event {
+            t: x,
+            kind: EventKind::Exit,
+            comp: i,
+        });
         let core = c.kernel.polynomial_below();
         if core > 0.0 && core < 1.0 && quadratic_ok[i as usize] {
             if let Some((ce, cx)) = c.skeleton.support_interval(ray, r * core.sqrt()) {
                 if cx > t_min {
-                    out.push(Event { t: ce.max(t_min), kind: EventKind::CoreEnter, comp: i });
-                    out.push(Event { t: cx, kind: EventKind::CoreExit, comp: i });
+                    out.push(Event {
+                        t: ce.max(t_min),
+                        kind: EventKind::CoreEnter,
+                        comp: i,
+                    });
+                    out.push(Event {
+                        t: cx,
+                        kind: EventKind::CoreExit,
+                        comp: i,
+                    });
                 }
             }
         }
     });
-    out.sort_unstable_by(|a, b| a.t.total_cmp(&b.t).then(a.kind.cmp(&b.kind)).then(a.comp.cmp(&b.comp)));
+    out.sort_unstable_by(|a, b| {
+        a.t.total_cmp(&b.t)
+            .then(a.kind.cmp(&b.kind))
+            .then(a.comp.cmp(&b.comp))
+    });
     clipped
 }

@@ -56,7 +56,11 @@ struct Acc<T> {
 
 impl Tree {
     fn combine<T: FieldVal>(&self, op: BlendOp, acc: Option<T>, v: T, position: u32) -> T {
-        let v = if op == BlendOp::Difference && position > 0 { v.reflect(2.0 * self.tau) } else { v };
+        let v = if op == BlendOp::Difference && position > 0 {
+            v.reflect(2.0 * self.tau)
+        } else {
+            v
+        };
         match (op, acc) {
             (_, None) => v,
             (BlendOp::Sum, Some(a)) => a.add(v),
@@ -69,8 +73,14 @@ impl Tree {
     /// as `(parent node, position, value)` with sum weights already applied
     /// to the value (component weights are inside the value).
     pub fn eval<T: FieldVal>(&self, comps: impl Iterator<Item = (u32, u32, T)>) -> T {
-        let mut acc: SmallVec<[Acc<T>; 16]> =
-            SmallVec::from_elem(Acc { val: None, active: 0, seen_first: false }, self.nodes.len());
+        let mut acc: SmallVec<[Acc<T>; 16]> = SmallVec::from_elem(
+            Acc {
+                val: None,
+                active: 0,
+                seen_first: false,
+            },
+            self.nodes.len(),
+        );
         for (p, pos, v) in comps {
             let n = &self.nodes[p as usize];
             let a = &mut acc[p as usize];
@@ -98,7 +108,11 @@ impl Tree {
                 None => root = v,
                 Some((p, pos)) => {
                     let pn = &self.nodes[p as usize];
-                    let v = if pn.op == BlendOp::Sum { v.scaled(n.weight) } else { v };
+                    let v = if pn.op == BlendOp::Sum {
+                        v.scaled(n.weight)
+                    } else {
+                        v
+                    };
                     let pa = &mut acc[p as usize];
                     pa.val = Some(self.combine(pn.op, pa.val, v, pos));
                 }
@@ -125,7 +139,11 @@ pub struct NodeDesc {
 impl NodeDesc {
     /// A sum node of weight 1 over components (a plain metaball group).
     pub fn sum(components: impl IntoIterator<Item = Component>) -> Self {
-        NodeDesc { op: BlendOp::Sum, weight: 1.0, operands: components.into_iter().map(Operand::Component).collect() }
+        NodeDesc {
+            op: BlendOp::Sum,
+            weight: 1.0,
+            operands: components.into_iter().map(Operand::Component).collect(),
+        }
     }
 }
 
@@ -147,7 +165,13 @@ pub fn flatten(root: NodeDesc, tau: f64) -> (Vec<Component>, Tree) {
             }
         }
         let me = nodes.len() as u32;
-        nodes.push(Node { op: n.op, weight: n.weight, parent: None, component_operands: count, first_is_component });
+        nodes.push(Node {
+            op: n.op,
+            weight: n.weight,
+            parent: None,
+            component_operands: count,
+            first_is_component,
+        });
         for (c, pos) in mine {
             comps[c].parent = me;
             comps[c].position = pos;

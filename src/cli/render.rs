@@ -23,9 +23,16 @@ pub fn run(args: &RenderArgs) -> Result<(), CliError> {
 
 /// `A..B` (inclusive, A <= B, at most 100,000 frames).
 pub fn parse_frames(s: &str) -> Result<(u32, u32), CliError> {
-    let bad = || CliError::BadInput(format!("--frames {s}: expected A..B with integers 0 <= A <= B, at most 100000 frames"));
+    let bad = || {
+        CliError::BadInput(format!(
+            "--frames {s}: expected A..B with integers 0 <= A <= B, at most 100000 frames"
+        ))
+    };
     let (a, b) = s.split_once("..").ok_or_else(bad)?;
-    let (a, b): (u32, u32) = (a.trim().parse().map_err(|_| bad())?, b.trim().parse().map_err(|_| bad())?);
+    let (a, b): (u32, u32) = (
+        a.trim().parse().map_err(|_| bad())?,
+        b.trim().parse().map_err(|_| bad())?,
+    );
     if a > b || b - a >= 100_000 {
         return Err(bad());
     }
@@ -34,13 +41,22 @@ pub fn parse_frames(s: &str) -> Result<(u32, u32), CliError> {
 
 /// `out.png` -> `out_0007.png`.
 pub fn frame_path(out: &std::path::Path, n: u32) -> std::path::PathBuf {
-    let stem = out.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
-    let ext = out.extension().map(|e| e.to_string_lossy().into_owned()).unwrap_or_else(|| "png".into());
+    let stem = out
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let ext = out
+        .extension()
+        .map(|e| e.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "png".into());
     out.with_file_name(format!("{stem}_{n:04}.{ext}"))
 }
 
-fn render_scene(args: &RenderArgs, scene: &crate::scene::Scene, output: &std::path::Path) -> Result<(), CliError> {
-    let scene = scene.clone();
+fn render_scene(
+    args: &RenderArgs,
+    scene: &crate::scene::Scene,
+    output: &std::path::Path,
+) -> Result<(), CliError> {
     let width = args.width.unwrap_or(scene.options.width);
     let height = args.height.unwrap_or(scene.options.height);
     let spp = args.spp.unwrap_or(scene.options.spp);
@@ -63,7 +79,7 @@ fn render_scene(args: &RenderArgs, scene: &crate::scene::Scene, output: &std::pa
         threads: args.threads,
         progress: !args.quiet,
     };
-    let (film, stats) = render(&scene, accel.as_ref(), &req)?;
+    let (film, stats) = render(scene, accel.as_ref(), &req)?;
     film.write_png(output)?;
     if !args.quiet {
         eprintln!(

@@ -35,11 +35,23 @@ pub fn run(args: &RootsArgs) -> Result<(), CliError> {
         Some(path) => {
             let file = std::fs::File::open(path)
                 .map_err(|e| CliError::BadInput(format!("{}: {e}", path.display())))?;
-            run_roots_cli(BufReader::new(file), stdout.lock(), args.solver, interval, args.mode)
-                .map_err(|e| located(path, e))
+            run_roots_cli(
+                BufReader::new(file),
+                stdout.lock(),
+                args.solver,
+                interval,
+                args.mode,
+            )
+            .map_err(|e| located(path, e))
         }
-        None => run_roots_cli(std::io::stdin().lock(), stdout.lock(), args.solver, interval, args.mode)
-            .map_err(|e| located(Path::new("<stdin>"), e)),
+        None => run_roots_cli(
+            std::io::stdin().lock(),
+            stdout.lock(),
+            args.solver,
+            interval,
+            args.mode,
+        )
+        .map_err(|e| located(Path::new("<stdin>"), e)),
     };
     result
 }

@@ -10,6 +10,11 @@
 //! - [`surface`]: the [`surface::ImplicitSurface`] shape (`F < 0` inside);
 //! - [`extrude`]: 2D implicit curves extruded to solids (the Batman logo).
 
+// `!(a <= b)` is deliberate throughout: it is true for NaN, which must count
+// as "not ordered" (an undefined value), and `Interval::add` etc. are named
+// like the operators on purpose (the `Num` trait mirrors them).
+#![allow(clippy::neg_cmp_op_on_partial_ord, clippy::should_implement_trait)]
+
 pub mod dual;
 pub mod extrude;
 pub mod interval;

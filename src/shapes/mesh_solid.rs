@@ -27,7 +27,12 @@ use crate::shapes::{Crossing, NotSolid, Shape, SurfaceHit};
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SolidMeshError {
     #[error("mesh `{mesh}` is not closed: edge {a}-{b} is used by {count} triangle(s), a closed mesh uses every edge twice")]
-    Open { mesh: String, a: u32, b: u32, count: usize },
+    Open {
+        mesh: String,
+        a: u32,
+        b: u32,
+        count: usize,
+    },
     #[error("mesh `{mesh}` is not consistently oriented: edge {a}-{b} runs the same way in two triangles")]
     Orientation { mesh: String, a: u32, b: u32 },
 }
@@ -50,7 +55,10 @@ pub struct MeshSolid {
 
 impl std::fmt::Debug for MeshSolid {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("MeshSolid").field("mesh", &self.mesh.name).field("triangles", &self.mesh.triangle_count()).finish()
+        f.debug_struct("MeshSolid")
+            .field("mesh", &self.mesh.name)
+            .field("triangles", &self.mesh.triangle_count())
+            .finish()
     }
 }
 
@@ -66,11 +74,20 @@ impl MeshSolid {
         }
         for (&(a, b), &n) in &edges {
             if n > 1 {
-                return Err(SolidMeshError::Orientation { mesh: mesh.name.clone(), a, b });
+                return Err(SolidMeshError::Orientation {
+                    mesh: mesh.name.clone(),
+                    a,
+                    b,
+                });
             }
             let back = edges.get(&(b, a)).copied().unwrap_or(0);
             if back != 1 {
-                return Err(SolidMeshError::Open { mesh: mesh.name.clone(), a: a.min(b), b: a.max(b), count: 1 + back });
+                return Err(SolidMeshError::Open {
+                    mesh: mesh.name.clone(),
+                    a: a.min(b),
+                    b: a.max(b),
+                    count: 1 + back,
+                });
             }
         }
         // Signed volume (divergence theorem) gives the winding's sense.
@@ -82,14 +99,23 @@ impl MeshSolid {
             .sum();
         let leaves: Vec<Tri> = (0..mesh.triangle_count())
             .map(|i| {
-                let (lo, hi) = mesh.triangle_bounds(i).padded(BOX_PAD, 0.0).to_f32_outward();
+                let (lo, hi) = mesh
+                    .triangle_bounds(i)
+                    .padded(BOX_PAD, 0.0)
+                    .to_f32_outward();
                 Tri(obvhs::aabb::Aabb::new(Vec3A::from(lo), Vec3A::from(hi)))
             })
             .collect();
         let mut time = Duration::ZERO;
-        let bvh = obvhs::cwbvh::builder::build_cwbvh(&leaves, BvhBuildParams::medium_build(), &mut time);
+        let bvh =
+            obvhs::cwbvh::builder::build_cwbvh(&leaves, BvhBuildParams::medium_build(), &mut time);
         let bounds = mesh.bounds();
-        Ok(Self { mesh, bvh, bounds, orientation: if volume < 0.0 { -1.0 } else { 1.0 } })
+        Ok(Self {
+            mesh,
+            bvh,
+            bounds,
+            orientation: if volume < 0.0 { -1.0 } else { 1.0 },
+        })
     }
 
     /// Every triangle hit along the ray in `[t_min, t_max]`, unsorted.
@@ -132,10 +158,19 @@ impl Shape for MeshSolid {
         best
     }
 
-    fn crossings(&self, ray: &Ray, t_min: f64, t_max: f64, out: &mut Vec<Crossing>) -> Result<(), NotSolid> {
+    fn crossings(
+        &self,
+        ray: &Ray,
+        t_min: f64,
+        t_max: f64,
+        out: &mut Vec<Crossing>,
+    ) -> Result<(), NotSolid> {
         let start = out.len();
         self.all_hits(ray, t_min, t_max, |hit| {
-            out.push(Crossing { hit, entering: hit.normal.dot(ray.dir) < 0.0 });
+            out.push(Crossing {
+                hit,
+                entering: hit.normal.dot(ray.dir) < 0.0,
+            });
         });
         out[start..].sort_by(|a, b| a.hit.t.total_cmp(&b.hit.t));
         // A ray through a shared edge or vertex hits each adjacent triangle

@@ -15,7 +15,7 @@
 
 use crate::math::{Aabb, DMat3, DMat4, DVec3, Ray};
 use crate::poly::{Poly, SolveMode, Solver};
-use crate::shapes::raypoly::{self, Eval, RaySegment};
+use crate::shapes::raypoly::{self, Clip, Eval, RaySegment};
 use crate::shapes::{Crossing, NotSolid, Shape, SurfaceHit};
 use glam::DVec4;
 
@@ -259,7 +259,7 @@ impl Quadric {
             normal: n,
             shading_normal: n,
             uv: raypoly::spherical_uv(n),
-            error: raypoly::hit_error(&e, ray, t),
+            error: raypoly::hit_error(&e, ray, t, self.bounds.diagonal().length()),
             part: 0,
         }
     }
@@ -319,7 +319,11 @@ impl Shape for Quadric {
         if let Some(seg) = RaySegment::new(&self.bounds, ray, t_min, t_max) {
             let p = self.ray_poly(&seg);
             let roots = seg.solve(Solver::Analytic, &p, SolveMode::All);
-            let clip = self.clipped.then_some(&self.bounds);
+            let clip = Clip {
+                aabb: self.bounds,
+                radius: None,
+            };
+            let clip = self.clipped.then_some(&clip);
             raypoly::push_crossings(&p, &seg, &roots, clip, ray, |t| self.hit_at(ray, t), out);
         }
         Ok(())

@@ -110,13 +110,17 @@ pub struct Eval {
 /// Bound on the distance of the computed point `ray.at(t)` from the surface:
 /// the first-order width `(|F| + bound) / |grad F|` of the band where `F`
 /// is not distinguishable from zero (doubled, to cover the first-order
-/// approximation), plus the rounding of `o + t d` itself.
-pub fn hit_error(e: &Eval, ray: &Ray, t: f64) -> f64 {
+/// approximation), plus the rounding of `o + t d` itself. Near a singular
+/// point (a node, a cone's apex) the gradient vanishes and the first-order
+/// width means nothing: the band is capped at `1e-4 size` (`size` = the
+/// shape's box diagonal) so secondary rays are not launched from afar.
+pub fn hit_error(e: &Eval, ray: &Ray, t: f64, size: f64) -> f64 {
     let g = e.grad.length();
+    let cap = 1e-4 * size;
     let band = if g > 0.0 && g.is_finite() {
-        2.0 * (e.f.abs() + e.f_bound) / g
+        (2.0 * (e.f.abs() + e.f_bound) / g).min(cap)
     } else {
-        0.0
+        cap
     };
     band + gamma(3) * (ray.origin.abs() + (t * ray.dir).abs()).max_element()
 }
@@ -138,14 +142,14 @@ pub fn spherical_uv(n: DVec3) -> DVec2 {
 /// positive to negative. The sign on each side is read at the midpoint
 /// between neighbouring roots (or segment ends), which is robust where the
 /// derivative vanishes; roots without a sign change (tangent touches) are no
-/// crossings. With `clipped`, the box ends of the segment where `F < 0` are
-/// crossings too (the solid is `{F < 0}` cut by the box), with the box-face
-/// normal.
+/// crossings. With `clipped`, the clip ends of the segment where `F < 0`
+/// are crossings too (the solid is `{F < 0}` cut by the clip region), with
+/// the normal of the clip boundary there.
 pub fn push_crossings(
     p: &Poly,
     seg: &RaySegment,
     roots: &Roots,
-    clipped: Option<&Aabb>,
+    clipped: Option<&Clip>,
     ray: &Ray,
     mut hit: impl FnMut(f64) -> SurfaceHit,
     out: &mut Vec<Crossing>,
@@ -157,7 +161,7 @@ pub fn push_crossings(
     let before_lo = sign_at(s_lo);
     if let Some(b) = clipped {
         if seg.lo_is_box && before_lo < 0.0 && ss.first().is_none_or(|&s| s > s_lo) {
-            out.push(box_crossing(b, ray, seg.lo, true));
+            out.push(clip_crossing(b, ray, seg.lo, true));
         }
     }
     for (i, &s) in ss.iter().enumerate() {
@@ -189,14 +193,24 @@ pub fn push_crossings(
     }
     if let Some(b) = clipped {
         if seg.hi_is_box && sign_at(s_hi) < 0.0 && ss.last().is_none_or(|&s| s < s_hi) {
-            out.push(box_crossing(b, ray, seg.hi, false));
+            out.push(clip_crossing(b, ray, seg.hi, false));
         }
     }
 }
 
-/// A crossing on a face of `b` at `t`, with the outward face normal.
-fn box_crossing(b: &Aabb, ray: &Ray, t: f64, entering: bool) -> Crossing {
+/// The region a clipped solid is cut by: a box, optionally intersected with
+/// a sphere about the origin.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Clip {
+    pub aabb: Aabb,
+    pub radius: Option<f64>,
+}
+
+/// A crossing on the clip boundary at `t`, with the outward normal of the
+/// nearest boundary piece (box face or sphere).
+fn clip_crossing(c: &Clip, ray: &Ray, t: f64, entering: bool) -> Crossing {
     let p = ray.at(t);
+    let b = &c.aabb;
     let mut best = (f64::INFINITY, DVec3::X);
     for axis in 0..3 {
         let e = DVec3::AXES[axis];
@@ -204,6 +218,12 @@ fn box_crossing(b: &Aabb, ray: &Ray, t: f64, entering: bool) -> Crossing {
             if dist.abs() < best.0 {
                 best = (dist.abs(), n);
             }
+        }
+    }
+    if let Some(r) = c.radius {
+        let dist = (r - p.length()).abs();
+        if dist < best.0 {
+            best = (dist, p.normalize_or_zero());
         }
     }
     let n = best.1;

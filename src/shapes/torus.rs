@@ -78,7 +78,7 @@ impl Torus {
     fn hit_at(&self, ray: &Ray, t: f64) -> SurfaceHit {
         let p = ray.at(t);
         let e = self.eval(p);
-        let error = raypoly::hit_error(&e, ray, t);
+        let error = raypoly::hit_error(&e, ray, t, self.bounds().diagonal().length());
         let rxy = p.x.hypot(p.y);
         // Nearest point of the tube's center circle; on the axis every
         // direction is as near, take +x.

@@ -21,21 +21,68 @@ use crate::math::{DMat3, DVec3};
 const COMPONENTS: &[&str] = &["point", "segment", "triangle", "polygon", "ellipsoid"];
 const GROUPS: &[&str] = &["sum", "max", "min", "difference"];
 const KERNEL_KEYS: &[&str] = &["kernel", "radius", "b", "d", "cutoff", "weight"];
-const TRANSFORM_KEYS: &[&str] = &["translate", "rotate", "rotate-x", "rotate-y", "rotate-z", "scale"];
+const TRANSFORM_KEYS: &[&str] = &[
+    "translate",
+    "rotate",
+    "rotate-x",
+    "rotate-y",
+    "rotate-z",
+    "scale",
+];
 const ROTATE_KEYS: &[&str] = &["rotate", "rotate-x", "rotate-y", "rotate-z"];
 
 /// Keys of `blob`, and those that may repeat (children, transform lines).
 pub const BLOB_KEYS: &[&str] = &[
-    "threshold", "material", "kernel", "radius", "b", "d", "cutoff", "weight", "translate", "rotate", "rotate-x",
-    "rotate-y", "rotate-z", "scale", "point", "segment", "triangle", "polygon", "ellipsoid", "sum", "max", "min",
+    "threshold",
+    "material",
+    "kernel",
+    "radius",
+    "b",
+    "d",
+    "cutoff",
+    "weight",
+    "translate",
+    "rotate",
+    "rotate-x",
+    "rotate-y",
+    "rotate-z",
+    "scale",
+    "point",
+    "segment",
+    "triangle",
+    "polygon",
+    "ellipsoid",
+    "sum",
+    "max",
+    "min",
     "difference",
 ];
 pub const BLOB_REPEATABLE: &[&str] = &[
-    "translate", "rotate", "rotate-x", "rotate-y", "rotate-z", "scale", "point", "segment", "triangle", "polygon",
-    "ellipsoid", "sum", "max", "min", "difference",
+    "translate",
+    "rotate",
+    "rotate-x",
+    "rotate-y",
+    "rotate-z",
+    "scale",
+    "point",
+    "segment",
+    "triangle",
+    "polygon",
+    "ellipsoid",
+    "sum",
+    "max",
+    "min",
+    "difference",
 ];
 
-pub const KERNELS: &[&str] = &["inverse-square", "gaussian", "wyvill", "soft-object", "rational", "quartic"];
+pub const KERNELS: &[&str] = &[
+    "inverse-square",
+    "gaussian",
+    "wyvill",
+    "soft-object",
+    "rational",
+    "quartic",
+];
 
 /// Kernel settings inherited from enclosing nodes.
 #[derive(Clone, Copy, Default)]
@@ -82,24 +129,39 @@ impl<'a> Cx<'a> {
         let mut keys: Vec<(f64, Vec<f64>)> = Vec::new();
         for k in block.nodes() {
             if k.name().value() != "key" {
-                return Err(err(k.span().offset(), format!("unknown `{}` in keyframed `{key}`; expected `key TIME VALUES...`", k.name().value())));
+                return Err(err(
+                    k.span().offset(),
+                    format!(
+                        "unknown `{}` in keyframed `{key}`; expected `key TIME VALUES...`",
+                        k.name().value()
+                    ),
+                ));
             }
             let v = Field::Child(k).numbers(self.src, "key")?;
             if v.len() < 2 {
-                return Err(err(k.span().offset(), "a `key` needs a time and a value".into()));
+                return Err(err(
+                    k.span().offset(),
+                    "a `key` needs a time and a value".into(),
+                ));
             }
             if let Some((t_prev, prev)) = keys.last() {
                 if v[0] <= *t_prev {
                     return Err(err(k.span().offset(), "key times must increase".into()));
                 }
                 if prev.len() != v.len() - 1 {
-                    return Err(err(k.span().offset(), format!("every key of `{key}` needs {} values", prev.len())));
+                    return Err(err(
+                        k.span().offset(),
+                        format!("every key of `{key}` needs {} values", prev.len()),
+                    ));
                 }
             }
             keys.push((v[0], v[1..].to_vec()));
         }
         if keys.is_empty() {
-            return Err(err(n.span().offset(), format!("keyframed `{key}` has no `key`")));
+            return Err(err(
+                n.span().offset(),
+                format!("keyframed `{key}` has no `key`"),
+            ));
         }
         Ok(Track::new(interp, keys).sample(self.time))
     }
@@ -107,7 +169,11 @@ impl<'a> Cx<'a> {
     fn array<const N: usize>(&self, field: Field<'a>, key: &str) -> Result<[f64; N]> {
         let v = self.numbers(field, key)?;
         v.as_slice().try_into().map_err(|_| {
-            self.src.error(field.offset(), key, format!("`{key}` takes {N} numbers, found {}", v.len()))
+            self.src.error(
+                field.offset(),
+                key,
+                format!("`{key}` takes {N} numbers, found {}", v.len()),
+            )
         })
     }
 
@@ -126,7 +192,13 @@ impl<'a> Cx<'a> {
     fn spec(&self, f: &Fields<'a>, up: KernelSpec<'a>) -> Result<KernelSpec<'a>> {
         let kernel = match f.string("kernel")? {
             Some(k) if !KERNELS.contains(&k) => {
-                return Err(f.error("kernel", format!("unknown kernel \"{k}\"; expected one of: {}", KERNELS.join(", "))))
+                return Err(f.error(
+                    "kernel",
+                    format!(
+                        "unknown kernel \"{k}\"; expected one of: {}",
+                        KERNELS.join(", ")
+                    ),
+                ))
             }
             Some(k) => Some(k),
             None => up.kernel,
@@ -162,13 +234,24 @@ impl<'a> Cx<'a> {
                 continue;
             }
             let f = Field::Child(c);
-            let bad = |m: &str| self.src.error(c.span().offset(), key, format!("`{key}` {m}"));
-            let rot = |axis: DVec3, deg: f64| Similarity { rot: DMat3::from_axis_angle(axis, deg.to_radians()), ..Similarity::IDENTITY };
+            let bad = |m: &str| {
+                self.src
+                    .error(c.span().offset(), key, format!("`{key}` {m}"))
+            };
+            let rot = |axis: DVec3, deg: f64| Similarity {
+                rot: DMat3::from_axis_angle(axis, deg.to_radians()),
+                ..Similarity::IDENTITY
+            };
             let step = match key {
-                "translate" => Similarity { translate: DVec3::from_array(self.array::<3>(f, key)?), ..Similarity::IDENTITY },
+                "translate" => Similarity {
+                    translate: DVec3::from_array(self.array::<3>(f, key)?),
+                    ..Similarity::IDENTITY
+                },
                 "rotate" => {
                     let [x, y, z, deg] = self.array::<4>(f, key)?;
-                    let axis = DVec3::new(x, y, z).try_normalize().ok_or_else(|| bad("needs a non-zero axis"))?;
+                    let axis = DVec3::new(x, y, z)
+                        .try_normalize()
+                        .ok_or_else(|| bad("needs a non-zero axis"))?;
                     rot(axis, deg)
                 }
                 "rotate-x" => rot(DVec3::X, self.array::<1>(f, key)?[0]),
@@ -182,7 +265,10 @@ impl<'a> Cx<'a> {
                     if *s <= 0.0 {
                         return Err(bad("must be positive"));
                     }
-                    Similarity { scale: *s, ..Similarity::IDENTITY }
+                    Similarity {
+                        scale: *s,
+                        ..Similarity::IDENTITY
+                    }
                 }
                 _ => continue,
             };
@@ -195,22 +281,35 @@ impl<'a> Cx<'a> {
         let radius = s.radius.unwrap_or(1.0);
         Ok(match s.kernel.unwrap_or("soft-object") {
             "inverse-square" => Kernel::InverseSquare { radius },
-            "gaussian" => Kernel::Gaussian { b: s.b.unwrap_or(1.0), cutoff: s.cutoff.unwrap_or(0.01) },
+            "gaussian" => Kernel::Gaussian {
+                b: s.b.unwrap_or(1.0),
+                cutoff: s.cutoff.unwrap_or(0.01),
+            },
             "wyvill" => Kernel::Wyvill { radius },
-            "rational" => Kernel::Rational { radius, d: s.d.unwrap_or(10.0) },
+            "rational" => Kernel::Rational {
+                radius,
+                d: s.d.unwrap_or(10.0),
+            },
             "quartic" => Kernel::Quartic { radius },
             "soft-object" => Kernel::SoftObject { radius },
             other => return Err(f.error("kernel", format!("unknown kernel \"{other}\""))),
         })
     }
 
-    fn component(&self, node: &'a KdlNode, up: KernelSpec<'a>, xf: &Similarity) -> Result<Component> {
+    fn component(
+        &self,
+        node: &'a KdlNode,
+        up: KernelSpec<'a>,
+        xf: &Similarity,
+    ) -> Result<Component> {
         let kind = node.name().value();
         let own: &[&str] = match kind {
             "point" => &["center"],
             "segment" => &["from", "to"],
             "triangle" | "polygon" => &["vertices"],
-            _ => &["center", "radii", "rotate", "rotate-x", "rotate-y", "rotate-z"],
+            _ => &[
+                "center", "radii", "rotate", "rotate-x", "rotate-y", "rotate-z",
+            ],
         };
         let keys: Vec<&str> = KERNEL_KEYS.iter().chain(own).copied().collect();
         let f = Fields::new_repeatable(self.src, node, &keys, 0, ROTATE_KEYS)?;
@@ -235,15 +334,30 @@ impl<'a> Cx<'a> {
                 let radii = self.vec3(&f, "radii")?.unwrap_or(DVec3::ONE);
                 f.check("radii", radii.min_element() > 0.0, "three positive numbers")?;
                 let axes = self.transform(node, ROTATE_KEYS)?.rot;
-                Skeleton::Ellipsoid { center: self.vec3(&f, "center")?.unwrap_or_default(), axes, radii }
+                Skeleton::Ellipsoid {
+                    center: self.vec3(&f, "center")?.unwrap_or_default(),
+                    axes,
+                    radii,
+                }
             }
         };
         let kernel = self.kernel(&f, spec)?;
-        let kernel = if skeleton.metric_scales() { kernel.scaled(xf.scale) } else { kernel };
+        let kernel = if skeleton.metric_scales() {
+            kernel.scaled(xf.scale)
+        } else {
+            kernel
+        };
         Ok(Component::new(skeleton.transformed(xf), kernel, weight))
     }
 
-    fn group(&self, node: &'a KdlNode, op: BlendOp, up: KernelSpec<'a>, outer: &Similarity, extra: &[&str]) -> Result<NodeDesc> {
+    fn group(
+        &self,
+        node: &'a KdlNode,
+        op: BlendOp,
+        up: KernelSpec<'a>,
+        outer: &Similarity,
+        extra: &[&str],
+    ) -> Result<NodeDesc> {
         let keys: Vec<&str> = KERNEL_KEYS
             .iter()
             .chain(TRANSFORM_KEYS)
@@ -267,9 +381,20 @@ impl<'a> Cx<'a> {
         }
         let min = if op == BlendOp::Difference { 2 } else { 1 };
         if operands.len() < min {
-            return Err(self.src.error(node.span().offset(), node.name().value(), format!("`{}` needs at least {min} component or node", node.name().value())));
+            return Err(self.src.error(
+                node.span().offset(),
+                node.name().value(),
+                format!(
+                    "`{}` needs at least {min} component or node",
+                    node.name().value()
+                ),
+            ));
         }
-        Ok(NodeDesc { op, weight, operands })
+        Ok(NodeDesc {
+            op,
+            weight,
+            operands,
+        })
     }
 }
 
@@ -286,10 +411,23 @@ fn group_op(name: &str) -> Option<BlendOp> {
 /// `blob { threshold τ; kernel defaults; transform lines; components and
 /// blend nodes }`: the root is a sum.
 pub fn blob(f: &Fields, cx: &Context) -> Result<ShapeDesc> {
-    let c = Cx { src: cx.src, time: cx.time };
+    let c = Cx {
+        src: cx.src,
+        time: cx.time,
+    };
     let tau = c.number(f, "threshold")?.unwrap_or(0.5);
-    f.check("threshold", tau > 0.0, "positive (the field is 0 far away, which must be outside)")?;
-    let root = c.group(f.node, BlendOp::Sum, KernelSpec::default(), &Similarity::IDENTITY, &["threshold", "material"])?;
+    f.check(
+        "threshold",
+        tau > 0.0,
+        "positive (the field is 0 far away, which must be outside)",
+    )?;
+    let root = c.group(
+        f.node,
+        BlendOp::Sum,
+        KernelSpec::default(),
+        &Similarity::IDENTITY,
+        &["threshold", "material"],
+    )?;
     let blob = Blob::from_tree(root, tau).map_err(|m| f.error("blob", m))?;
     Ok(ShapeDesc::Shape(Arc::new(blob)))
 }

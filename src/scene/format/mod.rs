@@ -41,8 +41,8 @@ use crate::render::light::Light;
 use crate::scene::world::{Geometry, GeometryKind, Instance, Prototype, World};
 use crate::scene::{import, RenderOptions, Scene, SceneError};
 use crate::shapes::group::Group;
-use crate::shapes::mesh_solid::MeshSolid;
 use crate::shapes::mesh::TriangleMesh;
+use crate::shapes::mesh_solid::MeshSolid;
 use crate::shapes::placed::Placed;
 use crate::shapes::Shape;
 
@@ -486,7 +486,9 @@ impl<'a> Loader<'a> {
             }
             ShapeDesc::Csg { op, operands } => {
                 let mut it = operands.into_iter();
-                let first = it.next().ok_or_else(|| self.src.error(offset, "csg", "a CSG node needs operands"))?;
+                let first = it
+                    .next()
+                    .ok_or_else(|| self.src.error(offset, "csg", "a CSG node needs operands"))?;
                 let mut acc = operand(self, first)?;
                 for d in it {
                     let rhs = operand(self, d)?;
@@ -501,16 +503,30 @@ impl<'a> Loader<'a> {
                 // A mesh as a solid (a CSG operand or a transformed
                 // primitive): the file's meshes merged, closed and oriented.
                 let file = self.mesh_file(&path, offset)?;
-                let mut merged = TriangleMesh { name: path.display().to_string(), ..TriangleMesh::default() };
+                let mut merged = TriangleMesh {
+                    name: path.display().to_string(),
+                    ..TriangleMesh::default()
+                };
                 for (m, _) in file.iter() {
                     let base = merged.positions.len() as u32;
                     merged.positions.extend_from_slice(&m.positions);
-                    merged.indices.extend(m.indices.iter().map(|t| t.map(|i| i + base)));
+                    merged
+                        .indices
+                        .extend(m.indices.iter().map(|t| t.map(|i| i + base)));
                 }
                 let file_material = file.first().and_then(|(_, own)| *own);
-                let solid = MeshSolid::new(Arc::new(merged))
-                    .map_err(|e| self.src.error(offset, "mesh", format!("cannot use the mesh as a solid: {e}")))?;
-                Arc::new(Placed::new(Arc::new(solid), Transform::IDENTITY, material.or(file_material)))
+                let solid = MeshSolid::new(Arc::new(merged)).map_err(|e| {
+                    self.src.error(
+                        offset,
+                        "mesh",
+                        format!("cannot use the mesh as a solid: {e}"),
+                    )
+                })?;
+                Arc::new(Placed::new(
+                    Arc::new(solid),
+                    Transform::IDENTITY,
+                    material.or(file_material),
+                ))
             }
         })
     }

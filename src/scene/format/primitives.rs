@@ -224,7 +224,13 @@ pub fn decode(cx: &Context, node: &KdlNode) -> Option<Result<PrimitiveDesc>> {
                 .collect();
             Fields::new_repeatable(cx.src, node, &keys, kind.arity, &repeatable)?
         } else if kind.name == "blob" {
-            Fields::new_repeatable(cx.src, node, kind.keys, kind.arity, super::blobs::BLOB_REPEATABLE)?
+            Fields::new_repeatable(
+                cx.src,
+                node,
+                kind.keys,
+                kind.arity,
+                super::blobs::BLOB_REPEATABLE,
+            )?
         } else {
             Fields::new(cx.src, node, kind.keys, kind.arity)?
         };

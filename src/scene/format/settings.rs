@@ -19,7 +19,12 @@ pub const MAX_SPP: u32 = 1 << 16;
 pub const MAX_DEPTH: u32 = 1024;
 
 pub fn settings(src: &Source, node: &KdlNode) -> Result<RenderOptions> {
-    let f = Fields::new(src, node, &["width", "height", "spp", "max-depth", "fps"], 0)?;
+    let f = Fields::new(
+        src,
+        node,
+        &["width", "height", "spp", "max-depth", "fps"],
+        0,
+    )?;
     let d = RenderOptions::default();
     let o = RenderOptions {
         width: f.integer("width", 1, MAX_SIDE)?.unwrap_or(d.width),

@@ -20,7 +20,7 @@ pub mod trivariate;
 
 use crate::math::{Aabb, DVec3, Ray};
 use crate::poly::{Poly, SolveMode, Solver};
-use crate::shapes::raypoly::{self, Eval, RaySegment};
+use crate::shapes::raypoly::{self, Clip, Eval, RaySegment};
 use crate::shapes::{Crossing, NotSolid, Shape, SurfaceHit};
 
 pub use parse::ParseError;
@@ -155,7 +155,7 @@ impl Algebraic {
             normal: n,
             shading_normal: n,
             uv: raypoly::spherical_uv(p - self.bounds.center()),
-            error: raypoly::hit_error(&e, ray, t),
+            error: raypoly::hit_error(&e, ray, t, self.bounds.diagonal().length()),
             part: 0,
         }
     }
@@ -186,13 +186,16 @@ impl Shape for Algebraic {
         if let Some((seg, p)) = self.segment(ray, t_min, t_max) {
             let roots = seg.solve(self.solver, &p, SolveMode::All);
             // The box (and sphere) cut the solid: their faces are crossings
-            // where F < 0 (sphere ends get the box-face normal nearest).
-            let bounds = self.bounds;
+            // where F < 0.
+            let clip = Clip {
+                aabb: self.bounds,
+                radius: self.clip_radius,
+            };
             raypoly::push_crossings(
                 &p,
                 &seg,
                 &roots,
-                Some(&bounds),
+                Some(&clip),
                 ray,
                 |t| self.hit_at(ray, t),
                 out,

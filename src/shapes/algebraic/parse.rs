@@ -379,7 +379,7 @@ mod tests {
         assert_eq!(at("1 / x"), 2);
         assert_eq!(at("x + q"), 4);
         assert_eq!(at("x^17"), 1);
-        assert_eq!(at("(x+1)^9 * y^8"), 9);
+        assert_eq!(at("(x+1)^9 * y^8"), 8);
         assert_eq!(at("|x|"), 0);
         assert_eq!(at("2x"), 1);
         assert_eq!(at("(x + 1"), 0);

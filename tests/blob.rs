@@ -1,0 +1,477 @@
+//! Blobs: no holes against a dense point-membership reference, the field at
+//! hit points equals the threshold within the hit's own error bound, the
+//! exact (polynomial) and robust (Lipschitz) paths agree, crossings
+//! alternate and agree with `contains`, BlobTree blends, and animation
+//! frames are deterministic.
+
+use std::path::Path;
+use std::sync::Arc;
+
+use rootray::blob::tree::{BlendOp, NodeDesc, Operand};
+use rootray::blob::{Blob, Component, Kernel, Skeleton};
+use rootray::math::{DMat3, DVec3, Ray};
+use rootray::shapes::Shape;
+
+fn pt(x: f64, y: f64, z: f64) -> Skeleton {
+    Skeleton::Point(DVec3::new(x, y, z))
+}
+
+fn pair(kernel: Kernel, tau: f64) -> Blob {
+    let comps = [pt(-0.55, 0.0, 0.0), pt(0.55, 0.1, 0.0)].map(|s| Component::new(s, kernel, 1.0));
+    Blob::from_tree(NodeDesc::sum(comps), tau).unwrap()
+}
+
+/// The test blobs: every kernel, every skeleton, a carving weight, a tree.
+fn blobs() -> Vec<(&'static str, Blob)> {
+    let mut v = vec![
+        (
+            "inverse-square",
+            pair(Kernel::InverseSquare { radius: 2.0 }, 4.0),
+        ),
+        (
+            "gaussian",
+            pair(
+                Kernel::Gaussian {
+                    b: 2.5,
+                    cutoff: 0.01,
+                },
+                0.45,
+            ),
+        ),
+        ("wyvill", pair(Kernel::Wyvill { radius: 1.3 }, 0.42)),
+        (
+            "soft-object",
+            pair(Kernel::SoftObject { radius: 1.3 }, 0.42),
+        ),
+        (
+            "rational",
+            pair(
+                Kernel::Rational {
+                    radius: 1.3,
+                    d: 200.0,
+                },
+                0.02,
+            ),
+        ),
+        ("quartic", pair(Kernel::Quartic { radius: 1.3 }, 0.42)),
+    ];
+    let k = Kernel::SoftObject { radius: 0.7 };
+    let skel = vec![
+        Component::new(
+            Skeleton::Segment(DVec3::new(-1.0, -0.5, 0.0), DVec3::new(1.0, 0.4, 0.2)),
+            k,
+            1.0,
+        ),
+        Component::new(
+            Skeleton::Polygon(vec![
+                DVec3::new(-1.0, 0.8, -0.5),
+                DVec3::new(1.0, 0.8, -0.5),
+                DVec3::new(0.0, 1.4, 0.6),
+            ]),
+            Kernel::Wyvill { radius: 0.6 },
+            1.0,
+        ),
+        Component::new(
+            Skeleton::Ellipsoid {
+                center: DVec3::new(0.2, -0.9, 0.3),
+                axes: DMat3::from_axis_angle(DVec3::new(0.3, 1.0, 0.2).normalize(), 0.8),
+                radii: DVec3::new(1.0, 0.4, 0.5),
+            },
+            Kernel::Gaussian {
+                b: 1.0,
+                cutoff: 0.01,
+            },
+            1.0,
+        ),
+        Component::new(
+            pt(0.0, 0.0, 0.0),
+            Kernel::Rational {
+                radius: 0.9,
+                d: 30.0,
+            },
+            -0.5,
+        ),
+    ];
+    v.push((
+        "skeletons",
+        Blob::from_tree(NodeDesc::sum(skel), 0.3).unwrap(),
+    ));
+    let ring: Vec<Component> = (0..8)
+        .map(|i| {
+            let a = i as f64 * std::f64::consts::TAU / 8.0;
+            Component::new(
+                pt(a.cos(), 0.0, a.sin()),
+                Kernel::SoftObject { radius: 1.1 },
+                1.0,
+            )
+        })
+        .chain([Component::new(
+            pt(0.0, 0.0, 0.0),
+            Kernel::SoftObject { radius: 1.2 },
+            -1.5,
+        )])
+        .collect();
+    v.push(("hole", Blob::from_tree(NodeDesc::sum(ring), 0.35).unwrap()));
+    v.push(("tree", tree()));
+    v
+}
+
+fn tree() -> Blob {
+    let k = Kernel::SoftObject { radius: 1.0 };
+    let c = |x: f64, y: f64, r: f64| {
+        Operand::Component(Component::new(
+            pt(x, y, 0.0),
+            Kernel::SoftObject { radius: r },
+            1.0,
+        ))
+    };
+    let sum = |ops: Vec<Operand>| {
+        Operand::Node(NodeDesc {
+            op: BlendOp::Sum,
+            weight: 1.0,
+            operands: ops,
+        })
+    };
+    let node = |op, ops| {
+        Operand::Node(NodeDesc {
+            op,
+            weight: 1.0,
+            operands: ops,
+        })
+    };
+    let root = NodeDesc {
+        op: BlendOp::Sum,
+        weight: 1.0,
+        operands: vec![
+            node(
+                BlendOp::Max,
+                vec![
+                    sum(vec![c(-1.6, 0.0, 1.0), c(-1.0, 0.0, 1.0)]),
+                    sum(vec![c(-1.3, 0.5, 1.0)]),
+                ],
+            ),
+            node(
+                BlendOp::Min,
+                vec![
+                    sum(vec![Operand::Component(Component::new(
+                        Skeleton::Segment(DVec3::new(-0.5, 0.0, 0.0), DVec3::new(0.9, 0.0, 0.0)),
+                        k,
+                        1.0,
+                    ))]),
+                    sum(vec![c(0.2, 0.0, 1.6)]),
+                ],
+            ),
+            node(
+                BlendOp::Difference,
+                vec![
+                    sum(vec![c(1.6, 0.0, 1.2), c(2.1, 0.0, 1.2)]),
+                    sum(vec![c(2.0, 0.4, 0.8)]),
+                ],
+            ),
+        ],
+    };
+    Blob::from_tree(root, 0.4).unwrap()
+}
+
+/// Rays from a camera on +z toward the blob's box, `n x m` of them.
+fn rays(b: &Blob, n: usize, m: usize) -> Vec<Ray> {
+    let bb = b.bounds();
+    let c = bb.center();
+    let ext = bb.diagonal().max_element();
+    let eye = c + DVec3::new(0.3, 0.8, 2.5) * ext;
+    let mut out = Vec::new();
+    for j in 0..m {
+        for i in 0..n {
+            let u = (i as f64 + 0.5) / n as f64 - 0.5;
+            let v = (j as f64 + 0.5) / m as f64 - 0.5;
+            let target = c + DVec3::new(u * bb.diagonal().x * 1.1, v * bb.diagonal().y * 1.1, 0.0);
+            out.push(Ray::new(eye, target - eye));
+        }
+    }
+    out
+}
+
+/// First t where `contains` holds, sampling `steps` points over the box.
+fn reference_hit(b: &Blob, ray: &Ray, steps: usize) -> Option<(f64, f64)> {
+    let (lo, hi) = b.bounds().ray_range(ray, 0.0, f64::INFINITY)?;
+    let dt = (hi - lo) / steps as f64;
+    (0..=steps)
+        .map(|k| lo + k as f64 * dt)
+        .find(|&t| b.contains(ray.at(t)) == Some(true))
+        .map(|t| (t, dt))
+}
+
+#[test]
+fn no_holes_against_a_dense_membership_reference() {
+    for (name, b) in blobs() {
+        let (mut hits, mut holes, mut extra) = (0, 0, 0);
+        for ray in rays(&b, 96, 72) {
+            let got = b.intersect(&ray, 0.0, f64::INFINITY);
+            let want = reference_hit(&b, &ray, 3000);
+            match (got, want) {
+                (Some(h), Some((t, dt))) => {
+                    hits += 1;
+                    // The reference's first inside sample is after the surface.
+                    assert!(
+                        h.t <= t + 1e-9 && h.t >= t - dt - 1e-9 || h.t < t,
+                        "{name}: t {} vs reference {t} (step {dt})",
+                        h.t
+                    );
+                }
+                (None, Some(_)) => holes += 1,
+                (Some(_), None) => extra += 1,
+                (None, None) => {}
+            }
+        }
+        eprintln!("{name}: {hits} hits, {holes} holes, {extra} extra (reference missed thin grazing parts)");
+        assert!(hits > 200, "{name}: only {hits} hits");
+        // A hole is a ray the reference finds inside the solid that the
+        // solver misses; none are allowed.
+        assert_eq!(holes, 0, "{name}: {holes} holes");
+        assert!(
+            extra * 200 <= hits,
+            "{name}: {extra} hits the reference does not see"
+        );
+    }
+}
+
+#[test]
+fn field_at_hits_equals_the_threshold_within_the_error_bound() {
+    for (name, b) in blobs() {
+        let tau = b.threshold();
+        let mut worst: f64 = 0.0;
+        for ray in rays(&b, 64, 48) {
+            let Some(h) = b.intersect(&ray, 0.0, f64::INFINITY) else {
+                continue;
+            };
+            let f = b.field(ray.at(h.t));
+            // |P - τ| <= |∇P| * (error of the point) + rounding of the sum.
+            let bound = f.grad.length() * h.error + 64.0 * f64::EPSILON * (f.mag + tau);
+            let dev = (f.v - tau).abs();
+            assert!(
+                dev <= bound,
+                "{name}: |P - τ| = {dev:e} > {bound:e} at t = {}",
+                h.t
+            );
+            worst = worst.max(dev / tau);
+            // The normal is the outward gradient direction.
+            assert!(
+                h.normal.dot(ray.dir) < 0.0 || h.normal.length() == 0.0,
+                "{name}: inward normal"
+            );
+        }
+        eprintln!("{name}: worst |P - τ| / τ = {worst:e}");
+    }
+}
+
+#[test]
+fn crossings_alternate_and_agree_with_contains() {
+    for (name, b) in blobs() {
+        for ray in rays(&b, 40, 30) {
+            let mut cs = Vec::new();
+            b.crossings(&ray, 0.0, f64::INFINITY, &mut cs).unwrap();
+            for (k, c) in cs.iter().enumerate() {
+                assert_eq!(c.entering, k % 2 == 0, "{name}: crossings do not alternate");
+            }
+            assert!(cs.len() % 2 == 0, "{name}: odd crossing count {}", cs.len());
+            for w in cs.windows(2) {
+                let mid = 0.5 * (w[0].hit.t + w[1].hit.t);
+                if w[1].hit.t - w[0].hit.t > 1e-6 {
+                    assert_eq!(
+                        b.contains(ray.at(mid)),
+                        Some(w[0].entering),
+                        "{name}: state between crossings"
+                    );
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn exact_and_robust_paths_agree() {
+    // The same soft-object blob as a plain sum (polynomial per span) and
+    // under a one-operand max node (which sends it to the Lipschitz path).
+    let comps: Vec<Component> = (0..12)
+        .map(|i| {
+            Component::new(
+                pt(
+                    (i as f64 * 0.37).sin() * 1.2,
+                    (i as f64 * 0.61).cos(),
+                    (i as f64 * 0.23).sin() * 0.8,
+                ),
+                Kernel::SoftObject { radius: 0.9 },
+                1.0,
+            )
+        })
+        .collect();
+    let exact = Blob::from_tree(NodeDesc::sum(comps.clone()), 0.3).unwrap();
+    let robust = Blob::from_tree(
+        NodeDesc {
+            op: BlendOp::Max,
+            weight: 1.0,
+            operands: vec![Operand::Node(NodeDesc::sum(comps))],
+        },
+        0.3,
+    )
+    .unwrap();
+    let (mut n, mut worst) = (0, 0.0f64);
+    for ray in rays(&exact, 64, 48) {
+        let a = exact.intersect(&ray, 0.0, f64::INFINITY);
+        let b = robust.intersect(&ray, 0.0, f64::INFINITY);
+        match (a, b) {
+            (Some(a), Some(b)) => {
+                n += 1;
+                worst = worst.max((a.t - b.t).abs() / a.t);
+            }
+            (None, None) => {}
+            (a, b) => panic!("exact {a:?} vs robust {b:?}"),
+        }
+    }
+    eprintln!("{n} hits, worst relative t difference {worst:e}");
+    assert!(n > 500 && worst < 1e-9);
+}
+
+#[test]
+fn blob_tree_blends_follow_their_definitions() {
+    let b = tree();
+    // Union (max): inside either group; intersection (min): inside both;
+    // difference: inside the first, outside the second.
+    assert_eq!(b.contains(DVec3::new(-1.3, 0.0, 0.0)), Some(true));
+    assert_eq!(b.contains(DVec3::new(0.2, 0.0, 0.0)), Some(true));
+    assert_eq!(b.contains(DVec3::new(0.2, 0.0, 1.2)), Some(false));
+    assert_eq!(b.contains(DVec3::new(1.6, 0.0, 0.0)), Some(true));
+    assert_eq!(b.contains(DVec3::new(2.0, 0.4, 0.0)), Some(false));
+    assert_eq!(b.contains(DVec3::new(0.0, 5.0, 0.0)), Some(false));
+}
+
+#[test]
+fn a_blob_is_a_csg_operand() {
+    let text = r#"
+        difference {
+            blob { kernel "soft-object"; radius 1; threshold 0.3
+                point { center -0.4 0 0 }
+                point { center 0.4 0 0 } }
+            box { min -2 -2 0; max 2 2 2 }
+        }
+    "#;
+    let scene = rootray::scene::format::load_str(text, Path::new("csg-blob.kdl"))
+        .unwrap_or_else(|e| panic!("{e}"));
+    let accel = rootray::accel::build(scene.world.clone(), rootray::accel::Backend::Bvh).unwrap();
+    // From +z the cut face at z = 0 is hit; from -z the blob's back.
+    let h = accel
+        .intersect(
+            &Ray::new(DVec3::new(0.0, 0.0, 5.0), DVec3::new(0.0, 0.0, -1.0)),
+            0.0,
+            f64::INFINITY,
+        )
+        .unwrap();
+    assert!((h.t() - 5.0).abs() < 1e-9, "{}", h.t());
+    let h = accel
+        .intersect(
+            &Ray::new(DVec3::new(0.0, 0.0, -5.0), DVec3::Z),
+            0.0,
+            f64::INFINITY,
+        )
+        .unwrap();
+    assert!(h.t() > 4.0 && h.t() < 5.0);
+}
+
+#[test]
+fn scene_keys_are_checked() {
+    let bad = [
+        (r#"blob { kernel "nope"; point { } }"#, "unknown kernel"),
+        (r#"blob { scale 1 2 3; point { } }"#, "similarities"),
+        (r#"blob { threshold 0; point { } }"#, "threshold"),
+        (
+            r#"blob { point { center { key 1 0 0 0; key 0.5 1 1 1 } } }"#,
+            "increase",
+        ),
+        (r#"blob { triangle { vertices 0 0 0 1 0 0 } }"#, "vertices"),
+        (
+            r#"blob { polygon { vertices 0 0 0 2 0 0 2 2 0 1 0.5 0 } }"#,
+            "convex",
+        ),
+        (r#"blob { threshold 0.5 }"#, "at least"),
+    ];
+    for (text, want) in bad {
+        let e = rootray::scene::format::load_str(text, Path::new("bad.kdl"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(want) && e.contains("bad.kdl:1:"), "{text}: {e}");
+    }
+}
+
+fn anim_frame(n: u32, threads: usize, w: u32, h: u32) -> Vec<u8> {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/blob-anim.kdl");
+    let fps = rootray::scene::load(&path).unwrap().options.fps;
+    let scene = rootray::scene::format::load_at(&path, n as f64 / fps).unwrap();
+    let accel = rootray::accel::build(scene.world.clone(), rootray::accel::Backend::Bvh).unwrap();
+    let req = rootray::render::RenderRequest {
+        width: w,
+        height: h,
+        spp: 1,
+        aov: rootray::render::aov::Aov::Color,
+        threads,
+        progress: false,
+    };
+    let (film, _) = rootray::render::render(&scene, accel.as_ref(), &req).unwrap();
+    film.to_rgb8()
+}
+
+#[test]
+fn animation_frames_are_deterministic() {
+    let a = anim_frame(10, 1, 160, 120);
+    assert_eq!(a, anim_frame(10, 1, 160, 120), "same frame twice");
+    assert_eq!(a, anim_frame(10, 2, 160, 120), "1 vs 2 threads");
+    assert_ne!(
+        a,
+        anim_frame(30, 1, 160, 120),
+        "frames 10 and 30 should differ"
+    );
+    // Keyframes are sampled: at t = 1 s (frame 24) the two balls have fused.
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/blob-anim.kdl");
+    let s = rootray::scene::format::load_at(&path, 1.0).unwrap();
+    let g = &s.world.prototypes[0].geometries[0];
+    let rootray::scene::world::GeometryKind::Shape(shape) = &g.kind else {
+        panic!()
+    };
+    assert_eq!(shape.contains(DVec3::ZERO), Some(true));
+    let s0 = rootray::scene::format::load_at(&path, 0.0).unwrap();
+    let rootray::scene::world::GeometryKind::Shape(shape0) =
+        &s0.world.prototypes[0].geometries[0].kind
+    else {
+        panic!()
+    };
+    assert_eq!(shape0.contains(DVec3::ZERO), Some(false));
+}
+
+/// `ROOTRAY_WRITE_STRIP=1 cargo test --release --test blob strip` writes
+/// docs/blob-anim-strip.png (8 frames of blob-anim, 160x120 each).
+#[test]
+fn strip() {
+    if std::env::var_os("ROOTRAY_WRITE_STRIP").is_none() {
+        return;
+    }
+    let (w, h) = (160u32, 120u32);
+    let frames = [0u32, 6, 12, 18, 24, 30, 36, 42];
+    let mut img = image::RgbImage::new(w * frames.len() as u32, h);
+    for (k, &n) in frames.iter().enumerate() {
+        let px = anim_frame(n, 0, w, h);
+        for y in 0..h {
+            for x in 0..w {
+                let i = 3 * (y * w + x) as usize;
+                img.put_pixel(
+                    k as u32 * w + x,
+                    y,
+                    image::Rgb([px[i], px[i + 1], px[i + 2]]),
+                );
+            }
+        }
+    }
+    img.save(Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/blob-anim-strip.png"))
+        .unwrap();
+}
+
+#[allow(dead_code)]
+fn _uses(_: Arc<Blob>) {}
