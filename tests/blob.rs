@@ -475,3 +475,44 @@ fn strip() {
 
 #[allow(dead_code)]
 fn _uses(_: Arc<Blob>) {}
+
+#[test]
+fn render_frames_writes_numbered_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("anim.png");
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/blob-anim.kdl");
+    let run = |frames: &str| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_rootray"))
+            .args([
+                "render",
+                scene.to_str().unwrap(),
+                "-o",
+                out.to_str().unwrap(),
+            ])
+            .args([
+                "--frames",
+                frames,
+                "--width",
+                "40",
+                "--height",
+                "30",
+                "--quiet",
+                "--backend",
+                "bvh",
+            ])
+            .status()
+            .unwrap()
+    };
+    assert!(run("3..4").success());
+    let a = std::fs::read(dir.path().join("anim_0003.png")).unwrap();
+    let b = std::fs::read(dir.path().join("anim_0004.png")).unwrap();
+    assert_ne!(a, b);
+    assert!(run("3..3").success());
+    assert_eq!(
+        a,
+        std::fs::read(dir.path().join("anim_0003.png")).unwrap(),
+        "frame 3 re-rendered identically"
+    );
+    assert_eq!(run("4..3").code(), Some(2));
+    assert_eq!(run("x").code(), Some(2));
+}

@@ -362,7 +362,8 @@ impl Blob {
     /// in `[t_min, t_max]` in order until it returns false.
     pub fn sweep(&self, ray: &Ray, t_min: f64, t_max: f64, mut emit: impl FnMut(Crossing) -> bool) {
         let dir_len = ray.dir.length();
-        let degenerate = dir_len.is_nan() || dir_len <= 0.0 || t_min.is_nan() || t_max.is_nan() || t_min > t_max;
+        let degenerate =
+            dir_len.is_nan() || dir_len <= 0.0 || t_min.is_nan() || t_max.is_nan() || t_min > t_max;
         if degenerate {
             return;
         }

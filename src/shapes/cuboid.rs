@@ -13,6 +13,9 @@ pub struct Cuboid {
     pub max: DVec3,
 }
 
+/// Where a line meets a slab pair: (t, axis, side: -1 at `min`, +1 at `max`).
+type SlabHit = (f64, usize, f64);
+
 impl Cuboid {
     /// `min < max` on every axis (the scene loader checks it).
     pub fn new(min: DVec3, max: DVec3) -> Self {
@@ -20,8 +23,8 @@ impl Cuboid {
     }
 
     /// Entry and exit (t, axis, side) along the whole line, if it meets the box.
-    fn slabs(&self, ray: &Ray) -> Option<((f64, usize, f64), (f64, usize, f64))> {
-        let (mut near, mut far) = ((f64::NEG_INFINITY, 0, 0.0), (f64::INFINITY, 0, 0.0));
+    fn slabs(&self, ray: &Ray) -> Option<(SlabHit, SlabHit)> {
+        let (mut near, mut far): (SlabHit, SlabHit) = ((f64::NEG_INFINITY, 0, 0.0), (f64::INFINITY, 0, 0.0));
         for axis in 0..3 {
             let d = ray.dir[axis];
             let o = ray.origin[axis];
@@ -48,7 +51,7 @@ impl Cuboid {
         (near.0 <= far.0 && near.0.is_finite() && far.0.is_finite()).then_some((near, far))
     }
 
-    fn hit(&self, ray: &Ray, (t, axis, side): (f64, usize, f64)) -> SurfaceHit {
+    fn hit(&self, ray: &Ray, (t, axis, side): SlabHit) -> SurfaceHit {
         let mut p = ray.at(t);
         // Reproject onto the face and clamp into the box: the point then lies
         // inside the bounds exactly.

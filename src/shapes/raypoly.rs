@@ -33,11 +33,14 @@ pub struct RaySegment {
 impl RaySegment {
     /// The part of `[t_min, t_max]` inside `bounds`, or `None`.
     pub fn new(bounds: &Aabb, ray: &Ray, t_min: f64, t_max: f64) -> Option<Self> {
-        let (lo, hi) = bounds.ray_range(ray, t_min, t_max)?;
-        if !(lo.is_finite() && hi.is_finite()) {
+        // The whole line's range first, so an end is known to be a box face
+        // even when the caller's interval is exactly the box range (CSG).
+        let (blo, bhi) = bounds.ray_range(ray, f64::NEG_INFINITY, f64::INFINITY)?;
+        let (lo, hi) = (blo.max(t_min), bhi.min(t_max));
+        if !(lo <= hi && lo.is_finite() && hi.is_finite()) {
             return None;
         }
-        Some(Self::from_range(ray, lo, hi, lo > t_min, hi < t_max))
+        Some(Self::from_range(ray, lo, hi, blo >= t_min, bhi <= t_max))
     }
 
     pub fn from_range(ray: &Ray, lo: f64, hi: f64, lo_is_box: bool, hi_is_box: bool) -> Self {
