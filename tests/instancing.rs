@@ -69,8 +69,8 @@ fn transformed_sphere_matches_the_world_space_ellipsoid() {
         xf,
     );
     let scene = common::scene_of((*world).clone());
-    let mut checked = 0;
     for &backend in Backend::available() {
+        let mut checked = 0;
         let accel = accel::build(world.clone(), backend).unwrap();
         for i in 0..40 {
             for j in 0..40 {
@@ -115,8 +115,8 @@ fn transformed_sphere_matches_the_world_space_ellipsoid() {
                 }
             }
         }
+        assert!(checked > 300, "{backend}: {checked}");
     }
-    assert!(checked > 400, "{checked}");
 }
 
 #[test]

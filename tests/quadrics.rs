@@ -252,6 +252,17 @@ fn crossings_agree_with_contains() {
     assert!(out[0].entering && !out[1].entering);
     assert!((out[0].hit.t - 4.0).abs() < 1e-12 && (out[1].hit.t - 6.0).abs() < 1e-12);
     assert_eq!(out[0].hit.normal, DVec3::Z);
+    // The same when the interval is exactly the box range, as CSG asks.
+    out.clear();
+    c.crossings(
+        &Ray::new(DVec3::new(0.0, 0.0, 5.0), -DVec3::Z),
+        4.0,
+        6.0,
+        &mut out,
+    )
+    .unwrap();
+    assert_eq!(out.len(), 2, "{out:?}");
+    assert!(out[0].entering && !out[1].entering);
 }
 
 fn scene_error(text: &str) -> rootray::scene::SceneError {

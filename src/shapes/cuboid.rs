@@ -24,7 +24,8 @@ impl Cuboid {
 
     /// Entry and exit (t, axis, side) along the whole line, if it meets the box.
     fn slabs(&self, ray: &Ray) -> Option<(SlabHit, SlabHit)> {
-        let (mut near, mut far): (SlabHit, SlabHit) = ((f64::NEG_INFINITY, 0, 0.0), (f64::INFINITY, 0, 0.0));
+        let (mut near, mut far): (SlabHit, SlabHit) =
+            ((f64::NEG_INFINITY, 0, 0.0), (f64::INFINITY, 0, 0.0));
         for axis in 0..3 {
             let d = ray.dir[axis];
             let o = ray.origin[axis];

@@ -21,14 +21,9 @@ use crate::math::{DMat3, DVec3};
 const COMPONENTS: &[&str] = &["point", "segment", "triangle", "polygon", "ellipsoid"];
 const GROUPS: &[&str] = &["sum", "max", "min", "difference"];
 const KERNEL_KEYS: &[&str] = &["kernel", "radius", "b", "d", "cutoff", "weight"];
-const TRANSFORM_KEYS: &[&str] = &[
-    "translate",
-    "rotate",
-    "rotate-x",
-    "rotate-y",
-    "rotate-z",
-    "scale",
-];
+/// The transform lines of `instance` but `matrix`: blob transforms are
+/// similarities.
+const TRANSFORM_KEYS: &[&str] = super::instance::KEYS.split_at(6).0;
 const ROTATE_KEYS: &[&str] = &["rotate", "rotate-x", "rotate-y", "rotate-z"];
 
 /// Keys of `blob`, and those that may repeat (children, transform lines).

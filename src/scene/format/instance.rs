@@ -21,16 +21,9 @@ pub const KEYS: &[&str] = &[
     "material",
 ];
 
-/// The transform lines (repeatable, applied in order).
-pub const TRANSFORM_KEYS: &[&str] = &[
-    "translate",
-    "rotate",
-    "rotate-x",
-    "rotate-y",
-    "rotate-z",
-    "scale",
-    "matrix",
-];
+/// The transform lines (repeatable, applied in order): all of [`KEYS`] but
+/// `material`.
+pub const TRANSFORM_KEYS: &[&str] = KEYS.split_at(7).0;
 
 /// The keys of a `transform` node besides its primitive child.
 pub const TRANSFORM_KEYS_AND_MATERIAL: &[&str] = KEYS;
@@ -134,15 +127,8 @@ pub struct ArrayDesc<'a> {
     pub fields: Fields<'a>,
 }
 
+/// Keys of `instance-array` besides those of `instance`.
 const ARRAY_KEYS: &[&str] = &[
-    "translate",
-    "rotate",
-    "rotate-x",
-    "rotate-y",
-    "rotate-z",
-    "scale",
-    "matrix",
-    "material",
     "count",
     "spacing",
     "origin",
@@ -163,7 +149,8 @@ fn signed_unit(h: u64) -> f64 {
 }
 
 pub fn decode_array<'a>(src: &'a Source<'a>, node: &'a KdlNode) -> Result<ArrayDesc<'a>> {
-    let fields = Fields::new_repeatable(src, node, ARRAY_KEYS, 1, TRANSFORM_KEYS)?;
+    let keys: Vec<&str> = KEYS.iter().chain(ARRAY_KEYS).copied().collect();
+    let fields = Fields::new_repeatable(src, node, &keys, 1, TRANSFORM_KEYS)?;
     let base = compose(src, node)?;
     let count = match fields.get("count") {
         None => return Err(fields.error("count", "`instance-array` needs `count nx [ny nz]`")),
