@@ -254,13 +254,12 @@ fn crossings_agree_with_contains() {
     assert_eq!(out[0].hit.normal, DVec3::Z);
     // The same when the interval is exactly the box range, as CSG asks.
     out.clear();
-    c.crossings(
-        &Ray::new(DVec3::new(0.0, 0.0, 5.0), -DVec3::Z),
-        4.0,
-        6.0,
-        &mut out,
-    )
-    .unwrap();
+    let axis = Ray::new(DVec3::new(0.0, 0.0, 5.0), -DVec3::Z);
+    let (lo, hi) = c
+        .bounds()
+        .ray_range(&axis, f64::NEG_INFINITY, f64::INFINITY)
+        .unwrap();
+    c.crossings(&axis, lo, hi, &mut out).unwrap();
     assert_eq!(out.len(), 2, "{out:?}");
     assert!(out[0].entering && !out[1].entering);
 }
