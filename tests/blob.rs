@@ -516,3 +516,145 @@ fn render_frames_writes_numbered_files() {
     assert_eq!(run("4..3").code(), Some(2));
     assert_eq!(run("x").code(), Some(2));
 }
+
+fn scene_shape(text: &str) -> (rootray::scene::Scene, Arc<dyn Shape>) {
+    let scene = rootray::scene::format::load_str(text, Path::new("in-test.kdl"))
+        .unwrap_or_else(|e| panic!("{e}"));
+    let rootray::scene::world::GeometryKind::Shape(s) =
+        &scene.world.prototypes[0].geometries[0].kind
+    else {
+        panic!("not a shape")
+    };
+    let s = s.clone();
+    (scene, s)
+}
+
+const TORUS: &str = "(sqrt(x^2+z^2) - R)^2 + y^2 - r^2";
+
+#[test]
+fn an_implicit_leaf_alone_is_the_implicit_primitive() {
+    // P = τ - F in the box: the same solid as `implicit` (F < 0 in the box),
+    // including the flat caps where the box cuts the inside (here at x = 1.2).
+    let (_, leaf) = scene_shape(&format!(
+        "blob threshold=0.3 {{ rotate-x 20; implicit {{ equation \"{TORUS}\"; params R=1 r=0.35; bounds -1.5 -0.5 -1.5 1.2 0.5 1.5 }} }}"
+    ));
+    let (_, plain) = scene_shape(&format!(
+        "implicit {{ equation \"{TORUS}\"; params R=1 r=0.35; bounds -1.5 -0.5 -1.5 1.2 0.5 1.5 }}"
+    ));
+    let rot = DMat3::from_rotation_x(20f64.to_radians());
+    let (mut n, mut worst, mut caps) = (0, 0.0f64, 0);
+    for j in 0..60 {
+        for i in 0..80 {
+            let target = DVec3::new(i as f64 / 40.0 - 1.0, j as f64 / 30.0 - 1.0, 0.0) * 1.6;
+            let eye = DVec3::new(0.7, 2.0, 4.0);
+            let ray = Ray::new(eye, target - eye);
+            // The primitive in the leaf's local frame.
+            let local = Ray::new(rot.transpose() * ray.origin, rot.transpose() * ray.dir);
+            let a = leaf.intersect(&ray, 0.0, f64::INFINITY);
+            let b = plain.intersect(&local, 0.0, f64::INFINITY);
+            match (a, b) {
+                (Some(a), Some(b)) => {
+                    n += 1;
+                    worst = worst.max((a.t - b.t).abs());
+                    let nb = rot * b.normal.normalize();
+                    assert!(
+                        (a.normal.normalize() - nb).length() < 1e-6,
+                        "normal {:?} vs {nb:?}",
+                        a.normal
+                    );
+                    caps += (b.normal.normalize().x - 1.0).abs().lt(&1e-12) as u32;
+                }
+                (None, None) => {}
+                (a, b) => panic!("leaf {a:?} vs implicit {b:?} for {ray:?}"),
+            }
+        }
+    }
+    eprintln!("{n} hits ({caps} on the cap), worst |dt| {worst:e}");
+    assert!(n > 800 && caps > 20 && worst < 1e-9);
+}
+
+#[test]
+fn implicit_leaves_blend_by_their_definitions() {
+    let (_, s) = scene_shape(
+        "blob threshold=0.4 { kernel \"soft-object\"; radius 1
+            difference {
+                max {
+                    sum { point { center 0 0 0 } }
+                    implicit { equation \"x^2 + y^2 + (z - 1.2)^2 - 0.25\"; bounds -1 -1 0 1 1 2 }
+                }
+                implicit { equation \"0.3 - x\"; bounds 0 -3 -3 3 3 3 }
+            }
+        }",
+    );
+    let ball = |p: DVec3| {
+        let q = p.length_squared();
+        // The soft-object kernel of radius 1.
+        q < 1.0 && 1.0 - 22.0 / 9.0 * q + 17.0 / 9.0 * q * q - 4.0 / 9.0 * q * q * q > 0.4
+    };
+    let sphere = |p: DVec3| {
+        p.z >= 0.0
+            && p.z <= 2.0
+            && p.x.abs() <= 1.0
+            && p.y.abs() <= 1.0
+            && p.x * p.x + p.y * p.y + (p.z - 1.2).powi(2) < 0.25
+    };
+    // `difference` keeps P1 > τ where 2τ - (τ - F) > τ, i.e. F > 0: x < 0.3
+    // (and everything outside that leaf's box, x < 0).
+    let cut = |p: DVec3| (0.0..=3.0).contains(&p.x) && p.x > 0.3;
+    let mut inside = 0;
+    for i in 0..40 {
+        for j in 0..40 {
+            for k in 0..40 {
+                let p = DVec3::new(i as f64, j as f64, k as f64) / 40.0 * 3.2 - DVec3::splat(1.6)
+                    + DVec3::new(0.0113, 0.0071, 0.0093);
+                let want = (ball(p) || sphere(p)) && !cut(p);
+                assert_eq!(s.contains(p), Some(want), "{p:?}");
+                inside += want as u32;
+            }
+        }
+    }
+    assert!(inside > 300, "{inside}");
+    // Crossings alternate and agree with contains for rays through both.
+    for j in 0..30 {
+        let ray = Ray::new(
+            DVec3::new(-2.0, j as f64 / 15.0 - 1.0, 0.6),
+            DVec3::new(1.0, 0.05, 0.11),
+        );
+        let mut cr = Vec::new();
+        s.crossings(&ray, 0.0, 10.0, &mut cr).unwrap();
+        for (k, c) in cr.iter().enumerate() {
+            assert_eq!(c.entering, k % 2 == 0);
+            let before = s.contains(ray.at(c.hit.t - 1e-6)).unwrap();
+            let after = s.contains(ray.at(c.hit.t + 1e-6)).unwrap();
+            assert!(!before && after == c.entering || before && !c.entering);
+        }
+    }
+}
+
+#[test]
+fn node_and_leaf_materials_apply_where_their_field_dominates() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/blobtree-implicit.kdl");
+    let scene = rootray::scene::load(&path).unwrap();
+    let g = &scene.world.prototypes[0].geometries[0];
+    let rootray::scene::world::GeometryKind::Shape(s) = &g.kind else {
+        panic!()
+    };
+    assert_eq!(s.part_count(), 2);
+    let gold = scene
+        .materials
+        .iter()
+        .position(|m| m.color.x > m.color.z + 0.1);
+    assert!(gold.is_some());
+    let down = DVec3::new(0.0, -1.0, 0.0);
+    // Straight down onto the torus (R = 1.5): the torus leaf dominates.
+    let h = s
+        .intersect(&Ray::new(DVec3::new(1.5, 3.0, 0.1), down), 0.0, 10.0)
+        .unwrap();
+    assert_eq!(h.part, 1);
+    assert_eq!(s.part_material(h.part).map(|m| m as usize), gold);
+    // Onto the soft group (cut by the plane-like leaf): the blob's own.
+    let h = s
+        .intersect(&Ray::new(DVec3::new(0.1, 3.0, 0.1), down), 0.0, 10.0)
+        .unwrap();
+    assert_eq!(s.part_material(h.part), None);
+}

@@ -13,9 +13,14 @@
 //! and in `±L1`. These are the local Lipschitz bounds of segment tracing
 //! (Galin et al. 2020), per component and per segment.
 
+use std::cell::RefCell;
+use std::sync::Arc;
+
 use crate::blob::kernel::Kernel;
-use crate::blob::skeleton::Skeleton;
-use crate::math::DVec3;
+use crate::blob::skeleton::{Similarity, Skeleton};
+use crate::implicit::dual::Dual;
+use crate::implicit::{Interval, Tape};
+use crate::math::{Aabb, DMat3, DVec3, Ray};
 
 /// A closed interval.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -224,6 +229,11 @@ pub struct Component {
     /// Tree node this component is an operand of, and its position there.
     pub parent: u32,
     pub position: u32,
+    /// Material part of the blob hits dominated by this component get
+    /// (see [`crate::shapes::SurfaceHit::part`]); 0: the blob's material.
+    pub part: u32,
+    /// A general implicit leaf instead of skeleton and kernel.
+    pub implicit: Option<Arc<ImplicitLeaf>>,
     pub(crate) inv_r2: f64,
     pub(crate) lip: f64,
 }
@@ -238,8 +248,43 @@ impl Component {
             weight,
             parent: 0,
             position: 0,
+            part: 0,
+            implicit: None,
             inv_r2: 1.0 / (r * r),
             lip,
+        }
+    }
+
+    /// A general implicit leaf of weight `a`: the potential `a (τ - F)` in
+    /// its box, 0 outside (see [`ImplicitLeaf`]). The skeleton and kernel
+    /// are a point and a radius whose support contains the box (used only
+    /// for bookkeeping; the leaf's own box decides its support).
+    pub fn implicit(leaf: ImplicitLeaf, weight: f64) -> Self {
+        let b = leaf.world_box;
+        let mut c = Component::new(
+            Skeleton::Point(b.center()),
+            Kernel::SoftObject {
+                radius: 0.5 * b.diagonal().length(),
+            },
+            weight,
+        );
+        c.implicit = Some(Arc::new(leaf));
+        c
+    }
+
+    /// Box containing the support (where the value may be non-zero).
+    pub fn support_box(&self) -> Aabb {
+        match &self.implicit {
+            Some(l) => l.world_box,
+            None => self.skeleton.support_box(self.radius()),
+        }
+    }
+
+    /// A ray interval containing the ray's part in the support.
+    pub fn support_interval(&self, ray: &Ray) -> Option<(f64, f64)> {
+        match &self.implicit {
+            Some(l) => l.slab(ray).map(|(a, b, pad)| (a - pad, b + pad)),
+            None => self.skeleton.support_interval(ray, self.radius()),
         }
     }
 
@@ -251,6 +296,9 @@ impl Component {
     /// Value, derivative along `dir`, gradient at `x`.
     #[inline]
     pub fn point(&self, x: DVec3, dir: DVec3) -> PointVal {
+        if let Some(l) = &self.implicit {
+            return l.point(x, dir, self.weight);
+        }
         let (d2, g2) = self.skeleton.dist2(x);
         let q = d2 * self.inv_r2;
         if q >= 1.0 {
@@ -270,6 +318,9 @@ impl Component {
     /// and `dir_len = |dir|`.
     #[inline]
     pub fn range(&self, xm: DVec3, dir: DVec3, dir_len: f64, h: f64) -> RangeVal {
+        if let Some(l) = &self.implicit {
+            return l.range(xm, dir, h, self.weight);
+        }
         let (d2, g2) = self.skeleton.dist2(xm);
         let dm = d2.sqrt();
         let reach = self.lip * dir_len * h;
@@ -294,4 +345,204 @@ impl Component {
             d: Iv::around(dgm, l2 * h).meet(Iv::around(0.0, l1)),
         }
     }
+}
+
+/// A general implicit `F(x, y, z)` (the expression language of the
+/// `implicit` primitive, compiled to a [`Tape`]) as a BlobTree leaf.
+///
+/// Mapping to a potential, consistent with the blob convention (inside is
+/// `P > τ`): `p(x) = τ - F(x)` for `x` in the leaf's box (local
+/// coordinates, closed), `0` outside it, times the leaf's weight. So on its
+/// own (`P = p`) the leaf is exactly the `implicit` primitive `{F < 0} ∩
+/// box`, with caps where the box cuts the inside; `max` with it is a union,
+/// `min` an intersection, `difference` subtracts `{F < 0}` (as
+/// `2τ - p = τ + F`), and in a `sum` `-F` adds to the other potentials (so
+/// `F`'s scale sets how strongly it blends). Where `F` is undefined (NaN)
+/// the potential is taken as 0.
+///
+/// Values and gradients are forward-mode AD over the tape
+/// (`Dual<f64, 3>`); enclosures over a ray segment are the tape evaluated
+/// over intervals with one dual component (`Dual<Interval, 1>`, outward
+/// rounded), giving both the value and `dP/dt` bounds the robust isolation
+/// and span culling need. Near the box faces (within a few ulps) the
+/// enclosure is widened to include 0 and any slope (the jump).
+#[derive(Clone, Debug)]
+pub struct ImplicitLeaf {
+    tape: Arc<Tape>,
+    /// The box in the leaf's local coordinates.
+    local_box: Aabb,
+    /// World to local.
+    inv: Similarity,
+    world_box: Aabb,
+    tau: f64,
+}
+
+impl PartialEq for ImplicitLeaf {
+    fn eq(&self, o: &Self) -> bool {
+        Arc::ptr_eq(&self.tape, &o.tape)
+            && self.local_box == o.local_box
+            && self.inv == o.inv
+            && self.tau == o.tau
+    }
+}
+
+#[derive(Default)]
+struct LeafBuffers {
+    d3: Vec<Dual<f64, 3>>,
+    id1: Vec<Dual<Interval, 1>>,
+}
+
+thread_local! {
+    static LEAF_BUF: RefCell<LeafBuffers> = RefCell::new(LeafBuffers::default());
+}
+
+impl ImplicitLeaf {
+    /// `F` over `local_box`, placed in the blob by `xf` (local to world),
+    /// for the blob threshold `tau`.
+    pub fn new(tape: Tape, local_box: Aabb, xf: &Similarity, tau: f64) -> Self {
+        let rt = xf.rot.transpose();
+        let inv = Similarity {
+            rot: rt,
+            scale: 1.0 / xf.scale,
+            translate: -(rt * xf.translate) / xf.scale,
+        };
+        let (lo, hi) = (local_box.min, local_box.max);
+        let corners = (0..8).map(|i| {
+            xf.point(DVec3::new(
+                if i & 1 == 0 { lo.x } else { hi.x },
+                if i & 2 == 0 { lo.y } else { hi.y },
+                if i & 4 == 0 { lo.z } else { hi.z },
+            ))
+        });
+        let world_box = Aabb::from_points(corners);
+        // Pad the world box by the rounding of the transform.
+        let pad = 1e-12 * (world_box.min.abs().max(world_box.max.abs()).max_element() + 1.0);
+        let world_box = Aabb::new(world_box.min - pad, world_box.max + pad);
+        ImplicitLeaf {
+            tape: Arc::new(tape),
+            local_box,
+            inv,
+            world_box,
+            tau,
+        }
+    }
+
+    pub fn tape(&self) -> &Tape {
+        &self.tape
+    }
+
+    pub(crate) fn set_tau(&mut self, tau: f64) {
+        self.tau = tau;
+    }
+
+    fn local_ray(&self, o: DVec3, d: DVec3) -> (DVec3, DVec3) {
+        (self.inv.point(o), self.inv.scale * (self.inv.rot * d))
+    }
+
+    /// The ray's interval in the box (local slabs) and a rounding pad.
+    fn slab(&self, ray: &Ray) -> Option<(f64, f64, f64)> {
+        let (o, d) = self.local_ray(ray.origin, ray.dir);
+        slab_local(&self.local_box, o, d)
+    }
+
+    fn point(&self, x: DVec3, dir: DVec3, w: f64) -> PointVal {
+        let l = self.inv.point(x);
+        if !self.local_box.contains(l) {
+            return PointVal::zero();
+        }
+        let var = |a: f64, i: usize| {
+            let mut d = [0.0; 3];
+            d[i] = 1.0;
+            Dual::var(a, d)
+        };
+        let r = LEAF_BUF.with(|b| {
+            self.tape
+                .eval(var(l.x, 0), var(l.y, 1), var(l.z, 2), &mut b.borrow_mut().d3)
+        });
+        if r.v.is_nan() {
+            return PointVal::zero();
+        }
+        // World gradient of F: R^T^T ∇_local / s = inv.rot^T ∇ inv.scale.
+        let gl = DVec3::from_array(r.d);
+        let gf = self.inv.scale * (DMat3::transpose(&self.inv.rot) * gl);
+        let grad = if gf.is_finite() { -w * gf } else { DVec3::ZERO };
+        let v = w * (self.tau - r.v);
+        PointVal {
+            v,
+            dv: grad.dot(dir),
+            grad,
+            mag: w.abs() * (self.tau.abs() + r.v.abs()),
+        }
+    }
+
+    fn range(&self, xm: DVec3, dir: DVec3, h: f64, w: f64) -> RangeVal {
+        let (o, d) = self.local_ray(xm, dir);
+        let Some((a, b, pad)) = slab_local(&self.local_box, o, d) else {
+            return RangeVal::zero();
+        };
+        // Parameter s in [-h, h] around xm.
+        if b + pad < -h || a - pad > h {
+            return RangeVal::zero();
+        }
+        let inside = a + pad <= -h && h <= b - pad;
+        let t = Interval::new(-h, h);
+        let cpad = 1e-12 * (o.abs().max_element() + d.abs().max_element() * h);
+        let c = |o: f64, d: f64| {
+            let dd = Interval::point(d);
+            let v = Interval::point(o).add(t.mul(dd));
+            Dual::var(Interval::new(v.lo - cpad, v.hi + cpad), [dd])
+        };
+        let r = LEAF_BUF.with(|bf| {
+            self.tape
+                .eval(c(o.x, d.x), c(o.y, d.y), c(o.z, d.z), &mut bf.borrow_mut().id1)
+        });
+        if r.v.is_empty() {
+            return RangeVal::zero();
+        }
+        let dv = if r.d[0].is_empty() {
+            Iv::new(f64::NEG_INFINITY, f64::INFINITY)
+        } else {
+            Iv::new(-r.d[0].hi, -r.d[0].lo).scale(w)
+        };
+        let v = Iv::new(
+            (self.tau - r.v.hi).next_down(),
+            (self.tau - r.v.lo).next_up(),
+        )
+        .scale(w);
+        let v = Iv::new(v.lo.next_down(), v.hi.next_up());
+        if inside {
+            RangeVal { v, d: dv }
+        } else {
+            RangeVal {
+                v: v.hull(Iv::ZERO),
+                d: Iv::new(f64::NEG_INFINITY, f64::INFINITY),
+            }
+        }
+    }
+}
+
+/// Slab interval of `o + t d` in `b`, with a pad covering rounding.
+fn slab_local(b: &Aabb, o: DVec3, d: DVec3) -> Option<(f64, f64, f64)> {
+    let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
+    for axis in 0..3 {
+        if d[axis] == 0.0 {
+            if o[axis] < b.min[axis] || o[axis] > b.max[axis] {
+                return None;
+            }
+            continue;
+        }
+        let inv = 1.0 / d[axis];
+        let (mut tn, mut tf) = ((b.min[axis] - o[axis]) * inv, (b.max[axis] - o[axis]) * inv);
+        if tn > tf {
+            std::mem::swap(&mut tn, &mut tf);
+        }
+        lo = lo.max(tn);
+        hi = hi.min(tf);
+    }
+    if !(lo <= hi) {
+        return None;
+    }
+    let scale = b.min.abs().max(b.max.abs()).max_element() + o.abs().max_element();
+    let pad = 1e-12 * (lo.abs().max(hi.abs()) + scale / d.abs().max_element());
+    Some((lo, hi, pad))
 }

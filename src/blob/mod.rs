@@ -21,6 +21,7 @@ pub mod tree;
 
 pub use field::Component;
 pub use kernel::Kernel;
-pub use shape::Blob;
+pub use field::ImplicitLeaf;
+pub use shape::{Blob, March};
 pub use skeleton::{Similarity, Skeleton};
 pub use tree::{BlendOp, Node, Tree};

@@ -46,6 +46,23 @@ use crate::shapes::{Crossing, NotSolid, Shape, SurfaceHit};
 const MAX_DEPTH: u32 = 40;
 const MAX_ILLINOIS: u32 = 100;
 
+/// How rays are solved (see the module docs). `Auto` is the default and
+/// what scenes use unless they say otherwise.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum March {
+    /// Exact polynomial spans where the field allows, robust isolation
+    /// elsewhere.
+    Auto,
+    /// Robust (Lipschitz-bounded) isolation on every span, no polynomial
+    /// path: the reference setting.
+    Robust,
+    /// Diagnostic only: `n` fixed steps over the ray's part in the bounds,
+    /// bisection at sign changes. Misses features thinner than a step; it
+    /// exists so tests can show what the robust solver is protecting
+    /// against.
+    Sample(u32),
+}
+
 #[derive(Debug)]
 pub struct Blob {
     comps: Vec<Component>,
@@ -55,6 +72,10 @@ pub struct Blob {
     /// polynomial piece.
     quadratic: Vec<bool>,
     bounds: Aabb,
+    march: March,
+    /// Material of each part (index = [`Component::part`]); part 0 is the
+    /// blob's own (`None`).
+    parts: Vec<Option<u32>>,
 }
 
 thread_local! {
@@ -88,6 +109,11 @@ impl Blob {
             return Err("the threshold must be positive".into());
         }
         tree.linear = tree.nodes.iter().all(|n| n.op == BlendOp::Sum);
+        for c in &mut comps {
+            if let Some(l) = &mut c.implicit {
+                std::sync::Arc::make_mut(l).set_tau(tree.tau);
+            }
+        }
         if tree.linear {
             for c in &mut comps {
                 let mut w = 1.0;
@@ -104,13 +130,14 @@ impl Blob {
         }
         let boxes: Vec<Aabb> = comps
             .iter()
-            .map(|c| c.skeleton.support_box(c.radius()))
+            .map(|c| c.support_box())
             .collect();
         let bounds = boxes.iter().fold(Aabb::EMPTY, |b, x| b.union(*x));
         let quadratic = comps
             .iter()
             .map(|c| {
-                c.kernel.poly_in_q().is_some()
+                c.implicit.is_none()
+                    && c.kernel.poly_in_q().is_some()
                     && c.skeleton.quadratic(DVec3::ZERO, DVec3::X).is_some()
             })
             .collect();
@@ -120,7 +147,26 @@ impl Blob {
             tree,
             quadratic,
             bounds,
+            march: March::Auto,
+            parts: vec![None],
         })
+    }
+
+    /// The ray solver (default [`March::Auto`]).
+    pub fn with_march(mut self, m: March) -> Self {
+        self.march = m;
+        self
+    }
+
+    /// Materials of parts `1..` (part 0 is the blob's own material); every
+    /// component's [`Component::part`] must be below `parts.len() + 1`.
+    pub fn with_part_materials(mut self, parts: Vec<Option<u32>>) -> Result<Self, String> {
+        let n = parts.len() as u32 + 1;
+        if self.comps.iter().any(|c| c.part >= n) {
+            return Err("a component names a part without a material".into());
+        }
+        self.parts = std::iter::once(None).chain(parts).collect();
+        Ok(self)
     }
 
     /// A blob from a nested tree and its threshold.
@@ -321,7 +367,7 @@ impl Blob {
             out.states.push(r.v.lo > tau);
             return;
         }
-        if all_poly && self.tree.linear {
+        if all_poly && self.tree.linear && self.march == March::Auto {
             return self.solve_polynomial(active, ray, t0, t1, out);
         }
         let (ga, gb) = (self.g(active, ray, t0), self.g(active, ray, t1));
@@ -354,7 +400,66 @@ impl Blob {
             shading_normal: n,
             uv: DVec2::ZERO,
             error,
-            part: 0,
+            part: self.dominant_part(active, x),
+        }
+    }
+
+    /// The part of the active component with the largest (weighted)
+    /// potential at `x`; 0 when no part has its own material.
+    fn dominant_part(&self, active: &[u32], x: DVec3) -> u32 {
+        if self.parts.len() <= 1 {
+            return 0;
+        }
+        let mut best = (f64::NEG_INFINITY, 0);
+        for &i in active {
+            let c = &self.comps[i as usize];
+            let v = c.point(x, DVec3::ZERO).v;
+            if v > best.0 {
+                best = (v, c.part);
+            }
+        }
+        best.1
+    }
+
+    /// [`March::Sample`]: fixed steps over the bounds, bisection.
+    fn sweep_sampled(
+        &self,
+        ray: &Ray,
+        t_min: f64,
+        t_max: f64,
+        n: u32,
+        mut emit: impl FnMut(Crossing) -> bool,
+    ) {
+        let Some((t0, t1)) = self.bounds.ray_range(ray, t_min, t_max) else {
+            return;
+        };
+        let inside = |t: f64| self.field(ray.at(t)).v > self.tree.tau;
+        let n = n.max(1);
+        let dt = (t1 - t0) / n as f64;
+        let mut prev = (t0, inside(t0));
+        for k in 1..=n {
+            let t = if k == n { t1 } else { t0 + k as f64 * dt };
+            let st = inside(t);
+            if st != prev.1 {
+                let (mut a, mut b) = (prev.0, t);
+                for _ in 0..60 {
+                    let m = 0.5 * (a + b);
+                    if inside(m) == prev.1 {
+                        a = m;
+                    } else {
+                        b = m;
+                    }
+                }
+                let th = 0.5 * (a + b);
+                let mut active: SmallVec<[u32; 32]> = SmallVec::new();
+                self.bvh.visit_point(ray.at(th), |i| active.push(i));
+                active.sort_unstable();
+                let hit = self.hit_at(&active, ray, th, b - a);
+                if !emit(Crossing { hit, entering: st }) {
+                    return;
+                }
+            }
+            prev = (t, st);
         }
     }
 
@@ -366,6 +471,9 @@ impl Blob {
             dir_len.is_nan() || dir_len <= 0.0 || t_min.is_nan() || t_max.is_nan() || t_min > t_max;
         if degenerate {
             return;
+        }
+        if let March::Sample(n) = self.march {
+            return self.sweep_sampled(ray, t_min, t_max, n, emit);
         }
         with_scratch(|s| {
             let clipped = spans::collect(
@@ -513,6 +621,14 @@ impl Shape for Blob {
     /// Inside where `P(p) > τ`.
     fn contains(&self, p: DVec3) -> Option<bool> {
         Some(self.field(p).v > self.tree.tau)
+    }
+
+    fn part_count(&self) -> u32 {
+        self.parts.len() as u32
+    }
+
+    fn part_material(&self, part: u32) -> Option<u32> {
+        self.parts.get(part as usize).copied().flatten()
     }
 
     fn memory_bytes(&self) -> usize {

@@ -196,7 +196,7 @@ pub fn collect(
     bvh.visit(ray, t_min, t_max, |i| {
         let c = &comps[i as usize];
         let r = c.radius();
-        let Some((e, x)) = c.skeleton.support_interval(ray, r) else {
+        let Some((e, x)) = c.support_interval(ray) else {
             return;
         };
         if x < t_min || e > t_max {

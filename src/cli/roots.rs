@@ -78,6 +78,7 @@ pub fn bench(args: &BenchRootsArgs) -> Result<(), CliError> {
     let mut out = std::io::stdout().lock();
     let io = |e: std::io::Error| CliError::Io(e.to_string());
     writeln!(out, "{}", report.table_markdown()).map_err(io)?;
+    writeln!(out, "{}", report.comparison_markdown()).map_err(io)?;
     writeln!(out, "{}", report.pareto_markdown()).map_err(io)?;
     report
         .write_svg(&args.plot)

@@ -25,25 +25,104 @@
 use super::compensated::{polish_root, UNIT_ROUNDOFF};
 use super::{yuksel, Poly, Roots, SolveMode};
 
-pub fn solve(p: &Poly, t0: f64, t1: f64, mode: SolveMode) -> Roots {
-    let c = p.coeffs();
-    let mut r = Roots::new();
-    match p.degree() {
-        0 => return r,
-        1 => r.push(-c[0] / c[1]),
-        2 => quadratic(c[2], c[1], c[0], Some(p), 1.0, &mut r),
-        3 => cubic(c[3], c[2], c[1], c[0], p, &mut r),
-        4 => quartic(c, &mut r),
-        _ => return yuksel::solve(p, t0, t1, mode),
+pub fn solve_into(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) {
+    let n = p.degree();
+    if n > 4 {
+        return yuksel::solve_into(p, t0, t1, mode, out);
     }
+    // A leading term negligible to 1e-6 on the interval (a root far outside
+    // it) would force the closed forms to scale everything by that far root
+    // and lose the near ones; drop it for the closed form and let the
+    // polish on the full `p` restore the last digits.
     let slack = Roots::interval_slack(t0, t1);
-    let mut out = Roots::new();
-    for &x in r.iter() {
-        if x >= t0 - slack && x <= t1 + slack {
-            out.push(polish_root(p, x));
+    let inside = |x: f64| x >= t0 - slack && x <= t1 + slack;
+    // An exact root at 0 (a ray starting on the surface) is divided out
+    // exactly; the formulas (and the centroid shift below) would return it
+    // as ±1e-17.
+    let zeros = p.coeffs()[..n].iter().take_while(|&&c| c == 0.0).count();
+    if zeros > 0 && inside(0.0) {
+        out.push(0.0);
+    }
+    let x_max = t0.abs().max(t1.abs());
+    let modified;
+    let q = if zeros > 0 || p.trimmed_degree(x_max, 1e-6) < n {
+        let mut t = Poly::new(&p.coeffs()[zeros..]);
+        t.trim_relative(x_max, 1e-6);
+        modified = t;
+        &modified
+    } else {
+        p
+    };
+    if q.degree() == 0 {
+        return;
+    }
+    let mut r = Found::default();
+    let h = if q.degree() >= 3 {
+        cluster_shift(q)
+    } else {
+        None
+    };
+    let ok = match h {
+        // Solve q(h + s), formed in double-double; x = h + s below.
+        Some(h) => closed_form(&q.compose_affine(h, 1.0), &mut r),
+        None => closed_form(q, &mut r),
+    };
+    if !ok {
+        return yuksel::solve_into(p, t0, t1, mode, out);
+    }
+    let h = h.unwrap_or(0.0);
+    for &s in r.roots.iter() {
+        if inside(h + s) {
+            out.push(polish_root(p, h + s));
         }
     }
-    out
+    // Tangent candidates are judged on `p` itself: its rounding error, not
+    // that of the better-conditioned shifted/scaled forms, is what decides
+    // whether the minimum can be told apart from zero.
+    for &s in r.tangents.iter() {
+        if inside(h + s) && p.touches_zero(h + s) {
+            out.push(h + s);
+        }
+    }
+}
+
+/// Real roots and tangent candidates (vertices of quadratics with a
+/// slightly negative discriminant) found by the closed forms.
+#[derive(Default)]
+pub(crate) struct Found {
+    pub roots: Roots,
+    pub tangents: Roots,
+}
+
+/// All real roots of `p` (degree 1 to 4) by the closed forms, unpolished;
+/// `false` if the quartic factorisation failed.
+fn closed_form(p: &Poly, r: &mut Found) -> bool {
+    let c = p.coeffs();
+    match p.degree() {
+        1 => r.roots.push(-c[0] / c[1]),
+        2 => quadratic(c[2], c[1], c[0], 1.0, r),
+        3 => cubic(c[3], c[2], c[1], c[0], r),
+        4 => return quartic(c, r),
+        _ => {}
+    }
+    true
+}
+
+/// The centroid `h = -c_{n-1} / (n c_n)` of the roots when they cluster far
+/// from the origin compared with their spread (a far eye: all four torus
+/// roots near t = 200 within ±1). The closed forms would then work with
+/// coefficients dominated by powers of `h` and lose `log10(h/spread)^k`
+/// digits in cancellation; solving `p(h + s)`, whose coefficients come from
+/// an exact (double-double) Taylor shift, avoids that. Detected by the
+/// cancellation in the depressed polynomial's `s^{n-2}` coefficient
+/// `b - (n-1) a^2 / (2n)` (monic `x^n + a x^{n-1} + b x^{n-2} + ...`).
+fn cluster_shift(p: &Poly) -> Option<f64> {
+    let n = p.degree();
+    let c = p.coeffs();
+    let inv = 1.0 / c[n];
+    let (a, b) = (c[n - 1] * inv, c[n - 2] * inv);
+    let big = (n - 1) as f64 * a * a / (2 * n) as f64;
+    ((b - big).abs() <= 1e-2 * big).then(|| -a / n as f64)
 }
 
 /// `a^2 - b c` accurate to a few ulps even under cancellation (Kahan's
@@ -56,20 +135,13 @@ fn diff_of_products(a: f64, b: f64, c: f64) -> f64 {
 }
 
 /// Real roots of `a x^2 + b x + c`, multiplied by `unit` (the caller's
-/// variable scaling) and pushed to `out`. `tangent_ref` is the polynomial
-/// (in the scaled variable) against which a vertex is tested as a tangent
-/// root when the discriminant is negative (`None`: no tangent test).
-pub(crate) fn quadratic(
-    a: f64,
-    b: f64,
-    c: f64,
-    tangent_ref: Option<&Poly>,
-    unit: f64,
-    out: &mut Roots,
-) {
+/// variable scaling), into `out.roots`. With a negative discriminant that
+/// is small against its terms (`<= 1e-6 max(b^2/4, |ac|)`: a tangent is
+/// possible), the vertex goes to `out.tangents` for the caller to test.
+pub(crate) fn quadratic(a: f64, b: f64, c: f64, unit: f64, out: &mut Found) {
     if a == 0.0 {
         if b != 0.0 {
-            out.push(unit * (-c / b));
+            out.roots.push(unit * (-c / b));
         }
         return;
     }
@@ -78,49 +150,66 @@ pub(crate) fn quadratic(
     if disc >= 0.0 {
         let q = -(hb + hb.signum() * disc.sqrt());
         if q == 0.0 {
-            out.push(0.0);
+            out.roots.push(0.0);
             return;
         }
-        out.push(unit * (q / a));
-        out.push(unit * (c / q));
-    } else {
-        let v = -hb / a;
-        if tangent_ref.is_some_and(|p| p.touches_zero(v)) {
-            out.push(unit * v);
-        }
+        out.roots.push(unit * (q / a));
+        out.roots.push(unit * (c / q));
+    } else if -disc <= 1e-6 * (hb * hb).max((a * c).abs()) {
+        out.tangents.push(unit * (-hb / a));
     }
 }
 
 /// Real roots of `c3 x^3 + c2 x^2 + c1 x + c0`.
 ///
-/// Only the largest-magnitude root comes from the closed form: the others
-/// would be `big - a/3` differences that lose all digits when the roots
-/// differ in scale (a leading coefficient near zero puts one root far away).
-/// They come from the deflated quadratic `x^2 + p x + q`, with `q = -c/x1`
-/// and `p` from whichever of `a + x1` and `(q - b)/x1` does not cancel.
-fn cubic(c3: f64, c2: f64, c1: f64, c0: f64, poly: &Poly, out: &mut Roots) {
-    let (a, b, c) = (c2 / c3, c1 / c3, c0 / c3);
+/// Only one root `x1` comes from the closed form: the others would be
+/// `big - a/3` differences that lose all digits when the roots differ in
+/// scale (a leading coefficient near zero puts one root far away). They come
+/// from the deflated quadratic `x^2 + p x + q` (forward or backward
+/// deflation, whichever is stable for `x1`). `x1` is the
+/// best isolated root (largest distance to the other two): a far root when
+/// scales differ, and never one of a double pair, on which Newton would
+/// converge only linearly and the deflation inherit its error.
+fn cubic(c3: f64, c2: f64, c1: f64, c0: f64, out: &mut Found) {
+    let inv = 1.0 / c3;
+    let (a, b, c) = (c2 * inv, c1 * inv, c0 * inv);
     let mut buf = [0.0; 3];
     let n = monic_cubic(a, b, c, &mut buf);
-    let x1 = buf[..n]
-        .iter()
-        .fold(0.0f64, |m, &x| if x.abs() > m.abs() { x } else { m });
+    let isolation = |i: usize| {
+        (0..n)
+            .filter(|&j| j != i)
+            .map(|j| (buf[i] - buf[j]).abs())
+            .fold(f64::INFINITY, f64::min)
+    };
+    let best = (0..n)
+        .max_by(|&i, &j| isolation(i).total_cmp(&isolation(j)))
+        .unwrap_or(0);
+    let x1 = buf[best];
     if x1 == 0.0 {
         // c == 0 and the other roots are those of x^2 + a x + b.
-        out.push(0.0);
-        quadratic(1.0, a, b, Some(poly), 1.0, out);
+        out.roots.push(0.0);
+        quadratic(1.0, a, b, 1.0, out);
         return;
     }
     let x1 = newton_monic_cubic(a, b, c, x1);
-    out.push(x1);
-    let q = -c / x1;
-    let p1 = a + x1;
-    let p = if p1.abs() >= 0.5 * x1.abs() {
-        p1
+    out.roots.push(x1);
+    // Forward deflation (Horner: p = a + x1, q = b + x1 p) is stable when
+    // x1 is the smaller root, backward deflation (q = -c/x1) when it is the
+    // larger: pick by comparing x1^2 with the product q of the other two.
+    let p_fwd = a + x1;
+    let q_fwd = b + x1 * p_fwd;
+    let (p, q) = if x1 * x1 <= q_fwd.abs() {
+        (p_fwd, q_fwd)
     } else {
-        (q - b) / x1
+        let q = -c / x1;
+        let p = if p_fwd.abs() >= 0.5 * x1.abs() {
+            p_fwd
+        } else {
+            (q - b) / x1
+        };
+        (p, q)
     };
-    quadratic(1.0, p, q, Some(poly), 1.0, out);
+    quadratic(1.0, p, q, 1.0, out);
 }
 
 /// Two Newton steps on `x^3 + a x^2 + b x + c` from `s`.
@@ -140,11 +229,22 @@ fn newton_monic_cubic(a: f64, b: f64, c: f64, mut s: f64) -> f64 {
     s
 }
 
+const THIRD: f64 = 1.0 / 3.0;
+
+/// `(a/3, Q, R)` of the monic cubic `x^3 + a x^2 + b x + c` in the notation
+/// of the trigonometric/Cardano formulas: `Q = (a^2 - 3b)/9`,
+/// `R = (2a^3 - 9ab + 27c)/54`; three real roots iff `R^2 < Q^3`. (Products
+/// by reciprocal constants instead of divisions: the roots are
+/// Newton-polished afterwards, and divisions are slow.)
+fn cubic_invariants(a: f64, b: f64, c: f64) -> (f64, f64, f64) {
+    let q = (a * a - 3.0 * b) * (1.0 / 9.0);
+    let r = (a * (2.0 * a * a - 9.0 * b) + 27.0 * c) * (1.0 / 54.0);
+    (a * THIRD, q, r)
+}
+
 /// Real roots of `x^3 + a x^2 + b x + c` into `buf`; returns their count.
 fn monic_cubic(a: f64, b: f64, c: f64, buf: &mut [f64; 3]) -> usize {
-    let a3 = a / 3.0;
-    let q = (a * a - 3.0 * b) / 9.0;
-    let r = (a * (2.0 * a * a - 9.0 * b) + 27.0 * c) / 54.0;
+    let (a3, q, r) = cubic_invariants(a, b, c);
     let q3 = q * q * q;
     let r2 = r * r;
     if r2 < q3 {
@@ -153,9 +253,9 @@ fn monic_cubic(a: f64, b: f64, c: f64, buf: &mut [f64; 3]) -> usize {
         let theta = (r / (sq * q)).clamp(-1.0, 1.0).acos();
         let m = -2.0 * sq;
         let tau = std::f64::consts::TAU;
-        buf[0] = m * (theta / 3.0).cos() - a3;
-        buf[1] = m * ((theta + tau) / 3.0).cos() - a3;
-        buf[2] = m * ((theta - tau) / 3.0).cos() - a3;
+        buf[0] = m * (theta * THIRD).cos() - a3;
+        buf[1] = m * ((theta + tau) * THIRD).cos() - a3;
+        buf[2] = m * ((theta - tau) * THIRD).cos() - a3;
         3
     } else {
         let big = -r.signum() * (r.abs() + (r2 - q3).sqrt()).cbrt();
@@ -168,10 +268,43 @@ fn monic_cubic(a: f64, b: f64, c: f64, buf: &mut [f64; 3]) -> usize {
 /// Largest real root of the monic cubic, Newton-polished (the quartic
 /// factorisation is only as good as this root).
 fn largest_cubic_root(a: f64, b: f64, c: f64) -> f64 {
-    let mut buf = [0.0; 3];
-    let n = monic_cubic(a, b, c, &mut buf);
-    let s = buf[..n].iter().fold(f64::NEG_INFINITY, |m, &x| m.max(x));
+    let (a3, q, r) = cubic_invariants(a, b, c);
+    let q3 = q * q * q;
+    let s = if r * r < q3 {
+        // Of the three trigonometric roots, k = 1 is the largest.
+        let sq = q.sqrt();
+        let theta = (r / (sq * q)).clamp(-1.0, 1.0).acos();
+        -2.0 * sq * ((theta + std::f64::consts::TAU) * THIRD).cos() - a3
+    } else {
+        let big = -r.signum() * cbrt_approx(r.abs() + (r * r - q3).sqrt());
+        let small = if big == 0.0 { 0.0 } else { q / big };
+        (big + small) - a3
+    };
     newton_monic_cubic(a, b, c, s)
+}
+
+/// Cube root of `x >= 0` to ~1e-12 relative: exponent-bit estimate plus
+/// two Halley steps. Only seeds the Newton-polished resolvent root, where
+/// libm's exactly rounded (and several times slower) `cbrt` buys nothing.
+fn cbrt_approx(x: f64) -> f64 {
+    if x == 0.0 || !x.is_finite() || x < f64::MIN_POSITIVE {
+        return x.cbrt();
+    }
+    // Dividing the biased exponent (and mantissa bits) by three gives a
+    // first guess within ~5%.
+    let mut y = f64::from_bits(x.to_bits() / 3 + 0x2A9F_7893_782D_A1CE);
+    for _ in 0..2 {
+        let y3 = y * y * y;
+        y *= (y3 + 2.0 * x) / (2.0 * y3 + x);
+    }
+    y
+}
+
+/// `e` with `2^(e-1) <= |x| < 2^e` for normal `x`; `None` for zero,
+/// subnormals and non-finite values.
+fn binary_exponent(x: f64) -> Option<i32> {
+    let bits = (x.to_bits() >> 52) & 0x7ff;
+    (bits != 0 && bits != 0x7ff).then(|| bits as i32 - 1022)
 }
 
 /// Factor coefficients `(α1, β1, α2, β2)` of
@@ -200,7 +333,7 @@ fn refine_step(f: &Factors, k: &[f64; 4]) -> Option<Factors> {
     let [a1, b1, a2, b2] = *f;
     let mut m = [
         [1.0, 0.0, 1.0, 0.0, a1 + a2 - k[0]],
-        [a2, 1.0, a1, 0.0, b1 + b2 + a1 * a2 - k[1]],
+        [a2, 1.0, a1, 1.0, b1 + b2 + a1 * a2 - k[1]],
         [b2, a2, b1, a1, a1 * b2 + a2 * b1 - k[2]],
         [0.0, b2, 0.0, b1, b1 * b2 - k[3]],
     ];
@@ -231,26 +364,33 @@ fn refine_step(f: &Factors, k: &[f64; 4]) -> Option<Factors> {
     out.iter().all(|v| v.is_finite()).then_some(out)
 }
 
-/// Real roots of the quartic with coefficients `c` (constant first).
-fn quartic(c: &[f64], out: &mut Roots) {
-    let (a, b, cc, d) = (c[3] / c[4], c[2] / c[4], c[1] / c[4], c[0] / c[4]);
+/// Largest backward error (norm-wise, on the scaled monic coefficients) of
+/// an accepted factorisation. Above it the refinement has failed — the two
+/// factors (nearly) share a root, e.g. a triple root or a tight cluster,
+/// and the Jacobian is singular — and [`solve`] falls back to `Yuksel`.
+const FACTOR_TOL: f64 = 1e-14;
+
+/// Real roots of the quartic into `out`; `false` if the factorisation could
+/// not be made backward stable (see [`FACTOR_TOL`]).
+fn quartic(c: &[f64], out: &mut Found) -> bool {
+    let inv = 1.0 / c[4];
+    let (a, b, cc, d) = (c[3] * inv, c[2] * inv, c[1] * inv, c[0] * inv);
     // Scale x = k y with k a power of two near the Fujiwara root bound, so
     // the monic coefficients are O(1): no overflow in the resolvent (which
     // has terms like a^2 d) and no loss in the Newton refinement.
-    let bound = a
-        .abs()
-        .max(b.abs().sqrt())
-        .max(cc.abs().cbrt())
-        .max(d.abs().sqrt().sqrt());
-    let kexp = if bound > 0.0 && bound.is_finite() {
-        bound.log2().ceil() as i32
-    } else {
-        0
-    };
-    let k = 2f64.powi(kexp);
-    let (a, b, cc, d) = (a / k, b / (k * k), cc / (k * k * k), d / (k * k * k * k));
+    // k = 2^max(e(a), e(b)/2, e(c)/3, e(d)/4) from the exponent bits: no
+    // cbrt/log2 calls, and scaling by k is exact.
+    let kexp = [a, b, cc, d]
+        .iter()
+        .zip(1..)
+        .filter_map(|(v, n)| binary_exponent(*v).map(|e| -((-e).div_euclid(n))))
+        .max()
+        .unwrap_or(0);
+    let k = f64::from_bits(((kexp.clamp(-1022, 1023) + 1023) as u64) << 52);
+    let ik = f64::from_bits(((1023 - kexp.clamp(-1022, 1023)) as u64) << 52);
+    let (ik2, ik3) = (ik * ik, ik * ik * ik);
+    let (a, b, cc, d) = (a * ik, b * ik2, cc * ik3, d * ik2 * ik2);
     let kq = [a, b, cc, d];
-    let scaled = Poly::new(&[d, cc, b, a, 1.0]);
 
     // Resolvent: det of the quadratic-form matrix as a cubic in s.
     let s = largest_cubic_root(
@@ -264,8 +404,11 @@ fn quartic(c: &[f64], out: &mut Roots) {
     let h = d - s * s; // = d2 l3^2
     let mut best: Factors = [l1, s, l1, s];
     let mut best_err = f64::INFINITY;
+    // Candidates in order of how often they win; the first that is
+    // backward stable to a few ulps ends the search.
+    let good = 8.0 * UNIT_ROUNDOFF;
     let mut consider = |d2: f64, l3: f64| {
-        if !(d2.is_finite() && l3.is_finite()) {
+        if best_err <= good || !(d2.is_finite() && l3.is_finite()) {
             return;
         }
         let w = (-d2).max(0.0).sqrt();
@@ -294,7 +437,7 @@ fn quartic(c: &[f64], out: &mut Roots) {
         consider(0.25 * g * g / h, 2.0 * h / g);
     }
     // d2 == 0 (e.g. biquadratics): p = (x^2 + l1 x + s)^2 - (s^2 - d).
-    {
+    if best_err > good {
         let w = (-h).max(0.0).sqrt();
         let f = [l1, s + w, l1, s - w];
         let err = factor_error(&f, &kq);
@@ -317,13 +460,23 @@ fn quartic(c: &[f64], out: &mut Roots) {
         best = next;
         best_err = err;
     }
-    quadratic(1.0, best[0], best[1], Some(&scaled), k, out);
-    quadratic(1.0, best[2], best[3], Some(&scaled), k, out);
+    if best_err > FACTOR_TOL {
+        return false;
+    }
+    quadratic(1.0, best[0], best[1], k, out);
+    quadratic(1.0, best[2], best[3], k, out);
+    true
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn solve(p: &Poly, t0: f64, t1: f64, mode: SolveMode) -> Roots {
+        let mut r = Roots::new();
+        super::solve_into(p, t0, t1, mode, &mut r);
+        r
+    }
 
     fn roots_of(p: &Poly) -> Vec<f64> {
         let mut r = solve(p, -1e9, 1e9, SolveMode::All);
@@ -370,6 +523,13 @@ mod tests {
         let r = roots_of(&Poly::from_roots_and_pairs(&[-3.0, 0.25], &[(1.0, 2.0)]));
         assert_eq!(r.len(), 2);
         assert!(roots_of(&Poly::new(&[4.0, 0.0, 1.0, 0.0, 1.0])).is_empty());
+    }
+
+    #[test]
+    fn cbrt_approx_is_close() {
+        for x in [1e-300, 1e-20, 0.3, 1.0, 8.0, 12345.678, 1e200] {
+            assert!((cbrt_approx(x) - x.cbrt()).abs() <= 1e-12 * x.cbrt(), "{x}");
+        }
     }
 
     #[test]

@@ -5,7 +5,8 @@
 //!
 //! Timing: `std::time::Instant` around repeated passes over a suite's
 //! pre-generated cases (results fed to `black_box`), repeated until the
-//! measurement lasts long enough; ns per solve is the total over all solves.
+//! measurement lasts long enough, best of three such measurements; ns per
+//! solve is that time over the number of solves.
 //! Errors: relative, per matched reference root ([`Case::score`]).
 
 use super::suites::{generate, Case, SuiteKind};
@@ -52,6 +53,7 @@ impl Method {
         }
     }
 
+    #[cfg_attr(not(feature = "baselines"), allow(unused_variables))]
     pub fn supports(&self, degree: usize) -> bool {
         match self {
             Method::Ours(_) => true,
@@ -103,28 +105,19 @@ mod baselines {
         }
     }
 
-    fn polycool_fixed<const N: usize>(c: &[f64], lo: f64, hi: f64, err: f64) -> Vec<f64> {
-        let mut a = [0.0; N];
-        a.copy_from_slice(&c[..N]);
-        let r: arrayvec_like::Roots = polycool_dispatch::<N>(a, lo, hi, err);
-        r
-    }
-
-    mod arrayvec_like {
-        pub type Roots = Vec<f64>;
-    }
-
-    fn polycool_dispatch<const N: usize>(a: [f64; N], lo: f64, hi: f64, err: f64) -> Vec<f64> {
+    /// polycool's compile-time-degree `Poly<N>` (no allocation), for the
+    /// `N - 1 = deg` at hand.
+    fn polycool_fixed(c: &Case, err: f64, mode: SolveMode, out: &mut [f64; 16]) -> usize {
+        let k = c.poly.coeffs();
         macro_rules! fixed {
             ($n:literal) => {{
-                let mut b = [0.0; $n];
-                b.copy_from_slice(&a[..$n]);
-                polycool::Poly::<$n>::new(b)
-                    .roots_between(lo, hi, err)
-                    .to_vec()
+                let mut a = [0.0; $n];
+                a.copy_from_slice(k);
+                let r = polycool::Poly::<$n>::new(a).roots_between(c.t0, c.t1, err);
+                keep(c, mode, r, out)
             }};
         }
-        match N {
+        match k.len() {
             4 => fixed!(4),
             5 => fixed!(5),
             6 => fixed!(6),
@@ -132,7 +125,11 @@ mod baselines {
             8 => fixed!(8),
             9 => fixed!(9),
             10 => fixed!(10),
-            _ => polycool::PolyDyn::new(a).roots_between(lo, hi, err),
+            _ => {
+                // Degree 10+ only exists as the heap-allocating `PolyDyn`.
+                let r = polycool::PolyDyn::new(k.iter().copied()).roots_between(c.t0, c.t1, err);
+                keep(c, mode, r, out)
+            }
         }
     }
 
@@ -161,24 +158,7 @@ mod baselines {
                         polycool::Quadratic::new([k[0], k[1], k[2]]).roots(),
                         out,
                     ),
-                    3..=9 => {
-                        let r = match deg + 1 {
-                            4 => polycool_fixed::<4>(k, c.t0, c.t1, err),
-                            5 => polycool_fixed::<5>(k, c.t0, c.t1, err),
-                            6 => polycool_fixed::<6>(k, c.t0, c.t1, err),
-                            7 => polycool_fixed::<7>(k, c.t0, c.t1, err),
-                            8 => polycool_fixed::<8>(k, c.t0, c.t1, err),
-                            9 => polycool_fixed::<9>(k, c.t0, c.t1, err),
-                            _ => polycool_fixed::<10>(k, c.t0, c.t1, err),
-                        };
-                        keep(c, mode, r, out)
-                    }
-                    _ => keep(
-                        c,
-                        mode,
-                        polycool::PolyDyn::new(k.iter().copied()).roots_between(c.t0, c.t1, err),
-                        out,
-                    ),
+                    _ => polycool_fixed(c, err, mode, out),
                 }
             }
             Method::RootsCrate => {
@@ -216,8 +196,11 @@ mod baselines {
                     ),
                     _ => {
                         // Monic, highest power first, leading 1 omitted.
-                        let monic: Vec<f64> = k[..deg].iter().rev().map(|v| v / k[deg]).collect();
-                        let r = find_roots_sturm(&monic, &mut 1e-14f64);
+                        let mut monic = [0.0; 16];
+                        for (m, v) in monic.iter_mut().zip(k[..deg].iter().rev()) {
+                            *m = v / k[deg];
+                        }
+                        let r = find_roots_sturm(&monic[..deg], &mut 1e-14f64);
                         keep(c, mode, r.into_iter().filter_map(Result::ok), out)
                     }
                 }
@@ -242,6 +225,8 @@ pub struct BenchRow {
     /// Spurious roots per million solves.
     pub spurious_per_million: f64,
     pub cases: usize,
+    /// See [`SuiteKind::well_conditioned`].
+    pub well_conditioned: bool,
     pub reference_roots: usize,
     /// All matched relative errors (for aggregate percentiles).
     pub errors: Vec<f64>,
@@ -255,6 +240,8 @@ pub struct ParetoPoint {
     pub method: String,
     pub degree: usize,
     pub mean_ns: f64,
+    /// Median and 99th percentile of the relative errors on the
+    /// well-conditioned suites.
     pub median_err: f64,
     pub p99_err: f64,
     pub missed_per_million: f64,
@@ -315,6 +302,11 @@ pub fn measure(
         reps = ((reps as f64 * (min_secs / t.max(1e-7)) * 1.2).ceil() as usize).max(reps * 2);
         t = pass(reps);
     }
+    // Best of three: the machine is shared, and interference only ever
+    // adds time.
+    for _ in 0..2 {
+        t = t.min(pass(reps));
+    }
     let ns = t * 1e9 / (reps * cases.len()) as f64;
     (ns, errors, missed, spurious, reference)
 }
@@ -364,6 +356,7 @@ pub fn run_roots_bench(quick: bool) -> BenchReport {
                     missed_per_million: 1e6 * missed as f64 / reference.max(1) as f64,
                     spurious_per_million: 1e6 * spurious as f64 / cases.len() as f64,
                     cases: cases.len(),
+                    well_conditioned: kind.well_conditioned(),
                     reference_roots: reference,
                     errors,
                     missed,
@@ -400,9 +393,11 @@ impl BenchReport {
     }
 
     /// Per degree and method, aggregated over all suites in `All` mode
-    /// (torus suites included at degree 4), with the Pareto front of mean
-    /// time against 99th-percentile error marked; a point is dominated if
-    /// another is no slower, no less accurate and misses no more roots.
+    /// (torus suites included at degree 4): mean time over the suites,
+    /// error percentiles over the well-conditioned suites, missed and
+    /// spurious rates over all. The Pareto front of time against p99 error
+    /// and missed rate is marked: a point is dominated if another is no
+    /// slower, no less accurate and misses no more roots.
     pub fn pareto(&self) -> Vec<ParetoPoint> {
         let mut pts = Vec::new();
         for &d in &DEGREES {
@@ -424,7 +419,11 @@ impl BenchReport {
                     .filter(|r| r.degree == d && r.mode == SolveMode::All && r.method == m)
                     .collect();
                 let mean_ns = rs.iter().map(|r| r.ns_per_solve).sum::<f64>() / rs.len() as f64;
-                let mut errs: Vec<f64> = rs.iter().flat_map(|r| r.errors.iter().copied()).collect();
+                let mut errs: Vec<f64> = rs
+                    .iter()
+                    .filter(|r| r.well_conditioned)
+                    .flat_map(|r| r.errors.iter().copied())
+                    .collect();
                 let refs: usize = rs.iter().map(|r| r.reference_roots).sum();
                 let solves: usize = rs.iter().map(|r| r.cases).sum();
                 pts.push(ParetoPoint {
@@ -480,6 +479,43 @@ impl BenchReport {
                 p.spurious_per_million,
                 if p.pareto { "★" } else { "" }
             );
+        }
+        s
+    }
+
+    /// `Auto` against each baseline per degree (markdown): mean ns per
+    /// solve, then missed roots per million and p99 error on the
+    /// well-conditioned suites, from [`BenchReport::pareto`].
+    pub fn comparison_markdown(&self) -> String {
+        let pts = self.pareto();
+        let methods: Vec<String> = Method::all()
+            .iter()
+            .map(Method::name)
+            .filter(|m| *m == "auto" || !Solver::ALL.iter().any(|s| s.name() == m))
+            .collect();
+        let mut s = String::from("| degree |");
+        for m in &methods {
+            s += &format!(" {m} ns | {m} missed/M | {m} p99 err |");
+        }
+        s += "\n| ---: |";
+        s += &" ---: | ---: | ---: |".repeat(methods.len());
+        s += "\n";
+        for &d in &DEGREES {
+            s += &format!("| {d} |");
+            for m in &methods {
+                match pts.iter().find(|p| p.degree == d && &p.method == m) {
+                    Some(p) => {
+                        s += &format!(
+                            " {:.0} | {:.0} | {} |",
+                            p.mean_ns,
+                            p.missed_per_million,
+                            fmt_e(p.p99_err)
+                        )
+                    }
+                    None => s += " – | – | – |",
+                }
+            }
+            s += "\n";
         }
         s
     }
@@ -544,20 +580,29 @@ impl BenchReport {
         chart
             .configure_mesh()
             .x_desc("mean ns per solve")
-            .y_desc("p99 relative root error")
+            .y_desc("p99 relative error, well-conditioned suites")
             .y_label_formatter(&|v| format!("{v:.0e}"))
             .draw()?;
-        let methods: Vec<String> = Method::all().iter().map(Method::name).collect();
+        // Auto last and as a ring, so it stays visible on top of the solver
+        // it delegates to.
+        let mut methods: Vec<String> = Method::all().iter().map(Method::name).collect();
+        methods.rotate_left(1);
         for (i, m) in methods.iter().enumerate() {
             let color = Palette99::pick(i).to_rgba();
+            let ring = m == "auto";
             let mine: Vec<&ParetoPoint> = pts
                 .iter()
                 .filter(|p| &p.method == m && finite(p.p99_err))
                 .collect();
+            let style = if ring {
+                BLACK.stroke_width(2)
+            } else {
+                color.filled()
+            };
             chart
                 .draw_series(mine.iter().map(|p| {
                     EmptyElement::at((p.mean_ns, p.p99_err))
-                        + Circle::new((0, 0), 4, color.filled())
+                        + Circle::new((0, 0), if ring { 7 } else { 4 }, style)
                         + Text::new(
                             format!("{}", p.degree),
                             (6, -6),
@@ -565,7 +610,7 @@ impl BenchReport {
                         )
                 }))?
                 .label(m.as_str())
-                .legend(move |(x, y)| Circle::new((x, y), 4, color.filled()));
+                .legend(move |(x, y)| Circle::new((x, y), 4, style));
         }
         chart
             .configure_series_labels()

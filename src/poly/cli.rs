@@ -45,11 +45,29 @@ pub fn run_roots_cli(
             line: i + 1,
             count: coeffs.len(),
         })?;
-        let roots = solver.solve(&p, interval.0, interval.1, mode);
+        let (t0, t1) = finite_interval(&p, interval);
+        let roots = solver.solve(&p, t0, t1, mode);
         let strs: Vec<String> = roots.iter().map(|r| r.to_string()).collect();
         writeln!(out, "{}", strs.join(" "))?;
     }
     Ok(())
+}
+
+/// The solvers take finite intervals; an infinite end is replaced by the
+/// Cauchy bound 1 + max |a_i / a_n|, outside which no root lies.
+fn finite_interval(p: &Poly, (t0, t1): (f64, f64)) -> (f64, f64) {
+    if t0.is_finite() && t1.is_finite() {
+        return (t0, t1);
+    }
+    let c = p.coeffs();
+    let lead = c.iter().rposition(|&a| a != 0.0).map_or(0.0, |i| c[i]);
+    let bound = 1.0
+        + c[..c.len().saturating_sub(1)]
+            .iter()
+            .map(|a| (a / lead).abs())
+            .fold(0.0, f64::max);
+    let bound = if bound.is_finite() { bound } else { f64::MAX };
+    (t0.max(-bound), t1.min(bound))
 }
 
 #[cfg(test)]
@@ -84,5 +102,27 @@ mod tests {
             e,
             RootsInputError::TooManyCoefficients { line: 1, count: 18 }
         ));
+    }
+
+    #[test]
+    fn infinite_interval_finds_every_real_root() {
+        let mut out = Vec::new();
+        run_roots_cli(
+            "-300 10 1\n".as_bytes(),
+            &mut out,
+            Solver::Auto,
+            (f64::NEG_INFINITY, f64::INFINITY),
+            SolveMode::All,
+        )
+        .unwrap();
+        let roots: Vec<f64> = String::from_utf8(out)
+            .unwrap()
+            .split_whitespace()
+            .map(|r| r.parse().unwrap())
+            .collect();
+        // x² + 10x - 300 = (x + 5)² - 325.
+        let r = 325f64.sqrt();
+        assert_eq!(roots.len(), 2, "{roots:?}");
+        assert!((roots[0] - (-5.0 - r)).abs() < 1e-12 && (roots[1] - (-5.0 + r)).abs() < 1e-12);
     }
 }

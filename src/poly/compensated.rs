@@ -49,15 +49,49 @@ pub fn two_prod(a: f64, b: f64) -> (f64, f64) {
 /// Horner sum of the magnitudes of the captured rounding errors — the
 /// classic a-priori bound is evaluated "running" so it is tight.
 pub fn horner_compensated(coeffs: &[f64], x: f64) -> (f64, f64) {
-    let n = coeffs.len();
-    if n == 0 {
+    if coeffs.is_empty() {
         return (0.0, 0.0);
     }
+    let (v, _, bound) = horner_compensated_with_derivative(coeffs, x);
+    (v, bound)
+}
+
+/// Compensated value of `coeffs` at `x` together with a plain Horner
+/// derivative (computed from the running high part in the same pass) and
+/// the value's error bound (as in [`horner_compensated`]): what a Newton
+/// step needs, in one loop.
+///
+/// `two_prod` needs a fused multiply-add. The default x86-64 target lacks
+/// the `fma` feature, so `f64::mul_add` would be a library call per
+/// coefficient; when the CPU has FMA (checked once, cached by std) the same
+/// code runs compiled with the feature enabled, where it is one instruction.
+pub fn horner_compensated_with_derivative(coeffs: &[f64], x: f64) -> (f64, f64, f64) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("fma") {
+            // SAFETY: the CPU supports FMA, checked just above.
+            return unsafe { compensated_fma(coeffs, x) };
+        }
+    }
+    compensated_body(coeffs, x)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "fma")]
+unsafe fn compensated_fma(coeffs: &[f64], x: f64) -> (f64, f64, f64) {
+    compensated_body(coeffs, x)
+}
+
+#[inline(always)]
+fn compensated_body(coeffs: &[f64], x: f64) -> (f64, f64, f64) {
+    let n = coeffs.len();
     let ax = x.abs();
     let mut s = coeffs[n - 1];
     let mut c = 0.0f64;
+    let mut d = 0.0f64;
     let mut e = 0.0f64;
     for &a in coeffs[..n - 1].iter().rev() {
+        d = d * x + s;
         let (p, pi) = two_prod(s, x);
         let (sn, sigma) = two_sum(p, a);
         s = sn;
@@ -65,50 +99,41 @@ pub fn horner_compensated(coeffs: &[f64], x: f64) -> (f64, f64) {
         e = e * ax + (pi.abs() + sigma.abs());
     }
     let value = s + c;
-    let bound = UNIT_ROUNDOFF * value.abs() + gamma(2 * n + 1) * e;
-    (value, bound)
+    (value, d, UNIT_ROUNDOFF * value.abs() + gamma(2 * n + 1) * e)
 }
 
-/// Compensated value of `coeffs` at `x` together with a plain Horner
-/// derivative (computed from the running high part in the same pass): what
-/// a Newton step needs, in one loop.
-pub fn horner_compensated_with_derivative(coeffs: &[f64], x: f64) -> (f64, f64) {
-    let n = coeffs.len();
-    let mut s = coeffs[n - 1];
-    let mut c = 0.0f64;
-    let mut d = 0.0f64;
-    for &a in coeffs[..n - 1].iter().rev() {
-        d = d * x + s;
-        let (p, pi) = two_prod(s, x);
-        let (sn, sigma) = two_sum(p, a);
-        s = sn;
-        c = c * x + (pi + sigma);
-    }
-    (s + c, d)
-}
-
-/// Polishes a root estimate of `p` with at most three Newton steps whose
-/// residual is computed by compensated Horner. Usually one step suffices:
-/// once a step is below `1e-11 |x|`, quadratic convergence puts the next one
-/// under an ulp, so the loop ends without evaluating again.
+/// Polishes a root estimate of `p` by Newton steps whose residual is
+/// computed by compensated Horner. Usually one step suffices: once a step is
+/// below `1e-11 |x|`, quadratic convergence puts the next one under an ulp,
+/// so the loop ends without evaluating again. A poor estimate (e.g. a small
+/// root from a closed form dominated by a huge one) gets up to six steps.
 ///
-/// A step larger than `1e-3 |x|` is refused: the estimate is then not in
-/// Newton's basin (typically the vertex of a near-tangent conjugate pair,
-/// where `p'` vanishes) and the caller's estimate is kept.
+/// Steps must shrink (by half at least), stay below `|x|/4` and — when
+/// larger than `1e-8 |x|`, i.e. when the estimate was poor — lower the
+/// residual; otherwise the estimate is not in Newton's basin (typically a
+/// double root or the vertex of a near-tangent conjugate pair, where `p'`
+/// vanishes and Newton wanders) and the last accepted point is kept.
 pub fn polish_root(p: &Poly, x: f64) -> f64 {
     let c = p.coeffs();
     let mut x = x;
-    for _ in 0..3 {
-        let (f, d) = horner_compensated_with_derivative(c, x);
+    let mut prev = f64::INFINITY;
+    for _ in 0..6 {
+        let (f, d, _) = horner_compensated_with_derivative(c, x);
         if f == 0.0 {
             break;
         }
         let step = f / d;
-        if !step.is_finite() || step.abs() > 1e-3 * x.abs() + f64::MIN_POSITIVE {
+        let size = step.abs();
+        if !step.is_finite() || size > 0.25 * x.abs() + f64::MIN_POSITIVE || size > 0.5 * prev {
             break;
         }
-        x -= step;
-        if step.abs() <= 1e-11 * x.abs() {
+        let xn = x - step;
+        if size > 1e-8 * x.abs() && horner_compensated(c, xn).0.abs() >= f.abs() {
+            break;
+        }
+        x = xn;
+        prev = size;
+        if size <= 1e-11 * x.abs() {
             break;
         }
     }

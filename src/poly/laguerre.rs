@@ -10,13 +10,15 @@
 //! Roots are found smallest-first from `z = 0` and deflated out, which is
 //! the numerically stable order for forward deflation. The working
 //! polynomial is kept real: a root with a relative imaginary part below
-//! `64u` is deflated as a real linear factor, any other root together with
-//! its conjugate as a real quadratic factor. Every root is then polished on
-//! the undeflated polynomial (a few more Laguerre steps, kept only if they
-//! lower the residual), real ones finally by compensated Newton.
+//! `1e-3` whose real part (Newton-refined) zeroes the deflated polynomial to
+//! within its rounding bound is deflated as a real linear factor, any other
+//! root together with its conjugate as a real quadratic factor. Every root is then polished on
+//! the undeflated polynomial: real ones by compensated Newton, near-real
+//! complex ones by a few more Laguerre steps (kept only if they lower the
+//! residual).
 //!
-//! Real selection and tangent roots: a root is real if `|Im z| <= 64u |z|`
-//! (a tolerance scaled by the root's size). A double root typically comes out
+//! Real selection and tangent roots: a root is real if `|Im z| <= 1e-3 |z|`
+//! (a tolerance scaled by the root's size) and passes that residual test. A double root typically comes out
 //! as a conjugate pair `x ± i O(sqrt(u)|x|)`; for pairs with
 //! `|Im z| <= 1e-4 |z|` the real part is polished and reported if
 //! [`Poly::touches_zero`] holds there.
@@ -149,24 +151,38 @@ fn laguerre(c: &[f64], mut z: Complex, iters: usize, restart: bool) -> Complex {
 
 /// Laguerre always finds every root; the interval and mode are applied by
 /// [`Roots::finalize`].
-pub fn solve(p: &Poly, _t0: f64, _t1: f64, _mode: SolveMode) -> Roots {
+pub fn solve_into(p: &Poly, _t0: f64, _t1: f64, _mode: SolveMode, out: &mut Roots) {
     let orig = p.coeffs();
     let mut w = [0.0; MAX_DEGREE + 1];
     let mut deg = p.degree();
     w[..=deg].copy_from_slice(orig);
-    // Roots found (one representative per conjugate pair).
-    let mut found = [Complex::default(); MAX_DEGREE];
-    let mut nfound = 0;
+    // Complex roots (one per conjugate pair), for the tangent test below.
+    let mut pairs = [Complex::default(); MAX_DEGREE / 2];
+    let mut npairs = 0;
     while deg > 0 {
         if deg == 1 {
-            found[nfound] = Complex::new(-w[0] / w[1], 0.0);
-            nfound += 1;
+            out.push(polish_root(p, -w[0] / w[1]));
             break;
         }
         let z = laguerre(&w[..=deg], Complex::default(), MAX_ITERS, true);
-        if z.im.abs() <= 64.0 * UNIT_ROUNDOFF * z.abs() {
+        // Real or complex? Laguerre may stop with a tiny spurious imaginary
+        // part on a real root (or a tiny true one on a near-double root);
+        // deflating a real root as a conjugate pair would destroy a second
+        // root (in a cluster Laguerre may even settle off the axis). So a
+        // root with |Im z| <= 1e-3 |z| is tried as real: accepted if the
+        // deflated polynomial is zero to within its rounding bound at the
+        // real part refined by Newton along the real axis.
+        let mut real = None;
+        if z.im.abs() <= 1e-3 * z.abs() {
+            let wp = Poly::new(&w[..=deg]);
+            let x = real_newton(&wp, z.re);
+            let (v, bound) = wp.eval_with_bound(x);
+            if v.abs() <= 2.0 * bound {
+                real = Some(x);
+            }
+        }
+        if let Some(r) = real {
             // Synthetic division by (x - r).
-            let r = z.re;
             let mut carry = w[deg];
             for i in (0..deg).rev() {
                 let t = w[i];
@@ -175,53 +191,71 @@ pub fn solve(p: &Poly, _t0: f64, _t1: f64, _mode: SolveMode) -> Roots {
             }
             w[deg] = 0.0;
             deg -= 1;
-            found[nfound] = Complex::new(r, 0.0);
-            nfound += 1;
+            // Polished on the undeflated polynomial.
+            out.push(polish_root(p, r));
         } else {
-            // Division by x^2 - 2 re x + |z|^2.
+            // Division by x^2 - 2 re x + |z|^2, from the top.
             let (b, cq) = (-2.0 * z.re, z.re * z.re + z.im * z.im);
             let mut q = [0.0; MAX_DEGREE + 1];
-            // Straightforward long division from the top.
             let mut rem = w;
             for k in (2..=deg).rev() {
                 let qk = rem[k];
                 q[k - 2] = qk;
                 rem[k - 1] -= qk * b;
                 rem[k - 2] -= qk * cq;
-                rem[k] = 0.0;
             }
-            w = [0.0; MAX_DEGREE + 1];
-            w[..=deg - 2].copy_from_slice(&q[..=deg - 2]);
+            w = q;
             deg -= 2;
-            found[nfound] = z;
-            nfound += 1;
+            pairs[npairs] = z;
+            npairs += 1;
         }
     }
-    let mut out = Roots::new();
-    for &z in &found[..nfound] {
-        // Polish on the undeflated polynomial; keep only if it helps.
+    for &z in &pairs[..npairs] {
+        if z.im.abs() > 1e-4 * z.abs() {
+            continue;
+        }
+        // A near-real pair: polish on the undeflated polynomial (kept only
+        // if it lowers the residual), then the tangent test on its real part.
         let zp = laguerre(orig, z, 4, false);
         let z = if eval2(orig, zp).0.abs() <= eval2(orig, z).0.abs() {
             zp
         } else {
             z
         };
-        let real = z.im.abs() <= 64.0 * UNIT_ROUNDOFF * z.abs();
-        if real {
-            out.push(polish_root(p, z.re));
-        } else if z.im.abs() <= 1e-4 * z.abs() {
-            let x = polish_root(p, z.re);
-            if p.touches_zero(x) {
-                out.push(x);
-            }
+        let x = polish_root(p, z.re);
+        if p.touches_zero(x) {
+            out.push(x);
         }
     }
-    out
+}
+
+/// A few plain Newton steps on a real polynomial (refining the real part of
+/// a Laguerre root before the real/complex decision).
+fn real_newton(p: &Poly, mut x: f64) -> f64 {
+    for _ in 0..8 {
+        let (f, d) = p.eval_with_derivative(x);
+        let xn = x - f / d;
+        if !xn.is_finite() || (xn - x).abs() > 1e-2 * x.abs() + f64::MIN_POSITIVE {
+            break;
+        }
+        let done = (xn - x).abs() <= 2.0 * UNIT_ROUNDOFF * xn.abs();
+        x = xn;
+        if done {
+            break;
+        }
+    }
+    x
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn solve(p: &Poly, t0: f64, t1: f64, mode: SolveMode) -> Roots {
+        let mut r = Roots::new();
+        super::solve_into(p, t0, t1, mode, &mut r);
+        r
+    }
 
     #[test]
     fn real_and_complex_roots() {

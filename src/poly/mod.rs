@@ -26,15 +26,16 @@
 //!
 //! | solver | method | file |
 //! | --- | --- | --- |
-//! | `Analytic` | linear, cancellation-free quadratic, trigonometric/Cardano cubic, quartic by LDLᵀ factorisation à la Orellana & De Michele (ACM TOMS 1010) with Newton refinement of the factors; degree ≥ 5 falls back to `Yuksel` | `analytic.rs` |
+//! | `Analytic` | linear, cancellation-free quadratic, trigonometric/Cardano cubic with stable deflation, quartic by the LDLᵀ factorisation of Orellana & De Michele (ACM TOMS 1010) with Newton refinement of the factors; roots clustered far from the origin are solved after an exact (double-double) shift to their centroid; a factorisation that cannot be made backward stable (triple roots, tight clusters), and degree ≥ 5, fall back to `Yuksel` | `analytic.rs` |
 //! | `Laguerre` | complex Laguerre with real-preserving deflation, restarts, polish on the undeflated polynomial | `laguerre.rs` |
-//! | `Sturm` | Sturm sequence isolation + bisection, Illinois regula falsi (POV-Ray's approach) | `sturm.rs` |
-//! | `Yuksel` | derivative-interval bracketing + safeguarded Newton (Yuksel, HPG 2022) | `yuksel.rs` |
-//! | `Auto` | the measured best per degree and mode (`docs/benchmarks.md`) | `auto.rs` |
+//! | `Sturm` | Sturm sequence (remainders in double-double) isolation + bisection, Illinois regula falsi with a bisection safeguard (POV-Ray's approach) | `sturm.rs` |
+//! | `Yuksel` | derivative-interval bracketing + safeguarded Newton (Yuksel, HPG 2022); compensated Horner once plain Horner is in its noise | `yuksel.rs` |
+//! | `Auto` | the measured best per degree and mode: `Analytic` up to quartics, `Yuksel` above (`docs/benchmarks.md`) | `auto.rs` |
 //!
-//! Roots that come from a sign-changing bracket get a final Newton step whose
-//! residual is computed with compensated Horner ([`compensated`]), so
-//! well-conditioned roots are accurate to a few ulps.
+//! Every reported root gets its last digits from Newton steps whose residual
+//! is computed with compensated Horner ([`compensated`]), so roots are
+//! accurate to a few ulps times their condition number — what the rounding
+//! of the coefficients allows, and what the tests assert.
 //!
 //! # Tangent (double) roots
 //!
@@ -53,12 +54,13 @@
 //!   interior critical point whose two neighbouring brackets show no sign
 //!   change is tested.
 //! * `Sturm`: the Sturm count is of *distinct* roots, so an isolated interval
-//!   without a sign change of `p` holds a tangent root; it is located as the
-//!   root of `p'` there (Illinois) and tested.
+//!   without a sign change of `p` holds a multiple root; it is located as the
+//!   root of `p'` there (Illinois) and tested. Limitation: the count is that
+//!   of the f64 polynomial, so a double root that rounding turned into a
+//!   complex pair (about half of them) counts 0 and is **not** reported.
 //! * `Laguerre`: a double root comes out as a conjugate pair with an
-//!   imaginary part of order `sqrt(u)|z|`; the real part is polished and
-//!   tested. Pairs with larger imaginary parts are rejected unless the test
-//!   passes.
+//!   imaginary part of order `sqrt(u)|z|`; for pairs with `|Im z| <= 1e-4|z|`
+//!   the real part is polished and tested.
 //!
 //! Clusters closer than the polynomial can resolve (e.g. 1e-8 apart at unit
 //! scale) may likewise be reported as one root.
@@ -124,20 +126,32 @@ impl Solver {
     /// The distinct real roots of `p` in `[t0, t1]`, increasing; in `First`
     /// mode at most the smallest one. Never panics.
     pub fn solve(&self, p: &Poly, t0: f64, t1: f64, mode: SolveMode) -> Roots {
-        let Some(q) = prepare(p, t0, t1) else {
+        let mut q = Poly::zero();
+        if !prepare(p, t0, t1, &mut q) {
             return Roots::new();
-        };
-        let mut r = match self {
-            Solver::Auto => auto::solve(&q, t0, t1, mode),
-            Solver::Analytic => analytic::solve(&q, t0, t1, mode),
-            Solver::Laguerre => laguerre::solve(&q, t0, t1, mode),
-            Solver::Sturm => sturm::solve(&q, t0, t1, mode),
-            Solver::Yuksel => yuksel::solve(&q, t0, t1, mode),
-        };
+        }
+        // Solvers write into `r` in place: returning the 136-byte `Roots`
+        // by value through each layer cost measurable time (copies, and
+        // store-forwarding stalls on reading them back).
+        let mut r = Roots::new();
+        match self {
+            Solver::Auto => auto::solve_into(&q, t0, t1, mode, &mut r),
+            Solver::Analytic => analytic::solve_into(&q, t0, t1, mode, &mut r),
+            Solver::Laguerre => laguerre::solve_into(&q, t0, t1, mode, &mut r),
+            Solver::Sturm => sturm::solve_into(&q, t0, t1, mode, &mut r),
+            Solver::Yuksel => yuksel::solve_into(&q, t0, t1, mode, &mut r),
+        }
         // A root at an interval end rarely survives the rounding of the
         // coefficients exactly; an end where `p` is indistinguishable from
         // zero is a root (same criterion as tangent roots).
-        let near = |r: &Roots, t: f64| r.iter().any(|&x| (x - t).abs() <= 1e-9 * (1.0 + t.abs()));
+        // "Near" uses the acceptance slack of `finalize`: a root computed a
+        // little beyond the end would be dropped there and must not hide it.
+        let slack = Roots::interval_slack(t0, t1);
+        let near = |r: &Roots, t: f64| {
+            r.iter().any(|&x| {
+                (x - t).abs() <= 1e-9 * (1.0 + t.abs()) && x >= t0 - slack && x <= t1 + slack
+            })
+        };
         if !near(&r, t0) && q.touches_zero(t0) {
             r.push(t0);
         }
@@ -149,16 +163,14 @@ impl Solver {
     }
 }
 
-/// The common input conditioning described in the module docs; `None`
-/// means "no roots".
-fn prepare(p: &Poly, t0: f64, t1: f64) -> Option<Poly> {
+/// The common input conditioning described in the module docs, into `q`
+/// (zero on entry); `false` means "no roots".
+fn prepare(p: &Poly, t0: f64, t1: f64, q: &mut Poly) -> bool {
     if !(t0.is_finite() && t1.is_finite() && t0 <= t1 && p.is_finite()) {
-        return None;
+        return false;
     }
-    let mut q = *p;
-    q.trim_for(t0.abs().max(t1.abs()));
-    q.normalize();
-    (q.degree() > 0).then_some(q)
+    p.conditioned_into(t0.abs().max(t1.abs()), q);
+    q.degree() > 0
 }
 
 impl fmt::Display for Solver {

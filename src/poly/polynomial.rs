@@ -298,6 +298,24 @@ impl Poly {
 
     /// In-place [`Poly::trimmed_for`] (the solvers' hot path avoids copies).
     pub fn trim_for(&mut self, x_max: f64) {
+        self.trim_relative(x_max, UNIT_ROUNDOFF);
+    }
+
+    /// Drops leading terms with `|c_k| x_max^k <= tol * sum_{i<k} |c_i| x_max^i`.
+    /// With `tol` above `u` this is an approximation (the analytic solver
+    /// uses it to obtain a starting point that Newton on the full polynomial
+    /// then corrects).
+    pub fn trim_relative(&mut self, x_max: f64, tol: f64) {
+        let deg = self.trimmed_degree(x_max, tol);
+        for v in &mut self.c[deg + 1..=self.degree] {
+            *v = 0.0;
+        }
+        self.degree = deg;
+    }
+
+    /// The degree [`Poly::trim_relative`] would leave, without modifying
+    /// (or copying) the polynomial.
+    pub fn trimmed_degree(&self, x_max: f64, tol: f64) -> usize {
         let x_max = if x_max.is_finite() && x_max > 0.0 {
             x_max
         } else {
@@ -311,11 +329,32 @@ impl Poly {
             pw *= x_max;
         }
         let mut rest: f64 = terms[..self.degree].iter().sum();
-        while self.degree > 0 && terms[self.degree] <= UNIT_ROUNDOFF * rest {
-            self.c[self.degree] = 0.0;
-            self.degree -= 1;
-            rest -= terms[self.degree];
+        let mut deg = self.degree;
+        while deg > 0 && terms[deg] <= tol * rest {
+            deg -= 1;
+            rest -= terms[deg];
         }
+        deg
+    }
+
+    /// Writes into `out` (assumed zero, as from [`Poly::zero`]) this
+    /// polynomial trimmed for `|x| <= x_max` ([`Poly::trim_for`]) and
+    /// normalised ([`Poly::normalize`]), coefficient by coefficient. (The
+    /// solvers' entry point: copying the whole 144-byte struct and then
+    /// reading its degree back cost a store-forwarding stall per solve.)
+    pub(crate) fn conditioned_into(&self, x_max: f64, out: &mut Poly) {
+        let deg = self.trimmed_degree(x_max, UNIT_ROUNDOFF);
+        let m = self.c[..=deg].iter().fold(0.0f64, |m, c| m.max(c.abs()));
+        let k = if m.is_finite() && m >= f64::MIN_POSITIVE {
+            let e = ((m.to_bits() >> 52) & 0x7ff) as i64 - 1023;
+            f64::from_bits(((1023 - e) as u64) << 52)
+        } else {
+            1.0
+        };
+        for i in 0..=deg {
+            out.c[i] = self.c[i] * k;
+        }
+        out.degree = deg;
     }
 
     /// `p^(k)(x) / k!`, whose coefficients are `c_{j+k} C(j+k, k)`: the same

@@ -1,35 +1,63 @@
 //! Sturm-sequence isolation with bisection and regula falsi, the approach
 //! of POV-Ray's `polysolve`.
 //!
-//! The sequence `p, p', -rem(p, p'), ...` is built once in f64, each member
-//! normalised by a power of two (signs are all that matter). The number of
+//! The sequence `p, p', -rem(p, p'), ...` is built once, the remainders in
+//! double-double (POV-Ray uses plain doubles, whose errors compound along
+//! the sequence), each member rounded to f64 and normalised by a power of
+//! two for evaluation (signs are all that matter). The number of
 //! sign changes `V(a) - V(b)` counts the distinct real roots in `(a, b]`;
 //! intervals are bisected until they hold one root, which is then found by
 //! the Illinois variant of regula falsi and polished with compensated
 //! Newton. The count is exact in exact arithmetic, which also makes this the
 //! root counter of the test-suite (see [`count_roots`]).
 //!
-//! A remainder whose coefficients are all below `1e-12` of the dividend's
-//! scale is taken as zero: the sequence then ends at the (numerical) gcd of
-//! `p` and `p'`, i.e. `p` has multiple roots, and the count stays that of
-//! distinct roots.
+//! The count is thus that of the distinct real roots of the f64 polynomial
+//! itself; a remainder below `1e-24` of its dividend is taken as zero, so
+//! the sequence ends at the gcd of `p` and `p'` when `p` has a multiple
+//! root (to ~1e-12), and the count stays that of distinct roots.
 //!
 //! Tangent roots: an isolated interval holding one root but no sign change
-//! of `p` contains a double root; it is located as the root of `p'` inside
-//! (Illinois again) and reported if [`Poly::touches_zero`] holds.
+//! of `p` contains a multiple root; it is located as the root of `p'` inside
+//! (Illinois again) and reported if [`Poly::touches_zero`] holds. A double
+//! root that the rounding of the coefficients turned into a complex pair
+//! (imaginary part ~1e-8) has count 0 and is *not* reported by `Sturm`;
+//! use `Yuksel`/`Auto` where grazing hits matter.
 //! Clusters that bisection cannot separate within 60 halvings (or down to a
 //! few ulps) are reported once, at the interval midpoint.
 
 use super::compensated::{polish_root, UNIT_ROUNDOFF};
-use super::{Poly, Roots, SolveMode, MAX_DEGREE};
+use super::{DoubleDouble, Poly, Roots, SolveMode, MAX_DEGREE};
 
-/// Remainders smaller than this (relative to the dividend) are zero.
-const REMAINDER_ZERO: f64 = 1e-12;
+/// Remainders smaller than this, relative to the dividend, are zero: well
+/// above the double-double noise, far below anything the f64 input can
+/// produce except an exact (or exact-to-~1e-12) multiple root.
+const REMAINDER_ZERO: f64 = 1e-24;
 
 /// A Sturm sequence of a polynomial.
 pub struct SturmSequence {
     seq: [Poly; MAX_DEGREE + 1],
     len: usize,
+}
+
+/// A sequence member in double-double, constant term first, with degree.
+#[derive(Clone, Copy)]
+struct DdPoly {
+    c: [DoubleDouble; MAX_DEGREE + 1],
+    deg: usize,
+}
+
+impl DdPoly {
+    fn from_poly(p: &Poly) -> Self {
+        let mut c = [DoubleDouble::ZERO; MAX_DEGREE + 1];
+        for (d, &v) in c.iter_mut().zip(p.coeffs()) {
+            *d = DoubleDouble::new(v);
+        }
+        DdPoly { c, deg: p.degree() }
+    }
+
+    fn to_poly(self) -> Poly {
+        Poly::from_dd(&self.c[..=self.deg]).normalized()
+    }
 }
 
 impl SturmSequence {
@@ -38,17 +66,22 @@ impl SturmSequence {
         seq[0] = p.normalized();
         let mut len = 1;
         let d = p.derivative();
-        if !d.is_zero() {
-            seq[1] = d.normalized();
-            len = 2;
+        if d.is_zero() {
+            return SturmSequence { seq, len };
         }
-        while len >= 2 && seq[len - 1].degree() > 0 {
-            let r = neg_remainder(&seq[len - 2], &seq[len - 1]);
-            if r.is_zero() {
+        seq[1] = d.normalized();
+        len = 2;
+        // The remainders are formed in double-double: in f64 their errors
+        // compound along the sequence (each remainder is a difference of
+        // large terms), which merges close roots and loses simple ones.
+        let (mut prev, mut cur) = (DdPoly::from_poly(&seq[0]), DdPoly::from_poly(&seq[1]));
+        while cur.deg > 0 {
+            let Some(r) = neg_remainder(&prev, &cur) else {
                 break;
-            }
-            seq[len] = r.normalized();
+            };
+            seq[len] = r.to_poly();
             len += 1;
+            (prev, cur) = (cur, r);
         }
         SturmSequence { seq, len }
     }
@@ -70,34 +103,46 @@ impl SturmSequence {
     }
 }
 
-/// `-(a mod b)` with numerically-zero leading terms dropped.
-fn neg_remainder(a: &Poly, b: &Poly) -> Poly {
-    let (n, m) = (a.degree(), b.degree());
-    let mut r = [0.0; MAX_DEGREE + 1];
-    r[..=n].copy_from_slice(a.coeffs());
-    let bc = b.coeffs();
-    let lead = b.leading();
+/// `-(a mod b)`, or `None` when it is zero to within `REMAINDER_ZERO` of
+/// the dividend's scale (the sequence then ends at the numerical gcd). The result is rescaled by a power of two (exact) so its
+/// largest coefficient is about one.
+fn neg_remainder(a: &DdPoly, b: &DdPoly) -> Option<DdPoly> {
+    let (n, m) = (a.deg, b.deg);
+    let mut r = a.c;
+    let lead = b.c[m];
+    // Relative to the dividend (members are normalised to max |c| ~ 1):
+    // the double-double arithmetic itself is far more accurate than this.
+    let size = a.c[..=n].iter().fold(0.0f64, |s, c| s.max(c.hi.abs()));
     for k in (m..=n).rev() {
         let q = r[k] / lead;
         for j in 0..=m {
-            r[k - m + j] -= q * bc[j];
+            r[k - m + j] = r[k - m + j] - q * b.c[j];
         }
-        r[k] = 0.0;
+        r[k] = DoubleDouble::ZERO;
     }
-    let scale = a.coeffs().iter().fold(0.0f64, |s, c| s.max(c.abs()));
-    let mut deg = m.saturating_sub(1);
-    let mut out = [0.0; MAX_DEGREE + 1];
-    for i in 0..m {
-        out[i] = -r[i];
+    let mut out = DdPoly {
+        c: [DoubleDouble::ZERO; MAX_DEGREE + 1],
+        deg: m.saturating_sub(1),
+    };
+    for (o, v) in out.c[..m].iter_mut().zip(&r[..m]) {
+        *o = -*v;
     }
-    while deg > 0 && out[deg].abs() <= REMAINDER_ZERO * scale {
-        out[deg] = 0.0;
-        deg -= 1;
+    let rmax = out.c[..m].iter().fold(0.0f64, |s, c| s.max(c.hi.abs()));
+    if rmax <= REMAINDER_ZERO * size {
+        return None;
     }
-    if out[0].abs() <= REMAINDER_ZERO * scale && deg == 0 {
-        return Poly::zero();
+    // Leading coefficients at that noise level are not part of the
+    // remainder; left in, they would act as spurious huge roots.
+    while out.deg > 0 && out.c[out.deg].hi.abs() <= REMAINDER_ZERO * size {
+        out.c[out.deg] = DoubleDouble::ZERO;
+        out.deg -= 1;
     }
-    Poly::new(&out[..=deg])
+    let e = rmax.log2().floor() as i32;
+    let k = DoubleDouble::new(2f64.powi(-e));
+    for v in &mut out.c[..=out.deg] {
+        *v = *v * k;
+    }
+    Some(out)
 }
 
 /// Number of distinct real roots of `p` in `(t0, t1]` by Sturm's theorem.
@@ -109,7 +154,7 @@ pub fn count_roots(p: &Poly, t0: f64, t1: f64) -> usize {
     s.sign_changes(t0).saturating_sub(s.sign_changes(t1))
 }
 
-pub fn solve(p: &Poly, t0: f64, t1: f64, mode: SolveMode) -> Roots {
+pub fn solve_into(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) {
     // The "numerically zero remainder" test is relative to the coefficient
     // sizes, so it needs roots of order one: substitute x = k y with k the
     // power of two nearest the interval's scale (exact), solve in y.
@@ -121,22 +166,20 @@ pub fn solve(p: &Poly, t0: f64, t1: f64, mode: SolveMode) -> Roots {
     };
     if k != 1.0 {
         let q = p.compose_affine(0.0, k).normalized();
-        let mut r = solve_unit(&q, t0 / k, t1 / k, mode);
-        let mut out = Roots::new();
+        let mut r = Roots::new();
+        solve_unit(&q, t0 / k, t1 / k, mode, &mut r);
         for &y in r.iter() {
             out.push(polish_root(p, y * k));
         }
-        r.clear();
-        return out;
+        return;
     }
-    solve_unit(p, t0, t1, mode)
+    solve_unit(p, t0, t1, mode, out)
 }
 
-fn solve_unit(p: &Poly, t0: f64, t1: f64, mode: SolveMode) -> Roots {
+fn solve_unit(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) {
     let s = SturmSequence::new(p);
     let slack = Roots::interval_slack(t0, t1);
     let (a, b) = (t0 - slack, t1 + slack);
-    let mut out = Roots::new();
     isolate(
         &s,
         p,
@@ -146,9 +189,8 @@ fn solve_unit(p: &Poly, t0: f64, t1: f64, mode: SolveMode) -> Roots {
         s.sign_changes(b),
         0,
         mode,
-        &mut out,
+        out,
     );
-    out
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -176,10 +218,14 @@ fn isolate(
                 out.push(x);
                 return;
             }
-            // No usable sign change (e.g. p(a) == 0 exactly, the root in
-            // (a, b] elsewhere): bisect on; the counts stay reliable.
+            // No usable sign change (an end in the noise, or a tangent not
+            // yet located): bisect on; the counts stay reliable. Once the
+            // interval cannot shrink, the count alone places the root.
             None if !exhausted => {}
-            None => return,
+            None => {
+                out.push(m);
+                return;
+            }
         }
     } else if exhausted {
         out.push(m);
@@ -197,11 +243,14 @@ fn isolate(
 /// else the tangent root at the extremum (root of `p'`) if `p` touches zero
 /// there. `None` if neither applies yet (the caller bisects further).
 fn single_root(p: &Poly, a: f64, b: f64) -> Option<f64> {
-    let (fa, fb) = (p.eval(a), p.eval(b));
+    let ((fa, ea), (fb, eb)) = (p.eval_with_bound(a), p.eval_with_bound(b));
     if fb == 0.0 {
         return Some(b);
     }
-    if fa == 0.0 {
+    // An end inside the rounding noise of p (a neighbouring root just
+    // outside, or this root right at the end): its sign means nothing, and
+    // regula falsi would converge onto the neighbour. Bisect on instead.
+    if fa.abs() <= ea || fb.abs() <= eb {
         return None;
     }
     if (fa < 0.0) != (fb < 0.0) {
@@ -219,13 +268,24 @@ fn single_root(p: &Poly, a: f64, b: f64) -> Option<f64> {
 }
 
 /// Regula falsi with the Illinois modification (halve the stale end's
-/// value), which keeps superlinear convergence on convex pieces.
+/// value), which keeps superlinear convergence on convex pieces, plus a
+/// bisection safeguard: when two steps have not halved the bracket (e.g. an
+/// end value is tiny because another root sits just outside), bisect.
 fn illinois(p: &Poly, mut a: f64, mut b: f64, mut fa: f64, mut fb: f64) -> f64 {
     let mut side = 0i8;
+    let mut width = b - a;
     let mut x = 0.5 * (a + b);
-    for _ in 0..200 {
-        let xn = (a * fb - b * fa) / (fb - fa);
-        let xn = if xn > a && xn < b { xn } else { 0.5 * (a + b) };
+    for i in 0..200 {
+        let mut xn = (a * fb - b * fa) / (fb - fa);
+        if i % 2 == 1 {
+            if b - a > 0.5 * width {
+                xn = 0.5 * (a + b);
+            }
+            width = b - a;
+        }
+        if !(xn > a && xn < b) {
+            xn = 0.5 * (a + b);
+        }
         if xn == x || b - a <= 2.0 * UNIT_ROUNDOFF * xn.abs() {
             return xn;
         }
@@ -256,6 +316,12 @@ fn illinois(p: &Poly, mut a: f64, mut b: f64, mut fa: f64, mut fb: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn solve(p: &Poly, t0: f64, t1: f64, mode: SolveMode) -> Roots {
+        let mut r = Roots::new();
+        super::solve_into(p, t0, t1, mode, &mut r);
+        r
+    }
 
     #[test]
     fn counts_and_solves() {

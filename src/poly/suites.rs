@@ -62,6 +62,14 @@ pub struct Case {
     pub match_tol: Vec<f64>,
     /// Denominator floor of the relative error (roots at 0).
     pub scale_floor: f64,
+    /// Relative condition number of each reference root ([`root_condition`],
+    /// converted to the variable of `roots`): `u * cond` is the error that
+    /// the rounding of the coefficients alone can cause.
+    pub cond: Vec<f64>,
+    /// Tangent points (no real root in exact arithmetic, but `p` within its
+    /// f64 rounding bound of zero): a root reported within `1e-6` relative
+    /// of one is neither spurious nor required.
+    pub optional: Vec<f64>,
 }
 
 /// The suites of the issue. `Torus*` are quartic-only.
@@ -114,10 +122,20 @@ impl SuiteKind {
         )
     }
 
-    /// Whether the suite's roots are all simple and at least ~1e-2 apart
-    /// (relative), the regime where full accuracy is expected.
-    pub fn well_separated(&self) -> bool {
-        matches!(self, SuiteKind::Random | SuiteKind::Ends)
+    /// Suites whose roots are simple and reasonably conditioned, so that
+    /// their errors measure the solver rather than the problem: the
+    /// accuracy axis of the benchmark's Pareto table. (Clusters, multiple
+    /// roots and Wilkinson's polynomials are limited by conditioning alone:
+    /// there every solver's error is the same few digits.)
+    pub fn well_conditioned(&self) -> bool {
+        self.is_torus()
+            || matches!(
+                self,
+                SuiteKind::Random
+                    | SuiteKind::Ends
+                    | SuiteKind::Magnitudes
+                    | SuiteKind::SmallLeading
+            )
     }
 
     /// Smallest degree the suite makes sense for.
@@ -216,13 +234,15 @@ fn from_roots_case(kind: SuiteKind, d: usize, rng: &mut Rng) -> Case {
             } else {
                 1e-8
             };
-            match_tol = if kind == SuiteKind::Cluster4 {
-                1e-6
-            } else {
-                1e-5
-            };
             let c = rng.range(0.2, 0.8);
             let n = if d >= 3 && rng.below(2) == 0 { 3 } else { 2 };
+            // A 1e-8 cluster is numerically a multiple root: its roots are
+            // determined to ~u^(1/n) only (1e-8 for pairs, 1e-5 for triples).
+            match_tol = match (kind, n) {
+                (SuiteKind::Cluster4, _) => 1e-6,
+                (_, 2) => 1e-5,
+                _ => 1e-4,
+            };
             special = (0..n).map(|i| c + i as f64 * delta).collect();
             let (r, p) = random_mix(rng, d - n, -0.2, 1.2, 0.05, &special);
             (r, p, t0, t1, 1.0)
@@ -271,9 +291,10 @@ fn from_roots_case(kind: SuiteKind, d: usize, rng: &mut Rng) -> Case {
     let mut roots: Vec<f64> = real.into_iter().filter(|&x| x >= t0 && x <= t1).collect();
     roots.sort_by(f64::total_cmp);
     roots.dedup();
-    let match_tol = roots
+    let cond: Vec<f64> = roots.iter().map(|&r| root_condition(&poly, r)).collect();
+    let match_tol = cond
         .iter()
-        .map(|&r| conditioned_tol(&poly, r, match_tol))
+        .map(|&k| conditioned_tol(k, match_tol))
         .collect();
     Case {
         poly,
@@ -283,20 +304,27 @@ fn from_roots_case(kind: SuiteKind, d: usize, rng: &mut Rng) -> Case {
         map: RayConditioning::from_interval(0.0, 1.0),
         match_tol,
         scale_floor: 1e-12 * t0.abs().max(t1.abs()),
+        cond,
+        optional: vec![],
     }
 }
 
-/// `max(base, min(1e-3, 16 u cond(r)))` with the relative condition number
-/// `cond(r) = Σ|c_i||r|^i / (|r| |p'(r)|)` (infinite at a multiple root,
-/// where `base` is kept).
-fn conditioned_tol(p: &Poly, r: f64, base: f64) -> f64 {
+/// Relative condition number of the simple root `r` of `p`:
+/// `cond(r) = Σ|c_i||r|^i / (|r| |p'(r)|)`, so that relative coefficient
+/// perturbations of size `ε` move `r` by about `ε cond(r) |r|`. Infinite at
+/// a multiple root.
+pub fn root_condition(p: &Poly, r: f64) -> f64 {
     let (_, d) = p.eval_with_derivative(r);
     let m: f64 = p
         .coeffs()
         .iter()
         .rev()
         .fold(0.0, |acc, c| acc * r.abs() + c.abs());
-    let cond = m / (r.abs().max(f64::MIN_POSITIVE) * d.abs());
+    m / (r.abs().max(f64::MIN_POSITIVE) * d.abs())
+}
+
+/// `max(base, min(1e-3, 16 u cond))`; `base` where `cond` is infinite.
+fn conditioned_tol(cond: f64, base: f64) -> f64 {
     if cond.is_finite() {
         base.max((16.0 * f64::EPSILON * 0.5 * cond).min(1e-3))
     } else {
@@ -456,7 +484,7 @@ fn torus_case(kind: SuiteKind, rng: &mut Rng) -> Case {
         };
         let dd = |v: [f64; 3]| v.map(DoubleDouble::new);
         let cref = torus_quartic(dd(o), dd(d), TORUS_R.into(), TORUS_TUBE.into());
-        let roots = reference_roots_dd(&cref, te, tx);
+        let (roots, extrema) = reference_roots_and_extrema_dd(&cref, te, tx);
         let (poly, t0, t1, map) = if shifted {
             let map = RayConditioning::from_interval(te, tx);
             let (os, ds) = map.ray(o, d);
@@ -471,6 +499,22 @@ fn torus_case(kind: SuiteKind, rng: &mut Rng) -> Case {
                 RayConditioning::from_interval(0.0, 1.0),
             )
         };
+        // Extrema that the f64 polynomial cannot tell from a tangent root
+        // (a grazing ray that misses by less than the rounding): reporting
+        // them is the documented tangent behaviour, omitting them is fine.
+        let optional = extrema
+            .into_iter()
+            .filter(|&t| poly.touches_zero(map.to_s(t)))
+            .filter(|&t| roots.iter().all(|&r| (r - t).abs() > 1e-6 * t.abs()))
+            .collect();
+        // cond in s, converted: δt/t = t_scale s (δs/s) / t.
+        let cond = roots
+            .iter()
+            .map(|&t| {
+                let s = map.to_s(t);
+                root_condition(&poly, s) * (map.t_scale * s / t).abs()
+            })
+            .collect();
         return Case {
             poly,
             t0,
@@ -479,6 +523,8 @@ fn torus_case(kind: SuiteKind, rng: &mut Rng) -> Case {
             roots,
             map,
             scale_floor: 1e-12 * tx.abs(),
+            cond,
+            optional,
         };
     }
 }
@@ -488,10 +534,21 @@ fn torus_case(kind: SuiteKind, rng: &mut Rng) -> Case {
 /// double-double value: every reported root is a verified sign change,
 /// located to ~1e-30 relative. Slow; for references only.
 pub fn reference_roots_dd(c: &[DoubleDouble], t0: f64, t1: f64) -> Vec<f64> {
+    reference_roots_and_extrema_dd(c, t0, t1).0
+}
+
+/// [`reference_roots_dd`] plus the interior critical points of `c` (the
+/// roots of its derivative), where tangent roots can sit.
+pub fn reference_roots_and_extrema_dd(
+    c: &[DoubleDouble],
+    t0: f64,
+    t1: f64,
+) -> (Vec<f64>, Vec<f64>) {
     let n = c.len() - 1;
     if n == 0 {
-        return vec![];
+        return (vec![], vec![]);
     }
+    let mut extrema = vec![];
     let mut chain: Vec<Vec<DoubleDouble>> = vec![c.to_vec()];
     for k in 1..n {
         let prev = &chain[k - 1];
@@ -544,12 +601,15 @@ pub fn reference_roots_dd(c: &[DoubleDouble], t0: f64, t1: f64) -> Vec<f64> {
         if fhi_is_root(q, b) {
             next.push(b);
         }
+        if q.len() == c.len() {
+            extrema = crit.iter().map(|x| x.to_f64()).collect();
+        }
         crit = next;
     }
     let mut v: Vec<f64> = crit.iter().map(|x| x.to_f64()).collect();
     v.sort_by(f64::total_cmp);
     v.dedup();
-    v
+    (v, extrema)
 }
 
 fn fhi_is_root(q: &[DoubleDouble], b: DoubleDouble) -> bool {
@@ -561,6 +621,8 @@ fn fhi_is_root(q: &[DoubleDouble], b: DoubleDouble) -> bool {
 pub struct Score {
     /// Relative error of each matched reference root.
     pub errors: Vec<f64>,
+    /// The condition number of each matched root (parallel to `errors`).
+    pub conds: Vec<f64>,
     pub missed: usize,
     pub spurious: usize,
     pub reference: usize,
@@ -590,13 +652,14 @@ impl Case {
             reference: expected.len(),
             ..Score::default()
         };
-        for (&r, &tol) in expected.iter().zip(&self.match_tol) {
+        for ((&r, &tol), &cond) in expected.iter().zip(&self.match_tol).zip(&self.cond) {
             let e = mapped
                 .iter()
                 .map(|&x| self.rel(x, r))
                 .fold(f64::INFINITY, f64::min);
             if e <= tol {
                 sc.errors.push(e);
+                sc.conds.push(cond);
             } else {
                 sc.missed += 1;
             }
@@ -608,7 +671,8 @@ impl Case {
                 .roots
                 .iter()
                 .zip(&self.match_tol)
-                .any(|(&r, &tol)| self.rel(x, r) <= tol);
+                .any(|(&r, &tol)| self.rel(x, r) <= tol)
+                || self.optional.iter().any(|&r| self.rel(x, r) <= 1e-6);
             if !matched {
                 sc.spurious += 1;
             }

@@ -4,22 +4,27 @@
 //! (each `key` is a time followed by the value), sampled at the scene time
 //! (`frame / fps`) when the scene is loaded.
 
+use std::cell::RefCell;
+use std::collections::HashMap;
 use std::sync::Arc;
 
-use kdl::KdlNode;
+use kdl::{KdlNode, KdlValue};
 
-use super::fields::{Field, Fields};
+use super::fields::{Field, Fields, MAX_COORD};
+use super::materials::Materials;
 use super::primitives::{Context, ShapeDesc};
 use super::source::Source;
 use super::Result;
 use crate::blob::animation::{Interp, Track};
 use crate::blob::skeleton::{check_polygon, Similarity};
 use crate::blob::tree::{BlendOp, NodeDesc, Operand};
-use crate::blob::{Blob, Component, Kernel, Skeleton};
-use crate::math::{DMat3, DVec3};
+use crate::blob::{Blob, Component, ImplicitLeaf, Kernel, March, Skeleton};
+use crate::implicit::parse;
+use crate::math::{Aabb, DMat3, DVec3};
 
 const COMPONENTS: &[&str] = &["point", "segment", "triangle", "polygon", "ellipsoid"];
-const GROUPS: &[&str] = &["sum", "max", "min", "difference"];
+const GROUPS: &[&str] = &["sum", "max", "min", "difference", "implicit"];
+const IMPLICIT_LEAF_KEYS: &[&str] = &["equation", "params", "bounds", "weight", "material"];
 const KERNEL_KEYS: &[&str] = &["kernel", "radius", "b", "d", "cutoff", "weight"];
 /// The transform lines of `instance` but `matrix`: blob transforms are
 /// similarities.
@@ -30,6 +35,7 @@ const ROTATE_KEYS: &[&str] = &["rotate", "rotate-x", "rotate-y", "rotate-z"];
 pub const BLOB_KEYS: &[&str] = &[
     "threshold",
     "material",
+    "march",
     "kernel",
     "radius",
     "b",
@@ -51,6 +57,7 @@ pub const BLOB_KEYS: &[&str] = &[
     "max",
     "min",
     "difference",
+    "implicit",
 ];
 pub const BLOB_REPEATABLE: &[&str] = &[
     "translate",
@@ -68,6 +75,7 @@ pub const BLOB_REPEATABLE: &[&str] = &[
     "max",
     "min",
     "difference",
+    "implicit",
 ];
 
 pub const KERNELS: &[&str] = &[
@@ -92,6 +100,10 @@ struct KernelSpec<'a> {
 struct Cx<'a> {
     src: &'a Source<'a>,
     time: f64,
+    materials: &'a Materials,
+    /// Materials of the parts `1..` named so far.
+    parts: RefCell<Vec<Option<u32>>>,
+    tau: f64,
 }
 
 impl<'a> Cx<'a> {
@@ -291,11 +303,59 @@ impl<'a> Cx<'a> {
         })
     }
 
+    /// The part of a node or component: a new one when it names a
+    /// material, else the enclosing one.
+    fn part(&self, f: &Fields<'a>, up: u32) -> Result<u32> {
+        match self.materials.resolve(f, "material")? {
+            Some(m) => {
+                let mut p = self.parts.borrow_mut();
+                p.push(Some(m));
+                Ok(p.len() as u32)
+            }
+            None => Ok(up),
+        }
+    }
+
+    /// `implicit { equation "..."; params ...; bounds ...; weight w }`: a
+    /// general implicit leaf (potential `w (τ - F)` in its box).
+    fn implicit_leaf(&self, node: &'a KdlNode, xf: &Similarity, part: u32) -> Result<Component> {
+        let f = Fields::new(self.src, node, IMPLICIT_LEAF_KEYS, 0)?;
+        let part = self.part(&f, part)?;
+        let eq = f.string("equation")?;
+        let eq = f.required("equation", eq)?;
+        let params = leaf_params(&f)?;
+        let tape = parse::compile(eq, &params).map_err(|e| {
+            f.error(
+                "equation",
+                format!("{} (at character {} of the equation)", e.message, e.pos),
+            )
+        })?;
+        let v = f.array::<6>("bounds")?;
+        let v = f.required("bounds", v).map_err(|mut e| {
+            e.message.push_str(
+                " (`bounds x0 y0 z0 x1 y1 z1`: the leaf's potential is τ - F inside this box, 0 outside)",
+            );
+            e
+        })?;
+        let (lo, hi) = (DVec3::new(v[0], v[1], v[2]), DVec3::new(v[3], v[4], v[5]));
+        f.check(
+            "bounds",
+            lo.cmplt(hi).all(),
+            "`min.x min.y min.z max.x max.y max.z` with min < max",
+        )?;
+        let weight = self.number(&f, "weight")?.unwrap_or(1.0);
+        let leaf = ImplicitLeaf::new(tape, Aabb::new(lo, hi), xf, self.tau);
+        let mut c = Component::implicit(leaf, weight);
+        c.part = part;
+        Ok(c)
+    }
+
     fn component(
         &self,
         node: &'a KdlNode,
         up: KernelSpec<'a>,
         xf: &Similarity,
+        part: u32,
     ) -> Result<Component> {
         let kind = node.name().value();
         let own: &[&str] = match kind {
@@ -306,8 +366,14 @@ impl<'a> Cx<'a> {
                 "center", "radii", "rotate", "rotate-x", "rotate-y", "rotate-z",
             ],
         };
-        let keys: Vec<&str> = KERNEL_KEYS.iter().chain(own).copied().collect();
+        let keys: Vec<&str> = KERNEL_KEYS
+            .iter()
+            .chain(own)
+            .chain(&["material"])
+            .copied()
+            .collect();
         let f = Fields::new_repeatable(self.src, node, &keys, 0, ROTATE_KEYS)?;
+        let part = self.part(&f, part)?;
         let spec = self.spec(&f, up)?;
         let weight = self.number(&f, "weight")?.unwrap_or(1.0);
         let need = |key: &str| -> Result<DVec3> { f.required(key, self.vec3(&f, key)?) };
@@ -342,7 +408,9 @@ impl<'a> Cx<'a> {
         } else {
             kernel
         };
-        Ok(Component::new(skeleton.transformed(xf), kernel, weight))
+        let mut c = Component::new(skeleton.transformed(xf), kernel, weight);
+        c.part = part;
+        Ok(c)
     }
 
     fn group(
@@ -352,6 +420,7 @@ impl<'a> Cx<'a> {
         up: KernelSpec<'a>,
         outer: &Similarity,
         extra: &[&str],
+        part: u32,
     ) -> Result<NodeDesc> {
         let keys: Vec<&str> = KERNEL_KEYS
             .iter()
@@ -359,19 +428,28 @@ impl<'a> Cx<'a> {
             .chain(COMPONENTS)
             .chain(GROUPS)
             .chain(extra)
+            .chain(if extra.is_empty() { &["material"][..] } else { &[][..] })
             .copied()
             .collect();
         let f = Fields::new_repeatable(self.src, node, &keys, 0, BLOB_REPEATABLE)?;
         let spec = self.spec(&f, up)?;
+        // The root's `material` is the geometry's, not a part.
+        let part = if extra.is_empty() {
+            self.part(&f, part)?
+        } else {
+            part
+        };
         let weight = self.number(&f, "weight")?.unwrap_or(1.0);
         let xf = outer.then(&self.transform(node, TRANSFORM_KEYS)?);
         let mut operands = Vec::new();
         for c in node.children().into_iter().flat_map(|d| d.nodes()) {
             let name = c.name().value();
             if COMPONENTS.contains(&name) {
-                operands.push(Operand::Component(self.component(c, spec, &xf)?));
+                operands.push(Operand::Component(self.component(c, spec, &xf, part)?));
+            } else if name == "implicit" {
+                operands.push(Operand::Component(self.implicit_leaf(c, &xf, part)?));
             } else if let Some(op) = group_op(name) {
-                operands.push(Operand::Node(self.group(c, op, spec, &xf, &[])?));
+                operands.push(Operand::Node(self.group(c, op, spec, &xf, &[], part)?));
             }
         }
         let min = if op == BlendOp::Difference { 2 } else { 1 };
@@ -406,9 +484,12 @@ fn group_op(name: &str) -> Option<BlendOp> {
 /// `blob { threshold τ; kernel defaults; transform lines; components and
 /// blend nodes }`: the root is a sum.
 pub fn blob(f: &Fields, cx: &Context) -> Result<ShapeDesc> {
-    let c = Cx {
+    let mut c = Cx {
         src: cx.src,
         time: cx.time,
+        materials: cx.materials,
+        parts: RefCell::new(Vec::new()),
+        tau: 0.5,
     };
     let tau = c.number(f, "threshold")?.unwrap_or(0.5);
     f.check(
@@ -416,13 +497,63 @@ pub fn blob(f: &Fields, cx: &Context) -> Result<ShapeDesc> {
         tau > 0.0,
         "positive (the field is 0 far away, which must be outside)",
     )?;
+    c.tau = tau;
+    let march = match f.string("march")?.unwrap_or("auto") {
+        "auto" => March::Auto,
+        "robust" => March::Robust,
+        other => {
+            return Err(f.error(
+                "march",
+                format!("unknown march `{other}` (auto|robust)"),
+            ))
+        }
+    };
     let root = c.group(
         f.node,
         BlendOp::Sum,
         KernelSpec::default(),
         &Similarity::IDENTITY,
-        &["threshold", "material"],
+        &["threshold", "material", "march"],
+        0,
     )?;
-    let blob = Blob::from_tree(root, tau).map_err(|m| f.error("blob", m))?;
+    let blob = Blob::from_tree(root, tau)
+        .and_then(|b| b.with_part_materials(c.parts.into_inner()))
+        .map_err(|m| f.error("blob", m))?
+        .with_march(march);
     Ok(ShapeDesc::Shape(Arc::new(blob)))
+}
+
+/// `params a=1 b=0.5 ...` of an implicit leaf: named numbers.
+fn leaf_params(f: &Fields) -> Result<HashMap<String, f64>> {
+    let mut out = HashMap::new();
+    let Some(field) = f.get("params") else {
+        return Ok(out);
+    };
+    let Field::Child(node) = field else {
+        return Err(f.error("params", "write `params a=1 b=2` as a child node"));
+    };
+    for e in node.entries() {
+        let at = e.span().offset();
+        let bad = |m: String| f.src.error(at, "params", m);
+        let Some(name) = e.name() else {
+            return Err(bad(
+                "`params` takes named numbers, e.g. `params a=1 k=0.5`".into(),
+            ));
+        };
+        let name = name.value();
+        let v = match e.value() {
+            KdlValue::Integer(i) => *i as f64,
+            KdlValue::Float(v) => *v,
+            _ => return Err(bad(format!("parameter `{name}` must be a number"))),
+        };
+        if !v.is_finite() || v.abs() > MAX_COORD {
+            return Err(bad(format!(
+                "parameter `{name}` must be finite and at most 1e30"
+            )));
+        }
+        if out.insert(name.to_string(), v).is_some() {
+            return Err(bad(format!("parameter `{name}` is given twice")));
+        }
+    }
+    Ok(out)
 }
