@@ -57,7 +57,7 @@ fn shipped_scenes_load() {
         ("spheres", 5),
         ("meshes", 7),
         ("instances", 51),
-        ("showcase", 9),
+        ("showcase", 12),
     ] {
         let scene = rootray::scene::load(&root().join(format!("scenes/{name}.kdl")))
             .unwrap_or_else(|e| panic!("{e}"));
