@@ -34,7 +34,7 @@ fn main() {
     let mut tried = Vec::new();
     let lib_dir = match locate(&mut tried) {
         Ok(dir) => dir,
-        Err(last) => fail(&tried, &last),
+        Err(_) => fail(&tried),
     };
     println!("cargo:rustc-link-search=native={}", lib_dir.display());
     println!("cargo:rustc-link-lib=dylib=embree4");
@@ -170,20 +170,20 @@ os.symlink(embree, os.path.join(out, 'libembree4.so'))
     Ok(())
 }
 
-fn fail(tried: &[String], last: &str) -> ! {
+fn fail(tried: &[String]) -> ! {
     eprintln!("\nerror: Embree 4 was not found and could not be provisioned.");
     eprintln!("Tried, in order:");
     for t in tried {
         eprintln!("  - {t}");
     }
-    eprintln!("Last error: {last}");
     eprintln!("Fix one of:");
     eprintln!("  - set EMBREE_DIR to an Embree 4 install (a directory with lib/libembree4.so);");
     eprintln!("  - install python3 with pip and allow access to PyPI ({WHEEL});");
     eprintln!(
         "  - build without Embree: cargo build --no-default-features (pure-Rust bvh backend)."
     );
-    panic!("Embree 4 not available");
+    // A plain exit: the message above is the whole story, no backtrace.
+    std::process::exit(1);
 }
 
 #[cfg(feature = "regenerate-bindings")]
