@@ -4,11 +4,13 @@
 //! alternate and agree with `contains`, BlobTree blends, and animation
 //! frames are deterministic.
 
+mod common;
+
 use std::path::Path;
 use std::sync::Arc;
 
 use rootray::blob::tree::{BlendOp, NodeDesc, Operand};
-use rootray::blob::{Blob, Component, Kernel, Skeleton};
+use rootray::blob::{Blob, Component, Kernel, March, Skeleton};
 use rootray::math::{DMat3, DVec3, Ray};
 use rootray::shapes::Shape;
 
@@ -546,7 +548,7 @@ fn an_implicit_leaf_alone_is_the_implicit_primitive() {
     for j in 0..60 {
         for i in 0..80 {
             let target = DVec3::new(i as f64 / 40.0 - 1.0, j as f64 / 30.0 - 1.0, 0.0) * 1.6;
-            let eye = DVec3::new(0.7, 2.0, 4.0);
+            let eye = DVec3::new(3.5, 1.5, 3.0);
             let ray = Ray::new(eye, target - eye);
             // The primitive in the leaf's local frame.
             let local = Ray::new(rot.transpose() * ray.origin, rot.transpose() * ray.dir);
@@ -652,9 +654,125 @@ fn node_and_leaf_materials_apply_where_their_field_dominates() {
         .unwrap();
     assert_eq!(h.part, 1);
     assert_eq!(s.part_material(h.part).map(|m| m as usize), gold);
-    // Onto the soft group (cut by the plane-like leaf): the blob's own.
+    // Onto the soft group's cut face (the plane-like leaf decides the
+    // `min`): the blob's own material.
     let h = s
         .intersect(&Ray::new(DVec3::new(0.1, 3.0, 0.1), down), 0.0, 10.0)
         .unwrap();
-    assert_eq!(s.part_material(h.part), None);
+    assert_eq!(h.part, 0);
+    assert_ne!(s.part_material(h.part).map(|m| m as usize), gold);
+}
+
+/// The hit AOV (1 where a primary ray hits) of `shape` alone, framed from
+/// +z, at `w x h`.
+fn hit_mask(shape: Arc<dyn Shape>, w: u32, h: u32) -> Vec<bool> {
+    use rootray::scene::world::{Geometry, GeometryKind, Instance, Prototype, World};
+    let b = shape.bounds();
+    let c = b.center();
+    let ext = b.diagonal().length();
+    let world = World {
+        prototypes: vec![Prototype {
+            name: "blob".into(),
+            geometries: vec![Geometry {
+                kind: GeometryKind::Shape(shape),
+                material: 0,
+            }],
+        }],
+        instances: vec![Instance {
+            prototype: 0,
+            transform: rootray::math::Transform::IDENTITY,
+            material: None,
+        }],
+    };
+    let mut scene = common::scene_of(world);
+    scene.camera = rootray::render::camera::Camera {
+        position: c + DVec3::new(0.15, 0.35, 0.95) * ext,
+        look_at: c,
+        ..rootray::render::camera::Camera::default()
+    };
+    hit_mask_of(&scene, w, h)
+}
+
+fn hit_mask_of(scene: &rootray::scene::Scene, w: u32, h: u32) -> Vec<bool> {
+    let accel = rootray::accel::build(scene.world.clone(), rootray::accel::Backend::Bvh).unwrap();
+    let req = rootray::render::RenderRequest {
+        width: w,
+        height: h,
+        spp: 1,
+        aov: rootray::render::aov::Aov::Hit,
+        threads: 0,
+        progress: false,
+    };
+    let (film, _) = rootray::render::render(scene, accel.as_ref(), &req).unwrap();
+    (0..h)
+        .flat_map(|y| (0..w).map(move |x| (x, y)))
+        .map(|(x, y)| film.get(x, y).x > 0.5)
+        .collect()
+}
+
+fn differing(a: &[bool], b: &[bool]) -> usize {
+    a.iter().zip(b).filter(|(a, b)| a != b).count()
+}
+
+type MakeBlob = Box<dyn Fn() -> Blob>;
+
+#[test]
+fn rendered_hit_masks_have_no_holes_against_robust_and_dense_references() {
+    let (w, h) = (120, 90);
+    let cases: Vec<(&str, MakeBlob)> = vec![
+        (
+            "soft-object",
+            Box::new(|| pair(Kernel::SoftObject { radius: 1.3 }, 0.42)),
+        ),
+        (
+            "rational",
+            Box::new(|| {
+                pair(
+                    Kernel::Rational {
+                        radius: 1.3,
+                        d: 200.0,
+                    },
+                    0.02,
+                )
+            }),
+        ),
+        ("tree", Box::new(tree)),
+    ];
+    for (name, make) in &cases {
+        let auto = hit_mask(Arc::new(make()), w, h);
+        let robust = hit_mask(Arc::new(make().with_march(March::Robust)), w, h);
+        let dense = hit_mask(Arc::new(make().with_march(March::Sample(2000))), w, h);
+        let coarse = hit_mask(Arc::new(make().with_march(March::Sample(8))), w, h);
+        let hits = auto.iter().filter(|&&x| x).count();
+        let (dr, dd, dc) = (
+            differing(&auto, &robust),
+            differing(&auto, &dense),
+            differing(&auto, &coarse),
+        );
+        eprintln!("{name}: {hits} hit pixels; differ from robust {dr}, dense 2000-step {dd}, coarse 8-step {dc}");
+        assert!(hits > 1000, "{name}: {hits}");
+        assert_eq!(dr, 0, "{name}: default vs robust");
+        assert!(dd <= 2, "{name}: default vs dense reference: {dd}");
+        // The test can fail: a coarse fixed-step marcher loses pixels.
+        assert!(dc > 20, "{name}: coarse marcher differs by only {dc}");
+    }
+    // Shipped scenes with implicit leaves and trees: default vs `march
+    // "robust"` through the scene loader, whole scenes.
+    for file in ["blobtree-implicit.kdl", "blobtree.kdl", "blob-hole.kdl"] {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("scenes")
+            .join(file);
+        let text = std::fs::read_to_string(&path).unwrap();
+        let robust_text = text.replace("\nblob ", "\nblob march=\"robust\" ");
+        assert_ne!(text, robust_text);
+        let a = rootray::scene::format::load_str(&text, &path).unwrap();
+        let b = rootray::scene::format::load_str(&robust_text, &path).unwrap();
+        let (ma, mb) = (hit_mask_of(&a, 160, 120), hit_mask_of(&b, 160, 120));
+        let d = differing(&ma, &mb);
+        eprintln!(
+            "{file}: {} hit pixels, {d} differ from robust",
+            ma.iter().filter(|&&x| x).count()
+        );
+        assert_eq!(d, 0, "{file}");
+    }
 }

@@ -19,8 +19,9 @@ use std::sync::Arc;
 use crate::blob::kernel::Kernel;
 use crate::blob::skeleton::{Similarity, Skeleton};
 use crate::implicit::dual::Dual;
-use crate::implicit::{Interval, Tape};
-use crate::math::{Aabb, DMat3, DVec3, Ray};
+use crate::implicit::parse::{self, Expr};
+use crate::implicit::{Interval, Tape, TapeBuilder};
+use crate::math::{Aabb, DVec3, Ray};
 
 /// A closed interval.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -348,33 +349,40 @@ impl Component {
 }
 
 /// A general implicit `F(x, y, z)` (the expression language of the
-/// `implicit` primitive, compiled to a [`Tape`]) as a BlobTree leaf.
+/// `implicit` primitive, parsed and compiled by [`crate::implicit`]) as a
+/// BlobTree leaf.
 ///
 /// Mapping to a potential, consistent with the blob convention (inside is
-/// `P > τ`): `p(x) = τ - F(x)` for `x` in the leaf's box (local
-/// coordinates, closed), `0` outside it, times the leaf's weight. So on its
-/// own (`P = p`) the leaf is exactly the `implicit` primitive `{F < 0} ∩
-/// box`, with caps where the box cuts the inside; `max` with it is a union,
-/// `min` an intersection, `difference` subtracts `{F < 0}` (as
-/// `2τ - p = τ + F`), and in a `sum` `-F` adds to the other potentials (so
-/// `F`'s scale sets how strongly it blends). Where `F` is undefined (NaN)
-/// the potential is taken as 0.
+/// `P > τ`): with `d(x)` the box distance of the leaf's box `B` (L∞:
+/// `max_i |x_i - c_i| - h_i`, negative inside),
 ///
-/// Values and gradients are forward-mode AD over the tape
-/// (`Dual<f64, 3>`); enclosures over a ray segment are the tape evaluated
-/// over intervals with one dual component (`Dual<Interval, 1>`, outward
-/// rounded), giving both the value and `dP/dt` bounds the robust isolation
-/// and span culling need. Near the box faces (within a few ulps) the
-/// enclosure is widened to include 0 and any slope (the jump).
+/// `p(x) = max(0, τ - max(F(x), d(x)))`, times the leaf's weight.
+///
+/// So `p > τ` exactly on `{F < 0} ∩ B`: on its own the leaf is the
+/// `implicit` primitive, caps included (their normals are the box faces').
+/// `p` is continuous, equals `τ - F` inside the box where `F > d`, and is 0
+/// outside `B` grown by `τ` (the support, in local units); `F` must be
+/// defined there. `max` with the leaf is a union, `min` an intersection,
+/// `difference` subtracts `{F < 0} ∩ B` (`2τ - p > τ` iff `F > 0` or
+/// outside `B`), and in a `sum` `max(0, τ - F)` adds to the other
+/// potentials (`F`'s scale sets how far it blends).
+///
+/// The whole `p` is one [`Tape`] (the expression's ops plus the box and
+/// clamp ops), so values and gradients are forward-mode AD
+/// (`Dual<f64, 3>`) and enclosures over a ray segment are the tape over
+/// outward-rounded intervals with one dual component
+/// (`Dual<Interval, 1>`): value and `dp/dt` bounds for span culling and the
+/// robust isolation. `F` must be defined (not NaN) on the support; a NaN
+/// point value is taken as 0.
 #[derive(Clone, Debug)]
 pub struct ImplicitLeaf {
     tape: Arc<Tape>,
-    /// The box in the leaf's local coordinates.
+    /// The support `B` grown by `τ`, in the leaf's local coordinates.
     local_box: Aabb,
     /// World to local.
     inv: Similarity,
     world_box: Aabb,
-    tau: f64,
+    pub(crate) tau: f64,
 }
 
 impl PartialEq for ImplicitLeaf {
@@ -397,9 +405,35 @@ thread_local! {
 }
 
 impl ImplicitLeaf {
-    /// `F` over `local_box`, placed in the blob by `xf` (local to world),
-    /// for the blob threshold `tau`.
-    pub fn new(tape: Tape, local_box: Aabb, xf: &Similarity, tau: f64) -> Self {
+    /// `F` (a parsed expression) over the box `bounds`, placed in the blob
+    /// by `xf` (local to world), for the blob threshold `tau > 0`.
+    pub fn new(f: &Expr, bounds: Aabb, xf: &Similarity, tau: f64) -> Self {
+        let mut b = TapeBuilder::new();
+        let fv = parse::emit(&mut b, f);
+        let (c, h) = (bounds.center(), 0.5 * bounds.diagonal());
+        let xyz = [b.x(), b.y(), b.z()];
+        let mut d = None;
+        for (i, &v) in xyz.iter().enumerate() {
+            let ci = b.konst(c[i]);
+            let off = b.sub(v, ci);
+            let a = b.abs(off);
+            let hi = b.konst(h[i]);
+            let di = b.sub(a, hi);
+            d = Some(match d {
+                None => di,
+                Some(p) => b.max(p, di),
+            });
+        }
+        let m = b.max(fv, d.expect("three axes"));
+        let t = b.konst(tau);
+        let p = b.sub(t, m);
+        let zero = b.konst(0.0);
+        let out = b.max(zero, p);
+        let tape = b.finish(out);
+        let local_box = Aabb::new(
+            bounds.min - DVec3::splat(tau),
+            bounds.max + DVec3::splat(tau),
+        );
         let rt = xf.rot.transpose();
         let inv = Similarity {
             rot: rt,
@@ -427,19 +461,16 @@ impl ImplicitLeaf {
         }
     }
 
+    /// The potential's tape (before the weight).
     pub fn tape(&self) -> &Tape {
         &self.tape
-    }
-
-    pub(crate) fn set_tau(&mut self, tau: f64) {
-        self.tau = tau;
     }
 
     fn local_ray(&self, o: DVec3, d: DVec3) -> (DVec3, DVec3) {
         (self.inv.point(o), self.inv.scale * (self.inv.rot * d))
     }
 
-    /// The ray's interval in the box (local slabs) and a rounding pad.
+    /// The ray's interval in the support (local slabs) and a rounding pad.
     fn slab(&self, ray: &Ray) -> Option<(f64, f64, f64)> {
         let (o, d) = self.local_ray(ray.origin, ray.dir);
         slab_local(&self.local_box, o, d)
@@ -456,36 +487,37 @@ impl ImplicitLeaf {
             Dual::var(a, d)
         };
         let r = LEAF_BUF.with(|b| {
-            self.tape
-                .eval(var(l.x, 0), var(l.y, 1), var(l.z, 2), &mut b.borrow_mut().d3)
+            self.tape.eval(
+                var(l.x, 0),
+                var(l.y, 1),
+                var(l.z, 2),
+                &mut b.borrow_mut().d3,
+            )
         });
         if r.v.is_nan() {
             return PointVal::zero();
         }
-        // World gradient of F: R^T^T ∇_local / s = inv.rot^T ∇ inv.scale.
+        // World gradient: (d local / d world)^T ∇_local.
         let gl = DVec3::from_array(r.d);
-        let gf = self.inv.scale * (DMat3::transpose(&self.inv.rot) * gl);
-        let grad = if gf.is_finite() { -w * gf } else { DVec3::ZERO };
-        let v = w * (self.tau - r.v);
+        let g = self.inv.scale * (self.inv.rot.transpose() * gl);
+        let grad = if g.is_finite() { w * g } else { DVec3::ZERO };
         PointVal {
-            v,
+            v: w * r.v,
             dv: grad.dot(dir),
             grad,
-            mag: w.abs() * (self.tau.abs() + r.v.abs()),
+            mag: w.abs() * (self.tau + r.v.abs()),
         }
     }
 
     fn range(&self, xm: DVec3, dir: DVec3, h: f64, w: f64) -> RangeVal {
         let (o, d) = self.local_ray(xm, dir);
-        let Some((a, b, pad)) = slab_local(&self.local_box, o, d) else {
-            return RangeVal::zero();
-        };
-        // Parameter s in [-h, h] around xm.
-        if b + pad < -h || a - pad > h {
-            return RangeVal::zero();
+        // Parameter s in [-h, h] around xm; p is 0 outside the support.
+        match slab_local(&self.local_box, o, d) {
+            Some((a, b, pad)) if b + pad >= -h && a - pad <= h => {}
+            _ => return RangeVal::zero(),
         }
-        let inside = a + pad <= -h && h <= b - pad;
         let t = Interval::new(-h, h);
+        // Covers the rounding of the world-to-local map of the points.
         let cpad = 1e-12 * (o.abs().max_element() + d.abs().max_element() * h);
         let c = |o: f64, d: f64| {
             let dd = Interval::point(d);
@@ -493,8 +525,12 @@ impl ImplicitLeaf {
             Dual::var(Interval::new(v.lo - cpad, v.hi + cpad), [dd])
         };
         let r = LEAF_BUF.with(|bf| {
-            self.tape
-                .eval(c(o.x, d.x), c(o.y, d.y), c(o.z, d.z), &mut bf.borrow_mut().id1)
+            self.tape.eval(
+                c(o.x, d.x),
+                c(o.y, d.y),
+                c(o.z, d.z),
+                &mut bf.borrow_mut().id1,
+            )
         });
         if r.v.is_empty() {
             return RangeVal::zero();
@@ -502,22 +538,12 @@ impl ImplicitLeaf {
         let dv = if r.d[0].is_empty() {
             Iv::new(f64::NEG_INFINITY, f64::INFINITY)
         } else {
-            Iv::new(-r.d[0].hi, -r.d[0].lo).scale(w)
+            Iv::new(r.d[0].lo, r.d[0].hi).scale(w)
         };
-        let v = Iv::new(
-            (self.tau - r.v.hi).next_down(),
-            (self.tau - r.v.lo).next_up(),
-        )
-        .scale(w);
-        let v = Iv::new(v.lo.next_down(), v.hi.next_up());
-        if inside {
-            RangeVal { v, d: dv }
-        } else {
-            RangeVal {
-                v: v.hull(Iv::ZERO),
-                d: Iv::new(f64::NEG_INFINITY, f64::INFINITY),
-            }
-        }
+        // The interval holds the defined values; `F` must be defined on the
+        // support (a NaN point counts as 0, not enclosed here).
+        let v = Iv::new(r.v.lo, r.v.hi).scale(w);
+        RangeVal { v, d: dv }
     }
 }
 
@@ -539,7 +565,7 @@ fn slab_local(b: &Aabb, o: DVec3, d: DVec3) -> Option<(f64, f64, f64)> {
         lo = lo.max(tn);
         hi = hi.min(tf);
     }
-    if !(lo <= hi) {
+    if lo.is_nan() || hi.is_nan() || lo > hi {
         return None;
     }
     let scale = b.min.abs().max(b.max.abs()).max_element() + o.abs().max_element();

@@ -20,8 +20,8 @@ pub mod spans;
 pub mod tree;
 
 pub use field::Component;
-pub use kernel::Kernel;
 pub use field::ImplicitLeaf;
+pub use kernel::Kernel;
 pub use shape::{Blob, March};
 pub use skeleton::{Similarity, Skeleton};
 pub use tree::{BlendOp, Node, Tree};

@@ -109,10 +109,11 @@ impl Blob {
             return Err("the threshold must be positive".into());
         }
         tree.linear = tree.nodes.iter().all(|n| n.op == BlendOp::Sum);
-        for c in &mut comps {
-            if let Some(l) = &mut c.implicit {
-                std::sync::Arc::make_mut(l).set_tau(tree.tau);
-            }
+        if comps
+            .iter()
+            .any(|c| c.implicit.as_ref().is_some_and(|l| l.tau != tree.tau))
+        {
+            return Err("an implicit leaf was built for another threshold".into());
         }
         if tree.linear {
             for c in &mut comps {
@@ -128,10 +129,7 @@ impl Blob {
                 c.weight *= w;
             }
         }
-        let boxes: Vec<Aabb> = comps
-            .iter()
-            .map(|c| c.support_box())
-            .collect();
+        let boxes: Vec<Aabb> = comps.iter().map(|c| c.support_box()).collect();
         let bounds = boxes.iter().fold(Aabb::EMPTY, |b, x| b.union(*x));
         let quadratic = comps
             .iter()
@@ -404,21 +402,39 @@ impl Blob {
         }
     }
 
-    /// The part of the active component with the largest (weighted)
-    /// potential at `x`; 0 when no part has its own material.
+    /// The part that decides the field at `x` (see [`Tagged`]); 0 when no
+    /// part has its own material. An all-sum tree: the active component
+    /// with the largest weighted potential; otherwise the tree is evaluated
+    /// over every component (once per hit) and followed from the root.
     fn dominant_part(&self, active: &[u32], x: DVec3) -> u32 {
         if self.parts.len() <= 1 {
             return 0;
         }
-        let mut best = (f64::NEG_INFINITY, 0);
-        for &i in active {
-            let c = &self.comps[i as usize];
-            let v = c.point(x, DVec3::ZERO).v;
-            if v > best.0 {
-                best = (v, c.part);
+        if self.tree.linear {
+            let mut best = (f64::NEG_INFINITY, 0);
+            for &i in active {
+                let c = &self.comps[i as usize];
+                let v = c.point(x, DVec3::ZERO).v;
+                if v > best.0 {
+                    best = (v, c.part);
+                }
             }
+            return best.1;
         }
-        best.1
+        self.tree
+            .eval(self.comps.iter().map(|c| {
+                let v = c.point(x, DVec3::ZERO).v;
+                (
+                    c.parent,
+                    c.position,
+                    Tagged {
+                        v,
+                        best: v,
+                        part: c.part,
+                    },
+                )
+            }))
+            .part
     }
 
     /// [`March::Sample`]: fixed steps over the bounds, bisection.
@@ -583,6 +599,61 @@ impl Blob {
             }
             s.events = events;
         });
+    }
+}
+
+/// A field value tagged with the part that decides it: `max` keeps its
+/// largest operand's part, `min` and `difference` their smallest (after the
+/// `2τ - P` reflection), a sum the part of its operand with the largest
+/// weighted value (`best`, reset when a node's value enters its parent).
+#[derive(Clone, Copy, Debug)]
+struct Tagged {
+    v: f64,
+    best: f64,
+    part: u32,
+}
+
+impl FieldVal for Tagged {
+    fn zero() -> Self {
+        Tagged {
+            v: 0.0,
+            best: f64::NEG_INFINITY,
+            part: 0,
+        }
+    }
+    fn scaled(self, w: f64) -> Self {
+        Tagged {
+            v: self.v * w,
+            best: self.v * w,
+            part: self.part,
+        }
+    }
+    fn add(self, o: Self) -> Self {
+        let (best, part) = if o.best > self.best {
+            (o.best, o.part)
+        } else {
+            (self.best, self.part)
+        };
+        Tagged {
+            v: self.v + o.v,
+            best,
+            part,
+        }
+    }
+    fn max(self, o: Self) -> Self {
+        let w = if o.v > self.v { o } else { self };
+        Tagged { best: w.v, ..w }
+    }
+    fn min(self, o: Self) -> Self {
+        let w = if o.v < self.v { o } else { self };
+        Tagged { best: w.v, ..w }
+    }
+    fn reflect(self, c: f64) -> Self {
+        Tagged {
+            v: c - self.v,
+            best: c - self.v,
+            part: self.part,
+        }
     }
 }
 

@@ -5,12 +5,11 @@
 //! (`frame / fps`) when the scene is loaded.
 
 use std::cell::RefCell;
-use std::collections::HashMap;
 use std::sync::Arc;
 
-use kdl::{KdlNode, KdlValue};
+use kdl::KdlNode;
 
-use super::fields::{Field, Fields, MAX_COORD};
+use super::fields::{Field, Fields};
 use super::materials::Materials;
 use super::primitives::{Context, ShapeDesc};
 use super::source::Source;
@@ -19,7 +18,6 @@ use crate::blob::animation::{Interp, Track};
 use crate::blob::skeleton::{check_polygon, Similarity};
 use crate::blob::tree::{BlendOp, NodeDesc, Operand};
 use crate::blob::{Blob, Component, ImplicitLeaf, Kernel, March, Skeleton};
-use crate::implicit::parse;
 use crate::math::{Aabb, DMat3, DVec3};
 
 const COMPONENTS: &[&str] = &["point", "segment", "triangle", "polygon", "ellipsoid"];
@@ -321,20 +319,11 @@ impl<'a> Cx<'a> {
     fn implicit_leaf(&self, node: &'a KdlNode, xf: &Similarity, part: u32) -> Result<Component> {
         let f = Fields::new(self.src, node, IMPLICIT_LEAF_KEYS, 0)?;
         let part = self.part(&f, part)?;
-        let eq = f.string("equation")?;
-        let eq = f.required("equation", eq)?;
-        let params = leaf_params(&f)?;
-        let tape = parse::compile(eq, &params).map_err(|e| {
-            f.error(
-                "equation",
-                format!("{} (at character {} of the equation)", e.message, e.pos),
-            )
-        })?;
+        let expr = super::implicits::equation(&f)?;
         let v = f.array::<6>("bounds")?;
         let v = f.required("bounds", v).map_err(|mut e| {
-            e.message.push_str(
-                " (`bounds x0 y0 z0 x1 y1 z1`: the leaf's potential is τ - F inside this box, 0 outside)",
-            );
+            e.message
+                .push_str(" (`bounds x0 y0 z0 x1 y1 z1`: the leaf is { F < 0 } inside this box)");
             e
         })?;
         let (lo, hi) = (DVec3::new(v[0], v[1], v[2]), DVec3::new(v[3], v[4], v[5]));
@@ -344,7 +333,7 @@ impl<'a> Cx<'a> {
             "`min.x min.y min.z max.x max.y max.z` with min < max",
         )?;
         let weight = self.number(&f, "weight")?.unwrap_or(1.0);
-        let leaf = ImplicitLeaf::new(tape, Aabb::new(lo, hi), xf, self.tau);
+        let leaf = ImplicitLeaf::new(&expr, Aabb::new(lo, hi), xf, self.tau);
         let mut c = Component::implicit(leaf, weight);
         c.part = part;
         Ok(c)
@@ -428,7 +417,11 @@ impl<'a> Cx<'a> {
             .chain(COMPONENTS)
             .chain(GROUPS)
             .chain(extra)
-            .chain(if extra.is_empty() { &["material"][..] } else { &[][..] })
+            .chain(if extra.is_empty() {
+                &["material"][..]
+            } else {
+                &[][..]
+            })
             .copied()
             .collect();
         let f = Fields::new_repeatable(self.src, node, &keys, 0, BLOB_REPEATABLE)?;
@@ -501,12 +494,7 @@ pub fn blob(f: &Fields, cx: &Context) -> Result<ShapeDesc> {
     let march = match f.string("march")?.unwrap_or("auto") {
         "auto" => March::Auto,
         "robust" => March::Robust,
-        other => {
-            return Err(f.error(
-                "march",
-                format!("unknown march `{other}` (auto|robust)"),
-            ))
-        }
+        other => return Err(f.error("march", format!("unknown march `{other}` (auto|robust)"))),
     };
     let root = c.group(
         f.node,
@@ -521,39 +509,4 @@ pub fn blob(f: &Fields, cx: &Context) -> Result<ShapeDesc> {
         .map_err(|m| f.error("blob", m))?
         .with_march(march);
     Ok(ShapeDesc::Shape(Arc::new(blob)))
-}
-
-/// `params a=1 b=0.5 ...` of an implicit leaf: named numbers.
-fn leaf_params(f: &Fields) -> Result<HashMap<String, f64>> {
-    let mut out = HashMap::new();
-    let Some(field) = f.get("params") else {
-        return Ok(out);
-    };
-    let Field::Child(node) = field else {
-        return Err(f.error("params", "write `params a=1 b=2` as a child node"));
-    };
-    for e in node.entries() {
-        let at = e.span().offset();
-        let bad = |m: String| f.src.error(at, "params", m);
-        let Some(name) = e.name() else {
-            return Err(bad(
-                "`params` takes named numbers, e.g. `params a=1 k=0.5`".into(),
-            ));
-        };
-        let name = name.value();
-        let v = match e.value() {
-            KdlValue::Integer(i) => *i as f64,
-            KdlValue::Float(v) => *v,
-            _ => return Err(bad(format!("parameter `{name}` must be a number"))),
-        };
-        if !v.is_finite() || v.abs() > MAX_COORD {
-            return Err(bad(format!(
-                "parameter `{name}` must be finite and at most 1e30"
-            )));
-        }
-        if out.insert(name.to_string(), v).is_some() {
-            return Err(bad(format!("parameter `{name}` is given twice")));
-        }
-    }
-    Ok(out)
 }

@@ -193,7 +193,9 @@ fn string_start(f: &Fields, key: &str, value: &str) -> usize {
     }
 }
 
-fn equation(f: &Fields) -> Result<parse::Expr> {
+/// The `equation` string (with its `params`), parsed; errors point into the
+/// string. Shared with the blob decoder's implicit leaves.
+pub(super) fn equation(f: &Fields) -> Result<parse::Expr> {
     let eq = f.string("equation")?;
     let eq = f.required("equation", eq)?;
     let params = params(f)?;
