@@ -4,10 +4,10 @@
 //! `rootray::poly::bench::run_roots_bench` (`rootray bench roots`).
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use std::hint::black_box;
 use rootray::poly::bench::Method;
 use rootray::poly::suites::{generate, SuiteKind};
 use rootray::poly::SolveMode;
+use std::hint::black_box;
 use std::time::Duration;
 
 fn bench(c: &mut Criterion) {

@@ -22,10 +22,33 @@
 //!
 //! Every real root in the interval gets one compensated Newton polish.
 
-use super::compensated::{polish_root, UNIT_ROUNDOFF};
+use super::compensated::{polish_root_inline, UNIT_ROUNDOFF};
 use super::{yuksel, Poly, Roots, SolveMode};
 
 pub fn solve_into(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) {
+    // The closed forms use `mul_add` (Kahan's discriminant, the
+    // double-double Taylor shift) and the polish compensated Horner; without
+    // the `fma` target feature each is a library call. When the CPU has FMA
+    // the same code runs compiled with it (results are bit-identical: Rust
+    // never contracts `a * b + c` on its own).
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("fma") {
+            // SAFETY: the CPU supports FMA, checked just above.
+            return unsafe { solve_fma(p, t0, t1, mode, out) };
+        }
+    }
+    solve_body(p, t0, t1, mode, out)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "fma")]
+unsafe fn solve_fma(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) {
+    solve_body(p, t0, t1, mode, out)
+}
+
+#[inline(always)]
+fn solve_body(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) {
     let n = p.degree();
     if n > 4 {
         return yuksel::solve_into(p, t0, t1, mode, out);
@@ -64,7 +87,7 @@ pub fn solve_into(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) 
     };
     let ok = match h {
         // Solve q(h + s), formed in double-double; x = h + s below.
-        Some(h) => closed_form(&q.compose_affine(h, 1.0), &mut r),
+        Some(h) => closed_form(&q.taylor_shifted(h), &mut r),
         None => closed_form(q, &mut r),
     };
     if !ok {
@@ -73,7 +96,7 @@ pub fn solve_into(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) 
     let h = h.unwrap_or(0.0);
     for &s in r.roots.iter() {
         if inside(h + s) {
-            out.push(polish_root(p, h + s));
+            out.push(polish_root_inline(p, h + s));
         }
     }
     // Tangent candidates are judged on `p` itself: its rounding error, not
@@ -90,12 +113,39 @@ pub fn solve_into(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) 
 /// slightly negative discriminant) found by the closed forms.
 #[derive(Default)]
 pub(crate) struct Found {
-    pub roots: Roots,
-    pub tangents: Roots,
+    pub roots: Few,
+    pub tangents: Few,
+}
+
+/// At most four values (what the closed forms produce), inline: a solve
+/// used to zero and copy two 136-byte [`Roots`] here.
+#[derive(Default, Clone, Copy)]
+pub(crate) struct Few {
+    v: [f64; 4],
+    len: usize,
+}
+
+impl Few {
+    #[inline(always)]
+    pub fn push(&mut self, x: f64) {
+        if self.len < 4 {
+            self.v[self.len] = x;
+            self.len += 1;
+        }
+    }
+}
+
+impl std::ops::Deref for Few {
+    type Target = [f64];
+    #[inline(always)]
+    fn deref(&self) -> &[f64] {
+        &self.v[..self.len]
+    }
 }
 
 /// All real roots of `p` (degree 1 to 4) by the closed forms, unpolished;
 /// `false` if the quartic factorisation failed.
+#[inline]
 fn closed_form(p: &Poly, r: &mut Found) -> bool {
     let c = p.coeffs();
     match p.degree() {
@@ -116,6 +166,7 @@ fn closed_form(p: &Poly, r: &mut Found) -> bool {
 /// an exact (double-double) Taylor shift, avoids that. Detected by the
 /// cancellation in the depressed polynomial's `s^{n-2}` coefficient
 /// `b - (n-1) a^2 / (2n)` (monic `x^n + a x^{n-1} + b x^{n-2} + ...`).
+#[inline]
 fn cluster_shift(p: &Poly) -> Option<f64> {
     let n = p.degree();
     let c = p.coeffs();
@@ -138,6 +189,7 @@ fn diff_of_products(a: f64, b: f64, c: f64) -> f64 {
 /// variable scaling), into `out.roots`. With a negative discriminant that
 /// is small against its terms (`<= 1e-6 max(b^2/4, |ac|)`: a tangent is
 /// possible), the vertex goes to `out.tangents` for the caller to test.
+#[inline]
 pub(crate) fn quadratic(a: f64, b: f64, c: f64, unit: f64, out: &mut Found) {
     if a == 0.0 {
         if b != 0.0 {
@@ -170,6 +222,7 @@ pub(crate) fn quadratic(a: f64, b: f64, c: f64, unit: f64, out: &mut Found) {
 /// best isolated root (largest distance to the other two): a far root when
 /// scales differ, and never one of a double pair, on which Newton would
 /// converge only linearly and the deflation inherit its error.
+#[inline]
 fn cubic(c3: f64, c2: f64, c1: f64, c0: f64, out: &mut Found) {
     let inv = 1.0 / c3;
     let (a, b, c) = (c2 * inv, c1 * inv, c0 * inv);
@@ -213,6 +266,7 @@ fn cubic(c3: f64, c2: f64, c1: f64, c0: f64, out: &mut Found) {
 }
 
 /// Two Newton steps on `x^3 + a x^2 + b x + c` from `s`.
+#[inline]
 fn newton_monic_cubic(a: f64, b: f64, c: f64, mut s: f64) -> f64 {
     for _ in 0..2 {
         let f = ((s + a) * s + b) * s + c;
@@ -236,6 +290,7 @@ const THIRD: f64 = 1.0 / 3.0;
 /// `R = (2a^3 - 9ab + 27c)/54`; three real roots iff `R^2 < Q^3`. (Products
 /// by reciprocal constants instead of divisions: the roots are
 /// Newton-polished afterwards, and divisions are slow.)
+#[inline]
 fn cubic_invariants(a: f64, b: f64, c: f64) -> (f64, f64, f64) {
     let q = (a * a - 3.0 * b) * (1.0 / 9.0);
     let r = (a * (2.0 * a * a - 9.0 * b) + 27.0 * c) * (1.0 / 54.0);
@@ -243,6 +298,7 @@ fn cubic_invariants(a: f64, b: f64, c: f64) -> (f64, f64, f64) {
 }
 
 /// Real roots of `x^3 + a x^2 + b x + c` into `buf`; returns their count.
+#[inline]
 fn monic_cubic(a: f64, b: f64, c: f64, buf: &mut [f64; 3]) -> usize {
     let (a3, q, r) = cubic_invariants(a, b, c);
     let q3 = q * q * q;
@@ -267,6 +323,7 @@ fn monic_cubic(a: f64, b: f64, c: f64, buf: &mut [f64; 3]) -> usize {
 
 /// Largest real root of the monic cubic, Newton-polished (the quartic
 /// factorisation is only as good as this root).
+#[inline]
 fn largest_cubic_root(a: f64, b: f64, c: f64) -> f64 {
     let (a3, q, r) = cubic_invariants(a, b, c);
     let q3 = q * q * q;
@@ -286,6 +343,7 @@ fn largest_cubic_root(a: f64, b: f64, c: f64) -> f64 {
 /// Cube root of `x >= 0` to ~1e-12 relative: exponent-bit estimate plus
 /// two Halley steps. Only seeds the Newton-polished resolvent root, where
 /// libm's exactly rounded (and several times slower) `cbrt` buys nothing.
+#[inline]
 fn cbrt_approx(x: f64) -> f64 {
     if x == 0.0 || !x.is_finite() || x < f64::MIN_POSITIVE {
         return x.cbrt();
@@ -315,6 +373,7 @@ type Factors = [f64; 4];
 /// norm-wise: the coefficients are O(1) after scaling, and a per-coefficient
 /// relative measure would let a tiny, cancelled coefficient (e.g. `c` for
 /// roots `±ε`) pull the refinement away from the accurate factors.
+#[inline]
 fn factor_error(f: &Factors, k: &[f64; 4]) -> f64 {
     let [a1, b1, a2, b2] = *f;
     let got = [a1 + a2, b1 + b2 + a1 * a2, a1 * b2 + a2 * b1, b1 * b2];
@@ -328,39 +387,36 @@ fn factor_error(f: &Factors, k: &[f64; 4]) -> f64 {
 
 /// One Newton step on `F(α1, β1, α2, β2) = (a, b, c, d)`. The Jacobian is
 /// the Sylvester matrix of the two quadratics: singular exactly when they
-/// share a root, in which case `None` is returned.
+/// share a root, in which case `None` is returned. Its inverse is applied
+/// in closed form (adjugate over the resultant, as in Orellana & De
+/// Michele's Alg. 1010): a fraction of the cost of an elimination with
+/// pivoting, and the caller only keeps a step that lowers the backward
+/// error.
+#[inline]
 fn refine_step(f: &Factors, k: &[f64; 4]) -> Option<Factors> {
     let [a1, b1, a2, b2] = *f;
-    let mut m = [
-        [1.0, 0.0, 1.0, 0.0, a1 + a2 - k[0]],
-        [a2, 1.0, a1, 1.0, b1 + b2 + a1 * a2 - k[1]],
-        [b2, a2, b1, a1, a1 * b2 + a2 * b1 - k[2]],
-        [0.0, b2, 0.0, b1, b1 * b2 - k[3]],
+    let f0 = b1 * b2 - k[3];
+    let f1 = b1 * a2 + a1 * b2 - k[2];
+    let f2 = b1 + a1 * a2 + b2 - k[1];
+    let f3 = a1 + a2 - k[0];
+    let c1 = a1 - a2;
+    let det = b1 * b1 - b1 * (a2 * c1 + 2.0 * b2) + b2 * (a1 * c1 + b2);
+    if det == 0.0 || !det.is_finite() {
+        return None;
+    }
+    let inv = 1.0 / det;
+    let c2 = b2 - b1;
+    let c3 = b1 * a2 - a1 * b2;
+    let dz0 = c1 * f0 + c2 * f1 + c3 * f2 - (b1 * c2 + a1 * c3) * f3;
+    let dz1 = (a1 * c1 + c2) * f0 - b1 * c1 * f1 - b1 * c2 * f2 - b1 * c3 * f3;
+    let dz2 = -c1 * f0 - c2 * f1 - c3 * f2 + (a2 * c3 + b2 * c2) * f3;
+    let dz3 = -(a2 * c1 + c2) * f0 + b2 * c1 * f1 + b2 * c2 * f2 + b2 * c3 * f3;
+    let out = [
+        a1 - inv * dz0,
+        b1 - inv * dz1,
+        a2 - inv * dz2,
+        b2 - inv * dz3,
     ];
-    // Gaussian elimination with partial pivoting.
-    for col in 0..4 {
-        let piv = (col..4).max_by(|&i, &j| m[i][col].abs().total_cmp(&m[j][col].abs()))?;
-        if m[piv][col].abs() < 1e-300 {
-            return None;
-        }
-        m.swap(col, piv);
-        for row in col + 1..4 {
-            let f = m[row][col] / m[col][col];
-            let pivot_row = m[col];
-            for (v, pv) in m[row][col..].iter_mut().zip(&pivot_row[col..]) {
-                *v -= f * pv;
-            }
-        }
-    }
-    let mut x = [0.0; 4];
-    for row in (0..4).rev() {
-        let mut s = m[row][4];
-        for j in row + 1..4 {
-            s -= m[row][j] * x[j];
-        }
-        x[row] = s / m[row][row];
-    }
-    let out = [a1 - x[0], b1 - x[1], a2 - x[2], b2 - x[3]];
     out.iter().all(|v| v.is_finite()).then_some(out)
 }
 
@@ -372,6 +428,7 @@ const FACTOR_TOL: f64 = 1e-14;
 
 /// Real roots of the quartic into `out`; `false` if the factorisation could
 /// not be made backward stable (see [`FACTOR_TOL`]).
+#[inline]
 fn quartic(c: &[f64], out: &mut Found) -> bool {
     let inv = 1.0 / c[4];
     let (a, b, cc, d) = (c[3] * inv, c[2] * inv, c[1] * inv, c[0] * inv);

@@ -114,11 +114,32 @@ fn compensated_body(coeffs: &[f64], x: f64) -> (f64, f64, f64) {
 /// double root or the vertex of a near-tangent conjugate pair, where `p'`
 /// vanishes and Newton wanders) and the last accepted point is kept.
 pub fn polish_root(p: &Poly, x: f64) -> f64 {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("fma") {
+            // SAFETY: the CPU supports FMA, checked just above.
+            return unsafe { polish_fma(p, x) };
+        }
+    }
+    polish_root_inline(p, x)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "fma")]
+unsafe fn polish_fma(p: &Poly, x: f64) -> f64 {
+    polish_root_inline(p, x)
+}
+
+/// [`polish_root`] for callers already compiled with (or knowingly
+/// without) the `fma` feature: the compensated evaluations are inlined
+/// into the caller, no per-evaluation feature dispatch.
+#[inline(always)]
+pub(crate) fn polish_root_inline(p: &Poly, x: f64) -> f64 {
     let c = p.coeffs();
     let mut x = x;
     let mut prev = f64::INFINITY;
     for _ in 0..6 {
-        let (f, d, _) = horner_compensated_with_derivative(c, x);
+        let (f, d, _) = compensated_body(c, x);
         if f == 0.0 {
             break;
         }
@@ -128,7 +149,7 @@ pub fn polish_root(p: &Poly, x: f64) -> f64 {
             break;
         }
         let xn = x - step;
-        if size > 1e-8 * x.abs() && horner_compensated(c, xn).0.abs() >= f.abs() {
+        if size > 1e-8 * x.abs() && compensated_body(c, xn).0.abs() >= f.abs() {
             break;
         }
         x = xn;
@@ -188,6 +209,7 @@ impl From<f64> for DoubleDouble {
 
 impl Add for DoubleDouble {
     type Output = Self;
+    #[inline]
     fn add(self, b: Self) -> Self {
         // Accurate (IEEE-style) double-double addition: both error terms kept.
         let (s, e) = two_sum(self.hi, b.hi);
@@ -217,6 +239,7 @@ impl Sub for DoubleDouble {
 
 impl Mul for DoubleDouble {
     type Output = Self;
+    #[inline]
     fn mul(self, b: Self) -> Self {
         let (p, e) = two_prod(self.hi, b.hi);
         let e = e + (self.hi * b.lo + self.lo * b.hi);

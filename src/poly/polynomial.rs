@@ -375,6 +375,25 @@ impl Poly {
         d
     }
 
+    /// `q(s) = p(shift + s)`: [`Poly::compose_affine`] with `scale = 1`
+    /// (bit-identical to it), inlined into the analytic solver's hot path,
+    /// where the far-eye torus rays take it on every solve.
+    #[inline(always)]
+    pub(crate) fn taylor_shifted(&self, shift: f64) -> Poly {
+        let n = self.degree;
+        let mut c = [DoubleDouble::ZERO; MAX_DEGREE + 1];
+        for (d, &v) in c.iter_mut().zip(self.coeffs()) {
+            *d = DoubleDouble::new(v);
+        }
+        let h = DoubleDouble::new(shift);
+        for i in 0..n {
+            for j in (i..n).rev() {
+                c[j] = c[j] + h * c[j + 1];
+            }
+        }
+        Poly::from_dd(&c[..=n])
+    }
+
     /// `q(s) = p(shift + scale * s)`.
     ///
     /// Done stably: the Taylor shift (repeated synthetic division, `n^2/2`
@@ -431,6 +450,7 @@ mod tests {
     #[test]
     fn compose_affine_matches_direct_evaluation() {
         let p = Poly::from_roots(&[0.3, 1.7, -2.0, 5.0]);
+        assert_eq!(p.taylor_shifted(-3.7), p.compose_affine(-3.7, 1.0));
         let q = p.compose_affine(1.5, 0.25);
         for s in [-1.0, 0.0, 0.3, 2.0] {
             let direct = p.eval(1.5 + 0.25 * s);

@@ -20,6 +20,7 @@ impl Default for Roots {
 
 impl Deref for Roots {
     type Target = [f64];
+    #[inline(always)]
     fn deref(&self) -> &[f64] {
         &self.r[..self.len]
     }
