@@ -247,7 +247,10 @@ impl ImplicitSurface {
         }
     }
 
-    /// Every boundary event in `[t_min, t_max]`: caps and roots.
+    /// Every boundary event in `[t_min, t_max]`: caps and roots. The tape's
+    /// evaluation buffers are reused per thread, so a ray allocates nothing
+    /// once they have grown to the tape's size (a nested call, if any, gets
+    /// fresh ones).
     fn events(
         &self,
         ray: &Ray,
@@ -256,6 +259,20 @@ impl ImplicitSurface {
         first_only: bool,
         out: &mut Vec<(SurfaceHit, RootKind)>,
     ) {
+        let mut buf = BUFFERS.with(|b| std::mem::take(&mut *b.borrow_mut()));
+        self.events_with(ray, t_min, t_max, first_only, out, &mut buf);
+        BUFFERS.with(|b| *b.borrow_mut() = buf);
+    }
+
+    fn events_with(
+        &self,
+        ray: &Ray,
+        t_min: f64,
+        t_max: f64,
+        first_only: bool,
+        out: &mut Vec<(SurfaceHit, RootKind)>,
+        buf: &mut Buffers,
+    ) {
         let Some((t_in, ax_in, t_out, ax_out)) = slabs(&self.bounds, ray) else {
             return;
         };
@@ -263,12 +280,11 @@ impl ImplicitSurface {
         if !(a <= b) {
             return;
         }
-        let mut buf = Buffers::default();
         let mut g = TapeRay {
             tape: &self.tape,
             o: ray.origin,
             d: ray.dir,
-            buf: &mut buf,
+            buf: &mut *buf,
         };
         if t_in >= t_min && inside_value(g.value(t_in)) {
             out.push((
@@ -295,7 +311,7 @@ impl ImplicitSurface {
         }
         let found = !roots.is_empty();
         for r in &roots {
-            out.push((self.hit(ray, r, &mut buf), r.kind));
+            out.push((self.hit(ray, r, buf), r.kind));
         }
         if first_only && found {
             return;
@@ -304,7 +320,7 @@ impl ImplicitSurface {
             tape: &self.tape,
             o: ray.origin,
             d: ray.dir,
-            buf: &mut buf,
+            buf: &mut *buf,
         };
         if t_out <= t_max && inside_value(g.value(t_out)) {
             out.push((
@@ -313,6 +329,10 @@ impl ImplicitSurface {
             ));
         }
     }
+}
+
+thread_local! {
+    static BUFFERS: std::cell::RefCell<Buffers> = std::cell::RefCell::new(Buffers::default());
 }
 
 #[inline]
