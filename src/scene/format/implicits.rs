@@ -3,12 +3,9 @@
 //! `implicit-2d` (rows in `primitives::PRIMITIVES`; keys in
 //! `docs/scene-format.md`).
 
-use std::collections::HashMap;
 use std::sync::Arc;
 
-use kdl::KdlValue;
-
-use super::fields::{Field, Fields, MAX_COORD};
+use super::fields::Fields;
 use super::primitives::{Context, ShapeDesc};
 use super::Result;
 use crate::implicit::extrude::Extruded2d;
@@ -118,89 +115,14 @@ pub fn ratioellipsoid(f: &Fields, _: &Context) -> Result<ShapeDesc> {
     Ok(ShapeDesc::Shape(Arc::new(r)))
 }
 
-/// `params a=1 b=0.5 ...`: named numbers for the equation.
-fn params(f: &Fields) -> Result<HashMap<String, f64>> {
-    let mut out = HashMap::new();
-    let Some(field) = f.get("params") else {
-        return Ok(out);
-    };
-    let Field::Child(node) = field else {
-        return Err(f.error("params", "write `params a=1 b=2` as a child node"));
-    };
-    for e in node.entries() {
-        let at = e.span().offset();
-        let Some(name) = e.name() else {
-            return Err(f.src.error(
-                at,
-                "params",
-                "`params` takes named numbers, e.g. `params a=1 k=0.5`",
-            ));
-        };
-        let name = name.value();
-        let valid = name.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_')
-            && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
-        if !valid {
-            return Err(f
-                .src
-                .error(at, "params", format!("`{name}` cannot be a parameter name")));
-        }
-        let v = match e.value() {
-            KdlValue::Integer(i) => *i as f64,
-            KdlValue::Float(v) => *v,
-            _ => {
-                return Err(f.src.error(
-                    at,
-                    "params",
-                    format!("parameter `{name}` must be a number"),
-                ))
-            }
-        };
-        if !v.is_finite() || v.abs() > MAX_COORD {
-            return Err(f.src.error(
-                at,
-                "params",
-                format!("parameter `{name}` must be finite and at most 1e30"),
-            ));
-        }
-        if out.insert(name.to_string(), v).is_some() {
-            return Err(f
-                .src
-                .error(at, "params", format!("parameter `{name}` is given twice")));
-        }
-    }
-    Ok(out)
-}
-
-/// Byte offset of the first character of the string value of `key`, so a
-/// parse error points into the equation (the entry itself when escapes make
-/// the source text differ from the value).
-fn string_start(f: &Fields, key: &str, value: &str) -> usize {
-    let Some(field) = f.get(key) else {
-        return f.node.span().offset();
-    };
-    let entry = match field {
-        Field::Prop(e) => Some(e),
-        Field::Child(n) => n.entries().first(),
-    };
-    let Some(e) = entry else {
-        return field.offset();
-    };
-    let (start, len) = (e.span().offset(), e.span().len());
-    let text = f.src.text.get(start..start + len).unwrap_or("");
-    match text.find(value) {
-        Some(i) if !value.is_empty() => start + i,
-        _ => start,
-    }
-}
-
 /// The `equation` string (with its `params`), parsed; errors point into the
 /// string. Shared with the blob decoder's implicit leaves.
 pub(super) fn equation(f: &Fields) -> Result<parse::Expr> {
     let eq = f.string("equation")?;
     let eq = f.required("equation", eq)?;
-    let params = params(f)?;
+    let params = f.params()?;
     parse::parse(eq, &params).map_err(|e| {
-        let at = string_start(f, "equation", eq) + e.pos;
+        let at = f.string_start("equation", eq) + e.pos;
         f.src.error(at, "equation", e.message)
     })
 }

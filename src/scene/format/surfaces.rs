@@ -3,9 +3,7 @@
 
 use std::sync::Arc;
 
-use kdl::KdlValue;
-
-use super::fields::{Field, Fields, MAX_COORD};
+use super::fields::Fields;
 use super::primitives::{Context, ShapeDesc};
 use super::Result;
 use crate::math::{Aabb, DVec3};
@@ -164,88 +162,12 @@ pub fn torus(f: &Fields, _: &Context) -> Result<ShapeDesc> {
     ))))
 }
 
-/// `params a=1 b=0.5 ...`: named numbers for the equation.
-fn params(f: &Fields) -> Result<Vec<(String, f64)>> {
-    let Some(field) = f.get("params") else {
-        return Ok(Vec::new());
-    };
-    let Field::Child(node) = field else {
-        return Err(f.error("params", "write `params a=1 b=2` as a child node"));
-    };
-    let mut out: Vec<(String, f64)> = Vec::new();
-    for e in node.entries() {
-        let at = e.span().offset();
-        let Some(name) = e.name() else {
-            return Err(f.src.error(
-                at,
-                "params",
-                "`params` takes named numbers, e.g. `params a=1 k=0.5`",
-            ));
-        };
-        let name = name.value();
-        let valid = name.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_')
-            && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
-        if !valid || matches!(name, "x" | "y" | "z") {
-            return Err(f
-                .src
-                .error(at, "params", format!("`{name}` cannot be a parameter name")));
-        }
-        let v = match e.value() {
-            KdlValue::Integer(i) => *i as f64,
-            KdlValue::Float(v) => *v,
-            _ => {
-                return Err(f.src.error(
-                    at,
-                    "params",
-                    format!("parameter `{name}` must be a number"),
-                ))
-            }
-        };
-        if !v.is_finite() || v.abs() > MAX_COORD {
-            return Err(f.src.error(
-                at,
-                "params",
-                format!("parameter `{name}` must be finite and at most 1e30"),
-            ));
-        }
-        if out.iter().any(|(n, _)| n == name) {
-            return Err(f
-                .src
-                .error(at, "params", format!("parameter `{name}` is given twice")));
-        }
-        out.push((name.to_string(), v));
-    }
-    Ok(out)
-}
-
-/// Byte offset in the scene text of the first character of the string
-/// value of `key` (so parse errors point into the equation), or of the
-/// value's entry when escapes make the text differ from the value.
-fn string_start(f: &Fields, key: &str, value: &str) -> usize {
-    let Some(field) = f.get(key) else {
-        return f.node.span().offset();
-    };
-    let entry = match field {
-        Field::Prop(e) => Some(e),
-        Field::Child(n) => n.entries().first(),
-    };
-    let Some(e) = entry else {
-        return field.offset();
-    };
-    let (start, len) = (e.span().offset(), e.span().len());
-    let text = f.src.text.get(start..start + len).unwrap_or("");
-    match text.find(value) {
-        Some(i) if !value.is_empty() => start + i,
-        _ => start,
-    }
-}
-
 pub fn algebraic(f: &Fields, _: &Context) -> Result<ShapeDesc> {
     let equation = f.string("equation")?;
     let equation = f.required("equation", equation)?;
-    let params = params(f)?;
+    let params: Vec<(String, f64)> = f.params()?.into_iter().collect();
     let poly = parse::parse(equation, &params).map_err(|e| {
-        let at = string_start(f, "equation", equation) + e.offset;
+        let at = f.string_start("equation", equation) + e.offset;
         f.src.error(at, "equation", e.message)
     })?;
     let bounds = aabb(f, "bounds")?;
