@@ -168,15 +168,17 @@ fn all_suites_auto_within_measured_bounds() {
     }
 }
 
-/// Sturm's documented blind spot, asserted so it is noticed if it changes:
-/// rounding turns about half of the double roots into complex pairs, which
-/// it does not report; the others it finds.
+/// Rounding turns about half of the double roots into complex pairs, which
+/// a sign-change count cannot see; Sturm's tangent pass over the critical
+/// points (roots of p') reports them anyway, without spurious roots.
 #[test]
-fn sturm_double_roots_documented_behaviour() {
+fn sturm_reports_double_roots() {
     let cases = generate(SuiteKind::Double, 4, count(200), 5);
     let t = run(Solver::Sturm, &cases, SolveMode::All);
-    let frac = t.missed as f64 / cases.len() as f64;
-    assert!((0.2..0.8).contains(&frac), "{frac}");
+    assert_eq!(t.missed, 0, "missed {} of {}", t.missed, t.reference);
+    assert_eq!(t.spurious, 0, "spurious {}", t.spurious);
+    let first = run(Solver::Sturm, &cases, SolveMode::First);
+    assert_eq!(first.missed, 0, "First mode missed {}", first.missed);
 }
 
 #[test]

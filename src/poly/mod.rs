@@ -55,9 +55,11 @@
 //!   change is tested.
 //! * `Sturm`: the Sturm count is of *distinct* roots, so an isolated interval
 //!   without a sign change of `p` holds a multiple root; it is located as the
-//!   root of `p'` there (Illinois) and tested. Limitation: the count is that
-//!   of the f64 polynomial, so a double root that rounding turned into a
-//!   complex pair (about half of them) counts 0 and is **not** reported.
+//!   root of `p'` there (Illinois) and tested. The count is that of the f64
+//!   polynomial, so a double root that rounding turned into a complex pair
+//!   (about half of them) counts 0; a final pass tests every critical point
+//!   (the roots of `p'`, by Sturm one degree lower) and reports those touches
+//!   too (`tests/roots_accuracy.rs::sturm_reports_double_roots`).
 //! * `Laguerre`: a double root comes out as a conjugate pair with an
 //!   imaginary part of order `sqrt(u)|z|`; for pairs with `|Im z| <= 1e-4|z|`
 //!   the real part is polished and tested.

@@ -155,6 +155,47 @@ pub fn count_roots(p: &Poly, t0: f64, t1: f64) -> usize {
 }
 
 pub fn solve_into(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) {
+    solve_counted(p, t0, t1, mode, out);
+    add_tangent_roots(p, t0, t1, mode, out);
+}
+
+/// Sturm's count is of sign-changing, distinct roots: a double root that
+/// rounding lifted off the axis (a complex pair) is neither counted nor
+/// bracketed. Such a touch sits where `p'` vanishes and `p` cannot be told
+/// from zero, so the critical points (the roots of `p'`, found by this same
+/// solver one degree lower) are tested with the shared criterion
+/// ([`Poly::touches_zero`]); in `First` mode only those before the first
+/// root found can matter.
+fn add_tangent_roots(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) {
+    if p.degree() < 2 {
+        return;
+    }
+    let first = out.iter().copied().fold(f64::INFINITY, f64::min);
+    let end = if mode == SolveMode::First {
+        t1.min(first)
+    } else {
+        t1
+    };
+    if !(t0 <= end) {
+        return;
+    }
+    let mut critical = Roots::new();
+    solve_into(
+        &p.derivative().normalized(),
+        t0,
+        end,
+        SolveMode::All,
+        &mut critical,
+    );
+    for &c in critical.iter() {
+        let known = out.iter().any(|&x| (x - c).abs() <= 1e-9 * (1.0 + c.abs()));
+        if !known && c >= t0 && c <= t1 && p.touches_zero(c) {
+            out.push(c);
+        }
+    }
+}
+
+fn solve_counted(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) {
     // The "numerically zero remainder" test is relative to the coefficient
     // sizes, so it needs roots of order one: substitute x = k y with k the
     // power of two nearest the interval's scale (exact), solve in y.
