@@ -176,7 +176,8 @@ fn add_tangent_roots(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out: &mut Root
     } else {
         t1
     };
-    if !(t0 <= end) {
+    // (NaN-safe: an empty or NaN range has nothing to test.)
+    if t0.partial_cmp(&end).is_none_or(|o| o.is_gt()) {
         return;
     }
     let mut critical = Roots::new();
