@@ -18,7 +18,7 @@ use crate::blob::animation::{Interp, Track};
 use crate::blob::skeleton::{check_polygon, Similarity};
 use crate::blob::tree::{BlendOp, NodeDesc, Operand};
 use crate::blob::{Blob, Component, ImplicitLeaf, Kernel, March, Skeleton};
-use crate::math::{Aabb, DMat3, DVec3};
+use crate::math::{DMat3, DVec3};
 
 const COMPONENTS: &[&str] = &["point", "segment", "triangle", "polygon", "ellipsoid"];
 const GROUPS: &[&str] = &["sum", "max", "min", "difference", "implicit"];
@@ -57,24 +57,9 @@ pub const BLOB_KEYS: &[&str] = &[
     "difference",
     "implicit",
 ];
-pub const BLOB_REPEATABLE: &[&str] = &[
-    "translate",
-    "rotate",
-    "rotate-x",
-    "rotate-y",
-    "rotate-z",
-    "scale",
-    "point",
-    "segment",
-    "triangle",
-    "polygon",
-    "ellipsoid",
-    "sum",
-    "max",
-    "min",
-    "difference",
-    "implicit",
-];
+/// The repeatable keys: the tail of [`BLOB_KEYS`] after the blob's own
+/// settings and the kernel keys (transform lines, components, nodes, leaves).
+pub const BLOB_REPEATABLE: &[&str] = BLOB_KEYS.split_at(3 + 6).1;
 
 pub const KERNELS: &[&str] = &[
     "inverse-square",
@@ -320,20 +305,14 @@ impl<'a> Cx<'a> {
         let f = Fields::new(self.src, node, IMPLICIT_LEAF_KEYS, 0)?;
         let part = self.part(&f, part)?;
         let expr = super::implicits::equation(&f)?;
-        let v = f.array::<6>("bounds")?;
-        let v = f.required("bounds", v).map_err(|mut e| {
+        let bounds = f.aabb("bounds")?;
+        let bounds = f.required("bounds", bounds).map_err(|mut e| {
             e.message
                 .push_str(" (`bounds x0 y0 z0 x1 y1 z1`: the leaf is { F < 0 } inside this box)");
             e
         })?;
-        let (lo, hi) = (DVec3::new(v[0], v[1], v[2]), DVec3::new(v[3], v[4], v[5]));
-        f.check(
-            "bounds",
-            lo.cmplt(hi).all(),
-            "`min.x min.y min.z max.x max.y max.z` with min < max",
-        )?;
         let weight = self.number(&f, "weight")?.unwrap_or(1.0);
-        let leaf = ImplicitLeaf::new(&expr, Aabb::new(lo, hi), xf, self.tau);
+        let leaf = ImplicitLeaf::new(&expr, bounds, xf, self.tau);
         let mut c = Component::implicit(leaf, weight);
         c.part = part;
         Ok(c)

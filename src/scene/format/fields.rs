@@ -453,4 +453,18 @@ impl<'a> Fields<'a> {
             _ => start,
         }
     }
+
+    /// `key x0 y0 z0 x1 y1 z1`: a box with min < max on every axis.
+    pub fn aabb(&self, key: &str) -> Result<Option<crate::math::Aabb>> {
+        let Some(v) = self.array::<6>(key)? else {
+            return Ok(None);
+        };
+        let (lo, hi) = (DVec3::new(v[0], v[1], v[2]), DVec3::new(v[3], v[4], v[5]));
+        self.check(
+            key,
+            lo.cmplt(hi).all(),
+            "`min.x min.y min.z max.x max.y max.z` with min < max",
+        )?;
+        Ok(Some(crate::math::Aabb::new(lo, hi)))
+    }
 }

@@ -11,7 +11,7 @@ use super::Result;
 use crate::implicit::extrude::Extruded2d;
 use crate::implicit::solve::Method;
 use crate::implicit::{parse, NormalMode};
-use crate::math::{Aabb, DVec2, DVec3};
+use crate::math::{DVec2, DVec3};
 use crate::shapes::ratioquadric::RatioEllipsoid;
 use crate::shapes::superquadric::{self, Supertoroid, MAX_EXPONENT, MIN_EXPONENT};
 
@@ -51,20 +51,6 @@ fn exponent(f: &Fields, key: &str, default: f64) -> Result<f64> {
     Ok(v)
 }
 
-/// `key x0 y0 z0 x1 y1 z1`: a box with min < max on every axis.
-fn aabb(f: &Fields, key: &str) -> Result<Option<Aabb>> {
-    let Some(v) = f.array::<6>(key)? else {
-        return Ok(None);
-    };
-    let (lo, hi) = (DVec3::new(v[0], v[1], v[2]), DVec3::new(v[3], v[4], v[5]));
-    f.check(
-        key,
-        lo.cmplt(hi).all(),
-        "`min.x min.y min.z max.x max.y max.z` with min < max",
-    )?;
-    Ok(Some(Aabb::new(lo, hi)))
-}
-
 pub fn superellipsoid(f: &Fields, _: &Context) -> Result<ShapeDesc> {
     let s = match (f.get("exponents"), f.array::<2>("shape")?) {
         (Some(_), Some(_)) => {
@@ -84,7 +70,7 @@ pub fn superellipsoid(f: &Fields, _: &Context) -> Result<ShapeDesc> {
 }
 
 pub fn superhyperboloid(f: &Fields, _: &Context) -> Result<ShapeDesc> {
-    let clip = aabb(f, "box")?;
+    let clip = f.aabb("box")?;
     let clip = f.required("box", clip).map_err(|mut e| {
         e.message
             .push_str(" (`box x0 y0 z0 x1 y1 z1`: a super-hyperboloid is unbounded; the box clips and caps it)");
@@ -129,7 +115,7 @@ pub(super) fn equation(f: &Fields) -> Result<parse::Expr> {
 
 pub fn implicit(f: &Fields, _: &Context) -> Result<ShapeDesc> {
     let expr = equation(f)?;
-    let bounds = aabb(f, "bounds")?;
+    let bounds = f.aabb("bounds")?;
     let bounds = f.required("bounds", bounds).map_err(|mut e| {
         e.message
             .push_str(" (`bounds x0 y0 z0 x1 y1 z1`: the solid is { F < 0 } inside this box)");

@@ -35,20 +35,6 @@ pub const ALGEBRAIC_KEYS: &[&str] = &[
     "material",
 ];
 
-/// `key x0 y0 z0 x1 y1 z1`: a box with min < max on every axis.
-fn aabb(f: &Fields, key: &str) -> Result<Option<Aabb>> {
-    let Some(v) = f.array::<6>(key)? else {
-        return Ok(None);
-    };
-    let (lo, hi) = (DVec3::new(v[0], v[1], v[2]), DVec3::new(v[3], v[4], v[5]));
-    f.check(
-        key,
-        lo.cmplt(hi).all(),
-        "`min.x min.y min.z max.x max.y max.z` with min < max",
-    )?;
-    Ok(Some(Aabb::new(lo, hi)))
-}
-
 fn solver(f: &Fields) -> Result<Solver> {
     match f.string("solver")? {
         None => Ok(Solver::Auto),
@@ -57,7 +43,7 @@ fn solver(f: &Fields) -> Result<Solver> {
 }
 
 pub fn quadric(f: &Fields, _: &Context) -> Result<ShapeDesc> {
-    let clip = aabb(f, "clip")?;
+    let clip = f.aabb("clip")?;
     let clip_z = f.array::<2>("clip-z")?;
     if let Some([z0, z1]) = clip_z {
         f.check("clip-z", z0 < z1, "`z0 z1` with z0 < z1")?;
@@ -170,7 +156,7 @@ pub fn algebraic(f: &Fields, _: &Context) -> Result<ShapeDesc> {
         let at = f.string_start("equation", equation) + e.offset;
         f.src.error(at, "equation", e.message)
     })?;
-    let bounds = aabb(f, "bounds")?;
+    let bounds = f.aabb("bounds")?;
     let bounds = f.required("bounds", bounds).map_err(|mut e| {
         e.message.push_str(
             " (`bounds x0 y0 z0 x1 y1 z1`: an algebraic surface's extent is not derived; it clips the surface)",
