@@ -308,3 +308,72 @@ fn compose_affine_preserves_roots() {
         }
     }
 }
+
+/// The quartic no-real-root certificate that lets `Auto` skip the closed
+/// form on missed rays must never fire on a quartic with a real root (in
+/// exact arithmetic on its f64 coefficients: Sturm counts in
+/// double-double), including double roots, tight clusters and grazing
+/// rays; and it must fire on nearly every ray that misses a torus.
+#[test]
+fn quartic_no_root_certificate_is_sound_and_effective() {
+    use rootray::poly::analytic::quartic_has_no_real_root;
+    let mut checked = 0;
+    for kind in SuiteKind::FROM_ROOTS
+        .into_iter()
+        .chain(SuiteKind::torus(false))
+        .chain(SuiteKind::torus(true))
+    {
+        if 4 < kind.min_degree() {
+            continue;
+        }
+        for c in generate(kind, 4, count(300), 77) {
+            let q = c.poly.normalized();
+            if quartic_has_no_real_root(q.coeffs()) {
+                // Every real root lies within the Cauchy bound.
+                let k = q.coeffs();
+                let bound = 1.0 + k[..4].iter().fold(0.0f64, |m, v| m.max(v.abs())) / k[4].abs();
+                assert_eq!(
+                    count_roots(&q, -bound, bound),
+                    0,
+                    "{kind:?}: certified rootless but has roots {:?}",
+                    c.roots
+                );
+                assert!(c.roots.is_empty(), "{kind:?}: {:?}", c.roots);
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked > 0);
+    // Effectiveness on misses of ordinary (conditioned) torus rays.
+    let cases = generate(SuiteKind::TorusRandom { shifted: true }, 4, count(2000), 5);
+    let misses: Vec<_> = cases.iter().filter(|c| c.roots.is_empty()).collect();
+    let certified = misses
+        .iter()
+        .filter(|c| quartic_has_no_real_root(c.poly.normalized().coeffs()))
+        .count();
+    assert!(misses.len() > 100);
+    assert!(
+        certified as f64 >= 0.95 * misses.len() as f64,
+        "{certified} of {} misses certified",
+        misses.len()
+    );
+}
+
+proptest! {
+    /// Random quartics with at least one real root (possibly double) are
+    /// never certified rootless.
+    #[test]
+    fn certificate_never_hides_a_real_root(
+        r1 in -10.0f64..10.0,
+        r2 in -10.0f64..10.0,
+        double in proptest::bool::ANY,
+        re in -10.0f64..10.0,
+        im in 0.0f64..5.0,
+        scale in -30i32..30,
+    ) {
+        let r2 = if double { r1 } else { r2 };
+        let p = Poly::from_roots_and_pairs(&[r1, r2], &[(re, im)]).scale(2f64.powi(scale));
+        let q = p.normalized();
+        prop_assert!(!rootray::poly::analytic::quartic_has_no_real_root(q.coeffs()), "{p:?}");
+    }
+}

@@ -22,7 +22,8 @@
 //!
 //! Every real root in the interval gets one compensated Newton polish.
 
-use super::compensated::{polish_root_inline, UNIT_ROUNDOFF};
+use super::compensated::{polish_root_inline, polish_roots_inline, UNIT_ROUNDOFF};
+use super::polynomial::gamma;
 use super::{yuksel, Poly, Roots, SolveMode};
 
 pub fn solve_into(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) {
@@ -33,22 +34,23 @@ pub fn solve_into(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) 
     // never contracts `a * b + c` on its own).
     #[cfg(target_arch = "x86_64")]
     {
-        if std::arch::is_x86_feature_detected!("fma") {
-            // SAFETY: the CPU supports FMA, checked just above.
+        if std::arch::is_x86_feature_detected!("fma") && std::arch::is_x86_feature_detected!("avx2")
+        {
+            // SAFETY: the CPU supports FMA and AVX2, checked just above.
             return unsafe { solve_fma(p, t0, t1, mode, out) };
         }
     }
-    solve_body(p, t0, t1, mode, out)
+    solve_body::<false>(p, t0, t1, mode, out)
 }
 
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "fma")]
+#[target_feature(enable = "fma,avx2")]
 unsafe fn solve_fma(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) {
-    solve_body(p, t0, t1, mode, out)
+    solve_body::<true>(p, t0, t1, mode, out)
 }
 
 #[inline(always)]
-fn solve_body(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) {
+fn solve_body<const SIMD: bool>(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) {
     let n = p.degree();
     if n > 4 {
         return yuksel::solve_into(p, t0, t1, mode, out);
@@ -94,9 +96,41 @@ fn solve_body(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) {
         return yuksel::solve_into(p, t0, t1, mode, out);
     }
     let h = h.unwrap_or(0.0);
-    for &s in r.roots.iter() {
-        if inside(h + s) {
-            out.push(polish_root_inline(p, h + s));
+    if mode == SolveMode::First {
+        // Only the nearest root is wanted (shadow rays): polish candidates
+        // in increasing order and stop at the first that stays inside —
+        // unless the next candidate is so close (relative 1e-4) that the
+        // polish may have swapped the pair. Tangent and pair candidates
+        // below still compete in `finalize`.
+        let mut cand = r.roots;
+        cand.sort();
+        let mut found: Option<f64> = None;
+        for &s in cand.iter() {
+            if let Some(f) = found {
+                if h + s - f > 1e-4 * f.abs().max(f64::MIN_POSITIVE) {
+                    break;
+                }
+            }
+            if inside(h + s) {
+                let x = polish_root_inline(p, h + s);
+                if inside(x) {
+                    out.push(x);
+                    found = Some(found.map_or(h + s, |f: f64| f.max(h + s)));
+                }
+            }
+        }
+    } else {
+        let mut xs = [0.0; 4];
+        let mut n = 0;
+        for &s in r.roots.iter() {
+            if inside(h + s) {
+                xs[n] = h + s;
+                n += 1;
+            }
+        }
+        polish_roots_inline::<SIMD>(p, &mut xs, n);
+        for &x in &xs[..n] {
+            out.push(x);
         }
     }
     // Tangent candidates are judged on `p` itself: its rounding error, not
@@ -107,14 +141,30 @@ fn solve_body(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) {
             out.push(h + s);
         }
     }
+    // Near-double pairs: two roots where `p` verifiably changes sign,
+    // otherwise one tangent root by the same criterion as above.
+    for pair in r.pairs.chunks_exact(2) {
+        let (m, w) = (h + pair[0], pair[1]);
+        if real_pair_certified(p, m, w) {
+            for x in [m - w, m + w] {
+                if inside(x) {
+                    out.push(polish_root_inline(p, x));
+                }
+            }
+        } else if inside(m) && p.touches_zero(m) {
+            out.push(m);
+        }
+    }
 }
 
-/// Real roots and tangent candidates (vertices of quadratics with a
-/// slightly negative discriminant) found by the closed forms.
+/// Real roots, tangent candidates (vertices of quadratics with a slightly
+/// negative discriminant) and near-double pairs found by the closed forms.
 #[derive(Default)]
 pub(crate) struct Found {
     pub roots: Few,
     pub tangents: Few,
+    /// Near-double pairs of the quartic's factors, as (vertex, half gap).
+    pub pairs: Few,
 }
 
 /// At most four values (what the closed forms produce), inline: a solve
@@ -135,6 +185,20 @@ impl Few {
     }
 }
 
+impl Few {
+    /// Increasing order (insertion sort of at most four values).
+    #[inline(always)]
+    pub fn sort(&mut self) {
+        for i in 1..self.len {
+            let mut j = i;
+            while j > 0 && self.v[j - 1] > self.v[j] {
+                self.v.swap(j - 1, j);
+                j -= 1;
+            }
+        }
+    }
+}
+
 impl std::ops::Deref for Few {
     type Target = [f64];
     #[inline(always)]
@@ -145,7 +209,7 @@ impl std::ops::Deref for Few {
 
 /// All real roots of `p` (degree 1 to 4) by the closed forms, unpolished;
 /// `false` if the quartic factorisation failed.
-#[inline]
+#[inline(always)]
 fn closed_form(p: &Poly, r: &mut Found) -> bool {
     let c = p.coeffs();
     match p.degree() {
@@ -170,15 +234,82 @@ fn closed_form(p: &Poly, r: &mut Found) -> bool {
 fn cluster_shift(p: &Poly) -> Option<f64> {
     let n = p.degree();
     let c = p.coeffs();
-    let inv = 1.0 / c[n];
-    let (a, b) = (c[n - 1] * inv, c[n - 2] * inv);
-    let big = (n - 1) as f64 * a * a / (2 * n) as f64;
-    ((b - big).abs() <= 1e-2 * big).then(|| -a / n as f64)
+    // Tested multiplied through by c_n^2 > 0 (no division on the common
+    // path, where the test fails): |c_{n-2} c_n - k c_{n-1}^2| <= 1e-2 k c_{n-1}^2.
+    let big = (n - 1) as f64 / (2 * n) as f64 * c[n - 1] * c[n - 1];
+    ((c[n - 2] * c[n] - big).abs() <= 1e-2 * big).then(|| -c[n - 1] / (n as f64 * c[n]))
+}
+
+/// True only if `p` provably has no real root, by a test far cheaper than
+/// solving: for quartics [`quartic_has_no_real_root`] (other degrees:
+/// `false`). [`super::Solver::solve`] asks this first for `Analytic` and
+/// `Auto`, so a certified miss also skips the interval-end tests.
+#[inline(always)]
+pub fn certainly_rootless(p: &Poly) -> bool {
+    // c0 = 0: x = 0 is a root (and the ends test reports it).
+    p.degree() == 4 && p.coeffs()[0] != 0.0 && quartic_has_no_real_root(p.coeffs())
+}
+
+/// True only if `e + d x + c x^2 + b x^3 + a x^4` provably has no real
+/// root: its discriminant `Δ` is positive (four real roots or none) and
+/// `P = 8ac - 3b^2` or `D = 64a^3e - 16a^2c^2 + 16ab^2c - 16a^2bd - 3b^4`
+/// is positive (none), each by more than its rounding error.
+///
+/// `27 Δ = 4 I^3 - J^2` with the invariants `I = 12ae - 3bd + c^2` and
+/// `J = 72ace + 9bcd - 27ad^2 - 27b^2e - 2c^3`. With `Ī`, `J̄` the sums of
+/// the magnitudes of their terms, `I` and `J` are within `γ(4) Ī`,
+/// `γ(5) J̄` of the exact values, so the computed `4 I^3 - J^2` is within
+/// `γ(24) (4 Ī^3 + J̄^2)` of `27 Δ` (first-order propagation through the
+/// cube and the square, doubled for safety). The forms are homogeneous in
+/// the coefficients: no division (and its rounding) comes first. The caller
+/// normalises the coefficients to `[1, 2)`, so nothing overflows; an
+/// absolute `1e-290` covers underflow.
+///
+/// A ray that misses a torus gives such a quartic; the closed form would
+/// spend its whole cost (resolvent, factorisation, refinement) to find two
+/// complex pairs. A pair within rounding of the real axis (a tangent that
+/// may have to be reported) makes `Δ` small against its bound, so the test
+/// fails and the closed form decides.
+#[inline(always)]
+pub fn quartic_has_no_real_root(k: &[f64]) -> bool {
+    const TINY: f64 = 1e-290;
+    let (e, d, c, b, a) = (k[0], k[1], k[2], k[3], k[4]);
+    let (ae, bd, cc) = (a * e, b * d, c * c);
+    let i = 12.0 * ae - 3.0 * bd + cc;
+    let im = 12.0 * ae.abs() + 3.0 * bd.abs() + cc;
+    let (j1, j2, j3, j4, j5) = (
+        72.0 * ae * c,
+        9.0 * bd * c,
+        27.0 * a * d * d,
+        27.0 * b * b * e,
+        2.0 * cc * c,
+    );
+    let j = (j1 + j2) - (j3 + j4) - j5;
+    let jm = (j1.abs() + j2.abs()) + (j3.abs() + j4.abs()) + j5.abs();
+    let disc = 4.0 * i * i * i - j * j;
+    if disc <= gamma(24) * (4.0 * im * im * im + jm * jm) + TINY {
+        return false;
+    }
+    let (p1, p2) = (8.0 * a * c, 3.0 * b * b);
+    if p1 - p2 > gamma(3) * (p1.abs() + p2) + TINY {
+        return true;
+    }
+    let (aa, bb) = (a * a, b * b);
+    let (d1, d2, d3, d4, d5) = (
+        64.0 * aa * ae,
+        16.0 * aa * cc,
+        16.0 * a * bb * c,
+        16.0 * aa * bd,
+        3.0 * bb * bb,
+    );
+    let dv = (d1 + d3) - (d2 + d4) - d5;
+    let dm = (d1.abs() + d3.abs()) + (d2 + d4.abs()) + d5;
+    dv > gamma(8) * dm + TINY
 }
 
 /// `a^2 - b c` accurate to a few ulps even under cancellation (Kahan's
 /// fma trick: the rounding error of `b c` is recovered exactly).
-#[inline]
+#[inline(always)]
 fn diff_of_products(a: f64, b: f64, c: f64) -> f64 {
     let w = b * c;
     let e = (-b).mul_add(c, w);
@@ -189,7 +320,7 @@ fn diff_of_products(a: f64, b: f64, c: f64) -> f64 {
 /// variable scaling), into `out.roots`. With a negative discriminant that
 /// is small against its terms (`<= 1e-6 max(b^2/4, |ac|)`: a tangent is
 /// possible), the vertex goes to `out.tangents` for the caller to test.
-#[inline]
+#[inline(always)]
 pub(crate) fn quadratic(a: f64, b: f64, c: f64, unit: f64, out: &mut Found) {
     if a == 0.0 {
         if b != 0.0 {
@@ -222,7 +353,7 @@ pub(crate) fn quadratic(a: f64, b: f64, c: f64, unit: f64, out: &mut Found) {
 /// best isolated root (largest distance to the other two): a far root when
 /// scales differ, and never one of a double pair, on which Newton would
 /// converge only linearly and the deflation inherit its error.
-#[inline]
+#[inline(always)]
 fn cubic(c3: f64, c2: f64, c1: f64, c0: f64, out: &mut Found) {
     let inv = 1.0 / c3;
     let (a, b, c) = (c2 * inv, c1 * inv, c0 * inv);
@@ -266,7 +397,7 @@ fn cubic(c3: f64, c2: f64, c1: f64, c0: f64, out: &mut Found) {
 }
 
 /// Two Newton steps on `x^3 + a x^2 + b x + c` from `s`.
-#[inline]
+#[inline(always)]
 fn newton_monic_cubic(a: f64, b: f64, c: f64, mut s: f64) -> f64 {
     for _ in 0..2 {
         let f = ((s + a) * s + b) * s + c;
@@ -290,7 +421,7 @@ const THIRD: f64 = 1.0 / 3.0;
 /// `R = (2a^3 - 9ab + 27c)/54`; three real roots iff `R^2 < Q^3`. (Products
 /// by reciprocal constants instead of divisions: the roots are
 /// Newton-polished afterwards, and divisions are slow.)
-#[inline]
+#[inline(always)]
 fn cubic_invariants(a: f64, b: f64, c: f64) -> (f64, f64, f64) {
     let q = (a * a - 3.0 * b) * (1.0 / 9.0);
     let r = (a * (2.0 * a * a - 9.0 * b) + 27.0 * c) * (1.0 / 54.0);
@@ -298,7 +429,7 @@ fn cubic_invariants(a: f64, b: f64, c: f64) -> (f64, f64, f64) {
 }
 
 /// Real roots of `x^3 + a x^2 + b x + c` into `buf`; returns their count.
-#[inline]
+#[inline(always)]
 fn monic_cubic(a: f64, b: f64, c: f64, buf: &mut [f64; 3]) -> usize {
     let (a3, q, r) = cubic_invariants(a, b, c);
     let q3 = q * q * q;
@@ -314,7 +445,9 @@ fn monic_cubic(a: f64, b: f64, c: f64, buf: &mut [f64; 3]) -> usize {
         buf[2] = m * ((theta - tau) * THIRD).cos() - a3;
         3
     } else {
-        let big = -r.signum() * (r.abs() + (r2 - q3).sqrt()).cbrt();
+        // The seed of two Newton steps (`cubic`): the approximate cube
+        // root suffices, and the exactly rounded one is a slow soft call.
+        let big = -r.signum() * cbrt_approx(r.abs() + (r2 - q3).sqrt());
         let small = if big == 0.0 { 0.0 } else { q / big };
         buf[0] = (big + small) - a3;
         1
@@ -323,7 +456,7 @@ fn monic_cubic(a: f64, b: f64, c: f64, buf: &mut [f64; 3]) -> usize {
 
 /// Largest real root of the monic cubic, Newton-polished (the quartic
 /// factorisation is only as good as this root).
-#[inline]
+#[inline(always)]
 fn largest_cubic_root(a: f64, b: f64, c: f64) -> f64 {
     let (a3, q, r) = cubic_invariants(a, b, c);
     let q3 = q * q * q;
@@ -341,9 +474,10 @@ fn largest_cubic_root(a: f64, b: f64, c: f64) -> f64 {
 }
 
 /// Cube root of `x >= 0` to ~1e-12 relative: exponent-bit estimate plus
-/// two Halley steps. Only seeds the Newton-polished resolvent root, where
-/// libm's exactly rounded (and several times slower) `cbrt` buys nothing.
-#[inline]
+/// two Halley steps. Only seeds roots that two Newton steps polish next
+/// (the resolvent's, the Cardano root of [`cubic`]), where libm's exactly
+/// rounded (and several times slower) `cbrt` buys nothing.
+#[inline(always)]
 fn cbrt_approx(x: f64) -> f64 {
     if x == 0.0 || !x.is_finite() || x < f64::MIN_POSITIVE {
         return x.cbrt();
@@ -373,7 +507,7 @@ type Factors = [f64; 4];
 /// norm-wise: the coefficients are O(1) after scaling, and a per-coefficient
 /// relative measure would let a tiny, cancelled coefficient (e.g. `c` for
 /// roots `±ε`) pull the refinement away from the accurate factors.
-#[inline]
+#[inline(always)]
 fn factor_error(f: &Factors, k: &[f64; 4]) -> f64 {
     let [a1, b1, a2, b2] = *f;
     let got = [a1 + a2, b1 + b2 + a1 * a2, a1 * b2 + a2 * b1, b1 * b2];
@@ -392,7 +526,7 @@ fn factor_error(f: &Factors, k: &[f64; 4]) -> f64 {
 /// Michele's Alg. 1010): a fraction of the cost of an elimination with
 /// pivoting, and the caller only keeps a step that lowers the backward
 /// error.
-#[inline]
+#[inline(always)]
 fn refine_step(f: &Factors, k: &[f64; 4]) -> Option<Factors> {
     let [a1, b1, a2, b2] = *f;
     let f0 = b1 * b2 - k[3];
@@ -428,7 +562,7 @@ const FACTOR_TOL: f64 = 1e-14;
 
 /// Real roots of the quartic into `out`; `false` if the factorisation could
 /// not be made backward stable (see [`FACTOR_TOL`]).
-#[inline]
+#[inline(always)]
 fn quartic(c: &[f64], out: &mut Found) -> bool {
     let inv = 1.0 / c[4];
     let (a, b, cc, d) = (c[3] * inv, c[2] * inv, c[1] * inv, c[0] * inv);
@@ -437,12 +571,15 @@ fn quartic(c: &[f64], out: &mut Found) -> bool {
     // has terms like a^2 d) and no loss in the Newton refinement.
     // k = 2^max(e(a), e(b)/2, e(c)/3, e(d)/4) from the exponent bits: no
     // cbrt/log2 calls, and scaling by k is exact.
-    let kexp = [a, b, cc, d]
-        .iter()
-        .zip(1..)
-        .filter_map(|(v, n)| binary_exponent(*v).map(|e| -((-e).div_euclid(n))))
-        .max()
-        .unwrap_or(0);
+    // ceil(e/n) for the constant n = 1..4 (a variable divisor would
+    // compile to integer divisions); a zero or subnormal term imposes no
+    // bound.
+    let ceil_div = |v: f64, n: i32| binary_exponent(v).map_or(i32::MIN, |e| -((-e).div_euclid(n)));
+    let kexp = ceil_div(a, 1)
+        .max(ceil_div(b, 2))
+        .max(ceil_div(cc, 3))
+        .max(ceil_div(d, 4));
+    let kexp = if kexp == i32::MIN { 0 } else { kexp };
     let k = f64::from_bits(((kexp.clamp(-1022, 1023) + 1023) as u64) << 52);
     let ik = f64::from_bits(((1023 - kexp.clamp(-1022, 1023)) as u64) << 52);
     let (ik2, ik3) = (ik * ik, ik * ik * ik);
@@ -455,8 +592,14 @@ fn quartic(c: &[f64], out: &mut Found) -> bool {
         0.25 * a * cc - d,
         0.5 * b * d - 0.125 * (a * a * d + cc * cc),
     );
+    // Matching p = (x^2 + l1 x + s)^2 + d2 (x + l3)^2 term by term:
+    // x^3: l1 = a/2; x^2: d2 = b - l1^2 - 2s; x: 2 d2 l3 = c - a s;
+    // 1: d2 l3^2 = d - s^2. (Session 2 fixed `e` here, which used
+    // `b - l1 a`: the first two candidates were then never backward stable
+    // and every solve paid for all three plus the selection;
+    // test `first_candidate_is_backward_stable` below.)
     let l1 = 0.5 * a;
-    let e = b - l1 * a;
+    let e = b - l1 * l1;
     let g = cc - a * s; // = 2 d2 l3
     let h = d - s * s; // = d2 l3^2
     let mut best: Factors = [l1, s, l1, s];
@@ -520,9 +663,36 @@ fn quartic(c: &[f64], out: &mut Found) -> bool {
     if best_err > FACTOR_TOL {
         return false;
     }
-    quadratic(1.0, best[0], best[1], k, out);
-    quadratic(1.0, best[2], best[3], k, out);
+    factor_roots(best[0], best[1], k, out);
+    factor_roots(best[2], best[3], k, out);
     true
+}
+
+/// Roots of the quartic's factor `x^2 + α x + β` (times `unit`). A factor
+/// whose discriminant is positive but tiny against its terms is a
+/// near-double pair, and the sign of such a discriminant is within the
+/// factorisation's backward error: the quartic may as well have a complex
+/// pair (a tangent) there. Such pairs go to `out.pairs` as (vertex, half
+/// gap) for [`solve_body`] to decide on `p` itself.
+#[inline(always)]
+fn factor_roots(alpha: f64, beta: f64, unit: f64, out: &mut Found) {
+    let hb = 0.5 * alpha;
+    let disc = diff_of_products(hb, 1.0, beta);
+    if disc >= 0.0 && disc <= 1e-6 * (hb * hb).max(beta.abs()) {
+        out.pairs.push(unit * -hb);
+        out.pairs.push(unit * disc.sqrt());
+        return;
+    }
+    quadratic(1.0, alpha, beta, unit, out);
+}
+
+/// True if `p` certainly has two real roots near `m ± w`: compensated
+/// Horner (with its error bound) shows `p(m)` and `p(m + 2w)`, a point past
+/// the pair, with opposite signs.
+fn real_pair_certified(p: &Poly, m: f64, w: f64) -> bool {
+    let (vm, bm) = p.eval_compensated(m);
+    let (vo, bo) = p.eval_compensated(m + 2.0 * w);
+    vm.abs() > bm && vo.abs() > bo && (vm < 0.0) != (vo < 0.0)
 }
 
 #[cfg(test)]
@@ -597,5 +767,37 @@ mod tests {
         assert!((r[0] - 0.1).abs() < 1e-7);
         let r = roots_of(&Poly::from_roots(&[0.3, 0.3, -2.0, 5.0]));
         assert_eq!(r.len(), 3, "{r:?}");
+    }
+
+    #[test]
+    fn first_candidate_is_backward_stable() {
+        // The primary LDLᵀ candidate (d2 = b - a^2/4 - 2s, l3 = g / 2d2)
+        // alone must reproduce the coefficients to a few ulps on ordinary
+        // quartics; the other candidates are for cancellation only.
+        let cases: [&[f64]; 4] = [
+            &[1.0, 2.0, 3.0, 4.0],
+            &[-1.5, -0.25, 0.5, 1.75],
+            &[0.1, 0.7, -0.3, 0.9],
+            &[-2.0, -1.0, 1.0, 2.0],
+        ];
+        for roots in cases {
+            let p = Poly::from_roots(roots);
+            let c = p.coeffs();
+            let inv = 1.0 / c[4];
+            let (a, b, cc, d) = (c[3] * inv, c[2] * inv, c[1] * inv, c[0] * inv);
+            let s = largest_cubic_root(
+                -0.5 * b,
+                0.25 * a * cc - d,
+                0.5 * b * d - 0.125 * (a * a * d + cc * cc),
+            );
+            let l1 = 0.5 * a;
+            let d2 = b - l1 * l1 - 2.0 * s;
+            let l3 = 0.5 * (cc - a * s) / d2;
+            let w = (-d2).max(0.0).sqrt();
+            let f = [l1 + w, s + w * l3, l1 - w, s - w * l3];
+            let norm = a.abs() + b.abs() + cc.abs() + d.abs();
+            let err = factor_error(&f, &[a, b, cc, d]) / norm;
+            assert!(err <= 16.0 * UNIT_ROUNDOFF, "{roots:?}: {err:e}");
+        }
     }
 }

@@ -10,7 +10,7 @@
 //! Errors: relative, per matched reference root ([`Case::score`]).
 
 use super::suites::{generate, Case, SuiteKind};
-use super::{SolveMode, Solver};
+use super::{Roots, SolveMode, Solver};
 use std::hint::black_box;
 use std::time::Instant;
 
@@ -69,8 +69,13 @@ impl Method {
     pub fn solve(&self, c: &Case, mode: SolveMode, out: &mut [f64; 16]) -> usize {
         match self {
             Method::Ours(s) => {
-                let r = s.solve(&c.poly, c.t0, c.t1, mode);
-                out[..r.len()].copy_from_slice(&r);
+                // Into a reused buffer, as a renderer's hot loop would;
+                // the baselines likewise write straight into `out`.
+                let mut r = Roots::new();
+                s.solve_into(&c.poly, c.t0, c.t1, mode, &mut r);
+                for (o, &x) in out.iter_mut().zip(r.iter()) {
+                    *o = x;
+                }
                 r.len()
             }
             #[cfg(feature = "baselines")]

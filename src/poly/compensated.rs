@@ -135,11 +135,21 @@ unsafe fn polish_fma(p: &Poly, x: f64) -> f64 {
 /// into the caller, no per-evaluation feature dispatch.
 #[inline(always)]
 pub(crate) fn polish_root_inline(p: &Poly, x: f64) -> f64 {
+    let (f, d, _) = compensated_body(p.coeffs(), x);
+    polish_from(p, x, f, d)
+}
+
+/// The loop of [`polish_root_inline`], entered with the compensated value
+/// `f` and derivative `d` at `x` already computed.
+#[inline(always)]
+fn polish_from(p: &Poly, x: f64, f: f64, d: f64) -> f64 {
     let c = p.coeffs();
-    let mut x = x;
+    let (mut x, mut f, mut d) = (x, f, d);
     let mut prev = f64::INFINITY;
-    for _ in 0..6 {
-        let (f, d, _) = compensated_body(c, x);
+    for i in 0..6 {
+        if i > 0 {
+            (f, d, _) = compensated_body(c, x);
+        }
         if f == 0.0 {
             break;
         }
@@ -159,6 +169,91 @@ pub(crate) fn polish_root_inline(p: &Poly, x: f64) -> f64 {
         }
     }
     x
+}
+
+/// [`polish_root_inline`] for up to four roots of one polynomial at once
+/// (`xs[..n]`, in place). The first compensated Newton step runs for all
+/// lanes in one Horner pass over the coefficients (one 256-bit pass with
+/// AVX2), which is the whole polish for almost every root from a
+/// backward-stable closed form; a lane that needs more steps (a poor
+/// estimate, a cluster) continues in the scalar loop. The values are the
+/// same bits as the scalar evaluation's, so results are identical to
+/// polishing one root at a time.
+#[inline(always)]
+pub(crate) fn polish_roots_inline<const SIMD: bool>(p: &Poly, xs: &mut [f64; 4], n: usize) {
+    // Unused lanes evaluate at 0 (harmless, finite).
+    let mut x = [0.0; 4];
+    x[..n].copy_from_slice(&xs[..n]);
+    let [s, e, d] = compensated_four::<SIMD>(p.coeffs(), x);
+    for l in 0..n {
+        xs[l] = polish_from(p, x[l], s[l] + e[l], d[l]);
+    }
+}
+
+/// Compensated Horner at four points: per lane the value's leading part,
+/// its correction and the derivative, exactly as [`compensated_body`]
+/// computes them (same operations in the same order, so the same bits).
+/// `SIMD` (the caller runs with AVX2 and FMA enabled) selects one 256-bit
+/// pass for the four lanes.
+#[inline(always)]
+fn compensated_four<const SIMD: bool>(c: &[f64], x: [f64; 4]) -> [[f64; 4]; 3] {
+    #[cfg(target_arch = "x86_64")]
+    if SIMD {
+        // SAFETY: `SIMD` is only set by callers that run after runtime
+        // detection of AVX2 and FMA (`analytic::solve_into`).
+        return unsafe { compensated_four_avx2(c, x) };
+    }
+    let mut out = [[0.0; 4]; 3];
+    for l in 0..4 {
+        let n = c.len();
+        let (mut s, mut e, mut d) = (c[n - 1], 0.0f64, 0.0f64);
+        for &a in c[..n - 1].iter().rev() {
+            d = d * x[l] + s;
+            let (prod, pi) = two_prod(s, x[l]);
+            let (sum, sigma) = two_sum(prod, a);
+            s = sum;
+            e = e * x[l] + (pi + sigma);
+        }
+        out[0][l] = s;
+        out[1][l] = e;
+        out[2][l] = d;
+    }
+    out
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+#[inline]
+unsafe fn compensated_four_avx2(c: &[f64], x: [f64; 4]) -> [[f64; 4]; 3] {
+    use std::arch::x86_64::*;
+    let deg = c.len() - 1;
+    let xv = _mm256_loadu_pd(x.as_ptr());
+    let mut s = _mm256_set1_pd(c[deg]);
+    let mut e = _mm256_setzero_pd();
+    let mut d = _mm256_setzero_pd();
+    for &a in c[..deg].iter().rev() {
+        let av = _mm256_set1_pd(a);
+        // d = d x + s (separate multiply and add, like the scalar code)
+        d = _mm256_add_pd(_mm256_mul_pd(d, xv), s);
+        // two_prod(s, x)
+        let prod = _mm256_mul_pd(s, xv);
+        let pi = _mm256_fmsub_pd(s, xv, prod);
+        // two_sum(prod, a)
+        let sum = _mm256_add_pd(prod, av);
+        let bb = _mm256_sub_pd(sum, prod);
+        let sigma = _mm256_add_pd(
+            _mm256_sub_pd(prod, _mm256_sub_pd(sum, bb)),
+            _mm256_sub_pd(av, bb),
+        );
+        s = sum;
+        // e = e x + (pi + sigma)
+        e = _mm256_add_pd(_mm256_mul_pd(e, xv), _mm256_add_pd(pi, sigma));
+    }
+    let mut out = [[0.0; 4]; 3];
+    _mm256_storeu_pd(out[0].as_mut_ptr(), s);
+    _mm256_storeu_pd(out[1].as_mut_ptr(), e);
+    _mm256_storeu_pd(out[2].as_mut_ptr(), d);
+    out
 }
 
 /// An unevaluated sum `hi + lo` with `|lo| <= ulp(hi)/2`: about 106 bits.

@@ -17,6 +17,11 @@
 //!   ([`Poly::normalized`]). Roots within a few ulps outside the interval are
 //!   clamped onto it ([`Roots::interval_slack`]), and an interval end where
 //!   `p` is indistinguishable from zero ([`Poly::touches_zero`]) is a root.
+//! * `Auto` and `Analytic` then ask [`analytic::certainly_rootless`]: a
+//!   quartic whose discriminant and sign invariants prove, beyond their
+//!   rounding error, that it has no real root (a ray missing a torus) is
+//!   done without solving — the closed form would spend its whole cost to
+//!   find two complex pairs.
 //! * The renderer should also condition the *ray*: move its origin to the
 //!   bounding-box entry and rescale `t` so the interval is about `[0, 1]`
 //!   before forming coefficients ([`RayConditioning`]). That removes the
@@ -49,7 +54,11 @@
 //!
 //! * `Analytic`: the quadratic (and each quadratic factor of the quartic,
 //!   and the deflated quadratic of the cubic) with a negative discriminant
-//!   tests its vertex `-b/2a`.
+//!   tests its vertex `-b/2a`. A quartic factor with a tiny *positive*
+//!   discriminant (relative `1e-6`: a near-double pair, whose sign is within
+//!   the factorisation's backward error) gives two roots only if
+//!   compensated Horner shows `p` changing sign across the pair; otherwise
+//!   its vertex is tested like a tangent.
 //! * `Yuksel`: the roots of `p'` are already computed as bracket ends; an
 //!   interior critical point whose two neighbouring brackets show no sign
 //!   change is tested.
@@ -127,21 +136,33 @@ impl Solver {
 
     /// The distinct real roots of `p` in `[t0, t1]`, increasing; in `First`
     /// mode at most the smallest one. Never panics.
+    #[inline]
     pub fn solve(&self, p: &Poly, t0: f64, t1: f64, mode: SolveMode) -> Roots {
+        let mut r = Roots::new();
+        self.solve_into(p, t0, t1, mode, &mut r);
+        r
+    }
+
+    /// [`Solver::solve`] into a caller's `Roots` (cleared first): a hot loop
+    /// that reuses one buffer saves the copy of the 136-byte result.
+    pub fn solve_into(&self, p: &Poly, t0: f64, t1: f64, mode: SolveMode, r: &mut Roots) {
+        r.clear();
         let mut q = Poly::zero();
         if !prepare(p, t0, t1, &mut q) {
-            return Roots::new();
+            return;
+        }
+        if matches!(self, Solver::Auto | Solver::Analytic) && analytic::certainly_rootless(&q) {
+            return;
         }
         // Solvers write into `r` in place: returning the 136-byte `Roots`
         // by value through each layer cost measurable time (copies, and
         // store-forwarding stalls on reading them back).
-        let mut r = Roots::new();
         match self {
-            Solver::Auto => auto::solve_into(&q, t0, t1, mode, &mut r),
-            Solver::Analytic => analytic::solve_into(&q, t0, t1, mode, &mut r),
-            Solver::Laguerre => laguerre::solve_into(&q, t0, t1, mode, &mut r),
-            Solver::Sturm => sturm::solve_into(&q, t0, t1, mode, &mut r),
-            Solver::Yuksel => yuksel::solve_into(&q, t0, t1, mode, &mut r),
+            Solver::Auto => auto::solve_into(&q, t0, t1, mode, r),
+            Solver::Analytic => analytic::solve_into(&q, t0, t1, mode, r),
+            Solver::Laguerre => laguerre::solve_into(&q, t0, t1, mode, r),
+            Solver::Sturm => sturm::solve_into(&q, t0, t1, mode, r),
+            Solver::Yuksel => yuksel::solve_into(&q, t0, t1, mode, r),
         }
         // A root at an interval end rarely survives the rounding of the
         // coefficients exactly; an end where `p` is indistinguishable from
@@ -154,25 +175,24 @@ impl Solver {
                 (x - t).abs() <= 1e-9 * (1.0 + t.abs()) && x >= t0 - slack && x <= t1 + slack
             })
         };
-        if !near(&r, t0) && q.touches_zero(t0) {
+        let (at_t0, at_t1) = q.touches_zero_at(t0, t1);
+        if at_t0 && !near(r, t0) {
             r.push(t0);
         }
-        if (mode == SolveMode::All || r.is_empty()) && !near(&r, t1) && q.touches_zero(t1) {
+        if at_t1 && (mode == SolveMode::All || r.is_empty()) && !near(r, t1) {
             r.push(t1);
         }
         r.finalize(t0, t1, mode);
-        r
     }
 }
 
 /// The common input conditioning described in the module docs, into `q`
 /// (zero on entry); `false` means "no roots".
 fn prepare(p: &Poly, t0: f64, t1: f64, q: &mut Poly) -> bool {
-    if !(t0.is_finite() && t1.is_finite() && t0 <= t1 && p.is_finite()) {
+    if !(t0.is_finite() && t1.is_finite() && t0 <= t1) {
         return false;
     }
-    p.conditioned_into(t0.abs().max(t1.abs()), q);
-    q.degree() > 0
+    p.conditioned_into(t0.abs().max(t1.abs()), q) && q.degree() > 0
 }
 
 impl fmt::Display for Solver {

@@ -13,11 +13,18 @@ use super::compensated::{
 /// Highest degree a [`Poly`] can hold.
 pub const MAX_DEGREE: usize = 16;
 
-/// `gamma(n) = n u / (1 - n u)`, Higham's constant bounding `n` roundings.
+/// An upper bound of `gamma(n) = n u / (1 - n u)`, Higham's constant
+/// bounding `n` roundings, without the division (it sat on every error
+/// bound's critical path): for `n u <= 1e-13`, i.e. `n` below 900, `1 / (1 -
+/// n u) < 1 + 2e-13`. Larger `n` (never used here) take the exact formula.
 #[inline(always)]
 pub(crate) fn gamma(n: usize) -> f64 {
     let nu = n as f64 * UNIT_ROUNDOFF;
-    nu / (1.0 - nu)
+    if n < 900 {
+        nu * (1.0 + 2e-13)
+    } else {
+        nu / (1.0 - nu)
+    }
 }
 
 /// How many times the plain-Horner error bound a local extremum of `p` may
@@ -214,6 +221,24 @@ impl Poly {
         v.abs() <= TANGENT_SLACK * bound
     }
 
+    /// [`Poly::touches_zero`] at two points, in one interleaved Horner
+    /// pass (the solvers' interval-end test: half the latency of two).
+    #[inline]
+    pub fn touches_zero_at(&self, x0: f64, x1: f64) -> (bool, bool) {
+        let c = self.coeffs();
+        let (a0, a1) = (x0.abs(), x1.abs());
+        let (mut s0, mut s1) = (c[self.degree], c[self.degree]);
+        let (mut m0, mut m1) = (s0.abs(), s0.abs());
+        for &a in c[..self.degree].iter().rev() {
+            s0 = s0 * x0 + a;
+            s1 = s1 * x1 + a;
+            m0 = m0 * a0 + a.abs();
+            m1 = m1 * a1 + a.abs();
+        }
+        let g = TANGENT_SLACK * gamma(2 * self.degree.max(1));
+        (s0.abs() <= g * m0, s1.abs() <= g * m1)
+    }
+
     pub fn derivative(&self) -> Poly {
         let mut d = Poly::zero();
         if self.degree == 0 {
@@ -315,12 +340,26 @@ impl Poly {
 
     /// The degree [`Poly::trim_relative`] would leave, without modifying
     /// (or copying) the polynomial.
+    #[inline]
     pub fn trimmed_degree(&self, x_max: f64, tol: f64) -> usize {
         let x_max = if x_max.is_finite() && x_max > 0.0 {
             x_max
         } else {
             1.0
         };
+        // Common case first: the leading term is not negligible. One pass
+        // with the powers of x_max, no table.
+        let n = self.degree;
+        let mut pw = 1.0;
+        let mut rest = 0.0;
+        for &c in &self.c[..n] {
+            rest += c.abs() * pw;
+            pw *= x_max;
+        }
+        let lead = self.c[n].abs() * pw;
+        if lead > tol * rest || n == 0 {
+            return n;
+        }
         // Terms c_i x_max^i, computed once (powers by repeated product).
         let mut terms = [0.0; MAX_DEGREE + 1];
         let mut pw = 1.0;
@@ -328,8 +367,8 @@ impl Poly {
             *t = c.abs() * pw;
             pw *= x_max;
         }
-        let mut rest: f64 = terms[..self.degree].iter().sum();
-        let mut deg = self.degree;
+        let mut rest: f64 = terms[..n].iter().sum();
+        let mut deg = n;
         while deg > 0 && terms[deg] <= tol * rest {
             deg -= 1;
             rest -= terms[deg];
@@ -339,13 +378,34 @@ impl Poly {
 
     /// Writes into `out` (assumed zero, as from [`Poly::zero`]) this
     /// polynomial trimmed for `|x| <= x_max` ([`Poly::trim_for`]) and
-    /// normalised ([`Poly::normalize`]), coefficient by coefficient. (The
-    /// solvers' entry point: copying the whole 144-byte struct and then
-    /// reading its degree back cost a store-forwarding stall per solve.)
-    pub(crate) fn conditioned_into(&self, x_max: f64, out: &mut Poly) {
+    /// normalised ([`Poly::normalize`]), coefficient by coefficient, and
+    /// returns `false` if a coefficient is not finite. (The solvers' entry
+    /// point: copying the whole 144-byte struct and then reading its degree
+    /// back cost a store-forwarding stall per solve.)
+    #[inline]
+    pub(crate) fn conditioned_into(&self, x_max: f64, out: &mut Poly) -> bool {
+        // One pass for finiteness and the scale (max |c_i|): a NaN sticks
+        // (no comparison replaces it), an infinity is the maximum.
+        let m = self.coeffs().iter().fold(0.0f64, |m, c| {
+            let a = c.abs();
+            if a > m || a.is_nan() {
+                a
+            } else {
+                m
+            }
+        });
+        if m.is_nan() || m > f64::MAX {
+            return false;
+        }
         let deg = self.trimmed_degree(x_max, UNIT_ROUNDOFF);
-        let m = self.c[..=deg].iter().fold(0.0f64, |m, c| m.max(c.abs()));
-        let k = if m.is_finite() && m >= f64::MIN_POSITIVE {
+        // The scale of the kept coefficients only (a dropped leading term
+        // may be the largest).
+        let m = if deg == self.degree {
+            m
+        } else {
+            self.c[..=deg].iter().fold(0.0f64, |m, c| m.max(c.abs()))
+        };
+        let k = if m >= f64::MIN_POSITIVE {
             let e = ((m.to_bits() >> 52) & 0x7ff) as i64 - 1023;
             f64::from_bits(((1023 - e) as u64) << 52)
         } else {
@@ -355,6 +415,7 @@ impl Poly {
             out.c[i] = self.c[i] * k;
         }
         out.degree = deg;
+        true
     }
 
     /// `p^(k)(x) / k!`, whose coefficients are `c_{j+k} C(j+k, k)`: the same

@@ -61,15 +61,27 @@ impl Roots {
     /// a tangent root) and keep only the nearest root in `First` mode.
     pub fn finalize(&mut self, t0: f64, t1: f64, mode: SolveMode) {
         let slack = Self::interval_slack(t0, t1);
+        // The slackened ends are finite, so the range test also drops NaN
+        // and infinities; `max`/`min` clamp without `clamp`'s checks.
+        let (lo, hi) = (t0 - slack, t1 + slack);
         let mut n = 0;
         for i in 0..self.len {
             let x = self.r[i];
-            if x.is_finite() && x >= t0 - slack && x <= t1 + slack {
-                self.r[n] = x.clamp(t0, t1);
+            if x >= lo && x <= hi {
+                self.r[n] = x.max(t0).min(t1);
                 n += 1;
             }
         }
         self.len = n;
+        if n <= 1 {
+            return;
+        }
+        if mode == SolveMode::First {
+            // Only the smallest is kept: no sort, no merge.
+            self.r[0] = self.r[..n].iter().fold(f64::INFINITY, |m, &x| m.min(x));
+            self.len = 1;
+            return;
+        }
         let s = &mut self.r[..n];
         // Insertion sort: n <= 16 and usually nearly sorted already.
         for i in 1..n {
@@ -79,18 +91,15 @@ impl Roots {
                 j -= 1;
             }
         }
-        let mut m = 0;
-        for i in 0..n {
+        let mut m = 1;
+        for i in 1..n {
             let x = self.r[i];
-            if m > 0 && x - self.r[m - 1] <= 4.0 * UNIT_ROUNDOFF * x.abs() {
+            if x - self.r[m - 1] <= 4.0 * UNIT_ROUNDOFF * x.abs() {
                 continue;
             }
             self.r[m] = x;
             m += 1;
         }
         self.len = m;
-        if mode == SolveMode::First && self.len > 1 {
-            self.len = 1;
-        }
     }
 }
