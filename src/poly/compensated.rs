@@ -283,6 +283,15 @@ impl DoubleDouble {
         }
     }
 
+    /// `self * b` for a plain `b`: the double-double product without the
+    /// `hi * b.lo` term (zero), as the Taylor shifts by an f64 need it.
+    #[inline]
+    pub fn mul_f64(self, b: f64) -> Self {
+        let (p, e) = two_prod(self.hi, b);
+        let (hi, lo) = fast_two_sum(p, e + self.lo * b);
+        DoubleDouble { hi, lo }
+    }
+
     pub fn is_sign_negative(self) -> bool {
         self.hi < 0.0 || (self.hi == 0.0 && self.lo < 0.0)
     }

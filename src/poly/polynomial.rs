@@ -441,18 +441,25 @@ impl Poly {
     /// where the far-eye torus rays take it on every solve.
     #[inline(always)]
     pub(crate) fn taylor_shifted(&self, shift: f64) -> Poly {
+        Poly::from_dd(&self.taylor_shift_dd(shift)[..=self.degree])
+    }
+
+    /// The coefficients of `p(shift + s)` in double-double: repeated
+    /// synthetic division, `n^2/2` multiply-adds, exact enough that the
+    /// cancellation between the large terms it creates costs nothing.
+    #[inline(always)]
+    fn taylor_shift_dd(&self, shift: f64) -> [DoubleDouble; MAX_DEGREE + 1] {
         let n = self.degree;
         let mut c = [DoubleDouble::ZERO; MAX_DEGREE + 1];
         for (d, &v) in c.iter_mut().zip(self.coeffs()) {
             *d = DoubleDouble::new(v);
         }
-        let h = DoubleDouble::new(shift);
         for i in 0..n {
             for j in (i..n).rev() {
-                c[j] = c[j] + h * c[j + 1];
+                c[j] = c[j] + c[j + 1].mul_f64(shift);
             }
         }
-        Poly::from_dd(&c[..=n])
+        c
     }
 
     /// `q(s) = p(shift + scale * s)`.
@@ -463,16 +470,7 @@ impl Poly {
     /// `scale^k` (in double-double as well) and rounded once.
     pub fn compose_affine(&self, shift: f64, scale: f64) -> Poly {
         let n = self.degree;
-        let mut c = [DoubleDouble::ZERO; MAX_DEGREE + 1];
-        for (d, &v) in c.iter_mut().zip(self.coeffs()) {
-            *d = DoubleDouble::new(v);
-        }
-        let h = DoubleDouble::new(shift);
-        for i in 0..n {
-            for j in (i..n).rev() {
-                c[j] = c[j] + h * c[j + 1];
-            }
-        }
+        let mut c = self.taylor_shift_dd(shift);
         let k = DoubleDouble::new(scale);
         let mut pow = DoubleDouble::ONE;
         for v in c.iter_mut().take(n + 1) {
