@@ -34,7 +34,7 @@
 //! | `Analytic` | linear, cancellation-free quadratic, trigonometric/Cardano cubic with stable deflation, quartic by the LDLᵀ factorisation of Orellana & De Michele (ACM TOMS 1010) with Newton refinement of the factors; roots clustered far from the origin are solved after an exact (double-double) shift to their centroid; a factorisation that cannot be made backward stable (triple roots, tight clusters), and degree ≥ 5, fall back to `Yuksel` | `analytic.rs` |
 //! | `Laguerre` | complex Laguerre with real-preserving deflation, restarts, polish on the undeflated polynomial | `laguerre.rs` |
 //! | `Sturm` | Sturm sequence (remainders in double-double) isolation + bisection, Illinois regula falsi with a bisection safeguard (POV-Ray's approach) | `sturm.rs` |
-//! | `Yuksel` | derivative-interval bracketing + safeguarded Newton (Yuksel, HPG 2022); compensated Horner once plain Horner is in its noise | `yuksel.rs` |
+//! | `Yuksel` | derivative-interval bracketing (Yuksel, HPG 2022) with safeguarded Laguerre steps, the brackets of a level iterated four at a time in one AVX register (FMA when the CPU has it); compensated Horner once plain Horner is in its noise | `yuksel.rs` |
 //! | `Auto` | the measured best per degree and mode: `Analytic` up to quartics, `Yuksel` above (`docs/benchmarks.md`) | `auto.rs` |
 //!
 //! Every reported root gets its last digits from Newton steps whose residual

@@ -12,9 +12,9 @@
 //! root counter of the test-suite (see [`count_roots`]).
 //!
 //! The count is thus that of the distinct real roots of the f64 polynomial
-//! itself; a remainder below `1e-24` of its dividend is taken as zero, so
+//! itself; a remainder below `1e-28` of its dividend is taken as zero, so
 //! the sequence ends at the gcd of `p` and `p'` when `p` has a multiple
-//! root (to ~1e-12), and the count stays that of distinct roots.
+//! root (to ~1e-14), and the count stays that of distinct roots.
 //!
 //! Tangent roots: an isolated interval holding one root but no sign change
 //! of `p` contains a multiple root; it is located as the root of `p'` inside
@@ -30,8 +30,12 @@ use super::{DoubleDouble, Poly, Roots, SolveMode, MAX_DEGREE};
 
 /// Remainders smaller than this, relative to the dividend, are zero: well
 /// above the double-double noise, far below anything the f64 input can
-/// produce except an exact (or exact-to-~1e-12) multiple root.
-const REMAINDER_ZERO: f64 = 1e-24;
+/// produce except an exact (or exact-to-~1e-14) multiple root. (It was
+/// 1e-24: roots spread over 12 decades — the `magnitudes` suite, roots
+/// 1e-6..1e6 on `[0, 2e6]` — have genuine remainders that small, and
+/// ending the sequence there lost the close small roots: 4382 missed per
+/// million at degree 16, 127 with 1e-28, the rest in `ends`.)
+const REMAINDER_ZERO: f64 = 1e-28;
 
 /// A Sturm sequence of a polynomial.
 pub struct SturmSequence {
