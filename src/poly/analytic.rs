@@ -494,7 +494,7 @@ fn cbrt_approx(x: f64) -> f64 {
 
 /// `e` with `2^(e-1) <= |x| < 2^e` for normal `x`; `None` for zero,
 /// subnormals and non-finite values.
-fn binary_exponent(x: f64) -> Option<i32> {
+pub(crate) fn binary_exponent(x: f64) -> Option<i32> {
     let bits = (x.to_bits() >> 52) & 0x7ff;
     (bits != 0 && bits != 0x7ff).then(|| bits as i32 - 1022)
 }

@@ -4,9 +4,10 @@
 //! and by `benches/roots.rs`.
 //!
 //! Timing: `std::time::Instant` around repeated passes over a suite's
-//! pre-generated cases (results fed to `black_box`), repeated until the
-//! measurement lasts long enough, best of three such measurements; ns per
-//! solve is that time over the number of solves.
+//! pre-generated cases (results fed to `black_box`), repeated until a pass
+//! lasts long enough; then every method of the suite is timed in turn for
+//! several rounds and keeps its best ([`time_side_by_side`]); ns per solve
+//! is that time over the number of solves.
 //! Errors: relative, per matched reference root ([`Case::score`]).
 
 use super::suites::{generate, Case, SuiteKind};
@@ -272,13 +273,9 @@ fn quantile(v: &mut [f64], q: f64) -> f64 {
     v[((v.len() - 1) as f64 * q).round() as usize]
 }
 
-/// Measures one method on one suite.
-pub fn measure(
-    m: Method,
-    cases: &[Case],
-    mode: SolveMode,
-    min_secs: f64,
-) -> (f64, Vec<f64>, usize, usize, usize) {
+/// Errors, missed and spurious roots of one method on one suite:
+/// `(errors, missed, spurious, reference roots)`.
+pub fn score(m: Method, cases: &[Case], mode: SolveMode) -> (Vec<f64>, usize, usize, usize) {
     let mut buf = [0.0; 16];
     let mut errors = Vec::new();
     let (mut missed, mut spurious, mut reference) = (0, 0, 0);
@@ -290,7 +287,23 @@ pub fn measure(
         spurious += s.spurious;
         reference += s.reference;
     }
-    let mut pass = |reps: usize| {
+    (errors, missed, spurious, reference)
+}
+
+/// ns per solve of each method on one suite, measured side by side: the
+/// repetition count is calibrated per method so that one pass lasts
+/// `min_secs`, then `rounds` rounds time every method in turn and each
+/// keeps its best. Interleaving matters on a shared machine: a slow spell
+/// then slows one round of every method instead of all rounds of one.
+pub fn time_side_by_side(
+    methods: &[Method],
+    cases: &[Case],
+    mode: SolveMode,
+    min_secs: f64,
+    rounds: usize,
+) -> Vec<f64> {
+    let mut buf = [0.0; 16];
+    let mut pass = |m: Method, reps: usize| {
         let start = Instant::now();
         let mut acc = 0usize;
         for _ in 0..reps {
@@ -301,25 +314,52 @@ pub fn measure(
         black_box(acc);
         start.elapsed().as_secs_f64()
     };
-    let mut reps = 1;
-    let mut t = pass(reps);
-    while t < min_secs && reps < 1 << 20 {
-        reps = ((reps as f64 * (min_secs / t.max(1e-7)) * 1.2).ceil() as usize).max(reps * 2);
-        t = pass(reps);
+    let reps: Vec<usize> = methods
+        .iter()
+        .map(|&m| {
+            let mut reps = 1;
+            let mut t = pass(m, reps);
+            while t < min_secs && reps < 1 << 20 {
+                reps =
+                    ((reps as f64 * (min_secs / t.max(1e-7)) * 1.2).ceil() as usize).max(reps * 2);
+                t = pass(m, reps);
+            }
+            reps
+        })
+        .collect();
+    let mut best = vec![f64::INFINITY; methods.len()];
+    for _ in 0..rounds.max(1) {
+        for (i, &m) in methods.iter().enumerate() {
+            best[i] = best[i].min(pass(m, reps[i]));
+        }
     }
-    // Best of three: the machine is shared, and interference only ever
-    // adds time.
-    for _ in 0..2 {
-        t = t.min(pass(reps));
-    }
-    let ns = t * 1e9 / (reps * cases.len()) as f64;
+    best.iter()
+        .zip(&reps)
+        .map(|(t, &r)| t * 1e9 / (r * cases.len()) as f64)
+        .collect()
+}
+
+/// Measures one method on one suite: `(ns per solve, errors, missed,
+/// spurious, reference roots)`, the time best of three.
+pub fn measure(
+    m: Method,
+    cases: &[Case],
+    mode: SolveMode,
+    min_secs: f64,
+) -> (f64, Vec<f64>, usize, usize, usize) {
+    let (errors, missed, spurious, reference) = score(m, cases, mode);
+    let ns = time_side_by_side(&[m], cases, mode, min_secs, 3)[0];
     (ns, errors, missed, spurious, reference)
 }
 
 /// Runs the whole benchmark. `quick` uses fewer cases and shorter timing
 /// (a few seconds in release); the full run takes about a minute.
 pub fn run_roots_bench(quick: bool) -> BenchReport {
-    let (count, min_secs) = if quick { (60, 0.002) } else { (400, 0.02) };
+    let (count, min_secs, rounds) = if quick {
+        (60, 0.002, 2)
+    } else {
+        (400, 0.01, 5)
+    };
     let mut rows = Vec::new();
     let mut plan: Vec<(SuiteKind, usize)> = Vec::new();
     for &d in &DEGREES {
@@ -342,12 +382,13 @@ pub fn run_roots_bench(quick: bool) -> BenchReport {
             &[SolveMode::All]
         };
         for &mode in modes {
-            for m in Method::all() {
-                if !m.supports(d) {
-                    continue;
-                }
-                let (ns, mut errors, missed, spurious, reference) =
-                    measure(m, &cases, mode, min_secs);
+            let methods: Vec<Method> = Method::all()
+                .into_iter()
+                .filter(|m| m.supports(d))
+                .collect();
+            let times = time_side_by_side(&methods, &cases, mode, min_secs, rounds);
+            for (&m, ns) in methods.iter().zip(times) {
+                let (mut errors, missed, spurious, reference) = score(m, &cases, mode);
                 let max_err = errors.iter().fold(0.0f64, |a, &b| a.max(b));
                 let median_err = median(&mut errors);
                 rows.push(BenchRow {
