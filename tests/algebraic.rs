@@ -48,14 +48,15 @@ fn gallery(solver: Solver) -> Vec<(&'static str, Algebraic)> {
 fn known_hits_up_to_degree_16() {
     for solver in Solver::ALL {
         // (x²+y²+z²)^n = 4^n is the sphere of radius 2 at every degree 2n.
-        // A box of ±2.2: with ±3, the degree-16 polynomial's monomial
-        // coefficients cancel by ~1e7 across the box and the engine's Sturm
-        // solver misses the near root from 1e4 away (reported).
+        // A box of ±3: the degree-16 polynomial's monomial coefficients
+        // cancel by ~1e7 across it, and every solver must still find the
+        // near root from 1e4 away (session 1 saw Sturm miss it; on
+        // 2026-12-16 it passes with either Sturm remainder threshold).
         for n in 1..=8 {
             let s = surface(
                 &format!("(x^2+y^2+z^2)^{n} - 4^{n}"),
                 &[],
-                2.2,
+                3.0,
                 None,
                 solver,
             );
