@@ -34,9 +34,9 @@ pub fn solve_into(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) 
     // never contracts `a * b + c` on its own).
     #[cfg(target_arch = "x86_64")]
     {
-        if std::arch::is_x86_feature_detected!("fma") && std::arch::is_x86_feature_detected!("avx2")
+        if std::arch::is_x86_feature_detected!("fma") && std::arch::is_x86_feature_detected!("avx")
         {
-            // SAFETY: the CPU supports FMA and AVX2, checked just above.
+            // SAFETY: the CPU supports FMA and AVX, checked just above.
             return unsafe { solve_fma(p, t0, t1, mode, out) };
         }
     }
@@ -44,7 +44,7 @@ pub fn solve_into(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) 
 }
 
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "fma,avx2")]
+#[target_feature(enable = "fma,avx")]
 unsafe fn solve_fma(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) {
     solve_body::<true>(p, t0, t1, mode, out)
 }

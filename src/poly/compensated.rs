@@ -174,7 +174,7 @@ fn polish_from(p: &Poly, x: f64, f: f64, d: f64) -> f64 {
 /// [`polish_root_inline`] for up to four roots of one polynomial at once
 /// (`xs[..n]`, in place). The first compensated Newton step runs for all
 /// lanes in one Horner pass over the coefficients (one 256-bit pass with
-/// AVX2), which is the whole polish for almost every root from a
+/// AVX), which is the whole polish for almost every root from a
 /// backward-stable closed form; a lane that needs more steps (a poor
 /// estimate, a cluster) continues in the scalar loop. The values are the
 /// same bits as the scalar evaluation's, so results are identical to
@@ -193,15 +193,15 @@ pub(crate) fn polish_roots_inline<const SIMD: bool>(p: &Poly, xs: &mut [f64; 4],
 /// Compensated Horner at four points: per lane the value's leading part,
 /// its correction and the derivative, exactly as [`compensated_body`]
 /// computes them (same operations in the same order, so the same bits).
-/// `SIMD` (the caller runs with AVX2 and FMA enabled) selects one 256-bit
+/// `SIMD` (the caller runs with AVX and FMA enabled) selects one 256-bit
 /// pass for the four lanes.
 #[inline(always)]
 fn compensated_four<const SIMD: bool>(c: &[f64], x: [f64; 4]) -> [[f64; 4]; 3] {
     #[cfg(target_arch = "x86_64")]
     if SIMD {
         // SAFETY: `SIMD` is only set by callers that run after runtime
-        // detection of AVX2 and FMA (`analytic::solve_into`).
-        return unsafe { compensated_four_avx2(c, x) };
+        // detection of AVX and FMA (`analytic::solve_into`).
+        return unsafe { compensated_four_avx(c, x) };
     }
     let mut out = [[0.0; 4]; 3];
     for l in 0..4 {
@@ -222,9 +222,9 @@ fn compensated_four<const SIMD: bool>(c: &[f64], x: [f64; 4]) -> [[f64; 4]; 3] {
 }
 
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
+#[target_feature(enable = "avx,fma")]
 #[inline]
-unsafe fn compensated_four_avx2(c: &[f64], x: [f64; 4]) -> [[f64; 4]; 3] {
+unsafe fn compensated_four_avx(c: &[f64], x: [f64; 4]) -> [[f64; 4]; 3] {
     use std::arch::x86_64::*;
     let deg = c.len() - 1;
     let xv = _mm256_loadu_pd(x.as_ptr());
@@ -428,5 +428,23 @@ mod tests {
         let q = a / b;
         let back = q * b - a;
         assert!(back.to_f64().abs() < 1e-31);
+    }
+
+    #[test]
+    fn four_lane_polish_matches_scalar() {
+        // Lanes: simple roots, a root of a tight pair, a poor estimate.
+        let p = Poly::from_roots(&[-1.3, 0.2, 0.2000001, 2.5]);
+        let start = [-1.3000001, 0.19999, 0.2000002, 2.4];
+        let want: Vec<f64> = start.iter().map(|&x| polish_root_inline(&p, x)).collect();
+        let mut portable = start;
+        polish_roots_inline::<false>(&p, &mut portable, 4);
+        assert_eq!(portable.to_vec(), want);
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx") && std::arch::is_x86_feature_detected!("fma")
+        {
+            let mut simd = start;
+            polish_roots_inline::<true>(&p, &mut simd, 4);
+            assert_eq!(simd.to_vec(), want);
+        }
     }
 }

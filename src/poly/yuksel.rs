@@ -58,8 +58,10 @@ const TOP_TOL: f64 = 1e-12;
 pub fn solve_into(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) {
     #[cfg(target_arch = "x86_64")]
     {
-        if std::arch::is_x86_feature_detected!("fma") {
-            // SAFETY: the CPU supports FMA, checked just above.
+        // The four-lane evaluations use AVX intrinsics besides FMA.
+        if std::arch::is_x86_feature_detected!("fma") && std::arch::is_x86_feature_detected!("avx")
+        {
+            // SAFETY: the CPU supports FMA and AVX, checked just above.
             return unsafe { solve_fma(p, t0, t1, mode, out) };
         }
     }
@@ -67,7 +69,7 @@ pub fn solve_into(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) 
 }
 
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "fma")]
+#[target_feature(enable = "fma,avx")]
 unsafe fn solve_fma(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) {
     solve_body::<true>(p, t0, t1, mode, out)
 }
@@ -191,6 +193,23 @@ struct Task {
     b_crit: bool,
 }
 
+impl Task {
+    /// The bracket `[a, b]` between scan points `i - 1` and `i` of `k`
+    /// critical points (point 0 is `t0`, point `k + 1` is `t1`).
+    #[inline(always)]
+    fn bracket(a: f64, b: f64, fa: f64, fb: f64, slot: usize, i: usize, k: usize) -> Task {
+        Task {
+            a,
+            b,
+            fa,
+            fb,
+            slot,
+            a_crit: i > 1,
+            b_crit: i <= k,
+        }
+    }
+}
+
 /// Roots of `q` in `[t0, t1]` given the sorted roots `crit` of `q'` inside,
 /// into `res`; returns their number.
 /// `top` enables the tangent test and the compensated last digits, which
@@ -242,15 +261,7 @@ fn bracket_roots<const FMA: bool>(
         for i in 1..k + 2 {
             let (x, fx) = (xs[i], fs[i]);
             let changed = (flo != 0.0) & (fx != 0.0) & ((flo < 0.0) != (fx < 0.0));
-            tasks[ntasks] = Task {
-                a: lo,
-                b: x,
-                fa: flo,
-                fb: fx,
-                slot: nres,
-                a_crit: i > 1,
-                b_crit: i <= k,
-            };
+            tasks[ntasks] = Task::bracket(lo, x, flo, fx, nres, i, k);
             ntasks += changed as usize;
             nres += changed as usize;
             if fx == 0.0 && x > lo {
@@ -293,15 +304,7 @@ fn bracket_roots<const FMA: bool>(
                 }
             }
             if changed {
-                tasks[ntasks] = Task {
-                    a: lo,
-                    b: x,
-                    fa: flo,
-                    fb: fx,
-                    slot: nres,
-                    a_crit: i > 1,
-                    b_crit: i <= k,
-                };
+                tasks[ntasks] = Task::bracket(lo, x, flo, fx, nres, i, k);
                 ntasks += 1;
                 nres += 1;
                 if first {
