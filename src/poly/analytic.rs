@@ -236,7 +236,13 @@ fn cluster_shift(p: &Poly) -> Option<f64> {
     let c = p.coeffs();
     // Tested multiplied through by c_n^2 > 0 (no division on the common
     // path, where the test fails): |c_{n-2} c_n - k c_{n-1}^2| <= 1e-2 k c_{n-1}^2.
-    let big = (n - 1) as f64 / (2 * n) as f64 * c[n - 1] * c[n - 1];
+    // (n - 1) / 2n for the degrees that ask (3, 4), without a division.
+    let k = match n {
+        3 => 1.0 / 3.0,
+        4 => 3.0 / 8.0,
+        _ => (n - 1) as f64 / (2 * n) as f64,
+    };
+    let big = k * c[n - 1] * c[n - 1];
     ((c[n - 2] * c[n] - big).abs() <= 1e-2 * big).then(|| -c[n - 1] / (n as f64 * c[n]))
 }
 
@@ -439,10 +445,18 @@ fn monic_cubic(a: f64, b: f64, c: f64, buf: &mut [f64; 3]) -> usize {
         let sq = q.sqrt();
         let theta = (r / (sq * q)).clamp(-1.0, 1.0).acos();
         let m = -2.0 * sq;
-        let tau = std::f64::consts::TAU;
-        buf[0] = m * (theta * THIRD).cos() - a3;
-        buf[1] = m * ((theta + tau) * THIRD).cos() - a3;
-        buf[2] = m * ((theta - tau) * THIRD).cos() - a3;
+        // cos(θ/3 ± 2π/3) = -cos(θ/3)/2 ∓ (√3/2) sin(θ/3), with
+        // sin(θ/3) >= 0 for θ in [0, π]: one `cos` instead of three. The
+        // values only pick the root to polish and deflate by (`cubic`),
+        // where a few ulps do not matter.
+        let (c, sn) = {
+            let c = (theta * THIRD).cos();
+            (c, (1.0 - c * c).max(0.0).sqrt())
+        };
+        const HALF_SQRT3: f64 = 0.866_025_403_784_438_6;
+        buf[0] = m * c - a3;
+        buf[1] = m * (-0.5 * c - HALF_SQRT3 * sn) - a3;
+        buf[2] = m * (-0.5 * c + HALF_SQRT3 * sn) - a3;
         3
     } else {
         // The seed of two Newton steps (`cubic`): the approximate cube
