@@ -31,12 +31,14 @@ pub fn solve_into(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) 
     // double-double Taylor shift) and the polish compensated Horner; without
     // the `fma` target feature each is a library call. When the CPU has FMA
     // the same code runs compiled with it (results are bit-identical: Rust
-    // never contracts `a * b + c` on its own).
+    // never contracts `a * b + c` on its own), and with AVX2, which the
+    // four-lane polish uses (measured a few percent faster than plain AVX
+    // on the degree-4 suites, within this machine's noise).
     #[cfg(target_arch = "x86_64")]
     {
-        if std::arch::is_x86_feature_detected!("fma") && std::arch::is_x86_feature_detected!("avx")
+        if std::arch::is_x86_feature_detected!("fma") && std::arch::is_x86_feature_detected!("avx2")
         {
-            // SAFETY: the CPU supports FMA and AVX, checked just above.
+            // SAFETY: the CPU supports FMA and AVX2, checked just above.
             return unsafe { solve_fma(p, t0, t1, mode, out) };
         }
     }
@@ -44,7 +46,7 @@ pub fn solve_into(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) 
 }
 
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "fma,avx")]
+#[target_feature(enable = "fma,avx2")]
 unsafe fn solve_fma(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) {
     solve_body::<true>(p, t0, t1, mode, out)
 }
