@@ -22,7 +22,9 @@
 //!
 //! Every real root in the interval gets one compensated Newton polish.
 
-use super::compensated::{polish_root_inline, polish_roots_inline, UNIT_ROUNDOFF};
+use super::compensated::{
+    horner_compensated_with_derivative, polish_root_inline, polish_roots_inline, UNIT_ROUNDOFF,
+};
 use super::polynomial::gamma;
 use super::{yuksel, Poly, Roots, SolveMode};
 
@@ -146,16 +148,7 @@ fn solve_body<const SIMD: bool>(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out
     // Near-double pairs: two roots where `p` verifiably changes sign,
     // otherwise one tangent root by the same criterion as above.
     for pair in r.pairs.chunks_exact(2) {
-        let (m, w) = (h + pair[0], pair[1]);
-        if real_pair_certified(p, m, w) {
-            for x in [m - w, m + w] {
-                if inside(x) {
-                    out.push(polish_root_inline(p, x));
-                }
-            }
-        } else if inside(m) && p.touches_zero(m) {
-            out.push(m);
-        }
+        near_pair(p, h + pair[0], pair[1], inside, out);
     }
 }
 
@@ -165,7 +158,7 @@ fn solve_body<const SIMD: bool>(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out
 pub(crate) struct Found {
     pub roots: Few,
     pub tangents: Few,
-    /// Near-double pairs of the quartic's factors, as (vertex, half gap).
+    /// The quartic's near-double factor pairs, as (vertex, discriminant).
     pub pairs: Few,
 }
 
@@ -685,30 +678,65 @@ fn quartic(c: &[f64], out: &mut Found) -> bool {
 }
 
 /// Roots of the quartic's factor `x^2 + α x + β` (times `unit`). A factor
-/// whose discriminant is positive but tiny against its terms is a
-/// near-double pair, and the sign of such a discriminant is within the
-/// factorisation's backward error: the quartic may as well have a complex
-/// pair (a tangent) there. Such pairs go to `out.pairs` as (vertex, half
-/// gap) for [`solve_body`] to decide on `p` itself.
+/// whose discriminant is tiny against its terms (`1e-12`, either sign: a
+/// root gap below ~2e-6 relative) is a near-double pair, and the sign of
+/// such a discriminant can be within the factorisation's backward error:
+/// the quartic may have two close real roots there or a complex pair (a
+/// tangent). Such pairs go to `out.pairs` as (vertex, signed discriminant)
+/// for [`near_pair`] to decide on `p` itself.
 #[inline(always)]
 fn factor_roots(alpha: f64, beta: f64, unit: f64, out: &mut Found) {
     let hb = 0.5 * alpha;
     let disc = diff_of_products(hb, 1.0, beta);
-    if disc >= 0.0 && disc <= 1e-6 * (hb * hb).max(beta.abs()) {
+    if disc.abs() <= 1e-12 * (hb * hb).max(beta.abs()) {
         out.pairs.push(unit * -hb);
-        out.pairs.push(unit * disc.sqrt());
+        out.pairs.push(unit * unit * disc);
         return;
     }
     quadratic(1.0, alpha, beta, unit, out);
 }
 
-/// True if `p` certainly has two real roots near `m ± w`: compensated
-/// Horner (with its error bound) shows `p(m)` and `p(m + 2w)`, a point past
-/// the pair, with opposite signs.
-fn real_pair_certified(p: &Poly, m: f64, w: f64) -> bool {
-    let (vm, bm) = p.eval_compensated(m);
-    let (vo, bo) = p.eval_compensated(m + 2.0 * w);
-    vm.abs() > bm && vo.abs() > bo && (vm < 0.0) != (vo < 0.0)
+/// Decides a near-double pair of `p` at the vertex `m` of a factor with
+/// discriminant `disc`. Candidates: `m ± sqrt(disc)` from the factor, or,
+/// when the factor says complex, the roots of the local model
+/// `p(m) + p'(m) s + p''(m)/2 s²` (compensated value and slope). After the
+/// polish they are kept if compensated Horner, with its error bound, shows
+/// `p` with opposite signs between them and beyond them. Otherwise `m` is a
+/// tangent root if [`Poly::touches_zero`] holds there, like every other
+/// tangent.
+fn near_pair(p: &Poly, m: f64, disc: f64, inside: impl Fn(f64) -> bool, out: &mut Roots) {
+    let (s1, s2) = if disc >= 0.0 {
+        (-disc.sqrt(), disc.sqrt())
+    } else {
+        let (v, d, _) = horner_compensated_with_derivative(p.coeffs(), m);
+        let mut local = Found::default();
+        quadratic(p.scaled_derivative(2).eval(m), d, v, 1.0, &mut local);
+        match *local.roots {
+            [a, b] => (a.min(b), a.max(b)),
+            _ => (0.0, 0.0),
+        }
+    };
+    // A near-double pair lies within ~1e-6 of `m` (relative); a local model
+    // that says otherwise (a triple root flattens `p''`) is not one.
+    let near = 1e-5 * m.abs();
+    if s1 < s2 && s1.abs() <= near && s2.abs() <= near {
+        let (a, b) = (polish_root_inline(p, m + s1), polish_root_inline(p, m + s2));
+        if a < b && (a - m).abs() <= near && (b - m).abs() <= near {
+            let (vi, bi) = p.eval_compensated(0.5 * (a + b));
+            let (vo, bo) = p.eval_compensated(b + (b - a));
+            if vi.abs() > bi && vo.abs() > bo && (vi < 0.0) != (vo < 0.0) {
+                for x in [a, b] {
+                    if inside(x) {
+                        out.push(x);
+                    }
+                }
+                return;
+            }
+        }
+    }
+    if inside(m) && p.touches_zero(m) {
+        out.push(m);
+    }
 }
 
 #[cfg(test)]

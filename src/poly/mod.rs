@@ -54,11 +54,13 @@
 //!
 //! * `Analytic`: the quadratic (and each quadratic factor of the quartic,
 //!   and the deflated quadratic of the cubic) with a negative discriminant
-//!   tests its vertex `-b/2a`. A quartic factor with a tiny *positive*
-//!   discriminant (relative `1e-6`: a near-double pair, whose sign is within
-//!   the factorisation's backward error) gives two roots only if
-//!   compensated Horner shows `p` changing sign across the pair; otherwise
-//!   its vertex is tested like a tangent.
+//!   tests its vertex `-b/2a`. A quartic factor whose discriminant is tiny
+//!   (relative `1e-12`, either sign: a near-double pair, whose sign can be
+//!   within the factorisation's backward error) gives two roots only if,
+//!   after the polish, compensated Horner shows `p` changing sign across
+//!   the pair (candidates from the factor, or from `p`'s local quadratic
+//!   model when the factor says complex); otherwise its vertex is tested
+//!   like a tangent.
 //! * `Yuksel`: the roots of `p'` are already computed as bracket ends; an
 //!   interior critical point whose two neighbouring brackets show no sign
 //!   change is tested.

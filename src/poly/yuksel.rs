@@ -665,19 +665,26 @@ fn newton_step(
     let tol = if precise { TOP_TOL } else { CRIT_TOL };
     let predicted_done =
         lane.iters >= 2 && step * step * step <= tol * xn.abs() * lane.last_step * lane.last_step;
-    if predicted_done
-        || step <= 1e-11 * xn.abs() + f64::MIN_POSITIVE
-        || b - a <= 2.0 * UNIT_ROUNDOFF * xn.abs() + f64::MIN_POSITIVE
-    {
+    let converged = step <= 1e-11 * xn.abs() + f64::MIN_POSITIVE
+        || b - a <= 2.0 * UNIT_ROUNDOFF * xn.abs() + f64::MIN_POSITIVE;
+    if predicted_done || converged {
         if precise && !lane.compensated {
             // The last digits: one Newton step on the compensated value.
             // (Not clamped to the bracket: its ends came from plain
             // signs, themselves off by the plain noise. A step beyond
             // 1e-8 relative is not a last-digit correction: refused.)
             let (f, df, _) = horner_compensated_with_derivative(q.coeffs(), xn);
-            let step = f / df;
-            if step.abs() <= 1e-8 * xn.abs() {
-                return Some(xn - step);
+            let correction = f / df;
+            if correction.abs() <= 1e-8 * xn.abs() {
+                return Some(xn - correction);
+            }
+            if !converged {
+                // The extrapolation misjudged (after a bisection step the
+                // "last step" says nothing about the error): a
+                // magnitudes-suite root came back 5e-7 off. Iterate on.
+                lane.last_step = step;
+                lane.x = xn;
+                return None;
             }
         }
         return Some(xn);
