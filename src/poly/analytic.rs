@@ -26,6 +26,7 @@ use super::compensated::{
     horner_compensated_with_derivative, polish_root_inline, polish_roots_inline, UNIT_ROUNDOFF,
 };
 use super::polynomial::gamma;
+use super::roots::sort_small;
 use super::{yuksel, Poly, Roots, SolveMode};
 
 pub fn solve_into(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) {
@@ -178,19 +179,11 @@ impl Few {
             self.len += 1;
         }
     }
-}
 
-impl Few {
-    /// Increasing order (insertion sort of at most four values).
+    /// Increasing order.
     #[inline(always)]
     pub fn sort(&mut self) {
-        for i in 1..self.len {
-            let mut j = i;
-            while j > 0 && self.v[j - 1] > self.v[j] {
-                self.v.swap(j - 1, j);
-                j -= 1;
-            }
-        }
+        sort_small(&mut self.v[..self.len]);
     }
 }
 

@@ -184,39 +184,29 @@ pub(crate) fn polish_roots_inline<const SIMD: bool>(p: &Poly, xs: &mut [f64; 4],
     // Unused lanes evaluate at 0 (harmless, finite).
     let mut x = [0.0; 4];
     x[..n].copy_from_slice(&xs[..n]);
-    let [s, e, d] = compensated_four::<SIMD>(p.coeffs(), x);
+    let [f, d] = compensated_four::<SIMD>(p.coeffs(), x);
     for l in 0..n {
-        xs[l] = polish_from(p, x[l], s[l] + e[l], d[l]);
+        xs[l] = polish_from(p, x[l], f[l], d[l]);
     }
 }
 
-/// Compensated Horner at four points: per lane the value's leading part,
-/// its correction and the derivative, exactly as [`compensated_body`]
-/// computes them (same operations in the same order, so the same bits).
-/// `SIMD` (the caller runs with AVX and FMA enabled) selects one 256-bit
-/// pass for the four lanes.
+/// Compensated Horner at four points: per lane the value and the
+/// derivative, exactly as [`compensated_body`] computes them (same
+/// operations in the same order, so the same bits). `SIMD` (the caller runs
+/// with AVX and FMA enabled) selects one 256-bit pass for the four lanes.
 #[inline(always)]
-fn compensated_four<const SIMD: bool>(c: &[f64], x: [f64; 4]) -> [[f64; 4]; 3] {
+fn compensated_four<const SIMD: bool>(c: &[f64], x: [f64; 4]) -> [[f64; 4]; 2] {
     #[cfg(target_arch = "x86_64")]
     if SIMD {
         // SAFETY: `SIMD` is only set by callers that run after runtime
         // detection of AVX and FMA (`analytic::solve_into`).
         return unsafe { compensated_four_avx(c, x) };
     }
-    let mut out = [[0.0; 4]; 3];
+    let mut out = [[0.0; 4]; 2];
     for l in 0..4 {
-        let n = c.len();
-        let (mut s, mut e, mut d) = (c[n - 1], 0.0f64, 0.0f64);
-        for &a in c[..n - 1].iter().rev() {
-            d = d * x[l] + s;
-            let (prod, pi) = two_prod(s, x[l]);
-            let (sum, sigma) = two_sum(prod, a);
-            s = sum;
-            e = e * x[l] + (pi + sigma);
-        }
-        out[0][l] = s;
-        out[1][l] = e;
-        out[2][l] = d;
+        let (v, d, _) = compensated_body(c, x[l]);
+        out[0][l] = v;
+        out[1][l] = d;
     }
     out
 }
@@ -224,7 +214,7 @@ fn compensated_four<const SIMD: bool>(c: &[f64], x: [f64; 4]) -> [[f64; 4]; 3] {
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx,fma")]
 #[inline]
-unsafe fn compensated_four_avx(c: &[f64], x: [f64; 4]) -> [[f64; 4]; 3] {
+unsafe fn compensated_four_avx(c: &[f64], x: [f64; 4]) -> [[f64; 4]; 2] {
     use std::arch::x86_64::*;
     let deg = c.len() - 1;
     let xv = _mm256_loadu_pd(x.as_ptr());
@@ -249,10 +239,10 @@ unsafe fn compensated_four_avx(c: &[f64], x: [f64; 4]) -> [[f64; 4]; 3] {
         // e = e x + (pi + sigma)
         e = _mm256_add_pd(_mm256_mul_pd(e, xv), _mm256_add_pd(pi, sigma));
     }
-    let mut out = [[0.0; 4]; 3];
-    _mm256_storeu_pd(out[0].as_mut_ptr(), s);
-    _mm256_storeu_pd(out[1].as_mut_ptr(), e);
-    _mm256_storeu_pd(out[2].as_mut_ptr(), d);
+    let mut out = [[0.0; 4]; 2];
+    // value = s + correction, as in `compensated_body`
+    _mm256_storeu_pd(out[0].as_mut_ptr(), _mm256_add_pd(s, e));
+    _mm256_storeu_pd(out[1].as_mut_ptr(), d);
     out
 }
 

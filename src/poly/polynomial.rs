@@ -34,6 +34,23 @@ pub(crate) fn gamma(n: usize) -> f64 {
 /// polynomials.
 const TANGENT_SLACK: f64 = 2.0;
 
+/// Binomial coefficients `BINOM[i][k] = C(i, k)` for `i <= MAX_DEGREE`
+/// (exact in f64).
+pub(crate) const BINOM: [[f64; MAX_DEGREE + 1]; MAX_DEGREE + 1] = {
+    let mut t = [[0.0; MAX_DEGREE + 1]; MAX_DEGREE + 1];
+    let mut i = 0;
+    while i <= MAX_DEGREE {
+        t[i][0] = 1.0;
+        let mut k = 1;
+        while k <= i {
+            t[i][k] = t[i - 1][k - 1] + if k < i { t[i - 1][k] } else { 0.0 };
+            k += 1;
+        }
+        i += 1;
+    }
+    t
+};
+
 /// A real polynomial of degree at most [`MAX_DEGREE`], stored inline
 /// (`[f64; 17]` plus the degree), so solving never touches the heap.
 ///
@@ -221,6 +238,13 @@ impl Poly {
         v.abs() <= TANGENT_SLACK * bound
     }
 
+    /// `TANGENT_SLACK gamma(2n)`: [`Poly::touches_zero`]'s tolerance on
+    /// `|p(x)|` per unit of `Σ|c_i||x|^i`.
+    #[inline(always)]
+    fn tangent_tolerance(&self) -> f64 {
+        TANGENT_SLACK * gamma(2 * self.degree.max(1))
+    }
+
     /// [`Poly::touches_zero`] at two points, in one interleaved Horner
     /// pass (the solvers' interval-end test: half the latency of two).
     #[inline]
@@ -235,7 +259,7 @@ impl Poly {
             m0 = m0 * a0 + a.abs();
             m1 = m1 * a1 + a.abs();
         }
-        let g = TANGENT_SLACK * gamma(2 * self.degree.max(1));
+        let g = self.tangent_tolerance();
         (s0.abs() <= g * m0, s1.abs() <= g * m1)
     }
 
@@ -420,17 +444,18 @@ impl Poly {
 
     /// `p^(k)(x) / k!`, whose coefficients are `c_{j+k} C(j+k, k)`: the same
     /// roots as the k-th derivative with far smaller coefficients (no `k!`
-    /// growth). The binomials are exact integers in f64 for degree <= 16.
+    /// growth). The binomials come from [`BINOM`] (exact integers in f64):
+    /// the recurrence `C(j+1+k, k) = C(j+k, k) (j+k+1) / (j+1)` used before
+    /// divided once per coefficient, a chain of divisions that cost ~10 % of
+    /// a degree-16 `Yuksel` solve, which forms one level per degree.
+    #[inline]
     pub fn scaled_derivative(&self, k: usize) -> Poly {
         let mut d = Poly::zero();
         if k > self.degree {
             return d;
         }
-        let mut binom = 1.0; // C(k, k)
         for j in 0..=self.degree - k {
-            d.c[j] = self.c[j + k] * binom;
-            // C(j+1+k, k) = C(j+k, k) (j+k+1) / (j+1), exact.
-            binom = binom * (j + k + 1) as f64 / (j + 1) as f64;
+            d.c[j] = self.c[j + k] * BINOM[j + k][k];
         }
         d.degree = self.degree - k;
         d
@@ -527,6 +552,19 @@ mod tests {
         assert_eq!(a.mul(&b).unwrap().derivative().coeffs(), &[0.0, 2.0]);
         let big = Poly::new(&[1.0; 10]);
         assert!(big.mul(&big).is_none());
+    }
+
+    #[test]
+    fn binomial_table_is_exact() {
+        // C(i, k) by the multiplicative formula, exact for i <= 16.
+        for (i, row) in BINOM.iter().enumerate() {
+            let mut c = 1.0;
+            for (k, &v) in row.iter().enumerate().take(i + 1) {
+                assert_eq!(v, c, "C({i}, {k})");
+                c = c * (i - k) as f64 / (k + 1) as f64;
+            }
+            assert!(row[i + 1..].iter().all(|&v| v == 0.0));
+        }
     }
 
     #[test]

@@ -82,15 +82,7 @@ impl Roots {
             self.len = 1;
             return;
         }
-        let s = &mut self.r[..n];
-        // Insertion sort: n <= 16 and usually nearly sorted already.
-        for i in 1..n {
-            let mut j = i;
-            while j > 0 && s[j - 1] > s[j] {
-                s.swap(j - 1, j);
-                j -= 1;
-            }
-        }
+        sort_small(&mut self.r[..n]);
         let mut m = 1;
         for i in 1..n {
             let x = self.r[i];
@@ -101,5 +93,18 @@ impl Roots {
             m += 1;
         }
         self.len = m;
+    }
+}
+
+/// Increasing order by insertion sort: at most 16 values, usually nearly
+/// sorted already (the solvers' outputs).
+#[inline]
+pub(crate) fn sort_small(s: &mut [f64]) {
+    for i in 1..s.len() {
+        let mut j = i;
+        while j > 0 && s[j - 1] > s[j] {
+            s.swap(j - 1, j);
+            j -= 1;
+        }
     }
 }

@@ -107,7 +107,7 @@ fn solve_body<const FMA: bool>(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out:
             crit.push(x);
         }
     } else {
-        let q = scaled_derivative(p, n - 2);
+        let q = p.scaled_derivative(n - 2);
         let c = q.coeffs();
         let mut r = analytic::Found::default();
         analytic::quadratic(c[2], c[1], c[0], 1.0, &mut r);
@@ -129,7 +129,7 @@ fn solve_body<const FMA: bool>(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out:
         bufa[..ncur].copy_from_slice(&crit);
         let (mut cur, mut nxt) = (&mut bufa, &mut bufb);
         for k in (1..n - 2).rev() {
-            let q = scaled_derivative(p, k);
+            let q = p.scaled_derivative(k);
             let m = bracket_roots::<FMA>(&q, &cur[..ncur], t0, t1, SolveMode::All, false, nxt);
             ncur = m.min(q.degree());
             std::mem::swap(&mut cur, &mut nxt);
@@ -146,38 +146,6 @@ fn solve_body<const FMA: bool>(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out:
     for &r in &res[..m] {
         out.push(r);
     }
-}
-
-/// Binomial coefficients `BINOM[i][k] = C(i, k)` for `i <= MAX_DEGREE`
-/// (exact in f64).
-const BINOM: [[f64; MAX_DEGREE + 1]; MAX_DEGREE + 1] = {
-    let mut t = [[0.0; MAX_DEGREE + 1]; MAX_DEGREE + 1];
-    let mut i = 0;
-    while i <= MAX_DEGREE {
-        t[i][0] = 1.0;
-        let mut k = 1;
-        while k <= i {
-            t[i][k] = t[i - 1][k - 1] + if k < i { t[i - 1][k] } else { 0.0 };
-            k += 1;
-        }
-        i += 1;
-    }
-    t
-};
-
-/// [`Poly::scaled_derivative`] (`p^(k)/k!`, the same coefficients
-/// bit for bit) from the binomial table: the recurrence there divides once
-/// per coefficient, a chain of divisions that cost ~10 % of a degree-16
-/// solve when formed for every level.
-#[inline(always)]
-fn scaled_derivative(p: &Poly, k: usize) -> Poly {
-    let n = p.degree();
-    let c = p.coeffs();
-    let mut d = [0.0; MAX_DEGREE + 1];
-    for j in 0..=n - k {
-        d[j] = c[j + k] * BINOM[j + k][k];
-    }
-    Poly::new(&d[..=n - k])
 }
 
 /// A bracket `[a, b]` with a sign change, and where its root goes.
@@ -702,14 +670,6 @@ mod tests {
         let mut r = Roots::new();
         super::solve_into(p, t0, t1, mode, &mut r);
         r
-    }
-
-    #[test]
-    fn binomial_derivatives_match_poly() {
-        let p = Poly::from_roots_and_pairs(&[0.1, 0.2, 0.5, 0.9, 1.5, -0.3, 0.7], &[(0.3, 0.2); 4]);
-        for k in 0..=p.degree() {
-            assert_eq!(scaled_derivative(&p, k), p.scaled_derivative(k), "k={k}");
-        }
     }
 
     /// The portable path (CPUs without FMA) against the dispatched one.
