@@ -316,7 +316,7 @@ fn compose_affine_preserves_roots() {
 /// rays; and it must fire on nearly every ray that misses a torus.
 #[test]
 fn quartic_no_root_certificate_is_sound_and_effective() {
-    use rootray::poly::analytic::quartic_has_no_real_root;
+    use rootray::poly::quartic::quartic_has_no_real_root;
     let mut checked = 0;
     for kind in SuiteKind::FROM_ROOTS
         .into_iter()
@@ -374,6 +374,6 @@ proptest! {
         let r2 = if double { r1 } else { r2 };
         let p = Poly::from_roots_and_pairs(&[r1, r2], &[(re, im)]).scale(2f64.powi(scale));
         let q = p.normalized();
-        prop_assert!(!rootray::poly::analytic::quartic_has_no_real_root(q.coeffs()), "{p:?}");
+        prop_assert!(!rootray::poly::quartic::quartic_has_no_real_root(q.coeffs()), "{p:?}");
     }
 }

@@ -82,8 +82,10 @@ unsafe fn compensated_fma(coeffs: &[f64], x: f64) -> (f64, f64, f64) {
     compensated_body(coeffs, x)
 }
 
+/// [`horner_compensated_with_derivative`] for callers already compiled
+/// with (or knowingly without) the `fma` feature: inlined, no dispatch.
 #[inline(always)]
-fn compensated_body(coeffs: &[f64], x: f64) -> (f64, f64, f64) {
+pub(crate) fn compensated_body(coeffs: &[f64], x: f64) -> (f64, f64, f64) {
     let n = coeffs.len();
     let ax = x.abs();
     let mut s = coeffs[n - 1];
@@ -121,29 +123,28 @@ pub fn polish_root(p: &Poly, x: f64) -> f64 {
             return unsafe { polish_fma(p, x) };
         }
     }
-    polish_root_inline(p, x)
+    polish_root_inline(p.coeffs(), x)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "fma")]
 unsafe fn polish_fma(p: &Poly, x: f64) -> f64 {
-    polish_root_inline(p, x)
+    polish_root_inline(p.coeffs(), x)
 }
 
 /// [`polish_root`] for callers already compiled with (or knowingly
 /// without) the `fma` feature: the compensated evaluations are inlined
 /// into the caller, no per-evaluation feature dispatch.
 #[inline(always)]
-pub(crate) fn polish_root_inline(p: &Poly, x: f64) -> f64 {
-    let (f, d, _) = compensated_body(p.coeffs(), x);
-    polish_from(p, x, f, d)
+pub(crate) fn polish_root_inline(c: &[f64], x: f64) -> f64 {
+    let (f, d, _) = compensated_body(c, x);
+    polish_from(c, x, f, d)
 }
 
 /// The loop of [`polish_root_inline`], entered with the compensated value
 /// `f` and derivative `d` at `x` already computed.
 #[inline(always)]
-fn polish_from(p: &Poly, x: f64, f: f64, d: f64) -> f64 {
-    let c = p.coeffs();
+fn polish_from(c: &[f64], x: f64, f: f64, d: f64) -> f64 {
     let (mut x, mut f, mut d) = (x, f, d);
     let mut prev = f64::INFINITY;
     for i in 0..6 {
@@ -180,13 +181,18 @@ fn polish_from(p: &Poly, x: f64, f: f64, d: f64) -> f64 {
 /// same bits as the scalar evaluation's, so results are identical to
 /// polishing one root at a time.
 #[inline(always)]
-pub(crate) fn polish_roots_inline<const SIMD: bool>(p: &Poly, xs: &mut [f64; 4], n: usize) {
-    // Unused lanes evaluate at 0 (harmless, finite).
+pub(crate) fn polish_roots_inline<const SIMD: bool>(c: &[f64], xs: &mut [f64; 4], n: usize) {
+    // Unused lanes evaluate at 0 (harmless, finite); a per-lane copy, not
+    // `copy_from_slice`, which with a runtime `n` was a `memcpy` call.
     let mut x = [0.0; 4];
-    x[..n].copy_from_slice(&xs[..n]);
-    let [f, d] = compensated_four::<SIMD>(p.coeffs(), x);
+    for l in 0..4 {
+        if l < n {
+            x[l] = xs[l];
+        }
+    }
+    let [f, d] = compensated_four::<SIMD>(c, x);
     for l in 0..n {
-        xs[l] = polish_from(p, x[l], f[l], d[l]);
+        xs[l] = polish_from(c, x[l], f[l], d[l]);
     }
 }
 
@@ -425,15 +431,18 @@ mod tests {
         // Lanes: simple roots, a root of a tight pair, a poor estimate.
         let p = Poly::from_roots(&[-1.3, 0.2, 0.2000001, 2.5]);
         let start = [-1.3000001, 0.19999, 0.2000002, 2.4];
-        let want: Vec<f64> = start.iter().map(|&x| polish_root_inline(&p, x)).collect();
+        let want: Vec<f64> = start
+            .iter()
+            .map(|&x| polish_root_inline(p.coeffs(), x))
+            .collect();
         let mut portable = start;
-        polish_roots_inline::<false>(&p, &mut portable, 4);
+        polish_roots_inline::<false>(p.coeffs(), &mut portable, 4);
         assert_eq!(portable.to_vec(), want);
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx") && std::arch::is_x86_feature_detected!("fma")
         {
             let mut simd = start;
-            polish_roots_inline::<true>(&p, &mut simd, 4);
+            polish_roots_inline::<true>(p.coeffs(), &mut simd, 4);
             assert_eq!(simd.to_vec(), want);
         }
     }

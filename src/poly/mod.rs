@@ -86,6 +86,7 @@ pub mod compensated;
 pub mod conditioning;
 pub mod laguerre;
 mod polynomial;
+pub mod quartic;
 mod roots;
 pub mod sturm;
 pub mod suites;
@@ -149,11 +150,18 @@ impl Solver {
     /// that reuses one buffer saves the copy of the 136-byte result.
     pub fn solve_into(&self, p: &Poly, t0: f64, t1: f64, mode: SolveMode, r: &mut Roots) {
         r.clear();
+        if matches!(self, Solver::Auto | Solver::Analytic) {
+            if let Ok(quartic) = <&[f64; 5]>::try_from(p.coeffs()) {
+                if quartic::solve_into(quartic, t0, t1, mode, r) {
+                    return;
+                }
+            }
+        }
         let mut q = Poly::zero();
         if !prepare(p, t0, t1, &mut q) {
             return;
         }
-        if matches!(self, Solver::Auto | Solver::Analytic) && analytic::certainly_rootless(&q) {
+        if matches!(self, Solver::Auto | Solver::Analytic) && quartic::certainly_rootless(&q) {
             return;
         }
         // Solvers write into `r` in place: returning the 136-byte `Roots`
@@ -166,26 +174,40 @@ impl Solver {
             Solver::Sturm => sturm::solve_into(&q, t0, t1, mode, r),
             Solver::Yuksel => yuksel::solve_into(&q, t0, t1, mode, r),
         }
-        // A root at an interval end rarely survives the rounding of the
-        // coefficients exactly; an end where `p` is indistinguishable from
-        // zero is a root (same criterion as tangent roots).
-        // "Near" uses the acceptance slack of `finalize`: a root computed a
-        // little beyond the end would be dropped there and must not hide it.
-        let slack = Roots::interval_slack(t0, t1);
-        let near = |r: &Roots, t: f64| {
-            r.iter().any(|&x| {
-                (x - t).abs() <= 1e-9 * (1.0 + t.abs()) && x >= t0 - slack && x <= t1 + slack
-            })
-        };
-        let (at_t0, at_t1) = q.touches_zero_at(t0, t1);
-        if at_t0 && !near(r, t0) {
-            r.push(t0);
-        }
-        if at_t1 && (mode == SolveMode::All || r.is_empty()) && !near(r, t1) {
-            r.push(t1);
-        }
-        r.finalize(t0, t1, mode);
+        add_end_roots_and_finalize(q.coeffs(), t0, t1, mode, r);
     }
+}
+
+/// The shared epilogue of [`Solver::solve_into`] on the conditioned `q`:
+/// a root at an interval end rarely survives the rounding of the
+/// coefficients exactly, so an end where `q` is indistinguishable from zero
+/// is a root (same criterion as tangent roots); then [`Roots::finalize`].
+#[inline(always)]
+pub(crate) fn add_end_roots_and_finalize(
+    q: &[f64],
+    t0: f64,
+    t1: f64,
+    mode: SolveMode,
+    r: &mut Roots,
+) {
+    // "Near" uses the acceptance slack of `finalize`: a root computed a
+    // little beyond the end would be dropped there and must not hide it.
+    let slack = Roots::interval_slack(t0, t1);
+    let near = |r: &Roots, t: f64| {
+        let mut near = false;
+        for &x in r.iter() {
+            near |= (x - t).abs() <= 1e-9 * (1.0 + t.abs()) && x >= t0 - slack && x <= t1 + slack;
+        }
+        near
+    };
+    let (at_t0, at_t1) = polynomial::touches_zero_at(q, t0, t1);
+    if at_t0 && !near(r, t0) {
+        r.push(t0);
+    }
+    if at_t1 && (mode == SolveMode::All || r.is_empty()) && !near(r, t1) {
+        r.push(t1);
+    }
+    r.finalize(t0, t1, mode);
 }
 
 /// The common input conditioning described in the module docs, into `q`

@@ -7,7 +7,8 @@
 //! `compensated.rs` require a true fma.
 
 use super::compensated::{
-    dd_mul_conjugate_pair, dd_mul_linear, horner_compensated, DoubleDouble, UNIT_ROUNDOFF,
+    dd_mul_conjugate_pair, dd_mul_linear, horner_compensated, two_prod, two_sum, DoubleDouble,
+    UNIT_ROUNDOFF,
 };
 
 /// Highest degree a [`Poly`] can hold.
@@ -212,15 +213,7 @@ impl Poly {
     /// `gamma(2n) * sum |c_i| |x|^i` (Higham, eq. 5.3).
     #[inline]
     pub fn eval_with_bound(&self, x: f64) -> (f64, f64) {
-        let c = self.coeffs();
-        let ax = x.abs();
-        let mut s = c[self.degree];
-        let mut m = s.abs();
-        for &a in c[..self.degree].iter().rev() {
-            s = s * x + a;
-            m = m * ax + a.abs();
-        }
-        (s, gamma(2 * self.degree.max(1)) * m)
+        eval_with_bound(self.coeffs(), x)
     }
 
     /// Compensated Horner: `(value, error_bound)`, as accurate as Horner in
@@ -234,33 +227,14 @@ impl Poly {
     /// single criterion all solvers use to report a tangent root at a local
     /// extremum that shows no sign change.
     pub fn touches_zero(&self, x: f64) -> bool {
-        let (v, bound) = self.eval_with_bound(x);
-        v.abs() <= TANGENT_SLACK * bound
-    }
-
-    /// `TANGENT_SLACK gamma(2n)`: [`Poly::touches_zero`]'s tolerance on
-    /// `|p(x)|` per unit of `Σ|c_i||x|^i`.
-    #[inline(always)]
-    fn tangent_tolerance(&self) -> f64 {
-        TANGENT_SLACK * gamma(2 * self.degree.max(1))
+        touches_zero(self.coeffs(), x)
     }
 
     /// [`Poly::touches_zero`] at two points, in one interleaved Horner
     /// pass (the solvers' interval-end test: half the latency of two).
     #[inline]
     pub fn touches_zero_at(&self, x0: f64, x1: f64) -> (bool, bool) {
-        let c = self.coeffs();
-        let (a0, a1) = (x0.abs(), x1.abs());
-        let (mut s0, mut s1) = (c[self.degree], c[self.degree]);
-        let (mut m0, mut m1) = (s0.abs(), s0.abs());
-        for &a in c[..self.degree].iter().rev() {
-            s0 = s0 * x0 + a;
-            s1 = s1 * x1 + a;
-            m0 = m0 * a0 + a.abs();
-            m1 = m1 * a1 + a.abs();
-        }
-        let g = self.tangent_tolerance();
-        (s0.abs() <= g * m0, s1.abs() <= g * m1)
+        touches_zero_at(self.coeffs(), x0, x1)
     }
 
     pub fn derivative(&self) -> Poly {
@@ -326,9 +300,7 @@ impl Poly {
         if !m.is_finite() || m < f64::MIN_POSITIVE {
             return;
         }
-        // 2^-floor(log2 m) straight from the exponent bits (no libm call).
-        let e = ((m.to_bits() >> 52) & 0x7ff) as i64 - 1023;
-        let k = f64::from_bits(((1023 - e) as u64) << 52);
+        let k = normalizing_scale(m);
         for v in &mut self.c[..=self.degree] {
             *v *= k;
         }
@@ -366,24 +338,12 @@ impl Poly {
     /// (or copying) the polynomial.
     #[inline]
     pub fn trimmed_degree(&self, x_max: f64, tol: f64) -> usize {
-        let x_max = if x_max.is_finite() && x_max > 0.0 {
-            x_max
-        } else {
-            1.0
-        };
-        // Common case first: the leading term is not negligible. One pass
-        // with the powers of x_max, no table.
         let n = self.degree;
-        let mut pw = 1.0;
-        let mut rest = 0.0;
-        for &c in &self.c[..n] {
-            rest += c.abs() * pw;
-            pw *= x_max;
-        }
-        let lead = self.c[n].abs() * pw;
-        if lead > tol * rest || n == 0 {
+        // Common case first: the leading term is not negligible.
+        if n == 0 || leading_term_significant(self.coeffs(), x_max, tol) {
             return n;
         }
+        let x_max = sanitized_x_max(x_max);
         // Terms c_i x_max^i, computed once (powers by repeated product).
         let mut terms = [0.0; MAX_DEGREE + 1];
         let mut pw = 1.0;
@@ -410,15 +370,8 @@ impl Poly {
     pub(crate) fn conditioned_into(&self, x_max: f64, out: &mut Poly) -> bool {
         // One pass for finiteness and the scale (max |c_i|): a NaN sticks
         // (no comparison replaces it), an infinity is the maximum.
-        let m = self.coeffs().iter().fold(0.0f64, |m, c| {
-            let a = c.abs();
-            if a > m || a.is_nan() {
-                a
-            } else {
-                m
-            }
-        });
-        if m.is_nan() || m > f64::MAX {
+        let m = max_magnitude(self.coeffs());
+        if !(m <= f64::MAX) {
             return false;
         }
         let deg = self.trimmed_degree(x_max, UNIT_ROUNDOFF);
@@ -429,12 +382,7 @@ impl Poly {
         } else {
             self.c[..=deg].iter().fold(0.0f64, |m, c| m.max(c.abs()))
         };
-        let k = if m >= f64::MIN_POSITIVE {
-            let e = ((m.to_bits() >> 52) & 0x7ff) as i64 - 1023;
-            f64::from_bits(((1023 - e) as u64) << 52)
-        } else {
-            1.0
-        };
+        let k = normalizing_scale(m);
         for i in 0..=deg {
             out.c[i] = self.c[i] * k;
         }
@@ -461,29 +409,13 @@ impl Poly {
         d
     }
 
-    /// `q(s) = p(shift + s)`: [`Poly::compose_affine`] with `scale = 1`
-    /// (bit-identical to it), inlined into the analytic solver's hot path,
-    /// where the far-eye torus rays take it on every solve.
-    #[inline(always)]
-    pub(crate) fn taylor_shifted(&self, shift: f64) -> Poly {
-        Poly::from_dd(&self.taylor_shift_dd(shift)[..=self.degree])
-    }
-
     /// The coefficients of `p(shift + s)` in double-double: repeated
     /// synthetic division, `n^2/2` multiply-adds, exact enough that the
     /// cancellation between the large terms it creates costs nothing.
     #[inline(always)]
     fn taylor_shift_dd(&self, shift: f64) -> [DoubleDouble; MAX_DEGREE + 1] {
-        let n = self.degree;
         let mut c = [DoubleDouble::ZERO; MAX_DEGREE + 1];
-        for (d, &v) in c.iter_mut().zip(self.coeffs()) {
-            *d = DoubleDouble::new(v);
-        }
-        for i in 0..n {
-            for j in (i..n).rev() {
-                c[j] = c[j] + c[j + 1].mul_f64(shift);
-            }
-        }
+        taylor_shift_dd(self.coeffs(), shift, &mut c[..=self.degree]);
         c
     }
 
@@ -503,6 +435,145 @@ impl Poly {
             pow = pow * k;
         }
         Poly::from_dd(&c[..=n])
+    }
+}
+
+// Slice kernels behind the `Poly` methods above. They take the
+// coefficients (constant term first) as a slice so that the quartic fast
+// path, which holds them in a `[f64; 5]`, inlines them with a known length
+// (loops unrolled) while `Poly` passes its runtime-degree slice.
+
+/// Plain Horner value with its a-priori error bound
+/// `gamma(2n) * sum |c_i| |x|^i` (Higham, eq. 5.3).
+#[inline(always)]
+pub(crate) fn eval_with_bound(c: &[f64], x: f64) -> (f64, f64) {
+    let n = c.len() - 1;
+    let ax = x.abs();
+    let mut s = c[n];
+    let mut m = s.abs();
+    for &a in c[..n].iter().rev() {
+        s = s * x + a;
+        m = m * ax + a.abs();
+    }
+    (s, gamma(2 * n.max(1)) * m)
+}
+
+/// [`Poly::touches_zero`] on coefficients.
+#[inline(always)]
+pub(crate) fn touches_zero(c: &[f64], x: f64) -> bool {
+    let (v, bound) = eval_with_bound(c, x);
+    v.abs() <= TANGENT_SLACK * bound
+}
+
+/// [`Poly::touches_zero_at`] on coefficients: both Horner recurrences
+/// interleaved, with the same bound as [`touches_zero`].
+#[inline(always)]
+pub(crate) fn touches_zero_at(c: &[f64], x0: f64, x1: f64) -> (bool, bool) {
+    let n = c.len() - 1;
+    let (a0, a1) = (x0.abs(), x1.abs());
+    let (mut s0, mut s1) = (c[n], c[n]);
+    let (mut m0, mut m1) = (s0.abs(), s0.abs());
+    for &a in c[..n].iter().rev() {
+        s0 = s0 * x0 + a;
+        s1 = s1 * x1 + a;
+        m0 = m0 * a0 + a.abs();
+        m1 = m1 * a1 + a.abs();
+    }
+    let g = TANGENT_SLACK * gamma(2 * n.max(1));
+    (s0.abs() <= g * m0, s1.abs() <= g * m1)
+}
+
+/// `max |c_i|`, or NaN if a coefficient is NaN (a NaN sticks: no
+/// comparison replaces it; an infinity is the maximum).
+#[inline(always)]
+pub(crate) fn max_magnitude(c: &[f64]) -> f64 {
+    c.iter().fold(0.0f64, |m, c| {
+        let a = c.abs();
+        if a > m || a.is_nan() {
+            a
+        } else {
+            m
+        }
+    })
+}
+
+/// `2^-floor(log2 m)` straight from the exponent bits (no libm call): the
+/// exact scale that brings a largest magnitude `m` into `[1, 2)`; 1 for
+/// zero or subnormal `m`.
+#[inline(always)]
+pub(crate) fn normalizing_scale(m: f64) -> f64 {
+    if m >= f64::MIN_POSITIVE {
+        let e = ((m.to_bits() >> 52) & 0x7ff) as i64 - 1023;
+        f64::from_bits(((1023 - e) as u64) << 52)
+    } else {
+        1.0
+    }
+}
+
+/// The bound of `|x|` the trimming tests use (1 for an interval at 0).
+#[inline(always)]
+fn sanitized_x_max(x_max: f64) -> f64 {
+    if x_max.is_finite() && x_max > 0.0 {
+        x_max
+    } else {
+        1.0
+    }
+}
+
+/// `|c_n| x_max^n > tol * sum_{i<n} |c_i| x_max^i`: the leading term
+/// matters on `|x| <= x_max` (one pass with the powers of `x_max`).
+#[inline(always)]
+pub(crate) fn leading_term_significant(c: &[f64], x_max: f64, tol: f64) -> bool {
+    let x_max = sanitized_x_max(x_max);
+    let n = c.len() - 1;
+    let mut pw = 1.0;
+    let mut rest = 0.0;
+    for &v in &c[..n] {
+        rest += v.abs() * pw;
+        pw *= x_max;
+    }
+    c[n].abs() * pw > tol * rest
+}
+
+/// The coefficients of `p(shift + s)`, rounded to f64, into `out` (same
+/// length as `c`): `q_k = p^(k)(shift) / k! = Σ_j C(j, k) c_j shift^(j-k)`,
+/// each by compensated Horner (Graillat, Langlois & Louvet) with the exact
+/// products `C(j, k) c_j` as double-length coefficients. As accurate as the
+/// double-double shift below rounded once (a few units of `u^2` times the
+/// cancellation, then the final rounding), but `n + 1` independent Horner
+/// chains of `n^2/2` error-free steps in all instead of a serial
+/// double-double synthetic division: the closed forms' shift for far
+/// clusters (a far-eye torus ray takes it on every solve).
+#[inline(always)]
+pub(crate) fn taylor_shifted_into(c: &[f64], shift: f64, out: &mut [f64]) {
+    let n = c.len() - 1;
+    for (k, o) in out.iter_mut().enumerate() {
+        let (mut s, mut corr) = two_prod(BINOM[n][k], c[n]);
+        for j in (k..n).rev() {
+            let (a, a_lo) = two_prod(BINOM[j][k], c[j]);
+            let (p, pi) = two_prod(s, shift);
+            let (sn, sigma) = two_sum(p, a);
+            s = sn;
+            corr = corr * shift + (pi + sigma + a_lo);
+        }
+        *o = s + corr;
+    }
+}
+
+/// The coefficients of `p(shift + s)` into `out` (same length as `c`), in
+/// double-double: repeated synthetic division, `n^2/2` multiply-adds,
+/// exact enough that the cancellation between the large terms it creates
+/// costs nothing.
+#[inline(always)]
+pub(crate) fn taylor_shift_dd(c: &[f64], shift: f64, out: &mut [DoubleDouble]) {
+    let n = c.len() - 1;
+    for (d, &v) in out.iter_mut().zip(c) {
+        *d = DoubleDouble::new(v);
+    }
+    for i in 0..n {
+        for j in (i..n).rev() {
+            out[j] = out[j] + out[j + 1].mul_f64(shift);
+        }
     }
 }
 
@@ -534,7 +605,19 @@ mod tests {
     #[test]
     fn compose_affine_matches_direct_evaluation() {
         let p = Poly::from_roots(&[0.3, 1.7, -2.0, 5.0]);
-        assert_eq!(p.taylor_shifted(-3.7), p.compose_affine(-3.7, 1.0));
+        // The compensated shift agrees with the double-double one rounded
+        // once, to an ulp, also under heavy cancellation (a far cluster).
+        for (p, h) in [
+            (p, -3.7),
+            (Poly::from_roots(&[200.0, 200.25, 200.5, 201.0]), 200.4),
+        ] {
+            let mut a = [0.0; 5];
+            taylor_shifted_into(p.coeffs(), h, &mut a[..=p.degree()]);
+            let b = p.compose_affine(h, 1.0);
+            for (x, y) in a.iter().zip(b.coeffs()) {
+                assert!((x - y).abs() <= f64::EPSILON * y.abs(), "{a:?} vs {b:?}");
+            }
+        }
         let q = p.compose_affine(1.5, 0.25);
         for s in [-1.0, 0.0, 0.3, 2.0] {
             let direct = p.eval(1.5 + 0.25 * s);

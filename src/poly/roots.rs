@@ -64,13 +64,13 @@ impl Roots {
         // The slackened ends are finite, so the range test also drops NaN
         // and infinities; `max`/`min` clamp without `clamp`'s checks.
         let (lo, hi) = (t0 - slack, t1 + slack);
+        // Branch-free compaction: whether a root is inside is data, and a
+        // mispredicted branch per root cost more than the loop.
         let mut n = 0;
         for i in 0..self.len {
             let x = self.r[i];
-            if x >= lo && x <= hi {
-                self.r[n] = x.max(t0).min(t1);
-                n += 1;
-            }
+            self.r[n] = x.max(t0).min(t1);
+            n += (x >= lo && x <= hi) as usize;
         }
         self.len = n;
         if n <= 1 {
@@ -96,10 +96,38 @@ impl Roots {
     }
 }
 
-/// Increasing order by insertion sort: at most 16 values, usually nearly
-/// sorted already (the solvers' outputs).
+/// Increasing order: up to four values (the closed forms') by a sorting
+/// network of `min`/`max` (no data-dependent branches), more by insertion
+/// sort (at most 16 values, usually nearly sorted already: the solvers'
+/// outputs). The values are finite (`finalize` filters first).
 #[inline]
 pub(crate) fn sort_small(s: &mut [f64]) {
+    #[inline(always)]
+    fn exchange(s: &mut [f64], i: usize, j: usize) {
+        let (a, b) = (s[i], s[j]);
+        s[i] = a.min(b);
+        s[j] = a.max(b);
+    }
+    match s.len() {
+        2 => exchange(s, 0, 1),
+        3 => {
+            exchange(s, 0, 1);
+            exchange(s, 1, 2);
+            exchange(s, 0, 1);
+        }
+        4 => {
+            exchange(s, 0, 1);
+            exchange(s, 2, 3);
+            exchange(s, 0, 2);
+            exchange(s, 1, 3);
+            exchange(s, 1, 2);
+        }
+        _ => insertion_sort(s),
+    }
+}
+
+#[inline]
+fn insertion_sort(s: &mut [f64]) {
     for i in 1..s.len() {
         let mut j = i;
         while j > 0 && s[j - 1] > s[j] {
