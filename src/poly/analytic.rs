@@ -13,6 +13,7 @@
 //! Every real root in the interval gets one compensated Newton polish.
 
 use super::compensated::{compensated_body, polish_root_inline, polish_roots_inline};
+use super::dispatch::cpu_dispatch;
 use super::polynomial::{leading_term_significant, taylor_shifted_into, touches_zero, BINOM};
 use super::roots::sort_small;
 use super::{quartic, yuksel, Poly, Roots, SolveMode};
@@ -23,29 +24,13 @@ use super::{quartic, yuksel, Poly, Roots, SolveMode};
 /// polish on the full polynomial restores the last digits.
 pub(crate) const CLOSED_FORM_NEGLIGIBLE: f64 = 1e-6;
 
-pub fn solve_into(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) {
-    // The closed forms use `mul_add` (Kahan's discriminant, the
-    // compensated Taylor shift) and the polish compensated Horner; without
-    // the `fma` target feature each is a library call. When the CPU has FMA
-    // the same code runs compiled with it (results are bit-identical: Rust
-    // never contracts `a * b + c` on its own), and with AVX2, which the
-    // four-lane polish uses (measured a few percent faster than plain AVX
-    // on the degree-4 suites, within this machine's noise).
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::arch::is_x86_feature_detected!("fma") && std::arch::is_x86_feature_detected!("avx2")
-        {
-            // SAFETY: the CPU supports FMA and AVX2, checked just above.
-            return unsafe { solve_fma(p, t0, t1, mode, out) };
-        }
-    }
-    solve_body::<false>(p, t0, t1, mode, out)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "fma,avx2")]
-unsafe fn solve_fma(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) {
-    solve_body::<true>(p, t0, t1, mode, out)
+cpu_dispatch! {
+    /// The closed forms use `mul_add` (Kahan's discriminant, the compensated
+    /// Taylor shift) and the polish compensated Horner: with FMA each is one
+    /// instruction instead of a library call. AVX2 is for the four-lane
+    /// polish (measured a few percent faster than plain AVX on the degree-4
+    /// suites, within this machine's noise).
+    pub fn solve_into(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) = solve_body["fma", "avx2"];
 }
 
 #[inline(always)]

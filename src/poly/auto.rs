@@ -2,9 +2,10 @@
 //! (fewest missed roots, then accuracy, then time; `docs/benchmarks.md`).
 //!
 //! * Degree <= 4: `Analytic` — no misses on any suite, the best p99 error,
-//!   1.9x faster than `Yuksel` and 3.9x than `Laguerre` on the mean over
+//!   2.3x faster than `Yuksel` and 4.8x than `Laguerre` on the mean over
 //!   the degree-4 suites, in both modes (the certified no-root test lets a
-//!   missed torus skip the closed form).
+//!   missed torus skip the closed form); degree-4 input takes the fast
+//!   path of [`quartic`](super::quartic) before it gets here.
 //! * Degree >= 5 with roots spread over more than six decades inside the
 //!   interval (estimated from the coefficients' exponents): `Laguerre`,
 //!   see [`WIDE_SPREAD_LOG2`].
@@ -13,9 +14,12 @@
 //!   `Sturm` 10x fewer but is 15x slower).
 //!
 //! With both rules `Auto` is faster than the third-party baselines at
-//! degrees 6–16: `polycool` by 1.6–4.2x and the `roots` crate by 1.19x
-//! (degree 16) to 1.41x (degree 6), while that crate misses 71–90 % of the
-//! roots (`run_roots_bench(false)`, 2026-12-16). Bernstein/Descartes
+//! degrees 6–10 in every sweep of 2026-12-16: `polycool` by 1.2–2.3x and
+//! the `roots` crate by 1.02–1.18x in session 3's three sweeps (1.28–1.39x
+//! in session 2's), while that crate misses 71–84 % of the roots. At
+//! degree 16 it beats `polycool` by 4x, and the `roots` crate (which misses
+//! 90 %) by 1.17x in session 2 but only 0.97–1.10x in session 3, within
+//! this host's noise (`docs/benchmarks.md`). Bernstein/Descartes
 //! subdivision was not tried: the `magnitudes` suite (roots over 12 decades
 //! on `[0, 2e6]`) needs deep subdivision, and tangent roots would need the
 //! derivative levels anyway.

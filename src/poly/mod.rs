@@ -17,7 +17,7 @@
 //!   ([`Poly::normalized`]). Roots within a few ulps outside the interval are
 //!   clamped onto it ([`Roots::interval_slack`]), and an interval end where
 //!   `p` is indistinguishable from zero ([`Poly::touches_zero`]) is a root.
-//! * `Auto` and `Analytic` then ask [`analytic::certainly_rootless`]: a
+//! * `Auto` and `Analytic` then ask [`quartic::certainly_rootless`]: a
 //!   quartic whose discriminant and sign invariants prove, beyond their
 //!   rounding error, that it has no real root (a ray missing a torus) is
 //!   done without solving — the closed form would spend its whole cost to
@@ -31,7 +31,7 @@
 //!
 //! | solver | method | file |
 //! | --- | --- | --- |
-//! | `Analytic` | linear, cancellation-free quadratic, trigonometric/Cardano cubic with stable deflation, quartic by the LDLᵀ factorisation of Orellana & De Michele (ACM TOMS 1010) with Newton refinement of the factors; roots clustered far from the origin are solved after an exact (double-double) shift to their centroid; a factorisation that cannot be made backward stable (triple roots, tight clusters), and degree ≥ 5, fall back to `Yuksel` | `analytic.rs` |
+//! | `Analytic` | linear, cancellation-free quadratic, trigonometric/Cardano cubic with stable deflation, quartic by the LDLᵀ factorisation of Orellana & De Michele (ACM TOMS 1010) with Newton refinement of the factors, its resolvent root from the invariants `I`, `J` (polynomial trisection, one Halley step); roots clustered far from the origin are solved after a compensated shift to their centroid; a factorisation that cannot be made backward stable (triple roots, tight clusters), and degree ≥ 5, fall back to `Yuksel`. Degree-4 input takes a fast path through all of `solve` on fixed-size arrays | `analytic.rs`, `quartic.rs` |
 //! | `Laguerre` | complex Laguerre with real-preserving deflation, restarts, polish on the undeflated polynomial | `laguerre.rs` |
 //! | `Sturm` | Sturm sequence (remainders in double-double) isolation + bisection, Illinois regula falsi with a bisection safeguard (POV-Ray's approach) | `sturm.rs` |
 //! | `Yuksel` | derivative-interval bracketing (Yuksel, HPG 2022) with safeguarded Laguerre steps, the brackets of a level iterated four at a time in one AVX register (FMA when the CPU has it); compensated Horner once plain Horner is in its noise | `yuksel.rs` |
@@ -60,7 +60,10 @@
 //!   after the polish, compensated Horner shows `p` changing sign across
 //!   the pair (candidates from the factor, or from `p`'s local quadratic
 //!   model when the factor says complex); otherwise its vertex is tested
-//!   like a tangent.
+//!   like a tangent. Two real roots of *different* factors that close (a
+//!   double root the factorisation split across the factors, which happens
+//!   when the resolvent's largest root is itself double) are decided the
+//!   same way.
 //! * `Yuksel`: the roots of `p'` are already computed as bracket ends; an
 //!   interior critical point whose two neighbouring brackets show no sign
 //!   change is tested.
@@ -84,6 +87,7 @@ pub mod bench;
 pub mod cli;
 pub mod compensated;
 pub mod conditioning;
+mod dispatch;
 pub mod laguerre;
 mod polynomial;
 pub mod quartic;

@@ -32,32 +32,17 @@
 
 use super::analytic::{self, cbrt_approx, diff_of_products, quadratic, Found};
 use super::compensated::UNIT_ROUNDOFF;
+use super::dispatch::cpu_dispatch;
 use super::polynomial::{gamma, leading_term_significant, max_magnitude, normalizing_scale};
 use super::{Poly, Roots, SolveMode};
 
-/// `Solver::solve_into` for `Auto` and `Analytic` on the quartic `p`
-/// (constant term first, as given: unconditioned). Returns `false`, with
-/// `out` untouched, when the general path must take it.
-#[inline]
-pub(crate) fn solve_into(p: &[f64; 5], t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) -> bool {
-    // As in `analytic::solve_into`: the same code compiled with FMA (for
-    // `mul_add` and the compensated polish) and AVX2 (the four-lane polish)
-    // when the CPU has them; the results are bit-identical.
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::arch::is_x86_feature_detected!("fma") && std::arch::is_x86_feature_detected!("avx2")
-        {
-            // SAFETY: the CPU supports FMA and AVX2, checked just above.
-            return unsafe { solve_fma(p, t0, t1, mode, out) };
-        }
-    }
-    solve_body::<false>(p, t0, t1, mode, out)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "fma,avx2")]
-unsafe fn solve_fma(p: &[f64; 5], t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) -> bool {
-    solve_body::<true>(p, t0, t1, mode, out)
+cpu_dispatch! {
+    /// `Solver::solve_into` for `Auto` and `Analytic` on the quartic `p`
+    /// (constant term first, as given: unconditioned). Returns `false`, with
+    /// `out` empty, when the general path must take it. Features as in
+    /// [`analytic::solve_into`].
+    #[inline]
+    pub(crate) fn solve_into(p: &[f64; 5], t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) -> bool = solve_body["fma", "avx2"];
 }
 
 /// The steps of `Solver::solve_into` (`prepare`, the certificate,

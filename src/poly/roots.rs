@@ -99,7 +99,9 @@ impl Roots {
 /// Increasing order: up to four values (the closed forms') by a sorting
 /// network of `min`/`max` (no data-dependent branches), more by insertion
 /// sort (at most 16 values, usually nearly sorted already: the solvers'
-/// outputs). The values are finite (`finalize` filters first).
+/// outputs). `finalize` sorts finite values only; a NaN among the closed
+/// forms' candidates (`Few::sort`) is replaced by a neighbour, harmless
+/// since it is no root.
 #[inline]
 pub(crate) fn sort_small(s: &mut [f64]) {
     #[inline(always)]
@@ -134,5 +136,41 @@ fn insertion_sort(s: &mut [f64]) {
             s.swap(j - 1, j);
             j -= 1;
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sort_small_sorts_every_order() {
+        // Every permutation of 2, 3 and 4 values (ties included), and a
+        // longer slice for the insertion sort.
+        for n in 2..=4usize {
+            let vals = [3.0, -1.0, 2.5, -1.0];
+            let mut idx: Vec<usize> = (0..n).collect();
+            let count = (1..=n).product::<usize>();
+            for k in 0..count {
+                // k-th permutation by the factorial number system.
+                let mut pool = idx.clone();
+                let mut perm = Vec::new();
+                let mut r = k;
+                for m in (1..=n).rev() {
+                    let f: usize = (1..m).product();
+                    perm.push(pool.remove(r / f));
+                    r %= f;
+                }
+                let mut v: Vec<f64> = perm.iter().map(|&i| vals[i]).collect();
+                let mut want = v.clone();
+                want.sort_by(f64::total_cmp);
+                sort_small(&mut v);
+                assert_eq!(v, want);
+            }
+            idx.clear();
+        }
+        let mut long = [5.0, 4.0, 3.0, 2.0, 1.0, 0.0];
+        sort_small(&mut long);
+        assert_eq!(long, [0.0, 1.0, 2.0, 3.0, 4.0, 5.0]);
     }
 }

@@ -43,6 +43,7 @@
 //! first bracket (or tangent point) that yields a root.
 
 use super::compensated::{horner_compensated_with_derivative, UNIT_ROUNDOFF};
+use super::dispatch::cpu_dispatch;
 use super::polynomial::gamma;
 use super::{analytic, Poly, Roots, SolveMode, MAX_DEGREE};
 
@@ -55,23 +56,9 @@ const LANES: usize = 4;
 const CRIT_TOL: f64 = 0.25 * UNIT_ROUNDOFF;
 const TOP_TOL: f64 = 1e-12;
 
-pub fn solve_into(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) {
-    #[cfg(target_arch = "x86_64")]
-    {
-        // The four-lane evaluations use AVX intrinsics besides FMA.
-        if std::arch::is_x86_feature_detected!("fma") && std::arch::is_x86_feature_detected!("avx")
-        {
-            // SAFETY: the CPU supports FMA and AVX, checked just above.
-            return unsafe { solve_fma(p, t0, t1, mode, out) };
-        }
-    }
-    solve_body::<false>(p, t0, t1, mode, out)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "fma,avx")]
-unsafe fn solve_fma(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) {
-    solve_body::<true>(p, t0, t1, mode, out)
+cpu_dispatch! {
+    /// The four-lane evaluations use AVX intrinsics besides FMA.
+    pub fn solve_into(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) = solve_body["fma", "avx"];
 }
 
 /// `a * b + c`, fused when compiled with FMA (one rounding instead of two:
