@@ -371,7 +371,7 @@ impl Poly {
         // One pass for finiteness and the scale (max |c_i|): a NaN sticks
         // (no comparison replaces it), an infinity is the maximum.
         let m = max_magnitude(self.coeffs());
-        if !(m <= f64::MAX) {
+        if m.is_nan() || m > f64::MAX {
             return false;
         }
         let deg = self.trimmed_degree(x_max, UNIT_ROUNDOFF);

@@ -62,7 +62,7 @@ fn solve_body<const SIMD: bool>(
     }
     let m = max_magnitude(p);
     // NaN or an infinity: no roots.
-    if !(m <= f64::MAX) {
+    if m.is_nan() || m > f64::MAX {
         return true;
     }
     // A leading term negligible to rounding is trimmed by the general
