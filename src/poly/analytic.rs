@@ -343,9 +343,10 @@ fn newton_monic_cubic(a: f64, b: f64, c: f64, mut s: f64) -> f64 {
     for _ in 0..2 {
         let f = ((s + a) * s + b) * s + c;
         let d = (3.0 * s + 2.0 * a) * s + b;
-        if d == 0.0 || f == 0.0 {
-            break;
-        }
+        // f = 0 (an exact root, common on the `ends` suite) needs no test:
+        // the step is then zero. d = 0 makes the step non-finite. (The
+        // test was a data-dependent branch, mispredicted on a third of the
+        // `ends` solves.)
         let sn = s - f / d;
         if !sn.is_finite() {
             break;

@@ -74,10 +74,11 @@ impl Method {
                 // the baselines likewise write straight into `out`.
                 let mut r = Roots::new();
                 s.solve_into(&c.poly, c.t0, c.t1, mode, &mut r);
-                for (o, &x) in out.iter_mut().zip(r.iter()) {
-                    *o = x;
-                }
-                r.len()
+                // The baselines write into `out` directly; this copy must
+                // not cost more than theirs (copying `len` values was a
+                // `memcpy` call, ~15 instructions and half a mispredicted
+                // branch per solve on the degree-4 suites).
+                r.copy_into(out)
             }
             #[cfg(feature = "baselines")]
             _ => baselines::solve(*self, c, mode, out),
