@@ -14,12 +14,11 @@
 //!   `Sturm` 10x fewer but is 15x slower).
 //!
 //! With both rules `Auto` is faster than the third-party baselines at
-//! degrees 6–10 in every sweep of 2026-12-16: `polycool` by 1.2–2.3x and
-//! the `roots` crate by 1.02–1.18x in session 3's three sweeps (1.28–1.39x
-//! in session 2's), while that crate misses 71–84 % of the roots. At
-//! degree 16 it beats `polycool` by 4x, and the `roots` crate (which misses
-//! 90 %) by 1.17x in session 2 but only 0.97–1.10x in session 3, within
-//! this host's noise (`docs/benchmarks.md`). Bernstein/Descartes
+//! degrees 6–16 in each of the three sweeps of 2026-12-16, 05:47–05:49
+//! UTC: `polycool` by 1.3–4.0x and the `roots` crate by 1.01–1.45x (1.17–1.39x
+//! in session 2's sweep), while that crate misses 71–90 % of the roots.
+//! At degree 10 and 16 the margin over the `roots` crate is within this
+//! host's noise in some runs (1.01x; `docs/benchmarks.md`). Bernstein/Descartes
 //! subdivision was not tried: the `magnitudes` suite (roots over 12 decades
 //! on `[0, 2e6]`) needs deep subdivision, and tangent roots would need the
 //! derivative levels anyway.
