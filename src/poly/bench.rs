@@ -340,19 +340,6 @@ pub fn time_side_by_side(
         .collect()
 }
 
-/// Measures one method on one suite: `(ns per solve, errors, missed,
-/// spurious, reference roots)`, the time best of three.
-pub fn measure(
-    m: Method,
-    cases: &[Case],
-    mode: SolveMode,
-    min_secs: f64,
-) -> (f64, Vec<f64>, usize, usize, usize) {
-    let (errors, missed, spurious, reference) = score(m, cases, mode);
-    let ns = time_side_by_side(&[m], cases, mode, min_secs, 3)[0];
-    (ns, errors, missed, spurious, reference)
-}
-
 /// Runs the whole benchmark. `quick` uses fewer cases and shorter timing
 /// (a few seconds in release); the full run takes about a minute.
 pub fn run_roots_bench(quick: bool) -> BenchReport {

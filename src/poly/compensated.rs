@@ -12,6 +12,7 @@
 //! [`Poly::compose_affine`](super::Poly::compose_affine) and the reference
 //! roots of the test suites.
 
+use super::dispatch::cpu_dispatch;
 use super::polynomial::{gamma, Poly};
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
@@ -56,29 +57,22 @@ pub fn horner_compensated(coeffs: &[f64], x: f64) -> (f64, f64) {
     (v, bound)
 }
 
-/// Compensated value of `coeffs` at `x` together with a plain Horner
-/// derivative (computed from the running high part in the same pass) and
-/// the value's error bound (as in [`horner_compensated`]): what a Newton
-/// step needs, in one loop.
-///
-/// `two_prod` needs a fused multiply-add. The default x86-64 target lacks
-/// the `fma` feature, so `f64::mul_add` would be a library call per
-/// coefficient; when the CPU has FMA (checked once, cached by std) the same
-/// code runs compiled with the feature enabled, where it is one instruction.
-pub fn horner_compensated_with_derivative(coeffs: &[f64], x: f64) -> (f64, f64, f64) {
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::arch::is_x86_feature_detected!("fma") {
-            // SAFETY: the CPU supports FMA, checked just above.
-            return unsafe { compensated_fma(coeffs, x) };
-        }
-    }
-    compensated_body(coeffs, x)
+cpu_dispatch! {
+    /// Compensated value of `coeffs` at `x` together with a plain Horner
+    /// derivative (computed from the running high part in the same pass) and
+    /// the value's error bound (as in [`horner_compensated`]): what a Newton
+    /// step needs, in one loop.
+    ///
+    /// `two_prod` needs a fused multiply-add. The default x86-64 target lacks
+    /// the `fma` feature, so `f64::mul_add` would be a library call per
+    /// coefficient; when the CPU has FMA (checked once, cached by std) the same
+    /// code runs compiled with the feature enabled, where it is one instruction.
+    pub fn horner_compensated_with_derivative(coeffs: &[f64], x: f64) -> (f64, f64, f64) = compensated_dispatched["fma"];
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "fma")]
-unsafe fn compensated_fma(coeffs: &[f64], x: f64) -> (f64, f64, f64) {
+/// [`compensated_body`] in the shape [`cpu_dispatch!`] expects.
+#[inline(always)]
+fn compensated_dispatched<const FMA: bool>(coeffs: &[f64], x: f64) -> (f64, f64, f64) {
     compensated_body(coeffs, x)
 }
 
@@ -104,31 +98,24 @@ pub(crate) fn compensated_body(coeffs: &[f64], x: f64) -> (f64, f64, f64) {
     (value, d, UNIT_ROUNDOFF * value.abs() + gamma(2 * n + 1) * e)
 }
 
-/// Polishes a root estimate of `p` by Newton steps whose residual is
-/// computed by compensated Horner. Usually one step suffices: once a step is
-/// below `1e-11 |x|`, quadratic convergence puts the next one under an ulp,
-/// so the loop ends without evaluating again. A poor estimate (e.g. a small
-/// root from a closed form dominated by a huge one) gets up to six steps.
-///
-/// Steps must shrink (by half at least), stay below `|x|/4` and — when
-/// larger than `1e-8 |x|`, i.e. when the estimate was poor — lower the
-/// residual; otherwise the estimate is not in Newton's basin (typically a
-/// double root or the vertex of a near-tangent conjugate pair, where `p'`
-/// vanishes and Newton wanders) and the last accepted point is kept.
-pub fn polish_root(p: &Poly, x: f64) -> f64 {
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::arch::is_x86_feature_detected!("fma") {
-            // SAFETY: the CPU supports FMA, checked just above.
-            return unsafe { polish_fma(p, x) };
-        }
-    }
-    polish_root_inline(p.coeffs(), x)
+cpu_dispatch! {
+    /// Polishes a root estimate of `p` by Newton steps whose residual is
+    /// computed by compensated Horner. Usually one step suffices: once a step is
+    /// below `1e-11 |x|`, quadratic convergence puts the next one under an ulp,
+    /// so the loop ends without evaluating again. A poor estimate (e.g. a small
+    /// root from a closed form dominated by a huge one) gets up to six steps.
+    ///
+    /// Steps must shrink (by half at least), stay below `|x|/4` and — when
+    /// larger than `1e-8 |x|`, i.e. when the estimate was poor — lower the
+    /// residual; otherwise the estimate is not in Newton's basin (typically a
+    /// double root or the vertex of a near-tangent conjugate pair, where `p'`
+    /// vanishes and Newton wanders) and the last accepted point is kept.
+    pub fn polish_root(p: &Poly, x: f64) -> f64 = polish_dispatched["fma"];
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "fma")]
-unsafe fn polish_fma(p: &Poly, x: f64) -> f64 {
+/// [`polish_root_inline`] in the shape [`cpu_dispatch!`] expects.
+#[inline(always)]
+fn polish_dispatched<const FMA: bool>(p: &Poly, x: f64) -> f64 {
     polish_root_inline(p.coeffs(), x)
 }
 
@@ -204,8 +191,9 @@ pub(crate) fn polish_roots_inline<const SIMD: bool>(c: &[f64], xs: &mut [f64; 4]
 fn compensated_four<const SIMD: bool>(c: &[f64], x: [f64; 4]) -> [[f64; 4]; 2] {
     #[cfg(target_arch = "x86_64")]
     if SIMD {
-        // SAFETY: `SIMD` is only set by callers that run after runtime
-        // detection of AVX and FMA (`analytic::solve_into`).
+        // SAFETY: `SIMD` is only set by `cpu_dispatch!` entry points that
+        // enable AVX2 and FMA after run-time detection (`analytic::solve_into`,
+        // `quartic::solve_into`).
         return unsafe { compensated_four_avx(c, x) };
     }
     let mut out = [[0.0; 4]; 2];

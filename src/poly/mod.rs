@@ -165,7 +165,9 @@ impl Solver {
         if !prepare(p, t0, t1, &mut q) {
             return;
         }
-        if matches!(self, Solver::Auto | Solver::Analytic) && quartic::certainly_rootless(&q) {
+        if matches!(self, Solver::Auto | Solver::Analytic)
+            && quartic::certainly_rootless(q.coeffs())
+        {
             return;
         }
         // Solvers write into `r` in place: returning the 136-byte `Roots`

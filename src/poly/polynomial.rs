@@ -409,16 +409,6 @@ impl Poly {
         d
     }
 
-    /// The coefficients of `p(shift + s)` in double-double: repeated
-    /// synthetic division, `n^2/2` multiply-adds, exact enough that the
-    /// cancellation between the large terms it creates costs nothing.
-    #[inline(always)]
-    fn taylor_shift_dd(&self, shift: f64) -> [DoubleDouble; MAX_DEGREE + 1] {
-        let mut c = [DoubleDouble::ZERO; MAX_DEGREE + 1];
-        taylor_shift_dd(self.coeffs(), shift, &mut c[..=self.degree]);
-        c
-    }
-
     /// `q(s) = p(shift + scale * s)`.
     ///
     /// Done stably: the Taylor shift (repeated synthetic division, `n^2/2`
@@ -427,7 +417,8 @@ impl Poly {
     /// `scale^k` (in double-double as well) and rounded once.
     pub fn compose_affine(&self, shift: f64, scale: f64) -> Poly {
         let n = self.degree;
-        let mut c = self.taylor_shift_dd(shift);
+        let mut c = [DoubleDouble::ZERO; MAX_DEGREE + 1];
+        taylor_shift_dd(self.coeffs(), shift, &mut c[..=n]);
         let k = DoubleDouble::new(scale);
         let mut pow = DoubleDouble::ONE;
         for v in c.iter_mut().take(n + 1) {

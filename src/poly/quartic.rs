@@ -16,7 +16,8 @@
 //!   quartic's invariants, so its largest root needs one square root and
 //!   the trisection `cos(acos(v)/3)` by a polynomial
 //!   ([`analytic::trisection_cos`]) instead of libm's `acos` and `cos`
-//!   (about 50 ns on the benchmark machine), then one Halley step.
+//!   (about 50 ns on the benchmark machine, measured outside the repo), then
+//!   one Halley step.
 //! * No-root certificate: a ray that misses a torus gives a quartic without
 //!   real roots; [`quartic_has_no_real_root`] proves that from the
 //!   discriminant and two sign invariants, with rigorous rounding bounds,
@@ -34,7 +35,7 @@ use super::analytic::{self, cbrt_approx, diff_of_products, quadratic, Found};
 use super::compensated::UNIT_ROUNDOFF;
 use super::dispatch::cpu_dispatch;
 use super::polynomial::{gamma, leading_term_significant, max_magnitude, normalizing_scale};
-use super::{Poly, Roots, SolveMode};
+use super::{Roots, SolveMode};
 
 cpu_dispatch! {
     /// `Solver::solve_into` for `Auto` and `Analytic` on the quartic `p`
@@ -72,7 +73,7 @@ fn solve_body<const SIMD: bool>(
     }
     let k = normalizing_scale(m);
     let q = p.map(|c| c * k);
-    if certainly_rootless_coeffs(&q) {
+    if certainly_rootless(&q) {
         return true;
     }
     analytic::solve_coeffs::<SIMD>(&q, t0, t1, mode, out);
@@ -80,19 +81,14 @@ fn solve_body<const SIMD: bool>(
     true
 }
 
-/// True only if `p` provably has no real root, by a test far cheaper than
-/// solving: for quartics [`quartic_has_no_real_root`] (other degrees:
-/// `false`). [`super::Solver::solve`] asks this first for `Analytic` and
-/// `Auto` (the fast path [`solve_into`] too), so a certified miss also
-/// skips the interval-end tests.
+/// True only if the polynomial with coefficients `c` (constant term first)
+/// provably has no real root, by a test far cheaper than solving: for
+/// quartics [`quartic_has_no_real_root`] (other degrees: `false`).
+/// [`super::Solver::solve`] asks this first for `Analytic` and `Auto` (the
+/// fast path [`solve_into`] too), so a certified miss also skips the
+/// interval-end tests.
 #[inline(always)]
-pub fn certainly_rootless(p: &Poly) -> bool {
-    certainly_rootless_coeffs(p.coeffs())
-}
-
-/// [`certainly_rootless`] on coefficients.
-#[inline(always)]
-fn certainly_rootless_coeffs(c: &[f64]) -> bool {
+pub fn certainly_rootless(c: &[f64]) -> bool {
     // c0 = 0: x = 0 is a root (and the ends test reports it).
     c.len() == 5 && c[0] != 0.0 && quartic_has_no_real_root(c)
 }
@@ -454,7 +450,7 @@ fn factor_roots(alpha: f64, beta: f64, unit: f64, out: &mut Found) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::poly::Solver;
+    use crate::poly::{Poly, Solver};
 
     #[test]
     fn first_candidate_is_backward_stable() {
@@ -548,7 +544,7 @@ mod tests {
                     let mut q = Poly::zero();
                     assert!(p.conditioned_into(t0.abs().max(t1.abs()), &mut q));
                     let mut general = Roots::new();
-                    if !certainly_rootless(&q) {
+                    if !certainly_rootless(q.coeffs()) {
                         analytic::solve_into(&q, t0, t1, mode, &mut general);
                         super::super::add_end_roots_and_finalize(
                             q.coeffs(),

@@ -42,7 +42,7 @@
 //! [`Poly::touches_zero`] holds there. In `First` mode the scan stops at the
 //! first bracket (or tangent point) that yields a root.
 
-use super::compensated::{horner_compensated_with_derivative, UNIT_ROUNDOFF};
+use super::compensated::{compensated_body, UNIT_ROUNDOFF};
 use super::dispatch::cpu_dispatch;
 use super::polynomial::gamma;
 use super::{analytic, Poly, Roots, SolveMode, MAX_DEGREE};
@@ -569,7 +569,7 @@ fn newton_step(
     // (`precise`) the value is from there on computed by compensated Horner,
     // accurate to u^2 cond; for critical points the noise level is enough.
     if lane.compensated {
-        (f, df, bound) = horner_compensated_with_derivative(q.coeffs(), x);
+        (f, df, bound) = compensated_body(q.coeffs(), x);
         half_d2 = f64::NAN;
     }
     if f.abs() <= bound {
@@ -577,7 +577,7 @@ fn newton_step(
             return Some(x);
         }
         lane.compensated = true;
-        (f, df, bound) = horner_compensated_with_derivative(q.coeffs(), x);
+        (f, df, bound) = compensated_body(q.coeffs(), x);
         half_d2 = f64::NAN;
         if f.abs() <= bound {
             return Some(x);
@@ -628,7 +628,7 @@ fn newton_step(
             // (Not clamped to the bracket: its ends came from plain
             // signs, themselves off by the plain noise. A step beyond
             // 1e-8 relative is not a last-digit correction: refused.)
-            let (f, df, _) = horner_compensated_with_derivative(q.coeffs(), xn);
+            let (f, df, _) = compensated_body(q.coeffs(), xn);
             let correction = f / df;
             if correction.abs() <= 1e-8 * xn.abs() {
                 return Some(xn - correction);
