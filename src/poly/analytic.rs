@@ -14,6 +14,7 @@
 
 use super::compensated::{compensated_body, polish_root_inline, polish_roots_inline};
 use super::dispatch::cpu_dispatch;
+use super::ordered::{clamp_unit, max_sel, sign_of};
 use super::polynomial::{leading_term_significant, taylor_shifted_into, touches_zero, BINOM};
 use super::roots::sort_small;
 use super::{quartic, yuksel, Poly, Roots, SolveMode};
@@ -70,7 +71,7 @@ pub(crate) fn solve_coeffs<const SIMD: bool>(
     }
     // The closed forms solve q = p / x^zeros without the leading terms
     // that are negligible on the interval; the polish uses all of `p`.
-    let x_max = t0.abs().max(t1.abs());
+    let x_max = max_sel(t0.abs(), t1.abs());
     let mut top = n;
     while top > zeros && !leading_term_significant(&p[zeros..=top], x_max, CLOSED_FORM_NEGLIGIBLE) {
         top -= 1;
@@ -266,14 +267,14 @@ pub(crate) fn quadratic(a: f64, b: f64, c: f64, unit: f64, out: &mut Found) {
     let hb = 0.5 * b;
     let disc = diff_of_products(hb, a, c);
     if disc >= 0.0 {
-        let q = -(hb + hb.signum() * disc.sqrt());
+        let q = -(hb + sign_of(hb) * disc.sqrt());
         if q == 0.0 {
             out.roots.push(0.0);
             return;
         }
         out.roots.push(unit * (q / a));
         out.roots.push(unit * (c / q));
-    } else if -disc <= 1e-6 * (hb * hb).max((a * c).abs()) {
+    } else if -disc <= 1e-6 * max_sel(hb * hb, (a * c).abs()) {
         out.tangents.push(unit * (-hb / a));
     }
 }
@@ -387,8 +388,8 @@ fn monic_cubic(a: f64, b: f64, c: f64, buf: &mut [f64; 3]) -> usize {
         // root that two Newton steps polish and the deflation uses
         // (`cubic`), where the trisection's 2e-8 do not matter.
         let (c, sn) = {
-            let c = trisection_cos((0.5 + 0.5 * v).clamp(0.0, 1.0).sqrt());
-            (c, (1.0 - c * c).max(0.0).sqrt())
+            let c = trisection_cos(clamp_unit(0.5 + 0.5 * v).sqrt());
+            (c, max_sel(0.0, 1.0 - c * c).sqrt())
         };
         const HALF_SQRT3: f64 = 0.866_025_403_784_438_6;
         buf[0] = m * c - a3;
@@ -398,7 +399,7 @@ fn monic_cubic(a: f64, b: f64, c: f64, buf: &mut [f64; 3]) -> usize {
     } else {
         // The seed of two Newton steps (`cubic`): the approximate cube
         // root suffices, and the exactly rounded one is a slow soft call.
-        let big = -r.signum() * cbrt_approx(r.abs() + (r2 - q3).sqrt());
+        let big = -sign_of(r) * cbrt_approx(r.abs() + (r2 - q3).sqrt());
         let small = if big == 0.0 { 0.0 } else { q / big };
         buf[0] = (big + small) - a3;
         1

@@ -34,7 +34,15 @@ macro_rules! cpu_dispatch {
                     return unsafe { with_features($($arg),*) };
                 }
             }
-            $body::<false>($($arg),*)
+            // Out of line, so that the entry point stays a feature test
+            // and a jump: inlined, the portable body's prologue (six saved
+            // registers, a 1.3 KB stack frame for the quartic) ran on every
+            // call, before the test (cachegrind, session 4).
+            #[inline(never)]
+            fn portable($($arg: $ty),*) $(-> $ret)? {
+                $body::<false>($($arg),*)
+            }
+            portable($($arg),*)
         }
     };
 }

@@ -89,6 +89,7 @@ pub mod compensated;
 pub mod conditioning;
 mod dispatch;
 pub mod laguerre;
+mod ordered;
 mod polynomial;
 pub mod quartic;
 mod roots;
@@ -161,6 +162,14 @@ impl Solver {
                 }
             }
         }
+        self.solve_general(p, t0, t1, mode, r);
+    }
+
+    /// Everything but the quartic fast path. Out of line: its 400-byte
+    /// frame for the conditioned copy made every fast-path call pay a
+    /// prologue (cachegrind, session 4).
+    #[inline(never)]
+    fn solve_general(&self, p: &Poly, t0: f64, t1: f64, mode: SolveMode, r: &mut Roots) {
         let mut q = Poly::zero();
         if !prepare(p, t0, t1, &mut q) {
             return;

@@ -10,6 +10,7 @@ use super::compensated::{
     dd_mul_conjugate_pair, dd_mul_linear, horner_compensated, two_prod, two_sum, DoubleDouble,
     UNIT_ROUNDOFF,
 };
+use super::ordered::max_sel;
 
 /// Highest degree a [`Poly`] can hold.
 pub const MAX_DEGREE: usize = 16;
@@ -368,8 +369,8 @@ impl Poly {
     /// back cost a store-forwarding stall per solve.)
     #[inline]
     pub(crate) fn conditioned_into(&self, x_max: f64, out: &mut Poly) -> bool {
-        // One pass for finiteness and the scale (max |c_i|): a NaN sticks
-        // (no comparison replaces it), an infinity is the maximum.
+        // One pass for finiteness and the scale (max |c_i|): NaN or an
+        // infinity if a coefficient is not finite.
         let m = max_magnitude(self.coeffs());
         if m.is_nan() || m > f64::MAX {
             return false;
@@ -474,18 +475,25 @@ pub(crate) fn touches_zero_at(c: &[f64], x0: f64, x1: f64) -> (bool, bool) {
     (s0.abs() <= g * m0, s1.abs() <= g * m1)
 }
 
-/// `max |c_i|`, or NaN if a coefficient is NaN (a NaN sticks: no
-/// comparison replaces it; an infinity is the maximum).
+/// `max |c_i|`, or NaN if a coefficient is NaN or two are infinities of
+/// opposite sign (one infinity is the maximum): either way not finite.
 #[inline(always)]
 pub(crate) fn max_magnitude(c: &[f64]) -> f64 {
-    c.iter().fold(0.0f64, |m, c| {
-        let a = c.abs();
-        if a > m || a.is_nan() {
-            a
-        } else {
-            m
-        }
-    })
+    // Plain selects (a NaN loses every comparison) and a sum that a NaN
+    // makes NaN: a dependent chain of two instructions per coefficient
+    // instead of five. (The sum overflows only to an infinity, or to NaN
+    // from opposite infinities, which are the maximum anyway.)
+    let mut m = 0.0f64;
+    let mut sum = 0.0f64;
+    for &v in c {
+        m = max_sel(v.abs(), m);
+        sum += v;
+    }
+    if sum.is_nan() {
+        sum
+    } else {
+        m
+    }
 }
 
 /// `2^-floor(log2 m)` straight from the exponent bits (no libm call): the

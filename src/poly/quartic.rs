@@ -34,6 +34,7 @@
 use super::analytic::{self, cbrt_approx, diff_of_products, quadratic, Found};
 use super::compensated::UNIT_ROUNDOFF;
 use super::dispatch::cpu_dispatch;
+use super::ordered::{clamp_unit, max_sel, sign_of};
 use super::polynomial::{gamma, leading_term_significant, max_magnitude, normalizing_scale};
 use super::{Roots, SolveMode};
 
@@ -68,7 +69,7 @@ fn solve_body<const SIMD: bool>(
     }
     // A leading term negligible to rounding is trimmed by the general
     // path's conditioning (degree drop).
-    if !leading_term_significant(p, t0.abs().max(t1.abs()), UNIT_ROUNDOFF) {
+    if !leading_term_significant(p, max_sel(t0.abs(), t1.abs()), UNIT_ROUNDOFF) {
         return false;
     }
     let k = normalizing_scale(m);
@@ -175,10 +176,10 @@ fn resolvent_root(a: f64, b: f64, c: f64, d: f64) -> f64 {
     let z = if i > 0.0 && disc >= -1e-12 * (i3 + j2) {
         let si = i.sqrt();
         let v = -j / (2.0 * i * si);
-        let w = (0.5 + 0.5 * v).clamp(0.0, 1.0).sqrt();
+        let w = clamp_unit(0.5 + 0.5 * v).sqrt();
         2.0 * si * analytic::trisection_cos(w)
     } else {
-        let u = -j.signum() * cbrt_approx(0.5 * (j.abs() + (-disc).sqrt()));
+        let u = -sign_of(j) * cbrt_approx(0.5 * (j.abs() + (-disc).sqrt()));
         if u == 0.0 {
             0.0
         } else {
@@ -322,7 +323,7 @@ pub(crate) fn factor(c: &[f64], out: &mut Found) -> bool {
         if !(d2.is_finite() && l3.is_finite()) {
             return ([0.0; 4], f64::INFINITY);
         }
-        let w = (-d2).max(0.0).sqrt();
+        let w = max_sel(0.0, -d2).sqrt();
         let mut f = [l1 + w, s + w * l3, l1 - w, s - w * l3];
         // β1 β2 = d: recompute the smaller β from the larger to avoid the
         // cancellation in `s ± w l3`.
@@ -349,7 +350,7 @@ pub(crate) fn factor(c: &[f64], out: &mut Found) -> bool {
         keep(candidate(d2, 0.5 * g / d2), &mut best_err);
         if best_err > good {
             keep(
-                candidate(d2, -g.signum() * (h / d2).max(0.0).sqrt()),
+                candidate(d2, -sign_of(g) * max_sel(0.0, h / d2).sqrt()),
                 &mut best_err,
             );
         }
@@ -359,7 +360,7 @@ pub(crate) fn factor(c: &[f64], out: &mut Found) -> bool {
     }
     // d2 == 0 (e.g. biquadratics): p = (x^2 + l1 x + s)^2 - (s^2 - d).
     if best_err > good {
-        let w = (-h).max(0.0).sqrt();
+        let w = max_sel(0.0, -h).sqrt();
         let f = [l1, s + w, l1, s - w];
         keep((f, factor_error(&f, &kq)), &mut best_err);
     }
@@ -408,7 +409,7 @@ fn pair_across_factors(out: &mut Found, first: usize) {
     for i in 0..first {
         for j in first..n {
             let (x, y) = (r[i], r[j]);
-            if !paired[j] && (x - y).abs() <= 2e-6 * x.abs().max(y.abs()) {
+            if !paired[j] && (x - y).abs() <= 2e-6 * max_sel(x.abs(), y.abs()) {
                 paired[i] = true;
                 paired[j] = true;
                 let half = 0.5 * (y - x);
@@ -439,7 +440,7 @@ fn pair_across_factors(out: &mut Found, first: usize) {
 fn factor_roots(alpha: f64, beta: f64, unit: f64, out: &mut Found) {
     let hb = 0.5 * alpha;
     let disc = diff_of_products(hb, 1.0, beta);
-    if disc.abs() <= 1e-12 * (hb * hb).max(beta.abs()) {
+    if disc.abs() <= 1e-12 * max_sel(hb * hb, beta.abs()) {
         out.pairs.push(unit * -hb);
         out.pairs.push(unit * unit * disc);
         return;
@@ -472,7 +473,7 @@ mod tests {
             let l1 = 0.5 * a;
             let d2 = b - l1 * l1 - 2.0 * s;
             let l3 = 0.5 * (cc - a * s) / d2;
-            let w = (-d2).max(0.0).sqrt();
+            let w = max_sel(0.0, -d2).sqrt();
             let f = [l1 + w, s + w * l3, l1 - w, s - w * l3];
             let norm = a.abs() + b.abs() + cc.abs() + d.abs();
             let err = factor_error(&f, &[a, b, cc, d]) / norm;

@@ -1,6 +1,7 @@
 //! [`Roots`]: the fixed-capacity, sorted result of a solve.
 
 use super::compensated::UNIT_ROUNDOFF;
+use super::ordered::{max_sel, min_sel};
 use super::polynomial::MAX_DEGREE;
 use super::SolveMode;
 use std::ops::Deref;
@@ -62,24 +63,30 @@ impl Roots {
     /// ulps outside `[t0, t1]` (a root exactly at an end rarely survives the
     /// rounding of the coefficients) are kept and clamped.
     pub fn interval_slack(t0: f64, t1: f64) -> f64 {
-        8.0 * UNIT_ROUNDOFF * t0.abs().max(t1.abs())
+        8.0 * UNIT_ROUNDOFF * max_sel(t0.abs(), t1.abs())
     }
 
     /// Shared epilogue of every solver: drop non-finite values and roots
     /// outside the slackened interval, clamp, sort, merge duplicates (equal
     /// to a few ulps — e.g. both members of a conjugate pair collapsing onto
     /// a tangent root) and keep only the nearest root in `First` mode.
+    ///
+    /// Inlined: it is every solve's epilogue, and inside the callers'
+    /// FMA/AVX-compiled bodies it costs about half its out-of-line
+    /// instructions.
+    #[inline(always)]
     pub fn finalize(&mut self, t0: f64, t1: f64, mode: SolveMode) {
         let slack = Self::interval_slack(t0, t1);
         // The slackened ends are finite, so the range test also drops NaN
-        // and infinities; `max`/`min` clamp without `clamp`'s checks.
+        // and infinities (whatever the clamp made of them).
         let (lo, hi) = (t0 - slack, t1 + slack);
         // Branch-free compaction: whether a root is inside is data, and a
         // mispredicted branch per root cost more than the loop.
+        let len = self.len.min(MAX_DEGREE);
         let mut n = 0;
-        for i in 0..self.len {
+        for i in 0..len {
             let x = self.r[i];
-            self.r[n] = x.max(t0).min(t1);
+            self.r[n & (MAX_DEGREE - 1)] = min_sel(max_sel(x, t0), t1);
             n += (x >= lo && x <= hi) as usize;
         }
         self.len = n;
@@ -88,7 +95,11 @@ impl Roots {
         }
         if mode == SolveMode::First {
             // Only the smallest is kept: no sort, no merge.
-            self.r[0] = self.r[..n].iter().fold(f64::INFINITY, |m, &x| m.min(x));
+            let mut m = self.r[0];
+            for i in 1..n {
+                m = min_sel(m, self.r[i]);
+            }
+            self.r[0] = m;
             self.len = 1;
             return;
         }
@@ -96,29 +107,33 @@ impl Roots {
         let mut m = 1;
         for i in 1..n {
             let x = self.r[i];
-            if x - self.r[m - 1] <= 4.0 * UNIT_ROUNDOFF * x.abs() {
-                continue;
-            }
+            // Branch-free merge, like the compaction.
+            let fresh = x - self.r[m - 1] > 4.0 * UNIT_ROUNDOFF * x.abs();
             self.r[m] = x;
-            m += 1;
+            m += fresh as usize;
         }
         self.len = m;
     }
 }
 
+// The compaction indexes with `n & (MAX_DEGREE - 1)` (no bounds check).
+const _: () = assert!(MAX_DEGREE.is_power_of_two());
+
 /// Increasing order: up to four values (the closed forms') by a sorting
-/// network of `min`/`max` (no data-dependent branches), more by insertion
-/// sort (at most 16 values, usually nearly sorted already: the solvers'
-/// outputs). `finalize` sorts finite values only; a NaN among the closed
-/// forms' candidates (`Few::sort`) is replaced by a neighbour, harmless
-/// since it is no root.
-#[inline]
+/// network of compare-exchanges (no data-dependent branches), more by
+/// insertion sort (at most 16 values, usually nearly sorted already: the
+/// solvers' outputs). Each exchange is one comparison selecting both
+/// outputs, so it permutes even with a NaN present (`Few::sort` may hold
+/// one; it is no root and `finalize` drops it): no value is lost or
+/// duplicated, only the order around the NaN is undefined.
+#[inline(always)]
 pub(crate) fn sort_small(s: &mut [f64]) {
     #[inline(always)]
     fn exchange(s: &mut [f64], i: usize, j: usize) {
         let (a, b) = (s[i], s[j]);
-        s[i] = a.min(b);
-        s[j] = a.max(b);
+        let swap = b < a;
+        s[i] = if swap { b } else { a };
+        s[j] = if swap { a } else { b };
     }
     match s.len() {
         2 => exchange(s, 0, 1),
