@@ -6,7 +6,7 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use rootray::poly::bench::Method;
 use rootray::poly::suites::{generate, SuiteKind};
-use rootray::poly::SolveMode;
+use rootray::poly::{Roots, SolveMode};
 use std::hint::black_box;
 use std::time::Duration;
 
@@ -27,7 +27,7 @@ fn bench(c: &mut Criterion) {
         for m in Method::all().into_iter().filter(|m| m.supports(d)) {
             for mode in [SolveMode::All, SolveMode::First] {
                 g.bench_function(format!("{}-{mode:?}", m.name()), |b| {
-                    let mut buf = [0.0; 16];
+                    let mut buf = Roots::new();
                     b.iter(|| {
                         let mut n = 0;
                         for cs in &cases {

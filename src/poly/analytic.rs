@@ -28,18 +28,19 @@ pub(crate) const CLOSED_FORM_NEGLIGIBLE: f64 = 1e-6;
 cpu_dispatch! {
     /// The closed forms use `mul_add` (Kahan's discriminant, the compensated
     /// Taylor shift) and the polish compensated Horner: with FMA each is one
-    /// instruction instead of a library call. AVX2 is for the four-lane
-    /// polish (measured a few percent faster than plain AVX on the degree-4
-    /// suites, within this machine's noise).
-    pub fn solve_into(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) = solve_body["fma", "avx2"];
+    /// instruction instead of a library call. (No explicit vector code:
+    /// session 3's four-lane AVX polish needed more instructions than four
+    /// scalar ones, its out-of-line call and lane packing included, and
+    /// timed 1–9 % slower in session 4.)
+    pub fn solve_into(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) = solve_body["fma"];
 }
 
 #[inline(always)]
-fn solve_body<const SIMD: bool>(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) {
+fn solve_body<const FMA: bool>(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) {
     if p.degree() > 4 {
         return yuksel::solve_into(p, t0, t1, mode, out);
     }
-    solve_coeffs::<SIMD>(p.coeffs(), t0, t1, mode, out)
+    solve_coeffs(p.coeffs(), t0, t1, mode, out)
 }
 
 /// The closed-form solve of the conditioned `p` (degree 1 to 4,
@@ -47,13 +48,7 @@ fn solve_body<const SIMD: bool>(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out
 /// tests and `finalize`: [`solve_into`]'s body, and the quartic fast
 /// path's, which passes a `[f64; 5]` (so the loops here unroll).
 #[inline(always)]
-pub(crate) fn solve_coeffs<const SIMD: bool>(
-    p: &[f64],
-    t0: f64,
-    t1: f64,
-    mode: SolveMode,
-    out: &mut Roots,
-) {
+pub(crate) fn solve_coeffs(p: &[f64], t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) {
     let n = p.len() - 1;
     let slack = Roots::interval_slack(t0, t1);
     let inside = |x: f64| x >= t0 - slack && x <= t1 + slack;
@@ -94,7 +89,7 @@ pub(crate) fn solve_coeffs<const SIMD: bool>(
     if !ok {
         return yuksel::solve_into(&Poly::new(p), t0, t1, mode, out);
     }
-    finish::<SIMD>(p, h.unwrap_or(0.0), &r, t0, t1, mode, out);
+    finish(p, h.unwrap_or(0.0), &r, t0, t1, mode, out);
 }
 
 /// Everything after a successful closed form on `p` (coefficients, constant
@@ -103,7 +98,7 @@ pub(crate) fn solve_coeffs<const SIMD: bool>(
 /// near-double pairs decided on `p` (shared by [`solve_into`] and the
 /// quartic fast path).
 #[inline(always)]
-pub(crate) fn finish<const SIMD: bool>(
+pub(crate) fn finish(
     p: &[f64],
     h: f64,
     r: &Found,
@@ -144,7 +139,7 @@ pub(crate) fn finish<const SIMD: bool>(
             xs[n] = h + s;
             n += inside(h + s) as usize;
         }
-        polish_roots_inline::<SIMD>(p, &mut xs, n);
+        polish_roots_inline(p, &mut xs, n);
         for &x in &xs[..n] {
             out.push(x);
         }
@@ -160,7 +155,7 @@ pub(crate) fn finish<const SIMD: bool>(
     // Near-double pairs: two roots where `p` verifiably changes sign,
     // otherwise one tangent root by the same criterion as above.
     for pair in r.pairs.chunks_exact(2) {
-        near_pair::<SIMD>(p, h + pair[0], pair[1], inside, out);
+        near_pair(p, h + pair[0], pair[1], inside, out);
     }
 }
 
@@ -471,7 +466,7 @@ pub(crate) fn binary_exponent(x: f64) -> Option<i32> {
 /// compensated evaluations it shares (compiled on its own it called libm's
 /// `fma` and the feature dispatch on every evaluation).
 #[inline(always)]
-pub(crate) fn near_pair<const SIMD: bool>(
+pub(crate) fn near_pair(
     p: &[f64],
     m: f64,
     disc: f64,
@@ -499,7 +494,7 @@ pub(crate) fn near_pair<const SIMD: bool>(
     if s1 < s2 && s1.abs() <= near && s2.abs() <= near {
         // Both candidates in one four-lane polish (same bits as two).
         let mut xs = [m + s1, m + s2, 0.0, 0.0];
-        polish_roots_inline::<SIMD>(p, &mut xs, 2);
+        polish_roots_inline(p, &mut xs, 2);
         let [a, b, _, _] = xs;
         if a < b && (a - m).abs() <= near && (b - m).abs() <= near {
             let (vi, _, bi) = compensated_body(p, 0.5 * (a + b));

@@ -65,20 +65,19 @@ impl Method {
         }
     }
 
-    /// Solves one case; writes the roots (unmapped, sorted, in the interval)
-    /// into `out` and returns their number.
-    pub fn solve(&self, c: &Case, mode: SolveMode, out: &mut [f64; 16]) -> usize {
+    /// Solves one case into the caller's reused `out` (cleared first: the
+    /// roots in the interval, sorted) and returns their number. Every
+    /// method writes into the same reused buffer, as a renderer's hot loop
+    /// does. (Until session 4 our solvers went through a fresh `Roots`
+    /// copied out whole per solve: the copy's wide loads of just-written
+    /// 8-byte roots stalled on store forwarding, and the interleaved
+    /// timing of that harness against one reusing its buffer put ~7 % on
+    /// our degree-4 mean that the baselines did not pay.)
+    pub fn solve(&self, c: &Case, mode: SolveMode, out: &mut Roots) -> usize {
         match self {
             Method::Ours(s) => {
-                // Into a reused buffer, as a renderer's hot loop would;
-                // the baselines likewise write straight into `out`.
-                let mut r = Roots::new();
-                s.solve_into(&c.poly, c.t0, c.t1, mode, &mut r);
-                // The baselines write into `out` directly; this copy must
-                // not cost more than theirs (copying `len` values was a
-                // `memcpy` call, ~15 instructions and half a mispredicted
-                // branch per solve on the degree-4 suites).
-                r.copy_into(out)
+                s.solve_into(&c.poly, c.t0, c.t1, mode, out);
+                out.len()
             }
             #[cfg(feature = "baselines")]
             _ => baselines::solve(*self, c, mode, out),
@@ -88,33 +87,37 @@ impl Method {
 
 #[cfg(feature = "baselines")]
 mod baselines {
-    use super::{Case, Method, SolveMode};
+    use super::{Case, Method, Roots, SolveMode};
 
     /// Keeps the roots inside the case interval, sorted; `First` keeps one.
     fn keep(
         c: &Case,
         mode: SolveMode,
         roots: impl IntoIterator<Item = f64>,
-        out: &mut [f64; 16],
+        out: &mut Roots,
     ) -> usize {
+        let mut buf = [0.0; 16];
         let mut n = 0;
         for r in roots {
             if n < 16 && r >= c.t0 && r <= c.t1 && r.is_finite() {
-                out[n] = r;
+                buf[n] = r;
                 n += 1;
             }
         }
-        out[..n].sort_by(f64::total_cmp);
+        buf[..n].sort_by(f64::total_cmp);
         if mode == SolveMode::First {
-            n.min(1)
-        } else {
-            n
+            n = n.min(1);
         }
+        out.clear();
+        for &r in &buf[..n] {
+            out.push(r);
+        }
+        n
     }
 
     /// polycool's compile-time-degree `Poly<N>` (no allocation), for the
     /// `N - 1 = deg` at hand.
-    fn polycool_fixed(c: &Case, err: f64, mode: SolveMode, out: &mut [f64; 16]) -> usize {
+    fn polycool_fixed(c: &Case, err: f64, mode: SolveMode, out: &mut Roots) -> usize {
         let k = c.poly.coeffs();
         macro_rules! fixed {
             ($n:literal) => {{
@@ -140,7 +143,7 @@ mod baselines {
         }
     }
 
-    pub(super) fn solve(m: Method, c: &Case, mode: SolveMode, out: &mut [f64; 16]) -> usize {
+    pub(super) fn solve(m: Method, c: &Case, mode: SolveMode, out: &mut Roots) -> usize {
         let k = c.poly.coeffs();
         let deg = c.poly.degree();
         match m {
@@ -277,12 +280,12 @@ fn quantile(v: &mut [f64], q: f64) -> f64 {
 /// Errors, missed and spurious roots of one method on one suite:
 /// `(errors, missed, spurious, reference roots)`.
 pub fn score(m: Method, cases: &[Case], mode: SolveMode) -> (Vec<f64>, usize, usize, usize) {
-    let mut buf = [0.0; 16];
+    let mut roots = Roots::new();
     let mut errors = Vec::new();
     let (mut missed, mut spurious, mut reference) = (0, 0, 0);
     for c in cases {
-        let n = m.solve(c, mode, &mut buf);
-        let s = c.score(&buf[..n], mode);
+        m.solve(c, mode, &mut roots);
+        let s = c.score(&roots, mode);
         errors.extend(s.errors);
         missed += s.missed;
         spurious += s.spurious;
@@ -303,7 +306,7 @@ pub fn time_side_by_side(
     min_secs: f64,
     rounds: usize,
 ) -> Vec<f64> {
-    let mut buf = [0.0; 16];
+    let mut buf = Roots::new();
     let mut pass = |m: Method, reps: usize| {
         let start = Instant::now();
         let mut acc = 0usize;

@@ -1,18 +1,18 @@
 //! Run-time CPU feature dispatch for the solvers' hot paths.
 //!
 //! The default x86-64 target has neither FMA nor AVX: `f64::mul_add` would
-//! be a libm call and the four-lane evaluations would not exist. Each
-//! solver therefore writes its body once, generic over `const SIMD: bool`,
-//! and [`cpu_dispatch!`] declares the entry point that runs the body
-//! compiled with the given target features (`SIMD = true`) when the CPU has
-//! all of them — checked per call by std's cached detection — and the
-//! portable build (`SIMD = false`) otherwise. Results are bit-identical:
+//! be a libm call and `Yuksel`'s four-lane evaluations would not exist.
+//! Each solver therefore writes its body once, generic over a
+//! `const bool` ("compiled with the features"), and [`cpu_dispatch!`]
+//! declares the entry point that runs the body compiled with the given
+//! target features (`true`) when the CPU has all of them — checked per call
+//! by std's cached detection — and the portable build (`false`) otherwise. Results are bit-identical:
 //! Rust never contracts `a * b + c` on its own, so FMA appears only where
 //! the code asks for it.
 
 /// `cpu_dispatch! { $(#[attr])* vis fn name(args) -> Ret = body["feature", ...]; }`
 /// declares `name` as described in the [module docs](self); `body` is a
-/// function generic over `const SIMD: bool` with the same arguments. (The
+/// function generic over a `const bool` with the same arguments. (The
 /// features are `tt`s: `is_x86_feature_detected!` matches the literal
 /// tokens, which a `literal` fragment would hide.)
 macro_rules! cpu_dispatch {

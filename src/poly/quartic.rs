@@ -44,14 +44,14 @@ cpu_dispatch! {
     /// `out` empty, when the general path must take it. Features as in
     /// [`analytic::solve_into`].
     #[inline]
-    pub(crate) fn solve_into(p: &[f64; 5], t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) -> bool = solve_body["fma", "avx2"];
+    pub(crate) fn solve_into(p: &[f64; 5], t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) -> bool = solve_body["fma"];
 }
 
 /// The steps of `Solver::solve_into` (`prepare`, the certificate,
 /// `analytic::solve_into`, the interval ends and `finalize`), each decided
 /// exactly as there, so both paths return the same bits.
 #[inline(always)]
-fn solve_body<const SIMD: bool>(
+fn solve_body<const FMA: bool>(
     p: &[f64; 5],
     t0: f64,
     t1: f64,
@@ -77,7 +77,7 @@ fn solve_body<const SIMD: bool>(
     if certainly_rootless(&q) {
         return true;
     }
-    analytic::solve_coeffs::<SIMD>(&q, t0, t1, mode, out);
+    analytic::solve_coeffs(&q, t0, t1, mode, out);
     super::add_end_roots_and_finalize(&q, t0, t1, mode, out);
     true
 }

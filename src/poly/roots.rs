@@ -49,16 +49,6 @@ impl Roots {
         self.len = 0;
     }
 
-    /// Copies the roots to the front of `out` and returns their number. The
-    /// whole fixed-size buffer is copied: a constant-size copy that
-    /// compiles to a few vector moves, where copying `len` values became a
-    /// `memcpy` call with its size branches.
-    #[inline]
-    pub fn copy_into(&self, out: &mut [f64; MAX_DEGREE]) -> usize {
-        *out = self.r;
-        self.len
-    }
-
     /// The accepted slack at the interval ends: roots computed up to a few
     /// ulps outside `[t0, t1]` (a root exactly at an end rarely survives the
     /// rounding of the coefficients) are kept and clamped.
@@ -72,7 +62,7 @@ impl Roots {
     /// a tangent root) and keep only the nearest root in `First` mode.
     ///
     /// Inlined: it is every solve's epilogue, and inside the callers'
-    /// FMA/AVX-compiled bodies it costs about half its out-of-line
+    /// FMA-compiled bodies it costs about half its out-of-line
     /// instructions.
     #[inline(always)]
     pub fn finalize(&mut self, t0: f64, t1: f64, mode: SolveMode) {
