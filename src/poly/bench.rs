@@ -96,23 +96,23 @@ mod baselines {
         roots: impl IntoIterator<Item = f64>,
         out: &mut Roots,
     ) -> usize {
-        let mut buf = [0.0; 16];
-        let mut n = 0;
+        // Straight into `out` and sorted in place by the sorting network
+        // our solvers use (branch-free up to four roots): the harness must
+        // not charge the baselines more than our own epilogue costs. (A
+        // copy through a local buffer and `sort_by` cost `kurbo` about 65
+        // instructions and one mispredicted branch per degree-4 solve,
+        // cachegrind.)
+        out.clear();
         for r in roots {
-            if n < 16 && r >= c.t0 && r <= c.t1 && r.is_finite() {
-                buf[n] = r;
-                n += 1;
+            if r >= c.t0 && r <= c.t1 && r.is_finite() {
+                out.push(r);
             }
         }
-        buf[..n].sort_by(f64::total_cmp);
+        crate::poly::roots::sort_small(out);
         if mode == SolveMode::First {
-            n = n.min(1);
+            out.truncate(1);
         }
-        out.clear();
-        for &r in &buf[..n] {
-            out.push(r);
-        }
-        n
+        out.len()
     }
 
     /// polycool's compile-time-degree `Poly<N>` (no allocation), for the

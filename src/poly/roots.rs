@@ -27,6 +27,15 @@ impl Deref for Roots {
     }
 }
 
+/// Mutable access to the stored roots (not to their number): the bench
+/// harness sorts the baselines' roots in place.
+impl std::ops::DerefMut for Roots {
+    #[inline(always)]
+    fn deref_mut(&mut self) -> &mut [f64] {
+        &mut self.r[..self.len]
+    }
+}
+
 impl Roots {
     pub const fn new() -> Self {
         Roots {
@@ -47,6 +56,11 @@ impl Roots {
 
     pub fn clear(&mut self) {
         self.len = 0;
+    }
+
+    /// Keeps the first `n` roots (no-op if there are fewer).
+    pub fn truncate(&mut self, n: usize) {
+        self.len = self.len.min(n);
     }
 
     /// The accepted slack at the interval ends: roots computed up to a few
