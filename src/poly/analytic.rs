@@ -144,6 +144,11 @@ pub(crate) fn finish(
             out.push(x);
         }
     }
+    for &s in r.settled.iter() {
+        if inside(h + s) {
+            out.push(h + s);
+        }
+    }
     // Tangent candidates are judged on `p` itself: its rounding error, not
     // that of the better-conditioned shifted/scaled forms, is what decides
     // whether the minimum can be told apart from zero.
@@ -164,6 +169,10 @@ pub(crate) fn finish(
 #[derive(Default)]
 pub(crate) struct Found {
     pub roots: Few,
+    /// Roots already accurate to what `p` defines, reported unpolished:
+    /// a triple root from `p''` ([`quartic`]'s `near_triple`), on which
+    /// Newton's method on `p` would only wander in the rounding noise.
+    pub settled: Few,
     pub tangents: Few,
     /// The quartic's near-double factor pairs, as (vertex, discriminant).
     pub pairs: Few,

@@ -379,12 +379,79 @@ pub(crate) fn factor(c: &[f64], out: &mut Found) -> bool {
         best_err = err;
     }
     if best_err > FACTOR_TOL {
-        return false;
+        return near_triple(&kq, k, out);
     }
     factor_roots(best[0], best[1], k, out);
     let first = out.roots.len();
     factor_roots(best[2], best[3], k, out);
     pair_across_factors(out, first);
+    true
+}
+
+/// Largest backward error (norm-wise, scaled monic coefficients) of the
+/// model `(x - r)^3 (x - s)` accepted by [`near_triple`]. Three roots
+/// spread by `δ` (relative) perturb the model's coefficients by about
+/// `δ^2`, while f64 coefficients cannot resolve a spread below about
+/// `u^(1/3) ≈ 6e-6` (the cube root of their rounding); `1e-10` accepts
+/// spreads up to about `1e-5`, which the f64 polynomial cannot tell from a
+/// triple root, and rejects the `1e-4` clusters, whose roots it can tell
+/// apart (they go to `Yuksel`).
+const TRIPLE_TOL: f64 = 1e-10;
+
+/// The real roots of a quartic whose factorisation failed because it has a
+/// (near-)triple root, or `false`. Such a quartic has both invariants
+/// `I`, `J` near zero, so the resolvent has a triple root known only to
+/// about `u^(1/3)`, and the factors share a root (a singular refinement):
+/// that is why [`factor`] fails on 10 % of the `triple` and 4.5 % of the
+/// 1e-8-cluster quartics (session 4, cachegrind call counts). A triple
+/// root `r` of `p` is a simple root of `p''` (for `(x-r)^3 (x-s)`,
+/// `p'' = 6 (x-r)(2x - r - s)`), so it is computed to full precision as the
+/// root of `p''/2 = 6x^2 + 3ax + b` where `p'` is smaller; the fourth root
+/// `s` from the sum (`-a - 3r`) or the product (`d / r^3`) of the roots,
+/// whichever reproduces the coefficients better. The model is accepted only
+/// if it reproduces them to [`TRIPLE_TOL`]; `r` is then reported once,
+/// unpolished (a root of odd multiplicity: `p` changes sign there whichever
+/// way rounding split it; Newton on `p` would wander in the noise), and `s`
+/// as a simple root that the caller polishes on `p`.
+/// Before, these quartics went to `Yuksel` at about 8600 instructions each.
+#[inline(always)]
+fn near_triple(kq: &[f64; 4], unit: f64, out: &mut Found) -> bool {
+    let [a, b, c, d] = *kq;
+    let mut second = Found::default();
+    quadratic(6.0, 3.0 * a, b, 1.0, &mut second);
+    let dp = |x: f64| ((4.0 * x + 3.0 * a) * x + 2.0 * b) * x + c;
+    let r = match *second.roots {
+        [x, y] => {
+            if dp(x).abs() <= dp(y).abs() {
+                x
+            } else {
+                y
+            }
+        }
+        // p'' without two real roots: no triple root.
+        _ => return false,
+    };
+    let model_error = |s: f64| {
+        let (r2, r3) = (r * r, r * r * r);
+        (-(3.0 * r + s) - a).abs()
+            + (3.0 * r2 + 3.0 * r * s - b).abs()
+            + (-(r3 + 3.0 * r2 * s) - c).abs()
+            + (r3 * s - d).abs()
+    };
+    let by_sum = -a - 3.0 * r;
+    let r3 = r * r * r;
+    let by_product = if r3 != 0.0 { d / r3 } else { by_sum };
+    let (e_sum, e_product) = (model_error(by_sum), model_error(by_product));
+    let (s, err) = if e_sum <= e_product {
+        (by_sum, e_sum)
+    } else {
+        (by_product, e_product)
+    };
+    if err.is_nan() || err > TRIPLE_TOL {
+        return false;
+    }
+    out.settled.push(unit * r);
+    out.roots.push(unit * s);
     true
 }
 
@@ -452,6 +519,65 @@ fn factor_roots(alpha: f64, beta: f64, unit: f64, out: &mut Found) {
 mod tests {
     use super::*;
     use crate::poly::{Poly, Solver};
+
+    #[test]
+    fn triple_roots_take_the_second_derivative_not_the_fallback() {
+        for (r, s) in [(0.3, -2.0), (-1.7, 0.4), (2.5, 2.6), (1e-3, 50.0)] {
+            let p = Poly::from_roots(&[r, r, r, s]);
+            // The model fits, and gives r to far better than the u^(1/3)
+            // a triple root of the f64 coefficients is defined to.
+            let mut found = Found::default();
+            assert!(near_triple_of(&p, &mut found), "{r} {s}");
+            assert!(
+                (found.settled[0] - r).abs() <= 1e-12 * r.abs().max(1.0),
+                "{r}: {:?}",
+                &found.settled[..]
+            );
+            assert!(
+                (found.roots[0] - s).abs() <= 1e-9 * s.abs().max(1.0),
+                "{s}: {:?}",
+                &found.roots[..]
+            );
+            // Whichever path the solve takes (the factorisation succeeds on
+            // many triple roots, splitting them as rounding does), `s` is
+            // found once, and one to three roots lie within the triple
+            // root's u^(1/3) noise (a sign change, and extrema that touch
+            // zero within the error bound are reported as tangents, as by
+            // every solver here: (x-0.3)^3 (x+2) gives two with each).
+            let got = Solver::Analytic.solve(&p, -100.0, 100.0, SolveMode::All);
+            // (1e-4: the `triple` suite's tolerance; with `s` near `r` the noise
+            // grows, 2.5 comes out as 2.50004.)
+            let near = |x: f64, y: f64| (x - y).abs() <= 1e-4 * y.abs().max(1.0);
+            assert!(
+                got.iter().all(|&g| near(g, r) || near(g, s)),
+                "{r} {s}: {:?}",
+                &got[..]
+            );
+            assert_eq!(
+                got.iter().filter(|&&g| near(g, s)).count(),
+                1,
+                "{r} {s}: {:?}",
+                &got[..]
+            );
+            let at_r = got.iter().filter(|&&g| near(g, r)).count();
+            assert!((1..=3).contains(&at_r), "{r} {s}: {:?}", &got[..]);
+        }
+        // Three roots 1e-4 apart are resolvable in f64: not a triple root,
+        // all four are reported.
+        let p = Poly::from_roots(&[0.3, 0.3001, 0.3002, -2.0]);
+        let mut found = Found::default();
+        assert!(!near_triple_of(&p, &mut found));
+        let got = Solver::Analytic.solve(&p, -10.0, 10.0, SolveMode::All);
+        assert_eq!(got.len(), 4, "{:?}", &got[..]);
+    }
+
+    /// `near_triple` on the scaled monic form, as `factor` calls it (no
+    /// scaling needed for these O(1) roots).
+    fn near_triple_of(p: &Poly, out: &mut Found) -> bool {
+        let c = p.coeffs();
+        let kq = [c[3] / c[4], c[2] / c[4], c[1] / c[4], c[0] / c[4]];
+        near_triple(&kq, 1.0, out)
+    }
 
     #[test]
     fn first_candidate_is_backward_stable() {
