@@ -134,9 +134,19 @@ pub(crate) fn polish_root_inline(c: &[f64], x: f64) -> f64 {
 fn polish_from(c: &[f64], x: f64, f: f64, d: f64) -> f64 {
     let (mut x, mut f, mut d) = (x, f, d);
     let mut prev = f64::INFINITY;
+    // The residual test below evaluates at the next point anyway; its
+    // value and derivative are kept for the next step (same bits as
+    // evaluating again, one compensated evaluation fewer per such step).
+    let mut at_next: Option<(f64, f64)> = None;
     for i in 0..6 {
         if i > 0 {
-            (f, d, _) = compensated_body(c, x);
+            (f, d) = match at_next.take() {
+                Some(fd) => fd,
+                None => {
+                    let (v, dv, _) = compensated_body(c, x);
+                    (v, dv)
+                }
+            };
         }
         if f == 0.0 {
             break;
@@ -147,8 +157,12 @@ fn polish_from(c: &[f64], x: f64, f: f64, d: f64) -> f64 {
             break;
         }
         let xn = x - step;
-        if size > 1e-8 * x.abs() && compensated_body(c, xn).0.abs() >= f.abs() {
-            break;
+        if size > 1e-8 * x.abs() {
+            let (fv, dv, _) = compensated_body(c, xn);
+            if fv.abs() >= f.abs() {
+                break;
+            }
+            at_next = Some((fv, dv));
         }
         x = xn;
         prev = size;
