@@ -29,9 +29,10 @@ cpu_dispatch! {
     /// The closed forms use `mul_add` (Kahan's discriminant, the compensated
     /// Taylor shift) and the polish compensated Horner: with FMA each is one
     /// instruction instead of a library call. (No explicit vector code:
-    /// session 3's four-lane AVX polish needed more instructions than four
-    /// scalar ones, its out-of-line call and lane packing included, and
-    /// timed 1–9 % slower in session 4.)
+    /// session 3's four-lane AVX polish, an out-of-line call with lane
+    /// packing, took about as many instructions per solve as the unrolled
+    /// scalar lanes, and timed within this host's noise of them in
+    /// session 4; the simpler code was kept.)
     pub fn solve_into(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) = solve_body["fma"];
 }
 

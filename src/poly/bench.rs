@@ -69,10 +69,8 @@ impl Method {
     /// roots in the interval, sorted) and returns their number. Every
     /// method writes into the same reused buffer, as a renderer's hot loop
     /// does. (Until session 4 our solvers went through a fresh `Roots`
-    /// copied out whole per solve: the copy's wide loads of just-written
-    /// 8-byte roots stalled on store forwarding, and the interleaved
-    /// timing of that harness against one reusing its buffer put ~7 % on
-    /// our degree-4 mean that the baselines did not pay.)
+    /// copied out whole per solve, a cost the baselines did not pay: about
+    /// 1 % of our degree-4 mean, timed side by side outside the repo.)
     pub fn solve(&self, c: &Case, mode: SolveMode, out: &mut Roots) -> usize {
         match self {
             Method::Ours(s) => {

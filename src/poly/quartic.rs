@@ -431,13 +431,9 @@ fn near_triple(kq: &[f64; 4], unit: f64, out: &mut Found) -> bool {
         // p'' without two real roots: no triple root.
         _ => return false,
     };
-    let model_error = |s: f64| {
-        let (r2, r3) = (r * r, r * r * r);
-        (-(3.0 * r + s) - a).abs()
-            + (3.0 * r2 + 3.0 * r * s - b).abs()
-            + (-(r3 + 3.0 * r2 * s) - c).abs()
-            + (r3 * s - d).abs()
-    };
+    // (x-r)^3 (x-s) = (x^2 - 2r x + r^2)(x^2 - (r+s) x + r s), measured
+    // like any factorisation (`factor_error`: infinite if not finite).
+    let model_error = |s: f64| factor_error(&[-2.0 * r, r * r, -(r + s), r * s], kq);
     let by_sum = -a - 3.0 * r;
     let r3 = r * r * r;
     let by_product = if r3 != 0.0 { d / r3 } else { by_sum };
@@ -447,7 +443,7 @@ fn near_triple(kq: &[f64; 4], unit: f64, out: &mut Found) -> bool {
     } else {
         (by_product, e_product)
     };
-    if err.is_nan() || err > TRIPLE_TOL {
+    if err > TRIPLE_TOL {
         return false;
     }
     out.settled.push(unit * r);
