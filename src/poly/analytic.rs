@@ -8,9 +8,11 @@
 //!   the branch `A = -sign(R) cbrt(|R| + sqrt(R^2 - Q^3))` otherwise (no
 //!   cancellation inside the cube root).
 //! * Quartic: the LDLᵀ factorisation of Orellana & De Michele, in
-//!   [`quartic`](super::quartic), which also holds the degree-4 fast path.
+//!   [`quartic`](super::quartic).
 //!
-//! Every real root in the interval gets one compensated Newton polish.
+//! Every real root in the interval gets one compensated Newton polish,
+//! except those of a linear or quadratic polynomial solved whole, which
+//! the formulas above already give to a few ulps.
 
 use super::compensated::{compensated_body, polish_root_inline, polish_roots_inline};
 use super::dispatch::cpu_dispatch;
@@ -46,8 +48,9 @@ fn solve_body<const FMA: bool>(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out:
 
 /// The closed-form solve of the conditioned `p` (degree 1 to 4,
 /// coefficients constant term first) into `out`, before the interval-end
-/// tests and `finalize`: [`solve_into`]'s body, and the quartic fast
-/// path's, which passes a `[f64; 5]` (so the loops here unroll).
+/// tests and `finalize`: [`solve_into`]'s body, and the
+/// [fast path](super::fast_path)'s, which passes a fixed-size array (so
+/// the loops here unroll).
 #[inline(always)]
 pub(crate) fn solve_coeffs(p: &[f64], t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) {
     let n = p.len() - 1;
@@ -67,15 +70,26 @@ pub(crate) fn solve_coeffs(p: &[f64], t0: f64, t1: f64, mode: SolveMode, out: &m
     }
     // The closed forms solve q = p / x^zeros without the leading terms
     // that are negligible on the interval; the polish uses all of `p`.
+    // A quadratic needs no trimming: its far root is `q/a` and its near
+    // one `c/q`, neither scaled by the other.
     let x_max = max_sel(t0.abs(), t1.abs());
     let mut top = n;
-    while top > zeros && !leading_term_significant(&p[zeros..=top], x_max, CLOSED_FORM_NEGLIGIBLE) {
+    while top > zeros + 2
+        && !leading_term_significant(&p[zeros..=top], x_max, CLOSED_FORM_NEGLIGIBLE)
+    {
         top -= 1;
     }
     let q = &p[zeros..=top];
     if q.len() < 2 {
         return;
     }
+    // A linear or quadratic `q` that is all of `p` (up to the exact factor
+    // x^zeros) is solved to a few ulps of the roots of the f64 polynomial
+    // (one rounded division; Kahan's discriminant, an fma-exact product,
+    // then no cancellation), which is all the polish could give: it is
+    // skipped (session 5: the quadratic then costs 25 % fewer
+    // instructions, with the same errors on every degree-2 suite).
+    let polish = top < n || q.len() > 3;
     let mut r = Found::default();
     let h = if q.len() >= 4 { cluster_shift(q) } else { None };
     let ok = match h {
@@ -90,19 +104,20 @@ pub(crate) fn solve_coeffs(p: &[f64], t0: f64, t1: f64, mode: SolveMode, out: &m
     if !ok {
         return yuksel::solve_into(&Poly::new(p), t0, t1, mode, out);
     }
-    finish(p, h.unwrap_or(0.0), &r, t0, t1, mode, out);
+    finish(p, h.unwrap_or(0.0), &r, polish, t0, t1, mode, out);
 }
 
 /// Everything after a successful closed form on `p` (coefficients, constant
 /// term first) or on `p(h + s)`: the candidates `h + s` inside the interval
-/// are polished on `p` itself and pushed to `out`, tangent candidates and
+/// are polished on `p` itself (if `polish`) and pushed to `out`, tangent candidates and
 /// near-double pairs decided on `p` (shared by [`solve_into`] and the
-/// quartic fast path).
+/// fast path).
 #[inline(always)]
 pub(crate) fn finish(
     p: &[f64],
     h: f64,
     r: &Found,
+    polish: bool,
     t0: f64,
     t1: f64,
     mode: SolveMode,
@@ -126,7 +141,11 @@ pub(crate) fn finish(
                 }
             }
             if inside(h + s) {
-                let x = polish_root_inline(p, h + s);
+                let x = if polish {
+                    polish_root_inline(p, h + s)
+                } else {
+                    h + s
+                };
                 if inside(x) {
                     out.push(x);
                     found = Some(found.map_or(h + s, |f: f64| f.max(h + s)));
@@ -140,7 +159,9 @@ pub(crate) fn finish(
             xs[n] = h + s;
             n += inside(h + s) as usize;
         }
-        polish_roots_inline(p, &mut xs, n);
+        if polish {
+            polish_roots_inline(p, &mut xs, n);
+        }
         for &x in &xs[..n] {
             out.push(x);
         }
@@ -596,6 +617,44 @@ mod tests {
         for x in [1e-300, 1e-20, 0.3, 1.0, 8.0, 12345.678, 1e200] {
             assert!((cbrt_approx(x) - x.cbrt()).abs() <= 1e-12 * x.cbrt(), "{x}");
         }
+    }
+
+    #[test]
+    fn unpolished_quadratic_is_within_ulps_of_the_exact_roots() {
+        // A quadratic solved whole skips the polish (`solve_coeffs`): its
+        // roots must be within a few ulps of the exact roots of the f64
+        // coefficients (double-double reference), close pairs and widely
+        // spread roots included, for which Newton could not do better.
+        use crate::poly::suites::{reference_roots_dd, Rng};
+        use crate::poly::DoubleDouble;
+        let mut rng = Rng::new(5);
+        let mut checked = 0;
+        for i in 0..4000 {
+            let r1 = rng.range(0.1, 10.0) * if rng.unit() < 0.5 { -1.0 } else { 1.0 };
+            let r2 = match i % 4 {
+                0 => rng.range(-10.0, 10.0),
+                1 => r1 * (1.0 + rng.range(1e-7, 1e-4)),
+                2 => r1 * 10f64.powf(rng.range(-8.0, 8.0)),
+                _ => -r1 * (1.0 + rng.range(-1e-3, 1e-3)),
+            };
+            let a = rng.range(0.5, 4.0);
+            let c = [a * r1 * r2, -a * (r1 + r2), a];
+            let exact: Vec<DoubleDouble> = c.iter().map(|&v| DoubleDouble::from(v)).collect();
+            let reference = reference_roots_dd(&exact, -1e9, 1e9);
+            let got = solve(&Poly::new(&c), -1e9, 1e9, SolveMode::All);
+            if reference.len() != 2 {
+                continue; // a pair the rounding made complex or double
+            }
+            assert_eq!(got.len(), 2, "{c:?}: {:?} vs {reference:?}", &got[..]);
+            for (x, r) in got.iter().zip(&reference) {
+                assert!(
+                    (x - r).abs() <= 8.0 * f64::EPSILON * r.abs(),
+                    "{c:?}: {x} vs {r}"
+                );
+            }
+            checked += 1;
+        }
+        assert!(checked > 3500, "{checked}");
     }
 
     #[test]

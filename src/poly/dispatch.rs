@@ -12,13 +12,15 @@
 
 /// `cpu_dispatch! { $(#[attr])* vis fn name(args) -> Ret = body["feature", ...]; }`
 /// declares `name` as described in the [module docs](self); `body` is a
-/// function generic over a `const bool` with the same arguments. (The
+/// function generic over a `const bool` with the same arguments.
+/// `= body<3>["feature"]` passes leading const arguments first
+/// (`body::<3, true>`), so one generic body serves several entry points. (The
 /// features are `tt`s: `is_x86_feature_detected!` matches the literal
 /// tokens, which a `literal` fragment would hide.)
 macro_rules! cpu_dispatch {
     (
         $(#[$meta:meta])*
-        $vis:vis fn $name:ident($($arg:ident: $ty:ty),* $(,)?) $(-> $ret:ty)? = $body:ident[$($feature:tt),+];
+        $vis:vis fn $name:ident($($arg:ident: $ty:ty),* $(,)?) $(-> $ret:ty)? = $body:ident $(<$($generic:literal),+>)? [$($feature:tt),+];
     ) => {
         $(#[$meta])*
         $vis fn $name($($arg: $ty),*) $(-> $ret)? {
@@ -26,7 +28,7 @@ macro_rules! cpu_dispatch {
             {
                 #[target_feature($(enable = $feature),+)]
                 unsafe fn with_features($($arg: $ty),*) $(-> $ret)? {
-                    $body::<true>($($arg),*)
+                    $body::<$($($generic,)+)? true>($($arg),*)
                 }
                 if $(std::arch::is_x86_feature_detected!($feature))&&+ {
                     // SAFETY: the CPU has every feature `with_features`
@@ -40,7 +42,7 @@ macro_rules! cpu_dispatch {
             // call, before the test (cachegrind, session 4).
             #[inline(never)]
             fn portable($($arg: $ty),*) $(-> $ret)? {
-                $body::<false>($($arg),*)
+                $body::<$($($generic,)+)? false>($($arg),*)
             }
             portable($($arg),*)
         }

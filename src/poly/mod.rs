@@ -31,7 +31,7 @@
 //!
 //! | solver | method | file |
 //! | --- | --- | --- |
-//! | `Analytic` | linear, cancellation-free quadratic, trigonometric/Cardano cubic with stable deflation, quartic by the LDLᵀ factorisation of Orellana & De Michele (ACM TOMS 1010) with Newton refinement of the factors, its resolvent root from the invariants `I`, `J` (polynomial trisection, one Halley step); roots clustered far from the origin are solved after a compensated shift to their centroid; a (near-)triple root, on which the factorisation cannot be made backward stable, is taken as the simple root of `p''` when the model `(x-r)^3 (x-s)` fits the coefficients; any other failed factorisation, and degree ≥ 5, fall back to `Yuksel`. Degree-4 input takes a fast path through all of `solve` on fixed-size arrays | `analytic.rs`, `quartic.rs` |
+//! | `Analytic` | linear, cancellation-free quadratic, trigonometric/Cardano cubic with stable deflation, quartic by the LDLᵀ factorisation of Orellana & De Michele (ACM TOMS 1010) with Newton refinement of the factors, its resolvent root from the invariants `I`, `J` (polynomial trisection, one Halley step); roots clustered far from the origin are solved after a compensated shift to their centroid; a (near-)triple root, on which the factorisation cannot be made backward stable, is taken as the simple root of `p''` when the model `(x-r)^3 (x-s)` fits the coefficients; any other failed factorisation, and degree ≥ 5, fall back to `Yuksel`. Degree 2–4 input takes a fast path through all of `solve` on fixed-size arrays | `analytic.rs`, `quartic.rs`, `fast_path.rs` |
 //! | `Laguerre` | complex Laguerre with real-preserving deflation, restarts, polish on the undeflated polynomial | `laguerre.rs` |
 //! | `Sturm` | Sturm sequence (remainders in double-double) isolation + bisection, Illinois regula falsi with a bisection safeguard (POV-Ray's approach) | `sturm.rs` |
 //! | `Yuksel` | derivative-interval bracketing (Yuksel, HPG 2022) with safeguarded Laguerre steps, the brackets of a level iterated four at a time in one AVX register (FMA when the CPU has it); compensated Horner once plain Horner is in its noise | `yuksel.rs` |
@@ -88,6 +88,7 @@ pub mod cli;
 pub mod compensated;
 pub mod conditioning;
 mod dispatch;
+mod fast_path;
 pub mod laguerre;
 mod ordered;
 mod polynomial;
@@ -155,19 +156,17 @@ impl Solver {
     /// that reuses one buffer saves the copy of the 136-byte result.
     pub fn solve_into(&self, p: &Poly, t0: f64, t1: f64, mode: SolveMode, r: &mut Roots) {
         r.clear();
-        if matches!(self, Solver::Auto | Solver::Analytic) {
-            if let Ok(quartic) = <&[f64; 5]>::try_from(p.coeffs()) {
-                if quartic::solve_into(quartic, t0, t1, mode, r) {
-                    return;
-                }
-            }
+        if matches!(self, Solver::Auto | Solver::Analytic)
+            && fast_path::solve_into(p.coeffs(), t0, t1, mode, r)
+        {
+            return;
         }
         self.solve_general(p, t0, t1, mode, r);
     }
 
-    /// Everything but the quartic fast path. Out of line: its 400-byte
-    /// frame for the conditioned copy made every fast-path call pay a
-    /// prologue (cachegrind, session 4).
+    /// Everything but the [fast path](fast_path) of degrees 2 to 4. Out
+    /// of line: its 400-byte frame for the conditioned copy made every
+    /// fast-path call pay a prologue (cachegrind, session 4).
     #[inline(never)]
     fn solve_general(&self, p: &Poly, t0: f64, t1: f64, mode: SolveMode, r: &mut Roots) {
         let mut q = Poly::zero();

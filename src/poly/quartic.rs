@@ -1,5 +1,5 @@
 //! Quartics: the closed form of Orellana & De Michele (ACM TOMS Alg. 1010)
-//! and the degree-4 fast path of [`Solver::solve`](super::Solver::solve).
+//! and the no-root certificate.
 //!
 //! * Factorisation: the quartic is written as a quadratic form in
 //!   `(x^2, x, 1)` whose matrix has a free parameter `s`; choosing `s` as
@@ -22,71 +22,17 @@
 //!   real roots; [`quartic_has_no_real_root`] proves that from the
 //!   discriminant and two sign invariants, with rigorous rounding bounds,
 //!   for a fraction of the closed form's cost.
-//! * Fast path ([`solve_into`]): a degree-4 polynomial takes the whole of
-//!   `Solver::solve` (conditioning, certificate, factorisation, polish,
-//!   interval ends, sorting) on fixed-size arrays, so the slice kernels it
-//!   shares with the general path inline with their loops unrolled.
-//!   Measured on the degree-4 suites, the general path spent about 40 % of
-//!   its instructions outside the closed form (`docs/benchmarks.md`). Only
-//!   a leading term negligible to rounding on the interval (the general
-//!   conditioning drops it: a lower degree) goes to the general path.
 
 use super::analytic::{self, cbrt_approx, diff_of_products, quadratic, Found};
 use super::compensated::UNIT_ROUNDOFF;
-use super::dispatch::cpu_dispatch;
 use super::ordered::{clamp_unit, max_sel, sign_of};
-use super::polynomial::{gamma, leading_term_significant, max_magnitude, normalizing_scale};
-use super::{Roots, SolveMode};
-
-cpu_dispatch! {
-    /// `Solver::solve_into` for `Auto` and `Analytic` on the quartic `p`
-    /// (constant term first, as given: unconditioned). Returns `false`, with
-    /// `out` empty, when the general path must take it. Features as in
-    /// [`analytic::solve_into`].
-    #[inline]
-    pub(crate) fn solve_into(p: &[f64; 5], t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) -> bool = solve_body["fma"];
-}
-
-/// The steps of `Solver::solve_into` (`prepare`, the certificate,
-/// `analytic::solve_into`, the interval ends and `finalize`), each decided
-/// exactly as there, so both paths return the same bits.
-#[inline(always)]
-fn solve_body<const FMA: bool>(
-    p: &[f64; 5],
-    t0: f64,
-    t1: f64,
-    mode: SolveMode,
-    out: &mut Roots,
-) -> bool {
-    out.clear();
-    if !(t0.is_finite() && t1.is_finite() && t0 <= t1) {
-        return true;
-    }
-    let m = max_magnitude(p);
-    // NaN or an infinity: no roots.
-    if m.is_nan() || m > f64::MAX {
-        return true;
-    }
-    // A leading term negligible to rounding is trimmed by the general
-    // path's conditioning (degree drop).
-    if !leading_term_significant(p, max_sel(t0.abs(), t1.abs()), UNIT_ROUNDOFF) {
-        return false;
-    }
-    let k = normalizing_scale(m);
-    let q = p.map(|c| c * k);
-    if certainly_rootless(&q) {
-        return true;
-    }
-    analytic::solve_coeffs(&q, t0, t1, mode, out);
-    super::add_end_roots_and_finalize(&q, t0, t1, mode, out);
-    true
-}
+use super::polynomial::gamma;
 
 /// True only if the polynomial with coefficients `c` (constant term first)
 /// provably has no real root, by a test far cheaper than solving: for
 /// quartics [`quartic_has_no_real_root`] (other degrees: `false`).
 /// [`super::Solver::solve`] asks this first for `Analytic` and `Auto` (the
-/// fast path [`solve_into`] too), so a certified miss also skips the
+/// [fast path](super::fast_path) too), so a certified miss also skips the
 /// interval-end tests.
 #[inline(always)]
 pub fn certainly_rootless(c: &[f64]) -> bool {
@@ -514,7 +460,7 @@ fn factor_roots(alpha: f64, beta: f64, unit: f64, out: &mut Found) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::poly::{Poly, Solver};
+    use crate::poly::{Poly, SolveMode, Solver};
 
     #[test]
     fn triple_roots_take_the_second_derivative_not_the_fallback() {
@@ -635,96 +581,5 @@ mod tests {
                 );
             }
         }
-    }
-
-    #[test]
-    fn fast_path_matches_general_path() {
-        // `solve_into` must return exactly what `Solver::solve` would
-        // compute without it: prepare, certificate, analytic, ends,
-        // finalize (run here by hand on the same input).
-        let cases: [&[f64]; 8] = [
-            &[1.0, 2.0, 3.0, 4.0],
-            &[0.0, 0.25, 0.75, 1.5],
-            &[0.3, 0.5, 0.7, 1e9],
-            &[0.25, 0.25, 0.75, 1.5],
-            &[-1e-3, 1e-3, 7.0, 7.0001],
-            &[0.3, 0.3, -2.0, 5.0],
-            &[200.0, 200.5, 201.0, 201.25],
-            &[0.1, 0.4, 0.4, 0.4],
-        ];
-        for roots in cases {
-            let p = Poly::from_roots(roots).scale(-3.0);
-            for (t0, t1) in [(0.0, 1.0), (-10.0, 300.0), (0.35, 0.45)] {
-                for mode in [SolveMode::All, SolveMode::First] {
-                    let mut fast = Roots::new();
-                    assert!(solve_into(
-                        p.coeffs().try_into().unwrap(),
-                        t0,
-                        t1,
-                        mode,
-                        &mut fast
-                    ));
-                    let mut q = Poly::zero();
-                    assert!(p.conditioned_into(t0.abs().max(t1.abs()), &mut q));
-                    let mut general = Roots::new();
-                    if !certainly_rootless(q.coeffs()) {
-                        analytic::solve_into(&q, t0, t1, mode, &mut general);
-                        super::super::add_end_roots_and_finalize(
-                            q.coeffs(),
-                            t0,
-                            t1,
-                            mode,
-                            &mut general,
-                        );
-                    }
-                    assert_eq!(fast, general, "{roots:?} on [{t0}, {t1}] {mode:?}");
-                    assert_eq!(fast, Solver::Analytic.solve(&p, t0, t1, mode));
-                }
-            }
-        }
-    }
-
-    #[test]
-    fn general_path_takes_only_degree_drops() {
-        let mut r = Roots::new();
-        // A leading term below rounding on the interval: the general
-        // conditioning makes this a cubic.
-        let negligible = [0.1, -1.0, 1.0, 0.5, 1e-20];
-        assert!(!solve_into(&negligible, 0.0, 1.0, SolveMode::All, &mut r));
-        // Zero roots and leading terms the closed form drops (but the
-        // polish keeps) stay on the fast path.
-        let zero_root = Poly::from_roots(&[0.0, 0.5, 0.7, 2.0]);
-        assert!(solve_into(
-            zero_root.coeffs().try_into().unwrap(),
-            0.0,
-            1.0,
-            SolveMode::All,
-            &mut r
-        ));
-        assert_eq!(r.len(), 3);
-        assert!(solve_into(
-            &[0.1, -1.0, 1.0, 0.0, 1e-9],
-            0.0,
-            1.0,
-            SolveMode::All,
-            &mut r
-        ));
-        // Bad input is answered here: no roots.
-        assert!(solve_into(
-            &[f64::NAN, 1.0, 1.0, 1.0, 1.0],
-            0.0,
-            1.0,
-            SolveMode::All,
-            &mut r
-        ));
-        assert!(r.is_empty());
-        assert!(solve_into(
-            &[1.0, -4.0, 1.0, 1.0, 1.0],
-            1.0,
-            0.0,
-            SolveMode::All,
-            &mut r
-        ));
-        assert!(r.is_empty());
     }
 }
