@@ -640,8 +640,10 @@ mod tests {
             let a = rng.range(0.5, 4.0);
             let c = [a * r1 * r2, -a * (r1 + r2), a];
             let exact: Vec<DoubleDouble> = c.iter().map(|&v| DoubleDouble::from(v)).collect();
-            let reference = reference_roots_dd(&exact, -1e9, 1e9);
-            let got = solve(&Poly::new(&c), -1e9, 1e9, SolveMode::All);
+            let mut reference = reference_roots_dd(&exact, -1e9, 1e9);
+            reference.sort_by(f64::total_cmp);
+            let got =
+                crate::poly::Solver::Analytic.solve(&Poly::new(&c), -1e9, 1e9, SolveMode::All);
             if reference.len() != 2 {
                 continue; // a pair the rounding made complex or double
             }
@@ -649,7 +651,8 @@ mod tests {
             for (x, r) in got.iter().zip(&reference) {
                 assert!(
                     (x - r).abs() <= 8.0 * f64::EPSILON * r.abs(),
-                    "{c:?}: {x} vs {r}"
+                    "{c:?}: {:?} vs {reference:?}",
+                    &got[..]
                 );
             }
             checked += 1;
