@@ -90,6 +90,7 @@ impl Poly {
 
     /// Like [`Poly::new`] but returns `None` when the degree is too high
     /// (after dropping exactly zero leading coefficients).
+    #[inline]
     pub fn try_new(coeffs: &[f64]) -> Option<Self> {
         let mut n = coeffs.len();
         while n > 0 && coeffs[n - 1] == 0.0 {
@@ -99,7 +100,14 @@ impl Poly {
             return None;
         }
         let mut p = Poly::zero();
-        p.c[..n].copy_from_slice(&coeffs[..n]);
+        // All of `coeffs` (its length is known where this inlines, so the
+        // copy is a few moves; `..n` was a `memcpy` call per ray polynomial,
+        // by cachegrind in session 5), then the dropped leading zeros reset
+        // to +0.
+        // (Trailing zeros beyond the 17 slots are allowed: `m >= n`.)
+        let m = coeffs.len().min(MAX_DEGREE + 1);
+        p.c[..m].copy_from_slice(&coeffs[..m]);
+        p.c[n..m].fill(0.0);
         p.degree = n.saturating_sub(1);
         Some(p)
     }
@@ -599,6 +607,15 @@ mod tests {
         assert_eq!(p.trimmed_for(1.0).degree(), 1);
         assert_eq!(p.trimmed_for(1e20).degree(), 2);
         assert!(Poly::try_new(&[1.0; 18]).is_none());
+        // Zero leading terms beyond the 17 slots are dropped, not refused,
+        // and -0.0 leading terms leave +0 behind.
+        let mut long = [0.0; 24];
+        long[..2].copy_from_slice(&[1.0, 2.0]);
+        long[2] = -0.0;
+        let p = Poly::try_new(&long).unwrap();
+        assert_eq!((p.degree(), p.coeffs()), (1, &[1.0, 2.0][..]));
+        assert_eq!(p, Poly::new(&[1.0, 2.0]));
+        assert!(p.c[2..].iter().all(|c| c.to_bits() == 0));
     }
 
     #[test]

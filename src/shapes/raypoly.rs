@@ -89,12 +89,16 @@ impl RaySegment {
         })
     }
 
-    /// The roots of `p(s)` on the segment, as ray parameters.
+    /// The roots of `p(s)` on the segment, as ray parameters (mapped in
+    /// place: `t` is increasing in `s`, so the order is kept; a second
+    /// `Roots` cost two 136-byte copies per ray, 8 % of a quadric's
+    /// instructions by cachegrind in session 5).
     pub fn solve(&self, solver: Solver, p: &Poly, mode: SolveMode) -> Roots {
         let (s0, s1) = self.s_range();
         let mut out = Roots::new();
-        for &s in solver.solve(p, s0, s1, mode).iter() {
-            out.push(self.t(s));
+        solver.solve_into(p, s0, s1, mode, &mut out);
+        for x in out.iter_mut() {
+            *x = self.t(*x);
         }
         out
     }
