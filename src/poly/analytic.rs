@@ -83,13 +83,15 @@ pub(crate) fn solve_coeffs(p: &[f64], t0: f64, t1: f64, mode: SolveMode, out: &m
     if q.len() < 2 {
         return;
     }
-    // A linear or quadratic `q` that is all of `p` (up to the exact factor
-    // x^zeros) is solved to a few ulps of the roots of the f64 polynomial
-    // (one rounded division; Kahan's discriminant, an fma-exact product,
-    // then no cancellation), which is all the polish could give: it is
-    // skipped (session 5: the quadratic then costs 25 % fewer
-    // instructions, with the same errors on every degree-2 suite).
-    let polish = top < n || q.len() > 3;
+    // A linear or quadratic `p` (never trimmed, see above) is solved to a
+    // few ulps of the roots of its f64 coefficients (one rounded division;
+    // Kahan's discriminant, an fma-exact product, then no cancellation),
+    // which is all the polish could give: its roots are reported as
+    // settled, unpolished (session 5: the quadratic then costs 30 % fewer
+    // instructions, with the same errors on every degree-2 suite; test
+    // `unpolished_quadratic_is_within_ulps_of_the_exact_roots`). Decided on
+    // the degree, which the fast path knows at compile time.
+    let polish = n > 2;
     let mut r = Found::default();
     let h = if q.len() >= 4 { cluster_shift(q) } else { None };
     let ok = match h {
@@ -104,12 +106,15 @@ pub(crate) fn solve_coeffs(p: &[f64], t0: f64, t1: f64, mode: SolveMode, out: &m
     if !ok {
         return yuksel::solve_into(&Poly::new(p), t0, t1, mode, out);
     }
-    finish(p, h.unwrap_or(0.0), &r, polish, t0, t1, mode, out);
+    if !polish {
+        r.settled = std::mem::take(&mut r.roots);
+    }
+    finish(p, h.unwrap_or(0.0), &r, t0, t1, mode, out);
 }
 
 /// Everything after a successful closed form on `p` (coefficients, constant
 /// term first) or on `p(h + s)`: the candidates `h + s` inside the interval
-/// are polished on `p` itself (if `polish`) and pushed to `out`, tangent candidates and
+/// are polished on `p` itself and pushed to `out` (`r.settled` unpolished), tangent candidates and
 /// near-double pairs decided on `p` (shared by [`solve_into`] and the
 /// fast path).
 #[inline(always)]
@@ -117,7 +122,6 @@ pub(crate) fn finish(
     p: &[f64],
     h: f64,
     r: &Found,
-    polish: bool,
     t0: f64,
     t1: f64,
     mode: SolveMode,
@@ -141,11 +145,7 @@ pub(crate) fn finish(
                 }
             }
             if inside(h + s) {
-                let x = if polish {
-                    polish_root_inline(p, h + s)
-                } else {
-                    h + s
-                };
+                let x = polish_root_inline(p, h + s);
                 if inside(x) {
                     out.push(x);
                     found = Some(found.map_or(h + s, |f: f64| f.max(h + s)));
@@ -159,9 +159,7 @@ pub(crate) fn finish(
             xs[n] = h + s;
             n += inside(h + s) as usize;
         }
-        if polish {
-            polish_roots_inline(p, &mut xs, n);
-        }
+        polish_roots_inline(p, &mut xs, n);
         for &x in &xs[..n] {
             out.push(x);
         }
@@ -193,7 +191,8 @@ pub(crate) struct Found {
     pub roots: Few,
     /// Roots already accurate to what `p` defines, reported unpolished:
     /// a triple root from `p''` ([`quartic`]'s `near_triple`), on which
-    /// Newton's method on `p` would only wander in the rounding noise.
+    /// Newton's method on `p` would only wander in the rounding noise, and
+    /// the roots of a linear or quadratic `p` solved whole.
     pub settled: Few,
     pub tangents: Few,
     /// The quartic's near-double factor pairs, as (vertex, discriminant).

@@ -14,11 +14,10 @@
 //!   `Sturm` 10x fewer but is 15x slower).
 //!
 //! With both rules `Auto` is faster than the third-party baselines at
-//! degrees 6–16 in each of the three sweeps of 2026-12-16, 05:47–05:49
-//! UTC: `polycool` by 1.3–4.0x and the `roots` crate by 1.01–1.45x (1.17–1.39x
-//! in session 2's sweep), while that crate misses 71–90 % of the roots.
-//! At degree 10 and 16 the margin over the `roots` crate is within this
-//! host's noise in some runs (1.01x; `docs/benchmarks.md`). Bernstein/Descartes
+//! degrees 6–16 in each of the three sweeps of 2026-12-16, 10:05–10:08
+//! UTC (session 5): `polycool` by 1.5–4.4x and the `roots` crate by
+//! 1.17–1.55x (session 3's sweeps: 1.01–1.45x), while that crate misses
+//! 71–90 % of the roots (`docs/benchmarks.md`). Bernstein/Descartes
 //! subdivision was not tried: the `magnitudes` suite (roots over 12 decades
 //! on `[0, 2e6]`) needs deep subdivision, and tangent roots would need the
 //! derivative levels anyway.
