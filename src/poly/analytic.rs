@@ -114,9 +114,9 @@ pub(crate) fn solve_coeffs(p: &[f64], t0: f64, t1: f64, mode: SolveMode, out: &m
 
 /// Everything after a successful closed form on `p` (coefficients, constant
 /// term first) or on `p(h + s)`: the candidates `h + s` inside the interval
-/// are polished on `p` itself and pushed to `out` (`r.settled` unpolished), tangent candidates and
-/// near-double pairs decided on `p` (shared by [`solve_into`] and the
-/// fast path).
+/// are polished on `p` itself and pushed to `out` (`r.settled` unpolished),
+/// tangent candidates and near-double pairs decided on `p` (shared by
+/// [`solve_into`] and the fast path).
 #[inline(always)]
 pub(crate) fn finish(
     p: &[f64],

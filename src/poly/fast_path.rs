@@ -149,62 +149,30 @@ mod tests {
 
     #[test]
     fn general_path_takes_only_degree_drops() {
-        let mut r = Roots::new();
+        // `Some(roots)` if the fast path answered on [0, 1] (`All` mode),
+        // `None` if it left `p` to the general path.
+        let fast = |p: &[f64]| {
+            let mut r = Roots::new();
+            solve_into(p, 0.0, 1.0, SolveMode::All, &mut r).then(|| r.to_vec())
+        };
         // A leading term below rounding on the interval: the general
         // conditioning makes these a cubic and a linear polynomial.
-        let negligible = [0.1, -1.0, 1.0, 0.5, 1e-20];
-        assert!(!solve_into(&negligible, 0.0, 1.0, SolveMode::All, &mut r));
-        assert!(!solve_into(
-            &[0.1, -1.0, 1e-20],
-            0.0,
-            1.0,
-            SolveMode::All,
-            &mut r
-        ));
+        assert_eq!(fast(&[0.1, -1.0, 1.0, 0.5, 1e-20]), None);
+        assert_eq!(fast(&[0.1, -1.0, 1e-20]), None);
         // Other degrees are not taken at all.
-        assert!(!solve_into(&[0.1, -1.0], 0.0, 1.0, SolveMode::All, &mut r));
-        assert!(!solve_into(
-            &[0.1, -1.0, 0.0, 0.0, 0.0, 1.0],
-            0.0,
-            1.0,
-            SolveMode::All,
-            &mut r
-        ));
+        assert_eq!(fast(&[0.1, -1.0]), None);
+        assert_eq!(fast(&[0.1, -1.0, 0.0, 0.0, 0.0, 1.0]), None);
         // Zero roots and leading terms the closed form drops (but the
         // polish keeps) stay on the fast path.
         let zero_root = Poly::from_roots(&[0.0, 0.5, 0.7, 2.0]);
-        assert!(solve_into(
-            zero_root.coeffs(),
-            0.0,
-            1.0,
-            SolveMode::All,
-            &mut r
-        ));
-        assert_eq!(r.len(), 3);
-        assert!(solve_into(
-            &[0.1, -1.0, 1.0, 0.0, 1e-9],
-            0.0,
-            1.0,
-            SolveMode::All,
-            &mut r
-        ));
+        assert_eq!(fast(zero_root.coeffs()).map(|r| r.len()), Some(3));
+        assert!(fast(&[0.1, -1.0, 1.0, 0.0, 1e-9]).is_some());
         let zero_root = Poly::from_roots(&[0.0, 0.5]);
-        assert!(solve_into(
-            zero_root.coeffs(),
-            0.0,
-            1.0,
-            SolveMode::All,
-            &mut r
-        ));
-        assert_eq!(&r[..], &[0.0, 0.5]);
+        assert_eq!(fast(zero_root.coeffs()), Some(vec![0.0, 0.5]));
         // Bad input is answered here: no roots.
-        for bad in [
-            &[f64::NAN, 1.0, 1.0, 1.0, 1.0][..],
-            &[1.0, f64::INFINITY, 1.0],
-        ] {
-            assert!(solve_into(bad, 0.0, 1.0, SolveMode::All, &mut r));
-            assert!(r.is_empty());
-        }
+        assert_eq!(fast(&[f64::NAN, 1.0, 1.0, 1.0, 1.0]), Some(vec![]));
+        assert_eq!(fast(&[1.0, f64::INFINITY, 1.0]), Some(vec![]));
+        let mut r = Roots::new();
         assert!(solve_into(
             &[1.0, -4.0, 1.0, 1.0, 1.0],
             1.0,

@@ -40,7 +40,10 @@
 //! Every reported root gets its last digits from Newton steps whose residual
 //! is computed with compensated Horner ([`compensated`]), so roots are
 //! accurate to a few ulps times their condition number — what the rounding
-//! of the coefficients allows, and what the tests assert.
+//! of the coefficients allows, and what the tests assert. (Two exceptions
+//! are exact already: the roots of a linear or quadratic polynomial by
+//! `Analytic`/`Auto`, whose formulas give them to a few ulps of the exact
+//! roots of the f64 coefficients, and a quartic's triple root from `p''`.)
 //!
 //! # Tangent (double) roots
 //!
