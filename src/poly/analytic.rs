@@ -83,15 +83,6 @@ pub(crate) fn solve_coeffs(p: &[f64], t0: f64, t1: f64, mode: SolveMode, out: &m
     if q.len() < 2 {
         return;
     }
-    // A linear or quadratic `p` (never trimmed, see above) is solved to a
-    // few ulps of the roots of its f64 coefficients (one rounded division;
-    // Kahan's discriminant, an fma-exact product, then no cancellation),
-    // which is all the polish could give: its roots are reported as
-    // settled, unpolished (session 5: the quadratic then costs 30 % fewer
-    // instructions, with the same errors on every degree-2 suite; test
-    // `unpolished_quadratic_is_within_ulps_of_the_exact_roots`). Decided on
-    // the degree, which the fast path knows at compile time.
-    let polish = n > 2;
     let mut r = Found::default();
     let h = if q.len() >= 4 { cluster_shift(q) } else { None };
     let ok = match h {
@@ -106,7 +97,15 @@ pub(crate) fn solve_coeffs(p: &[f64], t0: f64, t1: f64, mode: SolveMode, out: &m
     if !ok {
         return yuksel::solve_into(&Poly::new(p), t0, t1, mode, out);
     }
-    if !polish {
+    // A linear or quadratic `p` (never trimmed, see above) is solved to a
+    // few ulps of the roots of its f64 coefficients (one rounded division;
+    // Kahan's discriminant, an fma-exact product, then no cancellation),
+    // which is all the polish could give: its roots are reported as
+    // settled, unpolished (session 5: the quadratic then costs 30 % fewer
+    // instructions, with the same errors on every degree-2 suite; test
+    // `unpolished_quadratic_is_within_ulps_of_the_exact_roots`). Decided on
+    // the degree, which the fast path knows at compile time.
+    if n <= 2 {
         r.settled = std::mem::take(&mut r.roots);
     }
     finish(p, h.unwrap_or(0.0), &r, t0, t1, mode, out);

@@ -5,8 +5,9 @@
 //! Each solver therefore writes its body once, generic over a
 //! `const bool` ("compiled with the features"), and [`cpu_dispatch!`]
 //! declares the entry point that runs the body compiled with the given
-//! target features (`true`) when the CPU has all of them — checked per call
-//! by std's cached detection — and the portable build (`false`) otherwise. Results are bit-identical:
+//! target features (`true`) when the CPU has all of them — checked per
+//! call by std's cached detection — and the portable build (`false`)
+//! otherwise. Results are bit-identical:
 //! Rust never contracts `a * b + c` on its own, so FMA appears only where
 //! the code asks for it.
 

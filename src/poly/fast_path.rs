@@ -99,9 +99,9 @@ mod tests {
 
     #[test]
     fn fast_path_matches_general_path() {
-        // `solve_into` must return exactly what `Solver::solve` would
-        // compute without it: prepare, certificate, analytic, ends,
-        // finalize (run here by hand on the same input).
+        // `solve_into` must return exactly what `Solver::solve` computes
+        // without it: its general path (prepare, certificate, analytic,
+        // ends, finalize) on the same input.
         let cases: [&[f64]; 17] = [
             &[1.0, 2.0, 3.0, 4.0],
             &[0.0, 0.25, 0.75, 1.5],
@@ -127,19 +127,8 @@ mod tests {
                 for mode in [SolveMode::All, SolveMode::First] {
                     let mut fast = Roots::new();
                     assert!(solve_into(p.coeffs(), t0, t1, mode, &mut fast), "{roots:?}");
-                    let mut q = Poly::zero();
-                    assert!(p.conditioned_into(t0.abs().max(t1.abs()), &mut q));
                     let mut general = Roots::new();
-                    if !certainly_rootless(q.coeffs()) {
-                        analytic::solve_into(&q, t0, t1, mode, &mut general);
-                        super::super::add_end_roots_and_finalize(
-                            q.coeffs(),
-                            t0,
-                            t1,
-                            mode,
-                            &mut general,
-                        );
-                    }
+                    Solver::Analytic.solve_general(&p, t0, t1, mode, &mut general);
                     assert_eq!(fast, general, "{roots:?} on [{t0}, {t1}] {mode:?}");
                     assert_eq!(fast, Solver::Analytic.solve(&p, t0, t1, mode));
                 }
