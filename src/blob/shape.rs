@@ -38,7 +38,7 @@ use crate::blob::field::{Component, FieldVal, Iv, PointVal, RangeVal};
 use crate::blob::spans::{self, ComponentBvh, EventKind, Scratch};
 use crate::blob::tree::{BlendOp, Tree};
 use crate::math::float::gamma;
-use crate::math::{Aabb, DVec2, DVec3, Ray};
+use crate::math::{Aabb, DVec3, Ray};
 use crate::poly::{Poly, RayConditioning, SolveMode, Solver};
 use crate::shapes::{Crossing, NotSolid, Shape, SurfaceHit};
 
@@ -396,7 +396,6 @@ impl Blob {
             t,
             normal: n,
             shading_normal: n,
-            uv: DVec2::ZERO,
             error,
             part: self.dominant_part(active, x),
         }

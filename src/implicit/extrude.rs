@@ -132,7 +132,6 @@ impl Extruded2d {
             t: r.t,
             normal: n,
             shading_normal: n,
-            uv: DVec2::ZERO,
             error: ray.dir.abs().max_element() * r.width
                 + gamma(8) * (p.abs().max_element() + self.scale()),
             part: 0,
@@ -210,7 +209,6 @@ impl Extruded2d {
                         t,
                         normal: n,
                         shading_normal: n,
-                        uv: DVec2::ZERO,
                         error: gamma(8) * (p.abs().max_element() + scale),
                         part: 0,
                     };

@@ -19,7 +19,7 @@ use super::interval::Interval;
 use super::solve::{self, Method, RayFunction, Root, RootKind};
 use super::tape::Tape;
 use crate::math::float::{gamma, EPS64};
-use crate::math::{Aabb, DVec2, DVec3, Ray};
+use crate::math::{Aabb, DVec3, Ray};
 use crate::shapes::{Crossing, NotSolid, Shape, SurfaceHit};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -222,7 +222,6 @@ impl ImplicitSurface {
             t: root.t,
             normal: n,
             shading_normal: n,
-            uv: DVec2::ZERO,
             error,
             part: 0,
         }
@@ -241,7 +240,6 @@ impl ImplicitSurface {
             t,
             normal: n,
             shading_normal: n,
-            uv: DVec2::ZERO,
             error: gamma(8) * (p.abs().max_element() + self.scale()),
             part: 0,
         }

@@ -4,7 +4,7 @@
 //! point is reprojected onto its face.
 
 use crate::math::float::gamma;
-use crate::math::{Aabb, DVec2, DVec3, Ray};
+use crate::math::{Aabb, DVec3, Ray};
 use crate::shapes::{Crossing, NotSolid, Shape, SurfaceHit};
 
 #[derive(Clone, Debug, PartialEq)]
@@ -64,16 +64,10 @@ impl Cuboid {
         let p = p.clamp(self.min, self.max);
         let mut n = DVec3::ZERO;
         n[axis] = side;
-        let (u, v) = ((axis + 1) % 3, (axis + 2) % 3);
-        let size = self.max - self.min;
         SurfaceHit {
             t,
             normal: n,
             shading_normal: n,
-            uv: DVec2::new(
-                (p[u] - self.min[u]) / size[u],
-                (p[v] - self.min[v]) / size[v],
-            ),
             error: gamma(3) * p.abs().max_element(),
             part: 0,
         }

@@ -8,7 +8,7 @@
 //! one of the two triangles, never neither.
 
 use crate::math::float::gamma;
-use crate::math::{Aabb, DVec2, DVec3, Ray};
+use crate::math::{Aabb, DVec3, Ray};
 use crate::shapes::SurfaceHit;
 
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -202,7 +202,6 @@ impl TriangleMesh {
             t,
             normal: n,
             shading_normal: shading,
-            uv: DVec2::new(b1, b2),
             error: gamma(7) * p_abs.max_element(),
             part: 0,
         })

@@ -22,9 +22,15 @@ pub mod torus;
 
 use std::fmt::Debug;
 
-use crate::math::{Aabb, DVec2, DVec3, Ray};
+use crate::math::{Aabb, DVec3, Ray};
 
 /// A ray-surface intersection in object space.
+///
+/// It has no surface `(u, v)`: nothing reads one yet, and computing it
+/// for every hit (an `atan2` and an `acos` for the spheres, quadrics, tori
+/// and algebraic surfaces) was about a tenth of a quadric sphere's
+/// intersection cost. Textures or a `uv` output should compute it from the
+/// hit point when a scene asks for them.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct SurfaceHit {
     pub t: f64,
@@ -33,7 +39,6 @@ pub struct SurfaceHit {
     pub normal: DVec3,
     /// Shading normal (interpolated for meshes, = `normal` otherwise).
     pub shading_normal: DVec3,
-    pub uv: DVec2,
     /// Conservative bound on the absolute error of the hit point
     /// (per component), used to offset secondary rays without magic epsilons.
     pub error: f64,

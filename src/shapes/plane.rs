@@ -2,7 +2,7 @@
 //! cannot live in a BVH, so the extent is explicit (default set by the scene).
 
 use crate::math::float::gamma;
-use crate::math::{Aabb, DVec2, DVec3, Ray};
+use crate::math::{Aabb, DVec3, Ray};
 use crate::shapes::{Shape, SurfaceHit};
 
 #[derive(Clone, Debug, PartialEq)]
@@ -58,7 +58,6 @@ impl Shape for Plane {
             t,
             normal: self.normal,
             shading_normal: self.normal,
-            uv: DVec2::new(s, r),
             // Error of the dot products and the division, times the size of
             // the values involved.
             error: gamma(8) * (p.abs().max_element() + self.point.abs().max_element()),

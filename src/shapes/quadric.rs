@@ -258,7 +258,6 @@ impl Quadric {
             t,
             normal: n,
             shading_normal: n,
-            uv: raypoly::spherical_uv(n),
             error: raypoly::hit_error(&e, ray, t, self.bounds.diagonal().length()),
             part: 0,
         }

@@ -18,7 +18,7 @@
 //! scaled to [0, 1]).
 
 use crate::math::float::gamma;
-use crate::math::{Aabb, DVec2, DVec3, Ray};
+use crate::math::{Aabb, DVec3, Ray};
 use crate::poly::{Poly, RayConditioning, SolveMode, Solver};
 use crate::shapes::{Crossing, NotSolid, Shape, SurfaceHit};
 
@@ -106,7 +106,6 @@ impl RatioEllipsoid {
             t,
             normal: n,
             shading_normal: n,
-            uv: DVec2::ZERO,
             // The root is accurate to a few ulps of the conditioned interval.
             error: gamma(16) * (p.abs().max_element() + self.radii.max_element()),
             part: 0,

@@ -10,7 +10,7 @@
 //! outward normal is `grad F`.
 
 use crate::math::float::gamma;
-use crate::math::{Aabb, DVec2, DVec3, Ray};
+use crate::math::{Aabb, DVec3, Ray};
 use crate::poly::{Poly, RayConditioning, Roots, SolveMode, Solver};
 use crate::shapes::{Crossing, SurfaceHit};
 
@@ -132,18 +132,6 @@ pub fn hit_error(e: &Eval, ray: &Ray, t: f64, size: f64) -> f64 {
     band + gamma(3) * (ray.origin.abs() + (t * ray.dir).abs()).max_element()
 }
 
-/// Spherical (u, v) of a direction, for shapes without a natural
-/// parametrisation.
-pub fn spherical_uv(n: DVec3) -> DVec2 {
-    let n = n.normalize_or_zero();
-    let phi = n.y.atan2(n.x);
-    let theta = n.z.clamp(-1.0, 1.0).acos();
-    DVec2::new(
-        (phi / std::f64::consts::TAU).rem_euclid(1.0),
-        theta / std::f64::consts::PI,
-    )
-}
-
 /// The CSG crossings among `roots` (ray parameters, increasing) of the
 /// polynomial `p(s)` of `seg`: a root is entering where `F` goes from
 /// positive to negative. The sign on each side is read at the midpoint
@@ -239,7 +227,6 @@ fn clip_crossing(c: &Clip, ray: &Ray, t: f64, entering: bool) -> Crossing {
             t,
             normal: n,
             shading_normal: n,
-            uv: DVec2::ZERO,
             error: gamma(3) * (ray.origin.abs() + (t * ray.dir).abs()).max_element() + best.0,
             part: 0,
         },

@@ -5,7 +5,7 @@
 //! far or grazing ray keeps its digits and t never leaves the bounding box.
 
 use crate::math::float::gamma;
-use crate::math::{Aabb, DVec2, DVec3, Ray};
+use crate::math::{Aabb, DVec3, Ray};
 use crate::shapes::{Crossing, NotSolid, Shape, SurfaceHit};
 
 #[derive(Clone, Debug, PartialEq)]
@@ -59,16 +59,10 @@ impl Sphere {
             p *= self.radius / len;
         }
         let n = p / self.radius;
-        let phi = n.y.atan2(n.x);
-        let theta = n.z.clamp(-1.0, 1.0).acos();
         SurfaceHit {
             t,
             normal: n,
             shading_normal: n,
-            uv: DVec2::new(
-                (phi / std::f64::consts::TAU).rem_euclid(1.0),
-                theta / std::f64::consts::PI,
-            ),
             error: gamma(5) * (p.abs() + self.center.abs()).max_element(),
             part: 0,
         }

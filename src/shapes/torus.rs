@@ -15,7 +15,7 @@
 //! is that of the unprojected point `ray.at(t)`, which is what shading uses.
 
 use crate::math::float::gamma;
-use crate::math::{Aabb, DVec2, DVec3, Ray};
+use crate::math::{Aabb, DVec3, Ray};
 use crate::poly::{Poly, SolveMode, Solver};
 use crate::shapes::raypoly::{self, Eval, RaySegment};
 use crate::shapes::{Crossing, NotSolid, Shape, SurfaceHit};
@@ -92,16 +92,10 @@ impl Torus {
             .unwrap_or_else(|| e.grad.normalize_or_zero());
         // Same side as the gradient (which points outward).
         let n = if n.dot(e.grad) < 0.0 { -n } else { n };
-        let phi = p.y.atan2(p.x);
-        let theta = n.z.atan2(n.x * phi.cos() + n.y * phi.sin());
         SurfaceHit {
             t,
             normal: n,
             shading_normal: n,
-            uv: DVec2::new(
-                (phi / std::f64::consts::TAU).rem_euclid(1.0),
-                (theta / std::f64::consts::TAU).rem_euclid(1.0),
-            ),
             error,
             part: 0,
         }

@@ -59,8 +59,6 @@ pub(super) unsafe extern "C" fn intersect(args: *const sys::RTCIntersectFunction
         *h.add(hitn::NG_X * n + lane) = ng.x as f32;
         *h.add(hitn::NG_Y * n + lane) = ng.y as f32;
         *h.add(hitn::NG_Z * n + lane) = ng.z as f32;
-        *h.add(hitn::U * n + lane) = hit.surface.uv.x as f32;
-        *h.add(hitn::V * n + lane) = hit.surface.uv.y as f32;
         let ids = h as *mut u32;
         *ids.add(hitn::PRIM_ID * n + lane) = args.primID;
         *ids.add(hitn::GEOM_ID * n + lane) = args.geomID;

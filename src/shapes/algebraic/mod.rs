@@ -154,7 +154,6 @@ impl Algebraic {
             t,
             normal: n,
             shading_normal: n,
-            uv: raypoly::spherical_uv(p - self.bounds.center()),
             error: raypoly::hit_error(&e, ray, t, self.bounds.diagonal().length()),
             part: 0,
         }
