@@ -19,7 +19,7 @@ use super::dispatch::cpu_dispatch;
 use super::ordered::{clamp_unit, max_sel, sign_of};
 use super::polynomial::{leading_term_significant, taylor_shifted_into, touches_zero, BINOM};
 use super::roots::sort_small;
-use super::{quartic, yuksel, Poly, Roots, SolveMode};
+use super::{quartic, yuksel, Accepted, Poly, Roots, SolveMode};
 
 /// A leading term below this fraction of the others on the interval (a
 /// root far outside it) is dropped for the closed forms, which would
@@ -54,8 +54,7 @@ fn solve_body<const FMA: bool>(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out:
 #[inline(always)]
 pub(crate) fn solve_coeffs(p: &[f64], t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) {
     let n = p.len() - 1;
-    let slack = Roots::interval_slack(t0, t1);
-    let inside = |x: f64| x >= t0 - slack && x <= t1 + slack;
+    let accepted = Accepted::new(t0, t1);
     // An exact root at 0 (a ray starting on the surface) is divided out
     // exactly; the formulas (and the centroid shift below) would return it
     // as ±1e-17.
@@ -65,7 +64,7 @@ pub(crate) fn solve_coeffs(p: &[f64], t0: f64, t1: f64, mode: SolveMode, out: &m
     while zeros < n && p[zeros] == 0.0 {
         zeros += 1;
     }
-    if zeros > 0 && inside(0.0) {
+    if zeros > 0 && accepted.contains(0.0) {
         out.push(0.0);
     }
     // The closed forms solve q = p / x^zeros without the leading terms
@@ -126,8 +125,7 @@ pub(crate) fn finish(
     mode: SolveMode,
     out: &mut Roots,
 ) {
-    let slack = Roots::interval_slack(t0, t1);
-    let inside = |x: f64| x >= t0 - slack && x <= t1 + slack;
+    let accepted = Accepted::new(t0, t1);
     if mode == SolveMode::First {
         // Only the nearest root is wanted (shadow rays): polish candidates
         // in increasing order and stop at the first that stays inside —
@@ -143,9 +141,9 @@ pub(crate) fn finish(
                     break;
                 }
             }
-            if inside(h + s) {
+            if accepted.contains(h + s) {
                 let x = polish_root_inline(p, h + s);
-                if inside(x) {
+                if accepted.contains(x) {
                     out.push(x);
                     found = Some(found.map_or(h + s, |f: f64| f.max(h + s)));
                 }
@@ -156,7 +154,7 @@ pub(crate) fn finish(
         let mut n = 0;
         for &s in r.roots.iter() {
             xs[n] = h + s;
-            n += inside(h + s) as usize;
+            n += accepted.contains(h + s) as usize;
         }
         polish_roots_inline(p, &mut xs, n);
         for &x in &xs[..n] {
@@ -164,7 +162,7 @@ pub(crate) fn finish(
         }
     }
     for &s in r.settled.iter() {
-        if inside(h + s) {
+        if accepted.contains(h + s) {
             out.push(h + s);
         }
     }
@@ -172,14 +170,14 @@ pub(crate) fn finish(
     // that of the better-conditioned shifted/scaled forms, is what decides
     // whether the minimum can be told apart from zero.
     for &s in r.tangents.iter() {
-        if inside(h + s) && touches_zero(p, h + s) {
+        if accepted.contains(h + s) && touches_zero(p, h + s) {
             out.push(h + s);
         }
     }
     // Near-double pairs: two roots where `p` verifiably changes sign,
     // otherwise one tangent root by the same criterion as above.
     for pair in r.pairs.chunks_exact(2) {
-        near_pair(p, h + pair[0], pair[1], inside, out);
+        near_pair(p, h + pair[0], pair[1], accepted, out);
     }
 }
 
@@ -495,13 +493,7 @@ pub(crate) fn binary_exponent(x: f64) -> Option<i32> {
 /// compensated evaluations it shares (compiled on its own it called libm's
 /// `fma` and the feature dispatch on every evaluation).
 #[inline(always)]
-pub(crate) fn near_pair(
-    p: &[f64],
-    m: f64,
-    disc: f64,
-    inside: impl Fn(f64) -> bool,
-    out: &mut Roots,
-) {
+pub(crate) fn near_pair(p: &[f64], m: f64, disc: f64, accepted: Accepted, out: &mut Roots) {
     let (s1, s2) = if disc >= 0.0 {
         (-disc.sqrt(), disc.sqrt())
     } else {
@@ -530,7 +522,7 @@ pub(crate) fn near_pair(
             let (vo, _, bo) = compensated_body(p, b + (b - a));
             if vi.abs() > bi && vo.abs() > bo && (vi < 0.0) != (vo < 0.0) {
                 for x in [a, b] {
-                    if inside(x) {
+                    if accepted.contains(x) {
                         out.push(x);
                     }
                 }
@@ -538,7 +530,7 @@ pub(crate) fn near_pair(
             }
         }
     }
-    if inside(m) && touches_zero(p, m) {
+    if accepted.contains(m) && touches_zero(p, m) {
         out.push(m);
     }
 }

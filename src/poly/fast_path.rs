@@ -21,10 +21,9 @@
 //! bits.
 
 use super::analytic;
-use super::compensated::UNIT_ROUNDOFF;
 use super::dispatch::cpu_dispatch;
 use super::ordered::max_sel;
-use super::polynomial::{leading_term_significant, max_magnitude, normalizing_scale};
+use super::polynomial::conditioning;
 use super::quartic::certainly_rootless;
 use super::{Roots, SolveMode};
 
@@ -71,17 +70,14 @@ fn solve_body<const N: usize, const FMA: bool>(
     if !(t0.is_finite() && t1.is_finite() && t0 <= t1) {
         return true;
     }
-    let m = max_magnitude(p);
-    // NaN or an infinity: no roots.
-    if m.is_nan() || m > f64::MAX {
+    // NaN or an infinity: no roots. A leading term negligible to rounding
+    // on the interval is trimmed by the general path (degree drop).
+    let Some((deg, k)) = conditioning(p, max_sel(t0.abs(), t1.abs())) else {
         return true;
-    }
-    // A leading term negligible to rounding is trimmed by the general
-    // path's conditioning (degree drop).
-    if !leading_term_significant(p, max_sel(t0.abs(), t1.abs()), UNIT_ROUNDOFF) {
+    };
+    if deg + 1 != N {
         return false;
     }
-    let k = normalizing_scale(m);
     let q = p.map(|c| c * k);
     // (Quartics only; `false` at once for the other lengths.)
     if certainly_rootless(&q) {

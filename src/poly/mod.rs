@@ -15,7 +15,7 @@
 //!   that are negligible on the interval are dropped
 //!   ([`Poly::trimmed_for`]); the coefficients are scaled by a power of two
 //!   ([`Poly::normalized`]). Roots within a few ulps outside the interval are
-//!   clamped onto it ([`Roots::interval_slack`]), and an interval end where
+//!   clamped onto it ([`Accepted`]), and an interval end where
 //!   `p` is indistinguishable from zero ([`Poly::touches_zero`]) is a root.
 //! * `Auto` and `Analytic` then ask [`quartic::certainly_rootless`]: a
 //!   quartic whose discriminant and sign invariants prove, beyond their
@@ -105,7 +105,7 @@ pub use cli::{run_roots_cli, RootsInputError};
 pub use compensated::DoubleDouble;
 pub use conditioning::RayConditioning;
 pub use polynomial::{Poly, MAX_DEGREE};
-pub use roots::Roots;
+pub use roots::{Accepted, Roots};
 
 use std::fmt;
 use std::str::FromStr;
@@ -209,11 +209,11 @@ pub(crate) fn add_end_roots_and_finalize(
 ) {
     // "Near" uses the acceptance slack of `finalize`: a root computed a
     // little beyond the end would be dropped there and must not hide it.
-    let slack = Roots::interval_slack(t0, t1);
+    let accepted = Accepted::new(t0, t1);
     let near = |r: &Roots, t: f64| {
         let mut near = false;
         for &x in r.iter() {
-            near |= (x - t).abs() <= 1e-9 * (1.0 + t.abs()) && x >= t0 - slack && x <= t1 + slack;
+            near |= (x - t).abs() <= 1e-9 * (1.0 + t.abs()) && accepted.contains(x);
         }
         near
     };

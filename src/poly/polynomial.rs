@@ -347,26 +347,7 @@ impl Poly {
     /// (or copying) the polynomial.
     #[inline]
     pub fn trimmed_degree(&self, x_max: f64, tol: f64) -> usize {
-        let n = self.degree;
-        // Common case first: the leading term is not negligible.
-        if n == 0 || leading_term_significant(self.coeffs(), x_max, tol) {
-            return n;
-        }
-        let x_max = sanitized_x_max(x_max);
-        // Terms c_i x_max^i, computed once (powers by repeated product).
-        let mut terms = [0.0; MAX_DEGREE + 1];
-        let mut pw = 1.0;
-        for (t, c) in terms.iter_mut().zip(self.coeffs()) {
-            *t = c.abs() * pw;
-            pw *= x_max;
-        }
-        let mut rest: f64 = terms[..n].iter().sum();
-        let mut deg = n;
-        while deg > 0 && terms[deg] <= tol * rest {
-            deg -= 1;
-            rest -= terms[deg];
-        }
-        deg
+        trimmed_degree(self.coeffs(), x_max, tol)
     }
 
     /// Writes into `out` (assumed zero, as from [`Poly::zero`]) this
@@ -377,21 +358,9 @@ impl Poly {
     /// back cost a store-forwarding stall per solve.)
     #[inline]
     pub(crate) fn conditioned_into(&self, x_max: f64, out: &mut Poly) -> bool {
-        // One pass for finiteness and the scale (max |c_i|): NaN or an
-        // infinity if a coefficient is not finite.
-        let m = max_magnitude(self.coeffs());
-        if m.is_nan() || m > f64::MAX {
+        let Some((deg, k)) = conditioning(self.coeffs(), x_max) else {
             return false;
-        }
-        let deg = self.trimmed_degree(x_max, UNIT_ROUNDOFF);
-        // The scale of the kept coefficients only (a dropped leading term
-        // may be the largest).
-        let m = if deg == self.degree {
-            m
-        } else {
-            self.c[..=deg].iter().fold(0.0f64, |m, c| m.max(c.abs()))
         };
-        let k = normalizing_scale(m);
         for i in 0..=deg {
             out.c[i] = self.c[i] * k;
         }
@@ -502,6 +471,58 @@ pub(crate) fn max_magnitude(c: &[f64]) -> f64 {
     } else {
         m
     }
+}
+
+/// The solvers' input conditioning of `c` (constant term first) for
+/// `|x| <= x_max`, shared by [`Poly::conditioned_into`] (the general path)
+/// and the [fast path](super::fast_path): `None` if a coefficient is not
+/// finite (no roots), else the degree left when leading terms negligible
+/// to rounding on the interval are dropped ([`Poly::trim_relative`] with
+/// tolerance `u`) and the exact power-of-two scale that brings the largest
+/// kept coefficient into `[1, 2)` ([`Poly::normalize`]).
+#[inline(always)]
+pub(crate) fn conditioning(c: &[f64], x_max: f64) -> Option<(usize, f64)> {
+    // One pass for finiteness and the scale (max |c_i|): NaN or an
+    // infinity if a coefficient is not finite.
+    let m = max_magnitude(c);
+    if m.is_nan() || m > f64::MAX {
+        return None;
+    }
+    let n = c.len() - 1;
+    // Common case first: the leading term is not negligible.
+    if n == 0 || leading_term_significant(c, x_max, UNIT_ROUNDOFF) {
+        return Some((n, normalizing_scale(m)));
+    }
+    let deg = trimmed_degree(c, x_max, UNIT_ROUNDOFF);
+    // The scale of the kept coefficients only (a dropped leading term may
+    // be the largest).
+    let m = c[..=deg].iter().fold(0.0f64, |m, c| m.max(c.abs()));
+    Some((deg, normalizing_scale(m)))
+}
+
+/// [`Poly::trimmed_degree`] of the coefficients `c` (constant term first).
+#[inline]
+fn trimmed_degree(c: &[f64], x_max: f64, tol: f64) -> usize {
+    let n = c.len() - 1;
+    // Common case first: the leading term is not negligible.
+    if n == 0 || leading_term_significant(c, x_max, tol) {
+        return n;
+    }
+    let x_max = sanitized_x_max(x_max);
+    // Terms c_i x_max^i, computed once (powers by repeated product).
+    let mut terms = [0.0; MAX_DEGREE + 1];
+    let mut pw = 1.0;
+    for (t, c) in terms.iter_mut().zip(c) {
+        *t = c.abs() * pw;
+        pw *= x_max;
+    }
+    let mut rest: f64 = terms[..n].iter().sum();
+    let mut deg = n;
+    while deg > 0 && terms[deg] <= tol * rest {
+        deg -= 1;
+        rest -= terms[deg];
+    }
+    deg
 }
 
 /// `2^-floor(log2 m)` straight from the exponent bits (no libm call): the

@@ -6,6 +6,34 @@ use super::polynomial::MAX_DEGREE;
 use super::SolveMode;
 use std::ops::Deref;
 
+/// `[t0, t1]` widened by the slack accepted at its ends: roots computed up
+/// to a few ulps outside the interval (a root exactly at an end rarely
+/// survives the rounding of the coefficients) are kept, and clamped onto
+/// it by [`Roots::finalize`]. Every solver tests its candidates against
+/// this one range.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Accepted {
+    pub lo: f64,
+    pub hi: f64,
+}
+
+impl Accepted {
+    #[inline(always)]
+    pub fn new(t0: f64, t1: f64) -> Self {
+        let slack = 8.0 * UNIT_ROUNDOFF * max_sel(t0.abs(), t1.abs());
+        Accepted {
+            lo: t0 - slack,
+            hi: t1 + slack,
+        }
+    }
+
+    /// `false` for NaN (and, for a finite interval, for infinities).
+    #[inline(always)]
+    pub fn contains(self, x: f64) -> bool {
+        x >= self.lo && x <= self.hi
+    }
+}
+
 /// Up to [`MAX_DEGREE`] real roots, stored inline. Dereferences to `&[f64]`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Roots {
@@ -63,13 +91,6 @@ impl Roots {
         self.len = self.len.min(n);
     }
 
-    /// The accepted slack at the interval ends: roots computed up to a few
-    /// ulps outside `[t0, t1]` (a root exactly at an end rarely survives the
-    /// rounding of the coefficients) are kept and clamped.
-    pub fn interval_slack(t0: f64, t1: f64) -> f64 {
-        8.0 * UNIT_ROUNDOFF * max_sel(t0.abs(), t1.abs())
-    }
-
     /// Shared epilogue of every solver: drop non-finite values and roots
     /// outside the slackened interval, clamp, sort, merge duplicates (equal
     /// to a few ulps — e.g. both members of a conjugate pair collapsing onto
@@ -80,10 +101,9 @@ impl Roots {
     /// instructions.
     #[inline(always)]
     pub fn finalize(&mut self, t0: f64, t1: f64, mode: SolveMode) {
-        let slack = Self::interval_slack(t0, t1);
-        // The slackened ends are finite, so the range test also drops NaN
-        // and infinities (whatever the clamp made of them).
-        let (lo, hi) = (t0 - slack, t1 + slack);
+        // The range test also drops NaN and infinities (whatever the clamp
+        // made of them).
+        let accepted = Accepted::new(t0, t1);
         // Branch-free compaction: whether a root is inside is data, and a
         // mispredicted branch per root cost more than the loop.
         let len = self.len.min(MAX_DEGREE);
@@ -91,7 +111,7 @@ impl Roots {
         for i in 0..len {
             let x = self.r[i];
             self.r[n & (MAX_DEGREE - 1)] = min_sel(max_sel(x, t0), t1);
-            n += (x >= lo && x <= hi) as usize;
+            n += accepted.contains(x) as usize;
         }
         self.len = n;
         if n <= 1 {

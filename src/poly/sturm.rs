@@ -26,7 +26,7 @@
 //! few ulps) are reported once, at the interval midpoint.
 
 use super::compensated::{polish_root, UNIT_ROUNDOFF};
-use super::{DoubleDouble, Poly, Roots, SolveMode, MAX_DEGREE};
+use super::{Accepted, DoubleDouble, Poly, Roots, SolveMode, MAX_DEGREE};
 
 /// Remainders smaller than this, relative to the dividend, are zero: well
 /// above the double-double noise, far below anything the f64 input can
@@ -224,8 +224,7 @@ fn solve_counted(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) {
 
 fn solve_unit(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) {
     let s = SturmSequence::new(p);
-    let slack = Roots::interval_slack(t0, t1);
-    let (a, b) = (t0 - slack, t1 + slack);
+    let Accepted { lo: a, hi: b } = Accepted::new(t0, t1);
     isolate(
         &s,
         p,
