@@ -8,6 +8,10 @@
 //! - [`render`]: camera, shading, AOVs, film, the parallel driver.
 //! - [`cli`]: the thin command-line layer over the library.
 
+// Module docs are written for the library's developers too, and link the
+// private items they explain (`cargo doc --document-private-items`).
+#![allow(rustdoc::private_intra_doc_links)]
+
 pub mod accel;
 pub mod blob;
 pub mod cli;

@@ -8,7 +8,7 @@
 //!   the branch `A = -sign(R) cbrt(|R| + sqrt(R^2 - Q^3))` otherwise (no
 //!   cancellation inside the cube root).
 //! * Quartic: the LDLᵀ factorisation of Orellana & De Michele, in
-//!   [`quartic`](super::quartic).
+//!   [`quartic`].
 //!
 //! Every real root in the interval gets one compensated Newton polish,
 //! except those of a linear or quadratic polynomial solved whole, which

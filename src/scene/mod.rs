@@ -1,4 +1,4 @@
-//! Scenes: the KDL text format ([`format`], documented in
+//! Scenes: the KDL text format ([`format`](mod@format), documented in
 //! `docs/scene-format.md`), mesh importers ([`import`]) and the loaded form,
 //! [`Scene`], whose geometry is a [`world::World`] of prototypes and instances.
 
