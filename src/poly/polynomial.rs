@@ -84,32 +84,46 @@ impl Poly {
     /// # Panics
     /// If more than `MAX_DEGREE + 1` coefficients are given; see
     /// [`Poly::try_new`].
+    #[inline]
     pub fn new(coeffs: &[f64]) -> Self {
-        Self::try_new(coeffs).expect("polynomial degree exceeds MAX_DEGREE")
+        // Filled in place, not unwrapped from `try_new`: moving the 144-byte
+        // value out of the `Option` was a `memcpy` call per ray polynomial
+        // (cachegrind, session 6).
+        let mut p = Poly::zero();
+        assert!(p.set_coeffs(coeffs), "polynomial degree exceeds MAX_DEGREE");
+        p
     }
 
     /// Like [`Poly::new`] but returns `None` when the degree is too high
     /// (after dropping exactly zero leading coefficients).
     #[inline]
     pub fn try_new(coeffs: &[f64]) -> Option<Self> {
+        let mut p = Poly::zero();
+        p.set_coeffs(coeffs).then_some(p)
+    }
+
+    /// Sets the zero polynomial `self` to `coeffs`; `false` (and `self`
+    /// unchanged) if the degree is too high.
+    #[inline(always)]
+    fn set_coeffs(&mut self, coeffs: &[f64]) -> bool {
         let mut n = coeffs.len();
         while n > 0 && coeffs[n - 1] == 0.0 {
             n -= 1;
         }
         if n > MAX_DEGREE + 1 {
-            return None;
+            return false;
         }
-        let mut p = Poly::zero();
-        // All of `coeffs` (its length is known where this inlines, so the
-        // copy is a few moves; `..n` was a `memcpy` call per ray polynomial,
-        // by cachegrind in session 5), then the dropped leading zeros reset
-        // to +0.
-        // (Trailing zeros beyond the 17 slots are allowed: `m >= n`.)
+        // All of `coeffs` by selects (its length is known where this
+        // inlines, so the copy is a few moves; copying `..n`, or resetting
+        // the dropped leading zeros (possibly -0) with `fill`, was a
+        // `memcpy` or `memset` call per ray polynomial, by cachegrind in
+        // sessions 5 and 6). Trailing zeros beyond the 17 slots are allowed.
         let m = coeffs.len().min(MAX_DEGREE + 1);
-        p.c[..m].copy_from_slice(&coeffs[..m]);
-        p.c[n..m].fill(0.0);
-        p.degree = n.saturating_sub(1);
-        Some(p)
+        for (i, (c, &v)) in self.c.iter_mut().zip(&coeffs[..m]).enumerate() {
+            *c = if i < n { v } else { 0.0 };
+        }
+        self.degree = n.saturating_sub(1);
+        true
     }
 
     /// The monic polynomial with the given real roots (repeated entries give

@@ -240,6 +240,7 @@ impl Quadric {
 
     /// `F(o + s d) = (dᵀAd) s² + 2 dᵀ(Ao + b) s + F(o)` on the conditioned
     /// segment.
+    #[inline]
     fn ray_poly(&self, seg: &RaySegment) -> Poly {
         let (o, d) = (seg.o, seg.d);
         let ad = self.a * d;

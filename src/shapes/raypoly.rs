@@ -93,6 +93,7 @@ impl RaySegment {
     /// place: `t` is increasing in `s`, so the order is kept; a second
     /// `Roots` cost two 136-byte copies per ray, 8 % of a quadric's
     /// instructions by cachegrind in session 5).
+    #[inline]
     pub fn solve(&self, solver: Solver, p: &Poly, mode: SolveMode) -> Roots {
         let (s0, s1) = self.s_range();
         let mut out = Roots::new();

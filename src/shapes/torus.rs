@@ -100,12 +100,6 @@ impl Torus {
             part: 0,
         }
     }
-
-    fn segment(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<(RaySegment, Poly)> {
-        let seg = RaySegment::new(&self.bounds(), ray, t_min, t_max)?;
-        let p = self.ray_poly(seg.o, seg.d);
-        Some((seg, p))
-    }
 }
 
 impl Shape for Torus {
@@ -120,8 +114,10 @@ impl Shape for Torus {
     }
 
     fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<SurfaceHit> {
-        let (seg, p) = self.segment(ray, t_min, t_max)?;
-        let roots = seg.solve(self.solver, &p, SolveMode::First);
+        // (Segment and polynomial not returned together in an `Option`:
+        // moving the 144-byte `Poly` into it was a `memcpy` call per ray.)
+        let seg = RaySegment::new(&self.bounds(), ray, t_min, t_max)?;
+        let roots = seg.solve(self.solver, &self.ray_poly(seg.o, seg.d), SolveMode::First);
         roots.first().map(|&t| self.hit_at(ray, t))
     }
 
@@ -132,7 +128,8 @@ impl Shape for Torus {
         t_max: f64,
         out: &mut Vec<Crossing>,
     ) -> Result<(), NotSolid> {
-        if let Some((seg, p)) = self.segment(ray, t_min, t_max) {
+        if let Some(seg) = RaySegment::new(&self.bounds(), ray, t_min, t_max) {
+            let p = self.ray_poly(seg.o, seg.d);
             let roots = seg.solve(self.solver, &p, SolveMode::All);
             raypoly::push_crossings(&p, &seg, &roots, None, ray, |t| self.hit_at(ray, t), out);
         }
