@@ -251,6 +251,13 @@ impl Quadric {
         ])
     }
 
+    /// The nearest root in `[t_min, t_max]` (inside the clip box).
+    fn first_root(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<f64> {
+        let seg = RaySegment::new(&self.bounds, ray, t_min, t_max)?;
+        let roots = seg.solve(Solver::Analytic, &self.ray_poly(&seg), SolveMode::First);
+        roots.first().copied()
+    }
+
     fn hit_at(&self, ray: &Ray, t: f64) -> SurfaceHit {
         let p = ray.at(t);
         let e = self.eval(p);
@@ -304,9 +311,14 @@ impl Shape for Quadric {
     }
 
     fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<SurfaceHit> {
-        let seg = RaySegment::new(&self.bounds, ray, t_min, t_max)?;
-        let roots = seg.solve(Solver::Analytic, &self.ray_poly(&seg), SolveMode::First);
-        roots.first().map(|&t| self.hit_at(ray, t))
+        let t = self.first_root(ray, t_min, t_max)?;
+        Some(self.hit_at(ray, t))
+    }
+
+    /// Any hit (shadow rays): the nearest root decides, without the hit's
+    /// normal and error bound.
+    fn occluded(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
+        self.first_root(ray, t_min, t_max).is_some()
     }
 
     fn crossings(

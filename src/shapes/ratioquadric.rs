@@ -127,6 +127,12 @@ impl Shape for RatioEllipsoid {
         Some(self.hit(ray, t))
     }
 
+    /// Any hit (shadow rays): the nearest root decides, without the hit's
+    /// normal and error bound.
+    fn occluded(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
+        !self.roots(ray, t_min, t_max, SolveMode::First).is_empty()
+    }
+
     fn crossings(
         &self,
         ray: &Ray,

@@ -50,6 +50,18 @@ impl Sphere {
         Some((t0, t1))
     }
 
+    /// The nearest root in `[t_min, t_max]`.
+    fn first_root(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<f64> {
+        let (t0, t1) = self.roots(ray)?;
+        if t0 >= t_min && t0 <= t_max {
+            Some(t0)
+        } else if t1 >= t_min && t1 <= t_max {
+            Some(t1)
+        } else {
+            None
+        }
+    }
+
     fn hit_at(&self, ray: &Ray, t: f64) -> SurfaceHit {
         let mut p = ray.at(t) - self.center;
         // Reproject onto the surface: the error of the point is then a few ulps
@@ -80,15 +92,14 @@ impl Shape for Sphere {
     }
 
     fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<SurfaceHit> {
-        let (t0, t1) = self.roots(ray)?;
-        let t = if t0 >= t_min && t0 <= t_max {
-            t0
-        } else if t1 >= t_min && t1 <= t_max {
-            t1
-        } else {
-            return None;
-        };
+        let t = self.first_root(ray, t_min, t_max)?;
         Some(self.hit_at(ray, t))
+    }
+
+    /// Any hit (shadow rays): the nearest root decides, without the hit's
+    /// normal and error bound.
+    fn occluded(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
+        self.first_root(ray, t_min, t_max).is_some()
     }
 
     fn crossings(

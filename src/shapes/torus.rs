@@ -75,6 +75,15 @@ impl Torus {
         ])
     }
 
+    /// The nearest root in `[t_min, t_max]`. (Segment and polynomial are
+    /// not returned together in an `Option`: moving the 144-byte `Poly`
+    /// into it was a `memcpy` call per ray.)
+    fn first_root(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<f64> {
+        let seg = RaySegment::new(&self.bounds(), ray, t_min, t_max)?;
+        let roots = seg.solve(self.solver, &self.ray_poly(seg.o, seg.d), SolveMode::First);
+        roots.first().copied()
+    }
+
     fn hit_at(&self, ray: &Ray, t: f64) -> SurfaceHit {
         let p = ray.at(t);
         let e = self.eval(p);
@@ -114,11 +123,14 @@ impl Shape for Torus {
     }
 
     fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<SurfaceHit> {
-        // (Segment and polynomial not returned together in an `Option`:
-        // moving the 144-byte `Poly` into it was a `memcpy` call per ray.)
-        let seg = RaySegment::new(&self.bounds(), ray, t_min, t_max)?;
-        let roots = seg.solve(self.solver, &self.ray_poly(seg.o, seg.d), SolveMode::First);
-        roots.first().map(|&t| self.hit_at(ray, t))
+        let t = self.first_root(ray, t_min, t_max)?;
+        Some(self.hit_at(ray, t))
+    }
+
+    /// Any hit (shadow rays): the nearest root decides, without the hit's
+    /// normal and error bound.
+    fn occluded(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
+        self.first_root(ray, t_min, t_max).is_some()
     }
 
     fn crossings(

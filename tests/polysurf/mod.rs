@@ -1,4 +1,5 @@
-//! Helpers shared by tests/quadrics.rs, tests/torus.rs, tests/algebraic.rs.
+//! Helpers shared by tests/quadrics.rs, tests/torus.rs, tests/algebraic.rs,
+//! tests/shadow_rays.rs.
 #![allow(dead_code)]
 
 use rootray::math::{DVec3, Ray};

@@ -117,8 +117,10 @@ impl Algebraic {
     }
 
     /// The conditioned segment of the ray inside the bounds (and the
-    /// clipping sphere) with its polynomial.
-    pub fn segment(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<(RaySegment, Poly)> {
+    /// clipping sphere). (Its polynomial is formed by the caller: moving
+    /// the 144-byte `Poly` into a returned `Option` cost a `memcpy` call
+    /// per ray.)
+    pub fn segment(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<RaySegment> {
         let mut seg = RaySegment::new(&self.bounds, ray, t_min, t_max)?;
         if let Some(r) = self.clip_radius {
             // |o + s d|² = r² on the conditioned segment.
@@ -139,8 +141,15 @@ impl Algebraic {
             };
             seg = seg.narrowed(ray, s0, s1)?;
         }
+        Some(seg)
+    }
+
+    /// The nearest root in `[t_min, t_max]` (inside the clip).
+    fn first_root(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<f64> {
+        let seg = self.segment(ray, t_min, t_max)?;
         let p = self.horner.ray_poly(seg.o, seg.d);
-        Some((seg, p))
+        let roots = seg.solve(self.solver, &p, SolveMode::First);
+        roots.first().copied()
     }
 
     fn hit_at(&self, ray: &Ray, t: f64) -> SurfaceHit {
@@ -170,9 +179,14 @@ impl Shape for Algebraic {
     }
 
     fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<SurfaceHit> {
-        let (seg, p) = self.segment(ray, t_min, t_max)?;
-        let roots = seg.solve(self.solver, &p, SolveMode::First);
-        roots.first().map(|&t| self.hit_at(ray, t))
+        let t = self.first_root(ray, t_min, t_max)?;
+        Some(self.hit_at(ray, t))
+    }
+
+    /// Any hit (shadow rays): the nearest root decides, without the hit's
+    /// normal and error bound.
+    fn occluded(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
+        self.first_root(ray, t_min, t_max).is_some()
     }
 
     fn crossings(
@@ -182,7 +196,8 @@ impl Shape for Algebraic {
         t_max: f64,
         out: &mut Vec<Crossing>,
     ) -> Result<(), NotSolid> {
-        if let Some((seg, p)) = self.segment(ray, t_min, t_max) {
+        if let Some(seg) = self.segment(ray, t_min, t_max) {
+            let p = self.horner.ray_poly(seg.o, seg.d);
             let roots = seg.solve(self.solver, &p, SolveMode::All);
             // The box (and sphere) cut the solid: their faces are crossings
             // where F < 0.
