@@ -1,6 +1,8 @@
 //! Shadow rays: every shape whose `occluded` skips the hit (normal, error
 //! bound) must answer exactly `intersect(..).is_some()`, on rays that hit,
-//! miss, graze, start inside and end before or after the surface.
+//! miss, graze, start inside and end before, at or after the surface.
+//! (The shapes share their root search between the two, so this guards
+//! the hit-free path against drifting from `intersect`.)
 
 mod polysurf;
 
@@ -42,11 +44,24 @@ fn shapes() -> Vec<Box<dyn Shape>> {
     ]
 }
 
+/// `occluded` against `intersect(..).is_some()` on one shadow segment.
+fn check(shape: &dyn Shape, ray: &Ray, t_min: f64, t_max: f64) -> bool {
+    let hit = shape.intersect(ray, t_min, t_max).is_some();
+    assert_eq!(
+        shape.occluded(ray, t_min, t_max),
+        hit,
+        "{} ray {ray:?} on [{t_min}, {t_max}]",
+        shape.kind()
+    );
+    hit
+}
+
 #[test]
 fn occluded_answers_exactly_whether_intersect_hits() {
     let mut rng = Rng(17);
     for shape in shapes() {
-        let (mut hits, mut misses) = (0, 0);
+        let shape = shape.as_ref();
+        let (mut hits, mut misses, mut grazing) = (0, 0, 0);
         for i in 0..4000 {
             // Outside, aimed at the object or past it; every fourth ray
             // starts inside the box (rays leaving the surface).
@@ -57,34 +72,44 @@ fn occluded_answers_exactly_whether_intersect_hits() {
                 let dist = rng.range(2.0, 8.0);
                 rng.ray_at(dist, 1.6)
             };
-            // Shadow segments: the whole ray, or cut short anywhere.
+            // Shadow segments: the whole ray, or cut short anywhere, or
+            // empty (`t_max < t_min`).
             let t_min = if i % 3 == 0 {
                 0.0
             } else {
                 rng.range(0.0, 1e-3)
             };
-            let t_max = if i % 2 == 0 {
-                f64::INFINITY
-            } else {
-                rng.range(0.0, 1.2)
+            let t_max = match i % 5 {
+                0 | 2 => f64::INFINITY,
+                4 => -1.0,
+                _ => rng.range(0.0, 1.2),
             };
-            let hit = shape.intersect(&ray, t_min, t_max).is_some();
-            assert_eq!(
-                shape.occluded(&ray, t_min, t_max),
-                hit,
-                "{} ray {ray:?} on [{t_min}, {t_max}]",
-                shape.kind()
-            );
-            if hit {
+            if check(shape, &ray, t_min, t_max) {
                 hits += 1;
             } else {
                 misses += 1;
             }
+            let Some(h) = shape.intersect(&ray, 0.0, f64::INFINITY) else {
+                continue;
+            };
+            // Segments ending exactly at the hit (inclusive) and one ulp
+            // before it.
+            check(shape, &ray, 0.0, h.t);
+            check(shape, &ray, 0.0, f64::from_bits(h.t.to_bits() - 1));
+            // Grazing rays: through the hit point moved off the surface
+            // by 0 to 1e-6 along the normal, tangent to the surface there.
+            let n = h.normal.normalize();
+            let tangent = n.cross(rng.unit()).normalize();
+            let p = ray.at(h.t);
+            for off in [0.0, 1e-12, -1e-12, 1e-9, -1e-9, 1e-6, -1e-6] {
+                let graze = Ray::new(p + off * n - 3.0 * tangent, tangent);
+                grazing += check(shape, &graze, 0.0, f64::INFINITY) as usize;
+            }
         }
         // Both answers occur often, so the comparison covers both.
         assert!(
-            hits > 400 && misses > 400,
-            "{}: {hits} hits, {misses} misses",
+            hits > 400 && misses > 400 && grazing > 400,
+            "{}: {hits} hits, {misses} misses, {grazing} grazing hits",
             shape.kind()
         );
     }

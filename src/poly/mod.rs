@@ -105,7 +105,8 @@ pub use cli::{run_roots_cli, RootsInputError};
 pub use compensated::DoubleDouble;
 pub use conditioning::RayConditioning;
 pub use polynomial::{Poly, MAX_DEGREE};
-pub use roots::{Accepted, Roots};
+pub(crate) use roots::Accepted;
+pub use roots::Roots;
 
 use std::fmt;
 use std::str::FromStr;

@@ -507,7 +507,7 @@ pub(crate) fn conditioning(c: &[f64], x_max: f64) -> Option<(usize, f64)> {
     if n == 0 || leading_term_significant(c, x_max, UNIT_ROUNDOFF) {
         return Some((n, normalizing_scale(m)));
     }
-    let deg = trimmed_degree(c, x_max, UNIT_ROUNDOFF);
+    let deg = degree_without_negligible_terms(c, x_max, UNIT_ROUNDOFF);
     // The scale of the kept coefficients only (a dropped leading term may
     // be the largest).
     let m = c[..=deg].iter().fold(0.0f64, |m, c| m.max(c.abs()));
@@ -522,6 +522,15 @@ fn trimmed_degree(c: &[f64], x_max: f64, tol: f64) -> usize {
     if n == 0 || leading_term_significant(c, x_max, tol) {
         return n;
     }
+    degree_without_negligible_terms(c, x_max, tol)
+}
+
+/// The rest of [`trimmed_degree`], once the leading term of `c` (degree
+/// `n >= 1`) was found negligible: drops terms from the top while each is
+/// below `tol` times the sum of those under it.
+#[cold]
+fn degree_without_negligible_terms(c: &[f64], x_max: f64, tol: f64) -> usize {
+    let n = c.len() - 1;
     let x_max = sanitized_x_max(x_max);
     // Terms c_i x_max^i, computed once (powers by repeated product).
     let mut terms = [0.0; MAX_DEGREE + 1];

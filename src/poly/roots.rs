@@ -10,9 +10,11 @@ use std::ops::Deref;
 /// to a few ulps outside the interval (a root exactly at an end rarely
 /// survives the rounding of the coefficients) are kept, and clamped onto
 /// it by [`Roots::finalize`]. Every solver tests its candidates against
-/// this one range.
+/// this one range. For finite `t0 <= t1` only (the solvers refuse other
+/// intervals first): an infinite end would make the range unbounded on
+/// both sides.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Accepted {
+pub(crate) struct Accepted {
     pub lo: f64,
     pub hi: f64,
 }

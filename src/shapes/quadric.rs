@@ -252,6 +252,7 @@ impl Quadric {
     }
 
     /// The nearest root in `[t_min, t_max]` (inside the clip box).
+    #[inline(always)]
     fn first_root(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<f64> {
         let seg = RaySegment::new(&self.bounds, ray, t_min, t_max)?;
         let roots = seg.solve(Solver::Analytic, &self.ray_poly(&seg), SolveMode::First);

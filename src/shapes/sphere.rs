@@ -51,6 +51,7 @@ impl Sphere {
     }
 
     /// The nearest root in `[t_min, t_max]`.
+    #[inline(always)]
     fn first_root(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<f64> {
         let (t0, t1) = self.roots(ray)?;
         if t0 >= t_min && t0 <= t_max {

@@ -78,6 +78,7 @@ impl Torus {
     /// The nearest root in `[t_min, t_max]`. (Segment and polynomial are
     /// not returned together in an `Option`: moving the 144-byte `Poly`
     /// into it was a `memcpy` call per ray.)
+    #[inline(always)]
     fn first_root(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<f64> {
         let seg = RaySegment::new(&self.bounds(), ray, t_min, t_max)?;
         let roots = seg.solve(self.solver, &self.ray_poly(seg.o, seg.d), SolveMode::First);

@@ -145,6 +145,7 @@ impl Algebraic {
     }
 
     /// The nearest root in `[t_min, t_max]` (inside the clip).
+    #[inline(always)]
     fn first_root(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<f64> {
         let seg = self.segment(ray, t_min, t_max)?;
         let p = self.horner.ray_poly(seg.o, seg.d);
