@@ -502,20 +502,19 @@ pub(crate) fn conditioning(c: &[f64], x_max: f64) -> Option<(usize, f64)> {
     if m.is_nan() || m > f64::MAX {
         return None;
     }
-    let n = c.len() - 1;
-    // Common case first: the leading term is not negligible.
-    if n == 0 || leading_term_significant(c, x_max, UNIT_ROUNDOFF) {
-        return Some((n, normalizing_scale(m)));
-    }
-    let deg = degree_without_negligible_terms(c, x_max, UNIT_ROUNDOFF);
+    let deg = trimmed_degree(c, x_max, UNIT_ROUNDOFF);
     // The scale of the kept coefficients only (a dropped leading term may
     // be the largest).
-    let m = c[..=deg].iter().fold(0.0f64, |m, c| m.max(c.abs()));
+    let m = if deg + 1 == c.len() {
+        m
+    } else {
+        c[..=deg].iter().fold(0.0f64, |m, c| m.max(c.abs()))
+    };
     Some((deg, normalizing_scale(m)))
 }
 
 /// [`Poly::trimmed_degree`] of the coefficients `c` (constant term first).
-#[inline]
+#[inline(always)]
 fn trimmed_degree(c: &[f64], x_max: f64, tol: f64) -> usize {
     let n = c.len() - 1;
     // Common case first: the leading term is not negligible.
