@@ -8,10 +8,10 @@ use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Through
 use rootray::accel::{self, Backend};
 use rootray::csg::{Csg, CsgOp};
 use rootray::math::{DVec3, Ray, Transform};
-use rootray::scene::world::{Geometry, GeometryKind, Instance, Prototype, World};
 use rootray::shapes::cuboid::Cuboid;
 use rootray::shapes::sphere::Sphere;
 use rootray::shapes::Shape;
+use rootray::world::{Geometry, GeometryKind, Instance, Prototype, World};
 
 fn tree(depth: u32) -> Arc<dyn Shape> {
     let mut acc: Arc<dyn Shape> = Arc::new(Cuboid::new(DVec3::splat(-1.0), DVec3::splat(1.0)));

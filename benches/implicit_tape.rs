@@ -8,10 +8,10 @@ use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use rootray::implicit::dual::Dual;
+use rootray::implicit::superquadric;
 use rootray::implicit::{compile, Interval, Tape};
 use rootray::math::{DVec3, Ray};
 use rootray::shapes::ratioquadric::RatioEllipsoid;
-use rootray::shapes::superquadric;
 use rootray::shapes::Shape;
 
 const GYROID: &str = "max(abs(sin(3.2*x)*cos(3.2*y) + sin(3.2*y)*cos(3.2*z) + sin(3.2*z)*cos(3.2*x)) - 0.25, sqrt(x^2+y^2+z^2) - 1.5)";
@@ -226,7 +226,7 @@ fn per_ray(c: &mut Criterion) {
         let s = scene(file);
         for proto in &s.world.prototypes {
             for g in &proto.geometries {
-                if let rootray::scene::world::GeometryKind::Shape(sh) = &g.kind {
+                if let rootray::world::GeometryKind::Shape(sh) = &g.kind {
                     if sh.kind() == kind {
                         let leaked: &'static str =
                             Box::leak(file.trim_end_matches(".kdl").to_string().into_boxed_str());

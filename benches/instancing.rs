@@ -7,7 +7,7 @@ use std::path::Path;
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use rootray::accel::{self, Backend};
-use rootray::scene::world::{GeometryKind, Instance};
+use rootray::world::{GeometryKind, Instance};
 
 fn scene_text(nesting: &str) -> String {
     format!(
@@ -42,7 +42,7 @@ fn scene_text(nesting: &str) -> String {
 }
 
 /// Instance records of the world plus those held inside group shapes.
-fn instance_bytes(world: &rootray::scene::World) -> usize {
+fn instance_bytes(world: &rootray::world::World) -> usize {
     let groups: usize = world
         .prototypes
         .iter()

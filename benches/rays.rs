@@ -8,9 +8,9 @@ use std::sync::Arc;
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use rootray::accel::{self, Accel, Backend};
 use rootray::math::{DVec3, Ray, Transform};
-use rootray::render::camera::Camera;
-use rootray::scene::world::{Geometry, GeometryKind, Instance, Prototype, World};
+use rootray::scene::camera::Camera;
 use rootray::shapes::mesh::TriangleMesh;
+use rootray::world::{Geometry, GeometryKind, Instance, Prototype, World};
 
 /// n x n quads of a smooth pseudo-random heightfield on [-1, 1]².
 fn terrain(n: u32) -> TriangleMesh {

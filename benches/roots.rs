@@ -1,11 +1,11 @@
 //! Criterion benchmarks: every method (ours and, with the default
 //! `baselines` feature, kurbo / polycool / roots) on representative suites,
 //! in both modes. The full time/error sweep over all suites and degrees is
-//! `rootray::poly::bench::run_roots_bench` (`rootray bench roots`).
+//! `rootray::bench::roots::run_roots_bench` (`rootray bench roots`).
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use rootray::poly::bench::Method;
-use rootray::poly::suites::{generate, SuiteKind};
+use rootray::bench::roots::Method;
+use rootray::bench::suites::{generate, SuiteKind};
 use rootray::poly::{Roots, SolveMode};
 use std::hint::black_box;
 use std::time::Duration;

@@ -1,20 +1,30 @@
 //! rootray: a ray tracer for modelling beyond polygons.
 //!
-//! Layout (one concept per module):
-//! - [`math`]: rays, boxes, transforms, floating-point error bounds.
-//! - [`shapes`]: the [`shapes::Shape`] interface and the primitives.
-//! - [`accel`]: the Embree and obvhs backends behind [`accel::Accel`].
-//! - [`scene`]: the scene format, mesh importers and the loaded [`scene::Scene`].
-//! - [`render`]: camera, shading, AOVs, film, the parallel driver.
-//! - [`cli`]: the thin command-line layer over the library.
+//! The modules stand on floors, and a module imports only from its own floor
+//! or below (`tests/layers.rs` fails on an upward `use`), so a ray can be
+//! followed from the renderer down to the root finder without ever looking
+//! up:
+//!
+//! | floor | modules | what they hold |
+//! |---|---|---|
+//! | 0 | [`math`] | rays, boxes, transforms, floating-point error bounds |
+//! | 1 | [`poly`] | polynomials and the root finders |
+//! | 2 | [`shapes`] | the [`shapes::Shape`] interface and the primitives |
+//! | 3 | [`implicit`], [`csg`], [`world`] | implicit surfaces, CSG, prototypes and instances |
+//! | 4 | [`blob`], [`accel`] | metaballs and BlobTrees; the Embree and obvhs backends |
+//! | 5 | [`scene`], [`bench`] | the scene model and its KDL format; run time against error |
+//! | 6 | [`render`] | shading, AOVs, film, the parallel driver |
+//!
+//! The `rootray` command (`src/main.rs`, `src/cli/`, cargo feature `cli`) is a
+//! thin layer on top; the library knows nothing of it.
 
 // Module docs are written for the library's developers too, and link the
 // private items they explain (`cargo doc --document-private-items`).
 #![allow(rustdoc::private_intra_doc_links)]
 
 pub mod accel;
+pub mod bench;
 pub mod blob;
-pub mod cli;
 pub mod csg;
 pub mod implicit;
 pub mod math;
@@ -22,3 +32,4 @@ pub mod poly;
 pub mod render;
 pub mod scene;
 pub mod shapes;
+pub mod world;

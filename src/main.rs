@@ -1,3 +1,7 @@
+//! The `rootray` command: a thin command line over the library.
+
+mod cli;
+
 fn main() -> std::process::ExitCode {
-    rootray::cli::main()
+    cli::main()
 }

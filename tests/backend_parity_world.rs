@@ -61,7 +61,7 @@ fn shadow_queries_match_between_backends() {
                 continue;
             };
             let ray = frame.ray(x as f64 + 0.5, y as f64 + 0.5);
-            let sp = rootray::render::integrator::ShadingPoint::new(&scene, &ray, &hit);
+            let sp = scene.world.interaction(&ray, &hit);
             let d = light - sp.p;
             let shadow = rootray::math::Ray::new(sp.spawn_origin(d), d).rounded_to_f32();
             let (a, b) = (

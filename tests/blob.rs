@@ -415,7 +415,6 @@ fn anim_frame(n: u32, threads: usize, w: u32, h: u32) -> Vec<u8> {
         spp: 1,
         aov: rootray::render::aov::Aov::Color,
         threads,
-        progress: false,
     };
     let (film, _) = rootray::render::render(&scene, accel.as_ref(), &req).unwrap();
     film.to_rgb8()
@@ -435,13 +434,12 @@ fn animation_frames_are_deterministic() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/blob-anim.kdl");
     let s = rootray::scene::format::load_at(&path, 1.0).unwrap();
     let g = &s.world.prototypes[0].geometries[0];
-    let rootray::scene::world::GeometryKind::Shape(shape) = &g.kind else {
+    let rootray::world::GeometryKind::Shape(shape) = &g.kind else {
         panic!()
     };
     assert_eq!(shape.contains(DVec3::ZERO), Some(true));
     let s0 = rootray::scene::format::load_at(&path, 0.0).unwrap();
-    let rootray::scene::world::GeometryKind::Shape(shape0) =
-        &s0.world.prototypes[0].geometries[0].kind
+    let rootray::world::GeometryKind::Shape(shape0) = &s0.world.prototypes[0].geometries[0].kind
     else {
         panic!()
     };
@@ -478,6 +476,7 @@ fn strip() {
 #[allow(dead_code)]
 fn _uses(_: Arc<Blob>) {}
 
+#[cfg(feature = "cli")]
 #[test]
 fn render_frames_writes_numbered_files() {
     let dir = tempfile::tempdir().unwrap();
@@ -522,8 +521,7 @@ fn render_frames_writes_numbered_files() {
 fn scene_shape(text: &str) -> (rootray::scene::Scene, Arc<dyn Shape>) {
     let scene = rootray::scene::format::load_str(text, Path::new("in-test.kdl"))
         .unwrap_or_else(|e| panic!("{e}"));
-    let rootray::scene::world::GeometryKind::Shape(s) =
-        &scene.world.prototypes[0].geometries[0].kind
+    let rootray::world::GeometryKind::Shape(s) = &scene.world.prototypes[0].geometries[0].kind
     else {
         panic!("not a shape")
     };
@@ -638,7 +636,7 @@ fn node_and_leaf_materials_apply_where_their_field_dominates() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/blobtree-implicit.kdl");
     let scene = rootray::scene::load(&path).unwrap();
     let g = &scene.world.prototypes[0].geometries[0];
-    let rootray::scene::world::GeometryKind::Shape(s) = &g.kind else {
+    let rootray::world::GeometryKind::Shape(s) = &g.kind else {
         panic!()
     };
     assert_eq!(s.part_count(), 2);
@@ -666,7 +664,7 @@ fn node_and_leaf_materials_apply_where_their_field_dominates() {
 /// The hit AOV (1 where a primary ray hits) of `shape` alone, framed from
 /// +z, at `w x h`.
 fn hit_mask(shape: Arc<dyn Shape>, w: u32, h: u32) -> Vec<bool> {
-    use rootray::scene::world::{Geometry, GeometryKind, Instance, Prototype, World};
+    use rootray::world::{Geometry, GeometryKind, Instance, Prototype, World};
     let b = shape.bounds();
     let c = b.center();
     let ext = b.diagonal().length();
@@ -685,10 +683,10 @@ fn hit_mask(shape: Arc<dyn Shape>, w: u32, h: u32) -> Vec<bool> {
         }],
     };
     let mut scene = common::scene_of(world);
-    scene.camera = rootray::render::camera::Camera {
+    scene.camera = rootray::scene::camera::Camera {
         position: c + DVec3::new(0.15, 0.35, 0.95) * ext,
         look_at: c,
-        ..rootray::render::camera::Camera::default()
+        ..rootray::scene::camera::Camera::default()
     };
     hit_mask_of(&scene, w, h)
 }
@@ -701,7 +699,6 @@ fn hit_mask_of(scene: &rootray::scene::Scene, w: u32, h: u32) -> Vec<bool> {
         spp: 1,
         aov: rootray::render::aov::Aov::Hit,
         threads: 0,
-        progress: false,
     };
     let (film, _) = rootray::render::render(scene, accel.as_ref(), &req).unwrap();
     (0..h)

@@ -7,10 +7,10 @@ use std::sync::Arc;
 use rootray::accel::{self, Backend};
 use rootray::csg::{Csg, CsgOp};
 use rootray::math::{DVec3, Ray, Transform};
-use rootray::scene::world::{Geometry, GeometryKind, Instance, Prototype, World};
 use rootray::shapes::cuboid::Cuboid;
 use rootray::shapes::sphere::Sphere;
 use rootray::shapes::Shape;
+use rootray::world::{Geometry, GeometryKind, Instance, Prototype, World};
 
 #[test]
 fn long_direction_from_inside_a_leaf_box_is_not_culled() {
@@ -50,7 +50,7 @@ fn long_direction_from_inside_a_leaf_box_is_not_culled() {
         DVec3::new(-25.523903913382853, 39.637203216552734, -20.605907922758657),
     )
     .rounded_to_f32();
-    let direct = world.geometry(rootray::scene::world::PrimRef {
+    let direct = world.geometry(rootray::world::PrimRef {
         instance: 0,
         geometry: 1,
         prim: 0,

@@ -1,6 +1,7 @@
 //! The command line: exit codes, messages and outputs of `render`, `info`,
 //! `check`. Bad input exits with 2 and one line naming file:line:col and the
 //! key; never a panic or a backtrace.
+#![cfg(feature = "cli")]
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};

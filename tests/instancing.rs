@@ -10,10 +10,9 @@ use std::sync::Arc;
 
 use rootray::accel::{self, Backend};
 use rootray::math::{DMat3, DVec3, Ray, Transform};
-use rootray::render::integrator::ShadingPoint;
-use rootray::scene::world::{Geometry, GeometryKind, Instance, Prototype, World};
 use rootray::shapes::mesh::TriangleMesh;
 use rootray::shapes::sphere::Sphere;
+use rootray::world::{Geometry, GeometryKind, Instance, Prototype, World};
 
 fn sheared() -> Transform {
     let rows = [
@@ -88,7 +87,7 @@ fn transformed_sphere_matches_the_world_space_ellipsoid() {
                             "{backend}: t {} vs oracle {t}",
                             h.t()
                         );
-                        let sp = ShadingPoint::new(&scene, &ray, &h);
+                        let sp = scene.world.interaction(&ray, &h);
                         assert!(
                             sp.n.dot(n) > 1.0 - 1e-9,
                             "{backend}: normal {:?} vs {n:?}",
@@ -100,7 +99,7 @@ fn transformed_sphere_matches_the_world_space_ellipsoid() {
                     (Some((t, _)), None)
                     | (
                         None,
-                        Some(rootray::scene::world::Hit {
+                        Some(rootray::world::Hit {
                             surface: rootray::shapes::SurfaceHit { t, .. },
                             ..
                         }),

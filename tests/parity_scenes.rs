@@ -11,12 +11,12 @@
 use std::path::{Path, PathBuf};
 
 use rootray::accel::{self, Backend};
+use rootray::math::bounds::BOX_PAD;
 use rootray::math::{DVec3, Ray};
 use rootray::render::aov::primary_hit;
-use rootray::render::integrator::ShadingPoint;
-use rootray::render::light::Light;
-use rootray::scene::world::{Hit, BOX_PAD};
+use rootray::scene::light::Light;
 use rootray::scene::Scene;
+use rootray::world::Hit;
 
 fn shipped_scenes() -> Vec<PathBuf> {
     let mut out = Vec::new();
@@ -85,7 +85,7 @@ fn compare(path: &Path) -> (usize, usize) {
             assert_inside_bounds(&scene, &ray, &a, &what);
             assert_inside_bounds(&scene, &ray, &b, &what);
             // Shadow rays toward every light agree too.
-            let sp = ShadingPoint::new(&scene, &ray, &b);
+            let sp = scene.world.interaction(&ray, &b);
             for light in &scene.lights {
                 let (dir, t_max) = match light {
                     Light::Point { position, .. } => (*position - sp.p, 1.0),

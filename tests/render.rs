@@ -8,10 +8,10 @@ use std::sync::Arc;
 use rootray::accel::{self, Backend};
 use rootray::math::DVec3;
 use rootray::render::aov::{primary_hit, Aov};
-use rootray::render::camera::Camera;
 use rootray::render::{render, RenderRequest};
-use rootray::scene::world::{Geometry, GeometryKind, Instance, Prototype, World};
+use rootray::scene::camera::Camera;
 use rootray::shapes::sphere::Sphere;
+use rootray::world::{Geometry, GeometryKind, Instance, Prototype, World};
 
 fn request(w: u32, h: u32, spp: u32, aov: Aov, threads: usize) -> RenderRequest {
     RenderRequest {
@@ -20,7 +20,6 @@ fn request(w: u32, h: u32, spp: u32, aov: Aov, threads: usize) -> RenderRequest 
         spp,
         aov,
         threads,
-        progress: false,
     }
 }
 

@@ -3,8 +3,8 @@
 //! (torus rays). Set `ROOTRAY_STRESS=1` for 20x more cases.
 
 use proptest::prelude::*;
+use rootray::bench::suites::{generate, root_condition, Case, SuiteKind};
 use rootray::poly::sturm::count_roots;
-use rootray::poly::suites::{generate, root_condition, Case, SuiteKind};
 use rootray::poly::{Poly, SolveMode, Solver};
 
 fn count(base: usize) -> usize {

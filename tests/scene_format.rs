@@ -10,8 +10,8 @@ use std::sync::OnceLock;
 use proptest::prelude::*;
 use rootray::math::DVec3;
 use rootray::scene::format::load_str;
-use rootray::scene::world::GeometryKind;
 use rootray::scene::{Scene, SceneError};
+use rootray::world::GeometryKind;
 
 fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -95,10 +95,10 @@ fn values_and_defaults() {
     assert_eq!(s.camera.fov, 60.0);
     assert_eq!(
         s.camera.fov_axis,
-        rootray::render::camera::FovAxis::Horizontal
+        rootray::scene::camera::FovAxis::Horizontal
     );
     match &s.lights[0] {
-        rootray::render::light::Light::Point { color, falloff, .. } => {
+        rootray::scene::light::Light::Point { color, falloff, .. } => {
             assert_eq!(
                 *color,
                 DVec3::new(2.0, 1.0, 0.5),
@@ -112,7 +112,7 @@ fn values_and_defaults() {
     assert_eq!(s.materials[1].reflect, 0.5);
     assert_eq!(
         s.materials[1].ambient,
-        rootray::render::material::Material::default().ambient
+        rootray::scene::material::Material::default().ambient
     );
     let w = &s.world;
     assert_eq!((w.prototypes.len(), w.instances.len()), (2, 2));

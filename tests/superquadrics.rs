@@ -5,10 +5,10 @@
 
 use std::collections::HashMap;
 
+use rootray::implicit::superquadric::{self, Supertoroid};
 use rootray::implicit::{compile, ImplicitSurface};
 use rootray::math::{DVec3, Ray};
 use rootray::shapes::ratioquadric::RatioEllipsoid;
-use rootray::shapes::superquadric::{self, Supertoroid};
 use rootray::shapes::Shape;
 
 const N: usize = 64;

@@ -15,7 +15,7 @@ use obvhs::{Boundable, BvhBuildParams};
 use crate::accel::{Accel, Backend};
 use crate::math::float::next_up_f32;
 use crate::math::{Aabb, Ray};
-use crate::scene::world::{Hit, PrimRef, World, BOX_PAD};
+use crate::world::{Hit, PrimRef, World};
 
 struct Leaf {
     aabb: obvhs::aabb::Aabb,
@@ -28,7 +28,7 @@ impl Boundable for Leaf {
 }
 
 fn to_bvh_aabb(b: &Aabb) -> obvhs::aabb::Aabb {
-    let (lo, hi) = b.padded(BOX_PAD, 0.0).to_f32_outward();
+    let (lo, hi) = b.to_bvh_f32();
     obvhs::aabb::Aabb::new(Vec3A::from(lo), Vec3A::from(hi))
 }
 
@@ -173,17 +173,11 @@ impl Accel for BvhAccel {
                 t_min,
                 limit,
             )?;
-            // Ties at equal t (shared edges, coincident surfaces) go to the
-            // smaller address, as in the Embree backend's refinement.
-            if let Some(b) = best {
-                if surface.t == b.t()
-                    && (prim.instance, prim.geometry, prim.prim)
-                        > (b.prim.instance, b.prim.geometry, b.prim.prim)
-                {
-                    return None;
-                }
+            let hit = Hit { prim, surface };
+            if !hit.improves(&best) {
+                return None;
             }
-            best = Some(Hit { prim, surface });
+            best = Some(hit);
             Some(surface.t)
         });
         best

@@ -14,13 +14,14 @@
 pub mod bvh;
 #[cfg(feature = "embree")]
 pub mod embree;
+pub mod group;
 
 use std::fmt;
 use std::str::FromStr;
 use std::sync::Arc;
 
 use crate::math::Ray;
-use crate::scene::world::{Hit, World};
+use crate::world::{Hit, World};
 
 pub trait Accel: Send + Sync {
     fn backend(&self) -> Backend;
@@ -30,7 +31,7 @@ pub trait Accel: Send + Sync {
     fn occluded(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool;
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Backend {
     Embree,
     Bvh,
@@ -55,12 +56,21 @@ impl Backend {
     }
 }
 
-impl fmt::Display for Backend {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(match self {
+impl Backend {
+    /// Every backend, built in or not.
+    pub const ALL: [Backend; 2] = [Backend::Embree, Backend::Bvh];
+
+    pub fn name(self) -> &'static str {
+        match self {
             Backend::Embree => "embree",
             Backend::Bvh => "bvh",
-        })
+        }
+    }
+}
+
+impl fmt::Display for Backend {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
     }
 }
 

@@ -1,4 +1,4 @@
-//! Keyframed parameters for deformable blobs (the seed's "deformable
+//! Keyframed parameters for deformable blobs (the lecture's "deformable
 //! models": move skeleton points, change `a_i`, `d`, `b`, `τ`, transforms).
 //!
 //! A [`Track`] holds keys `(time, values)` sorted by time and is sampled at

@@ -27,7 +27,7 @@ pub enum Kernel {
     /// peak: `R² = ln(1/cutoff) / b`, `β = b R²`,
     /// `F = e^{-βq} - e^{-β} (1 + β (1 - q))`.
     Gaussian { b: f64, cutoff: f64 },
-    /// The seed's three-piece soft object (Nishimura / Wyvill) of radius `b`:
+    /// the lecture's three-piece soft object (Nishimura / Wyvill) of radius `b`:
     /// `1 - 3 r²/b²` for `r <= b/3`, `3/2 (1 - r/b)²` up to `b`. In `q`:
     /// `1 - 3q` for `q <= 1/9` (polynomial), `3/2 (1 - √q)²` beyond (not
     /// polynomial: handled by bounds).
@@ -35,7 +35,7 @@ pub enum Kernel {
     /// The Wyvill brothers' degree-six soft object, polynomial in `q`:
     /// `1 - 22/9 q + 17/9 q² - 4/9 q³`.
     SoftObject { radius: f64 },
-    /// The seed's `(r⁴ - 2 r² + 1) / (1 + d r²)` for `r <= 1` (in units of
+    /// the lecture's `(r⁴ - 2 r² + 1) / (1 + d r²)` for `r <= 1` (in units of
     /// `R`): `F = (1 - q)² / (1 + d q)`, `d >= 0`. `d = 0` is polynomial.
     Rational { radius: f64, d: f64 },
     /// `(1 - r²/R²)²` (POV-Ray's `blob` density), polynomial in `q`.

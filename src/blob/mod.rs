@@ -1,4 +1,4 @@
-//! Blobs: metaballs, soft objects and the BlobTree (the seed's "blobby
+//! Blobs: metaballs, soft objects and the BlobTree (the lecture's "blobby
 //! modelling"). The surface is the isosurface `P(x) = τ` of
 //! `P(x) = Σ a_i p(d_i(x))`: a potential function ([`kernel`]) of the
 //! distance to a skeleton ([`skeleton`]: points, segments, convex polygons,

@@ -3,7 +3,7 @@
 //! A node's operands are its children in order, each a component or a
 //! node. `Sum` is the weighted sum of the operands (a component's weight is
 //! its `a_i`, a child node's its `weight`); `Max` is their maximum (the
-//! union blend of the seed), `Min` their minimum (intersection), and
+//! union blend of the lecture), `Min` their minimum (intersection), and
 //! `Difference` is `min(P_1, 2τ - P_2, ..., 2τ - P_n)`: inside exactly where
 //! `P_1 > τ` and every other `P_k < τ`, i.e. `A \ (B ∪ ...)` with the
 //! surfaces of the operands kept. Transforms are baked into the skeletons

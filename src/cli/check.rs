@@ -5,7 +5,7 @@ use std::path::Path;
 use super::CliError;
 
 pub fn run(path: &Path) -> Result<(), CliError> {
-    let scene = crate::scene::load(path)?;
+    let scene = rootray::scene::load(path)?;
     println!(
         "{}: ok ({} objects, {} instances)",
         path.display(),

@@ -4,10 +4,10 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use super::CliError;
-use crate::scene::world::{GeometryKind, Instance, Prototype};
+use rootray::world::{GeometryKind, Instance, Prototype};
 
 pub fn run(path: &Path) -> Result<(), CliError> {
-    let scene = crate::scene::load(path)?;
+    let scene = rootray::scene::load(path)?;
     let world = &scene.world;
     let mut kinds: BTreeMap<&str, usize> = BTreeMap::new();
     let mut meshes = 0;

@@ -6,17 +6,19 @@ mod check;
 mod info;
 mod render;
 mod roots;
+mod roots_input;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 use clap::{Parser, Subcommand};
 
-use crate::accel::{AccelError, Backend};
-use crate::render::aov::Aov;
-use crate::render::driver::RenderError;
-use crate::render::film::FilmError;
-use crate::scene::SceneError;
+use rootray::accel::{AccelError, Backend};
+use rootray::render::aov::Aov;
+use rootray::render::driver::RenderError;
+use rootray::render::film::FilmError;
+use rootray::scene::SceneError;
 
 #[derive(Parser, Debug)]
 #[command(
@@ -64,12 +66,13 @@ pub struct RenderArgs {
     /// Samples per pixel (stratified, fixed seed).
     #[arg(long)]
     pub spp: Option<u32>,
-    #[arg(long, value_enum, default_value_t = Backend::default_available())]
+    #[arg(long, default_value_t = Backend::default_available(), value_parser = backend_parser())]
     pub backend: Backend,
     /// Render threads (0 = all cores).
     #[arg(long, default_value_t = 0)]
     pub threads: usize,
-    #[arg(long, value_enum, default_value_t = Aov::Color)]
+    /// What the image shows.
+    #[arg(long, default_value_t = Aov::Color, value_parser = aov_parser())]
     pub aov: Aov,
     /// No progress bar and no closing line.
     #[arg(short, long)]
@@ -78,6 +81,23 @@ pub struct RenderArgs {
     /// at time n / fps (settings `fps`), written to OUT_nnnn.png.
     #[arg(long, value_name = "A..B")]
     pub frames: Option<String>,
+}
+
+/// `--backend`: every backend (one this build lacks is refused with the
+/// reason when the render starts).
+fn backend_parser() -> impl TypedValueParser<Value = Backend> {
+    PossibleValuesParser::new(Backend::ALL.iter().map(|b| PossibleValue::new(b.name())))
+        .try_map(|s| s.parse::<Backend>())
+}
+
+/// `--aov`: every output, each with its description in `--help`.
+fn aov_parser() -> impl TypedValueParser<Value = Aov> {
+    PossibleValuesParser::new(
+        Aov::ALL
+            .iter()
+            .map(|a| PossibleValue::new(a.name()).help(a.description())),
+    )
+    .try_map(|s| s.parse::<Aov>())
 }
 
 #[derive(Debug, thiserror::Error)]

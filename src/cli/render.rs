@@ -1,21 +1,22 @@
 //! `rootray render SCENE -o OUT.png`.
 
-use super::{CliError, RenderArgs};
-use crate::render::{render, RenderRequest};
+use std::io::IsTerminal;
 
-/// Upper bound on pixels per image: refuses absurd sizes before allocating.
-pub const MAX_PIXELS: u64 = 1 << 28;
-pub const MAX_SPP: u32 = 1 << 16;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+
+use super::{CliError, RenderArgs};
+use rootray::render::{render_with_progress, RenderRequest};
+use rootray::scene::format::{MAX_PIXELS, MAX_SPP};
 
 pub fn run(args: &RenderArgs) -> Result<(), CliError> {
     let Some(frames) = &args.frames else {
-        let scene = crate::scene::load(&args.scene)?;
+        let scene = rootray::scene::load(&args.scene)?;
         return render_scene(args, &scene, &args.output);
     };
     let (a, b) = parse_frames(frames)?;
-    let fps = crate::scene::load(&args.scene)?.options.fps;
+    let fps = rootray::scene::load(&args.scene)?.options.fps;
     for n in a..=b {
-        let scene = crate::scene::format::load_at(&args.scene, n as f64 / fps)?;
+        let scene = rootray::scene::format::load_at(&args.scene, n as f64 / fps)?;
         render_scene(args, &scene, &frame_path(&args.output, n))?;
     }
     Ok(())
@@ -54,7 +55,7 @@ pub fn frame_path(out: &std::path::Path, n: u32) -> std::path::PathBuf {
 
 fn render_scene(
     args: &RenderArgs,
-    scene: &crate::scene::Scene,
+    scene: &rootray::scene::Scene,
     output: &std::path::Path,
 ) -> Result<(), CliError> {
     let width = args.width.unwrap_or(scene.options.width);
@@ -70,16 +71,21 @@ fn render_scene(
             "--spp {spp}: must be 1..={MAX_SPP}"
         )));
     }
-    let accel = crate::accel::build(scene.world.clone(), args.backend)?;
+    let accel = rootray::accel::build(scene.world.clone(), args.backend)?;
     let req = RenderRequest {
         width,
         height,
         spp,
         aov: args.aov,
         threads: args.threads,
-        progress: !args.quiet,
     };
-    let (film, stats) = render(scene, accel.as_ref(), &req)?;
+    let bar = progress_bar(!args.quiet);
+    let result = render_with_progress(scene, accel.as_ref(), &req, &|done, all| {
+        bar.set_length(all as u64);
+        bar.set_position(done as u64);
+    });
+    bar.finish_and_clear();
+    let (film, stats) = result?;
     film.write_png(output)?;
     if !args.quiet {
         eprintln!(
@@ -96,4 +102,21 @@ fn render_scene(
         );
     }
     Ok(())
+}
+
+/// A tile counter on stderr, hidden when stderr is not a terminal or when
+/// quiet.
+fn progress_bar(show: bool) -> ProgressBar {
+    let bar = if show && std::io::stderr().is_terminal() {
+        ProgressBar::with_draw_target(None, ProgressDrawTarget::stderr())
+    } else {
+        ProgressBar::hidden()
+    };
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{spinner} [{elapsed_precise}] {wide_bar} {pos}/{len} tiles, eta {eta}",
+        )
+        .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    bar
 }

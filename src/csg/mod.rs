@@ -1,4 +1,4 @@
-//! Constructive solid geometry on ray interval lists (the seed's method).
+//! Constructive solid geometry on ray interval lists (the lecture's method).
 //!
 //! Every leaf reports *all* its boundary crossings along the ray within its
 //! own bounding box ([`crate::shapes::Shape::crossings`]); [`spans`] turns

@@ -8,7 +8,8 @@
 //! - [`solve`]: root isolation along a ray (interval bisection + safeguarded
 //!   Newton; optional Lipschitz sphere tracing with derived bounds);
 //! - [`surface`]: the [`surface::ImplicitSurface`] shape (`F < 0` inside);
-//! - [`extrude`]: 2D implicit curves extruded to solids (the Batman logo).
+//! - [`extrude`]: 2D implicit curves extruded to solids (the Batman logo);
+//! - [`superquadric`]: the lecture's superquadrics as tapes.
 
 // `!(a <= b)` is deliberate throughout: it is true for NaN, which must count
 // as "not ordered" (an undefined value), and `Interval::add` etc. are named
@@ -20,6 +21,7 @@ pub mod extrude;
 pub mod interval;
 pub mod parse;
 pub mod solve;
+pub mod superquadric;
 pub mod surface;
 pub mod tape;
 

@@ -171,7 +171,7 @@ impl ImplicitSurface {
         DVec3::from_array(r.d)
     }
 
-    /// Gradient by central differences (the seed's formula) with the step
+    /// Gradient by central differences (the lecture's formula) with the step
     /// scaled to the box.
     pub fn gradient_central(&self, p: DVec3) -> DVec3 {
         let h = EPS64.cbrt() * self.scale().max(f64::MIN_POSITIVE);

@@ -5,6 +5,11 @@ use glam::DVec3;
 use crate::math::float::{gamma, next_down_f32, next_up_f32};
 use crate::math::{Ray, Transform};
 
+/// Relative padding of every box handed to a BVH builder: the f32 slab tests
+/// of Embree and obvhs must never cull a hit that the f64 code finds on the
+/// box surface.
+pub const BOX_PAD: f64 = 1.0 / (1u64 << 20) as f64;
+
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Aabb {
     pub min: DVec3,
@@ -116,6 +121,12 @@ impl Aabb {
                 next_up_f32(self.max.z),
             ],
         )
+    }
+
+    /// The f32 box a BVH builder (Embree's or obvhs's) receives: padded by
+    /// [`BOX_PAD`], then rounded outward.
+    pub fn to_bvh_f32(&self) -> ([f32; 3], [f32; 3]) {
+        self.padded(BOX_PAD, 0.0).to_f32_outward()
     }
 
     /// Parametric range `[t_enter, t_exit]` of the ray inside the box, clipped

@@ -1,5 +1,5 @@
 //! Affine transforms with their inverse, for instancing by ray transformation
-//! (the seed's method: the ray goes into object space by the inverse, points
+//! (the lecture's method: the ray goes into object space by the inverse, points
 //! come back by the matrix, normals by the inverse transpose).
 
 use glam::{DAffine3, DMat3, DMat4, DVec3};
@@ -91,6 +91,18 @@ impl Transform {
     #[inline]
     pub fn normal(&self, n: DVec3) -> DVec3 {
         self.inv.matrix3.transpose() * n
+    }
+
+    /// How much an absolute error of a point can grow under the matrix: its
+    /// largest absolute row sum (the infinity norm), so a per-component
+    /// error bound `e` in object space is at most `e * error_scale()` in
+    /// the outer space.
+    #[inline]
+    pub fn error_scale(&self) -> f64 {
+        let m = self.m.matrix3;
+        (0..3)
+            .map(|r| m.row(r).abs().element_sum())
+            .fold(0.0, f64::max)
     }
 
     /// The ray in object space; `t` is unchanged because the direction is not

@@ -615,7 +615,7 @@ mod tests {
         // roots must be within a few ulps of the exact roots of the f64
         // coefficients (double-double reference), close pairs and widely
         // spread roots included, for which Newton could not do better.
-        use crate::poly::suites::{reference_roots_dd, Rng};
+        use crate::bench::suites::{reference_roots_dd, Rng};
         use crate::poly::DoubleDouble;
         let mut rng = Rng::new(5);
         let mut checked = 0;

@@ -86,8 +86,6 @@
 
 pub mod analytic;
 pub mod auto;
-pub mod bench;
-pub mod cli;
 pub mod compensated;
 pub mod conditioning;
 mod dispatch;
@@ -96,12 +94,10 @@ pub mod laguerre;
 mod ordered;
 mod polynomial;
 pub mod quartic;
-mod roots;
+pub(crate) mod roots;
 pub mod sturm;
-pub mod suites;
 pub mod yuksel;
 
-pub use cli::{run_roots_cli, RootsInputError};
 pub use compensated::DoubleDouble;
 pub use conditioning::RayConditioning;
 pub use polynomial::{Poly, MAX_DEGREE};

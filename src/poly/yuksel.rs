@@ -662,7 +662,7 @@ mod tests {
     /// The portable path (CPUs without FMA) against the dispatched one.
     #[test]
     fn portable_path_matches() {
-        use super::super::suites::{generate, SuiteKind};
+        use crate::bench::suites::{generate, SuiteKind};
         for d in [5, 8, 16] {
             for c in generate(SuiteKind::Random, d, 50, 3) {
                 let (mut a, mut b) = (Roots::new(), Roots::new());

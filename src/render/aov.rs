@@ -3,23 +3,59 @@
 
 use crate::accel::Accel;
 use crate::math::DVec3;
-use crate::render::camera::CameraFrame;
-use crate::render::integrator::ShadingPoint;
-use crate::scene::world::Hit;
+use crate::scene::camera::CameraFrame;
 use crate::scene::Scene;
+use crate::world::Hit;
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+/// What an image shows; [`Aov::description`] says it for each.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Aov {
-    /// Shaded image (the default).
     Color,
-    /// Primary-hit distance, near = white, far = black.
     Depth,
-    /// World-space unit normal facing the camera, mapped to n * 0.5 + 0.5.
     Normal,
-    /// A color per object (instance and geometry).
     Id,
-    /// White where a primary ray hits, black elsewhere.
     Hit,
+}
+
+impl Aov {
+    pub const ALL: [Aov; 5] = [Aov::Color, Aov::Depth, Aov::Normal, Aov::Id, Aov::Hit];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Aov::Color => "color",
+            Aov::Depth => "depth",
+            Aov::Normal => "normal",
+            Aov::Id => "id",
+            Aov::Hit => "hit",
+        }
+    }
+
+    /// One line on what the output shows.
+    pub fn description(self) -> &'static str {
+        match self {
+            Aov::Color => "shaded image (the default)",
+            Aov::Depth => "primary-hit distance, near = white, far = black",
+            Aov::Normal => "world-space unit normal facing the camera, mapped to n * 0.5 + 0.5",
+            Aov::Id => "a color per object (instance and geometry)",
+            Aov::Hit => "white where a primary ray hits, black elsewhere",
+        }
+    }
+}
+
+impl std::fmt::Display for Aov {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for Aov {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        Aov::ALL
+            .into_iter()
+            .find(|a| a.name() == s)
+            .ok_or_else(|| format!("unknown AOV `{s}` (color, depth, normal, id or hit)"))
+    }
 }
 
 /// The primary hit through the center of pixel (x, y).
@@ -54,7 +90,7 @@ pub fn aov_value(
         (Aov::Hit, h) => DVec3::splat(if h.is_some() { 1.0 } else { 0.0 }),
         (Aov::Depth, Some(h)) => DVec3::splat(h.t()),
         (Aov::Depth, None) => DVec3::splat(f64::INFINITY),
-        (Aov::Normal, Some(h)) => ShadingPoint::new(scene, &ray, &h).n * 0.5 + 0.5,
+        (Aov::Normal, Some(h)) => scene.world.interaction(&ray, &h).n * 0.5 + 0.5,
         (Aov::Id, Some(h)) => id_color(h.prim.instance, h.prim.geometry),
         (_, None) => DVec3::ZERO,
         (Aov::Color, Some(_)) => unreachable!("color is shaded by the integrator"),

@@ -1,12 +1,11 @@
 //! The parallel driver: the image is cut into tiles that rayon renders in any
 //! order; every pixel is a pure function of the scene and its coordinates, so
-//! the image is identical for any thread count. An indicatif bar on stderr
-//! shows progress (hidden when stderr is not a terminal or when quiet).
+//! the image is identical for any thread count. Progress goes to a callback
+//! the caller supplies (the command line draws a bar with it).
 
-use std::io::IsTerminal;
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 
 use crate::accel::Accel;
@@ -27,7 +26,6 @@ pub struct RenderRequest {
     pub aov: Aov,
     /// 0 = rayon's default (all cores).
     pub threads: usize,
-    pub progress: bool,
 }
 
 #[derive(Clone, Debug)]
@@ -51,10 +49,22 @@ pub enum RenderError {
     Threads(usize, String),
 }
 
+/// Renders without progress reports.
 pub fn render(
     scene: &Scene,
     accel: &dyn Accel,
     req: &RenderRequest,
+) -> Result<(Film, RenderStats), RenderError> {
+    render_with_progress(scene, accel, req, &|_, _| {})
+}
+
+/// Renders, calling `progress(tiles done, tiles in all)` from the render
+/// threads after every finished tile.
+pub fn render_with_progress(
+    scene: &Scene,
+    accel: &dyn Accel,
+    req: &RenderRequest,
+    progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<(Film, RenderStats), RenderError> {
     let frame = scene
         .camera
@@ -69,17 +79,7 @@ pub fn render(
     let tiles: Vec<(u32, u32)> = (0..tiles_y)
         .flat_map(|ty| (0..tiles_x).map(move |tx| (tx, ty)))
         .collect();
-    let bar = if req.progress && std::io::stderr().is_terminal() {
-        ProgressBar::with_draw_target(Some(tiles.len() as u64), ProgressDrawTarget::stderr())
-    } else {
-        ProgressBar::hidden()
-    };
-    bar.set_style(
-        ProgressStyle::with_template(
-            "{spinner} [{elapsed_precise}] {wide_bar} {pos}/{len} tiles, eta {eta}",
-        )
-        .unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
+    let done = AtomicUsize::new(0);
     let integrator = Integrator { scene, accel };
     let start = Instant::now();
     let spp = req.spp.max(1);
@@ -108,13 +108,12 @@ pub fn render(
                         out.push(value);
                     }
                 }
-                bar.inc(1);
+                progress(done.fetch_add(1, Ordering::Relaxed) + 1, tiles.len());
                 (out, count)
             })
             .collect()
     });
     let elapsed = start.elapsed();
-    bar.finish_and_clear();
     let mut film = Film::new(req.width, req.height, req.aov == Aov::Color);
     let mut rays = RayCount::default();
     for (&(tx, ty), (pixels, count)) in tiles.iter().zip(&results) {

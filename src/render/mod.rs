@@ -1,13 +1,11 @@
-//! The renderer: camera, lights, materials, Whitted-style shading with hard
-//! shadows and mirror reflection, AOVs, film and the tiled parallel driver.
+//! The renderer: Whitted-style shading with hard shadows and mirror
+//! reflection, AOVs, film and the tiled parallel driver. What it renders
+//! (camera, lights, materials, geometry) is the scene model, [`crate::scene`].
 
 pub mod aov;
-pub mod camera;
 pub mod driver;
 pub mod film;
 pub mod integrator;
-pub mod light;
-pub mod material;
 pub mod sampler;
 
-pub use driver::{render, RenderRequest, RenderStats};
+pub use driver::{render, render_with_progress, RenderRequest, RenderStats};

@@ -1,23 +1,27 @@
 //! Scenes: the KDL text format ([`format`](mod@format), documented in
 //! `docs/scene-format.md`), mesh importers ([`import`]) and the loaded form,
-//! [`Scene`], whose geometry is a [`world::World`] of prototypes and instances.
+//! [`Scene`]: camera, lights and materials ([`camera`], [`light`], [`material`])
+//! and the geometry, a [`World`] of prototypes and instances.
 
+pub mod camera;
 pub mod error;
 pub mod format;
 pub mod import;
-pub mod world;
+pub mod light;
+pub mod material;
 
 use std::path::PathBuf;
 use std::sync::Arc;
 
 use crate::math::DVec3;
-use crate::render::camera::Camera;
-use crate::render::light::Light;
-use crate::render::material::Material;
+use crate::world::World;
+
+pub use camera::Camera;
+pub use light::Light;
+pub use material::Material;
 
 pub use error::SceneError;
 pub use format::load;
-pub use world::World;
 
 /// Render settings a scene may set and the command line may override.
 #[derive(Clone, Debug, PartialEq)]

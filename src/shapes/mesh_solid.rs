@@ -19,7 +19,6 @@ use obvhs::{Boundable, BvhBuildParams};
 
 use crate::math::float::{next_down_f32, next_up_f32};
 use crate::math::{Aabb, DVec3, Ray};
-use crate::scene::world::BOX_PAD;
 use crate::shapes::mesh::TriangleMesh;
 use crate::shapes::{Crossing, NotSolid, Shape, SurfaceHit};
 
@@ -99,10 +98,7 @@ impl MeshSolid {
             .sum();
         let leaves: Vec<Tri> = (0..mesh.triangle_count())
             .map(|i| {
-                let (lo, hi) = mesh
-                    .triangle_bounds(i)
-                    .padded(BOX_PAD, 0.0)
-                    .to_f32_outward();
+                let (lo, hi) = mesh.triangle_bounds(i).to_bvh_f32();
                 Tri(obvhs::aabb::Aabb::new(Vec3A::from(lo), Vec3A::from(hi)))
             })
             .collect();

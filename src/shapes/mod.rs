@@ -8,7 +8,6 @@
 
 pub mod algebraic;
 pub mod cuboid;
-pub mod group;
 pub mod mesh;
 pub mod mesh_solid;
 pub mod placed;
@@ -17,12 +16,12 @@ pub mod quadric;
 pub mod ratioquadric;
 pub mod raypoly;
 pub mod sphere;
-pub mod superquadric;
 pub mod torus;
 
 use std::fmt::Debug;
 
-use crate::math::{Aabb, DVec3, Ray};
+use crate::math::float::gamma;
+use crate::math::{Aabb, DVec3, Ray, Transform};
 
 /// A ray-surface intersection in object space.
 ///
@@ -46,6 +45,22 @@ pub struct SurfaceHit {
     /// Which part of a composite shape was hit (a CSG leaf, a blob group);
     /// 0 for simple shapes. See [`Shape::part_material`].
     pub part: u32,
+}
+
+impl SurfaceHit {
+    /// The hit in the space outside `xf` (object to outer), for the outer
+    /// ray `ray` that was taken into object space by `xf`'s inverse: normals
+    /// by the inverse transpose (not renormalised), and the error bound grown
+    /// by the matrix's [`Transform::error_scale`] plus the rounding of the
+    /// outer point `ray.at(t)` itself. `t` is the same in both spaces.
+    #[inline]
+    pub fn to_outer_space(mut self, xf: &Transform, ray: &Ray) -> SurfaceHit {
+        self.normal = xf.normal(self.normal);
+        self.shading_normal = xf.normal(self.shading_normal);
+        let p = ray.at(self.t);
+        self.error = self.error * xf.error_scale() + gamma(3) * p.abs().max_element();
+        self
+    }
 }
 
 /// One place where a ray crosses a solid's boundary (for CSG).

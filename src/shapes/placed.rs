@@ -1,12 +1,11 @@
 //! A shape under an affine transform, optionally with its own material: the
-//! seed's instancing by ray transformation, for places where a transform must
+//! lecture's instancing by ray transformation, for places where a transform must
 //! live inside one primitive (CSG operands). The ray goes into object space
 //! by the inverse (t is unchanged because the direction is not renormalised),
 //! normals come back by the inverse transpose.
 
 use std::sync::Arc;
 
-use crate::math::float::gamma;
 use crate::math::{Aabb, DVec3, Ray, Transform};
 use crate::shapes::{Crossing, NotSolid, Shape, SurfaceHit};
 
@@ -16,32 +15,17 @@ pub struct Placed {
     transform: Transform,
     material: Option<u32>,
     bounds: Aabb,
-    /// Max row sum of the matrix: how much an object-space error can grow.
-    error_scale: f64,
 }
 
 impl Placed {
     pub fn new(shape: Arc<dyn Shape>, transform: Transform, material: Option<u32>) -> Self {
         let bounds = shape.bounds().transformed(&transform);
-        let m = transform.m.matrix3;
-        let error_scale = (0..3)
-            .map(|r| m.row(r).abs().element_sum())
-            .fold(0.0, f64::max);
         Self {
             shape,
             transform,
             material,
             bounds,
-            error_scale,
         }
-    }
-
-    fn to_world(&self, ray: &Ray, mut hit: SurfaceHit) -> SurfaceHit {
-        hit.normal = self.transform.normal(hit.normal);
-        hit.shading_normal = self.transform.normal(hit.shading_normal);
-        let p = ray.at(hit.t);
-        hit.error = hit.error * self.error_scale + gamma(3) * p.abs().max_element();
-        hit
     }
 }
 
@@ -58,7 +42,7 @@ impl Shape for Placed {
         let local = self.transform.ray_to_object(ray);
         self.shape
             .intersect(&local, t_min, t_max)
-            .map(|h| self.to_world(ray, h))
+            .map(|h| h.to_outer_space(&self.transform, ray))
     }
 
     fn occluded(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
@@ -77,7 +61,7 @@ impl Shape for Placed {
         self.shape
             .crossings(&self.transform.ray_to_object(ray), t_min, t_max, out)?;
         for c in &mut out[start..] {
-            c.hit = self.to_world(ray, c.hit);
+            c.hit = c.hit.to_outer_space(&self.transform, ray);
         }
         Ok(())
     }

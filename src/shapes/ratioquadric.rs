@@ -1,7 +1,7 @@
 //! Ratio-ellipsoid (Blanc & Schlick 1996): a superellipsoid whose power
 //! functions are replaced by Schlick's rational pseudo-power
 //! `g_k(u) = u / (k + (1 - k) u)` (≈ `u^k` on [0, 1], `g(0) = 0`,
-//! `g(1) = 1`). The seed writes it `x^p / (p + (1-p) x)`; we take the
+//! `g(1) = 1`). The lecture writes it `x^p / (p + (1-p) x)`; we take the
 //! rational form — it is what makes the model cheap and smooth — and apply
 //! it to `u = (x/a)²` with `k = p/2`, so a ratio-ellipsoid with exponents
 //! `p q r` approximates the superellipsoid with the same exponents and is

@@ -4,14 +4,14 @@
 use std::sync::Arc;
 
 use rootray::math::{DVec3, Transform};
-use rootray::render::camera::Camera;
-use rootray::render::light::Light;
-use rootray::render::material::Material;
-use rootray::scene::world::{Geometry, GeometryKind, Instance, Prototype, World};
+use rootray::scene::camera::Camera;
+use rootray::scene::light::Light;
+use rootray::scene::material::Material;
 use rootray::scene::{RenderOptions, Scene};
 use rootray::shapes::mesh::TriangleMesh;
 use rootray::shapes::plane::Plane;
 use rootray::shapes::sphere::Sphere;
+use rootray::world::{Geometry, GeometryKind, Instance, Prototype, World};
 
 /// An icosahedron of radius 1 (12 vertices, 20 faces).
 pub fn icosahedron() -> TriangleMesh {

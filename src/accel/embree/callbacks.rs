@@ -9,16 +9,16 @@
 use embree4_sys as sys;
 use sys::{hitn, rayn};
 
-use super::{better, QueryContext, UserGeometry};
+use super::{QueryContext, UserGeometry};
 use crate::math::float::next_up_f32;
-use crate::scene::world::{PrimRef, BOX_PAD};
+use crate::world::PrimRef;
 
 pub(super) unsafe extern "C" fn bounds(args: *const sys::RTCBoundsFunctionArguments) {
     let args = &*args;
     let user = &*(args.geometryUserPtr as *const UserGeometry);
     let world = &*user.world;
     let geom = &world.prototypes[user.prototype as usize].geometries[user.geometry as usize];
-    let (lo, hi) = geom.bounds().padded(BOX_PAD, 0.0).to_f32_outward();
+    let (lo, hi) = geom.bounds().to_bvh_f32();
     let out = &mut *args.bounds_o;
     out.lower_x = lo[0];
     out.lower_y = lo[1];
@@ -49,7 +49,7 @@ pub(super) unsafe extern "C" fn intersect(args: *const sys::RTCIntersectFunction
         let Some(hit) = world.intersect_primitive(prim, &ctx.world_ray, ctx.t_min, limit) else {
             continue;
         };
-        if !better(&hit, &ctx.best) {
+        if !hit.improves(&ctx.best) {
             continue;
         }
         ctx.best = Some(hit);
@@ -122,7 +122,7 @@ pub(super) unsafe extern "C" fn triangle_intersect_filter(
         let prim = filter_prim(args, user, lane);
         let limit = ctx.best.map_or(ctx.t_max, |b| b.t());
         match world.intersect_primitive(prim, &ctx.world_ray, ctx.t_min, limit) {
-            Some(hit) if better(&hit, &ctx.best) => ctx.best = Some(hit),
+            Some(hit) if hit.improves(&ctx.best) => ctx.best = Some(hit),
             _ => *valid = 0,
         }
     }

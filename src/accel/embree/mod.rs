@@ -27,7 +27,7 @@ use embree4_sys as sys;
 use crate::accel::{Accel, AccelError, Backend};
 use crate::math::float::{next_down_f32, next_up_f32};
 use crate::math::Ray;
-use crate::scene::world::{GeometryKind, Hit, World};
+use crate::world::{GeometryKind, Hit, World};
 
 pub use device::Device;
 
@@ -219,23 +219,6 @@ fn embree_ray(ray: &Ray, t_min: f64, t_max: f64) -> sys::RTCRay {
         mask: u32::MAX,
         id: 0,
         flags: 0,
-    }
-}
-
-/// Deterministic winner of two hits: smaller t, then smaller address (the
-/// BVH backend breaks ties the same way).
-pub(crate) fn better(candidate: &Hit, best: &Option<Hit>) -> bool {
-    match best {
-        None => true,
-        Some(b) => {
-            candidate.t() < b.t()
-                || (candidate.t() == b.t()
-                    && (
-                        candidate.prim.instance,
-                        candidate.prim.geometry,
-                        candidate.prim.prim,
-                    ) < (b.prim.instance, b.prim.geometry, b.prim.prim))
-        }
     }
 }
 

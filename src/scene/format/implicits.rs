@@ -10,10 +10,10 @@ use super::primitives::{Context, ShapeDesc};
 use super::Result;
 use crate::implicit::extrude::Extruded2d;
 use crate::implicit::solve::Method;
+use crate::implicit::superquadric::{self, Supertoroid, MAX_EXPONENT, MIN_EXPONENT};
 use crate::implicit::{parse, NormalMode};
 use crate::math::{DVec2, DVec3};
 use crate::shapes::ratioquadric::RatioEllipsoid;
-use crate::shapes::superquadric::{self, Supertoroid, MAX_EXPONENT, MIN_EXPONENT};
 
 pub const SUPERELLIPSOID_KEYS: &[&str] = &["radii", "exponents", "shape", "material"];
 pub const RATIOELLIPSOID_KEYS: &[&str] = &["radii", "exponents", "material"];

@@ -4,7 +4,7 @@ use std::collections::HashMap;
 
 use super::fields::Fields;
 use super::Result;
-use crate::render::material::Material;
+use crate::scene::material::Material;
 
 pub const DEFAULT_MATERIAL: &str = "default";
 

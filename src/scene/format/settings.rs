@@ -5,9 +5,9 @@ use super::fields::Fields;
 use super::source::Source;
 use super::Result;
 use crate::math::DVec3;
-use crate::render::camera::{Camera, FovAxis};
-use crate::render::light::Light;
-use crate::render::material::Material;
+use crate::scene::camera::{Camera, FovAxis};
+use crate::scene::light::Light;
+use crate::scene::material::Material;
 use crate::scene::RenderOptions;
 use kdl::KdlNode;
 

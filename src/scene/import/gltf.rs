@@ -23,7 +23,7 @@ use ::gltf::{Accessor, Node};
 
 use super::{ImportError, Imported, ImportedMaterial, ImportedMesh};
 use crate::math::{DMat3, DMat4, DVec3};
-use crate::render::material::Material;
+use crate::scene::material::Material;
 use crate::shapes::mesh::TriangleMesh;
 
 /// Deepest node hierarchy accepted, and most node visits (a DAG that reuses

@@ -16,7 +16,7 @@ pub mod obj;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::Path;
 
-use crate::render::material::Material;
+use crate::scene::material::Material;
 use crate::shapes::mesh::{MeshError, TriangleMesh};
 
 /// A material defined by a mesh file.

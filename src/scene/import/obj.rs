@@ -8,7 +8,7 @@ use std::path::Path;
 
 use super::{triples_f32, ImportError, Imported, ImportedMaterial, ImportedMesh};
 use crate::math::DVec3;
-use crate::render::material::Material;
+use crate::scene::material::Material;
 use crate::shapes::mesh::TriangleMesh;
 
 pub fn load(path: &Path) -> Result<Imported, ImportError> {

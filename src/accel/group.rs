@@ -1,7 +1,7 @@
 //! A group placed as one primitive: the alternative to flattening nested
 //! instances. The group's own placements live in an inner [`World`] with its
 //! own BVH, held once however often the group is placed; a ray reaching the
-//! group is forwarded into that BVH in the group's space (the seed's ray
+//! group is forwarded into that BVH in the group's space (the lecture's ray
 //! transformation, one level down). This keeps memory at one copy of each
 //! definition for arbitrarily deep nesting, where flattening stores one
 //! instance record per leaf placement; `benches/instancing.rs` measures both.
@@ -11,8 +11,8 @@ use std::sync::Arc;
 use crate::accel::bvh::BvhAccel;
 use crate::accel::Accel;
 use crate::math::{Aabb, Ray};
-use crate::scene::world::World;
 use crate::shapes::{Shape, SurfaceHit};
+use crate::world::{Instance, World};
 
 pub struct Group {
     world: Arc<World>,
@@ -52,17 +52,10 @@ impl Shape for Group {
 
     fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<SurfaceHit> {
         let hit = self.accel.intersect(ray, t_min, t_max)?;
-        // Normals from the inner instance's object space into group space;
-        // the part carries the inner material.
+        // From the inner instance's object space into group space; the part
+        // carries the inner material.
         let xf = &self.world.instances[hit.prim.instance as usize].transform;
-        let mut s = hit.surface;
-        s.normal = xf.normal(s.normal);
-        s.shading_normal = xf.normal(s.shading_normal);
-        let m = xf.m.matrix3;
-        let scale = (0..3)
-            .map(|r| m.row(r).abs().element_sum())
-            .fold(0.0, f64::max);
-        s.error *= scale.max(1.0);
+        let mut s = hit.surface.to_outer_space(xf, ray);
         s.part = self.world.material_of(&hit);
         Some(s)
     }
@@ -80,7 +73,6 @@ impl Shape for Group {
     }
 
     fn memory_bytes(&self) -> usize {
-        std::mem::size_of::<Self>()
-            + self.world.instances.len() * std::mem::size_of::<crate::scene::world::Instance>()
+        std::mem::size_of::<Self>() + self.world.instances.len() * std::mem::size_of::<Instance>()
     }
 }

@@ -1,4 +1,4 @@
-//! Superquadrics (the seed's formulas, `|x|^p` throughout), as implicit
+//! Superquadrics (the lecture's formulas, `|x|^p` throughout), as implicit
 //! surfaces over the tape machinery of [`crate::implicit`]:
 //!
 //! - super-ellipsoid `|x/a|^p + |y/b|^q + |z/c|^r = 1`;
@@ -78,7 +78,7 @@ pub fn superhyperboloid(radii: DVec3, p: DVec3, clip: Aabb) -> ImplicitSurface {
     ImplicitSurface::new("superhyperboloid", b.finish(f), clip)
 }
 
-/// Parameters of the seed's super-toroid.
+/// Parameters of the lecture's super-toroid.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Supertoroid {
     pub radii: DVec3,

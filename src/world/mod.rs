@@ -1,15 +1,25 @@
 //! The geometry of a loaded scene, in the form both backends build from:
 //! prototypes (objects defined once: meshes and shapes, each with a material)
 //! placed by instances (a prototype and an object-to-world transform).
-//! A primitive is addressed by (instance, geometry, prim), and
+//!
+//! A primitive is addressed by (instance, geometry, prim) ([`PrimRef`]).
 //! [`World::intersect_primitive`] is the one intersection routine that both
-//! backends call, so they cannot disagree about what a primitive is.
+//! backends call, so they cannot disagree about what a primitive is: it takes
+//! the world ray into the instance's object space, and
+//! [`World::interaction`] takes the hit back to world space
+//! ([`Interaction`]), so both directions of the transform live here.
+
+mod hit;
+mod interaction;
 
 use std::sync::Arc;
 
 use crate::math::{Aabb, Ray, Transform};
 use crate::shapes::mesh::TriangleMesh;
 use crate::shapes::{Shape, SurfaceHit};
+
+pub use hit::{Hit, PrimRef};
+pub use interaction::Interaction;
 
 #[derive(Clone, Debug)]
 pub enum GeometryKind {
@@ -93,33 +103,6 @@ pub struct World {
     pub instances: Vec<Instance>,
 }
 
-/// The address of a primitive.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub struct PrimRef {
-    pub instance: u32,
-    pub geometry: u32,
-    pub prim: u32,
-}
-
-/// A hit in the world: the primitive and its object-space surface hit
-/// (the ray parameter `t` is the same in both spaces).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Hit {
-    pub prim: PrimRef,
-    pub surface: SurfaceHit,
-}
-
-impl Hit {
-    pub fn t(&self) -> f64 {
-        self.surface.t
-    }
-}
-
-/// Relative padding of every box handed to a BVH builder: the f32 slab tests
-/// of Embree and obvhs must never cull a hit that the f64 code finds on the
-/// box surface.
-pub const BOX_PAD: f64 = 1.0 / (1u64 << 20) as f64;
-
 impl World {
     pub fn instance_bounds(&self, instance: usize) -> Aabb {
         let inst = &self.instances[instance];
@@ -188,6 +171,16 @@ impl World {
         let ray = self.object_ray(prim.instance, world_ray);
         self.geometry(prim)
             .occluded(prim.prim as usize, &ray, t_min, t_max)
+    }
+
+    /// The world-space interaction of a hit found for the world ray `ray`.
+    #[inline]
+    pub fn interaction(&self, ray: &Ray, hit: &Hit) -> Interaction {
+        Interaction::new(
+            &self.instances[hit.prim.instance as usize].transform,
+            ray,
+            hit,
+        )
     }
 
     pub fn triangle_count(&self) -> (usize, usize) {

@@ -13,7 +13,7 @@
 //! Generation is deterministic (SplitMix64 seeded per suite) so tests and
 //! benchmark rows are reproducible.
 
-use super::{DoubleDouble, Poly, RayConditioning, SolveMode, MAX_DEGREE};
+use crate::poly::{DoubleDouble, Poly, RayConditioning, SolveMode, MAX_DEGREE};
 use std::ops::{Add, Mul, Sub};
 
 /// SplitMix64: tiny, fast, good enough for test-case generation.

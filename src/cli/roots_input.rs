@@ -1,6 +1,6 @@
 //! `rootray roots`: solve polynomials read from text, one per line.
 
-use super::{Poly, SolveMode, Solver, MAX_DEGREE};
+use rootray::poly::{Poly, SolveMode, Solver, MAX_DEGREE};
 use std::io::{BufRead, Write};
 
 #[derive(Debug, thiserror::Error)]
