@@ -1,6 +1,7 @@
 //! `rootray render SCENE -o OUT.png`.
 
 use std::io::IsTerminal;
+use std::time::{Duration, Instant};
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
@@ -10,16 +11,39 @@ use rootray::scene::format::{MAX_PIXELS, MAX_SPP};
 
 pub fn run(args: &RenderArgs) -> Result<(), CliError> {
     let Some(frames) = &args.frames else {
+        let start = Instant::now();
         let scene = rootray::scene::load(&args.scene)?;
-        return render_scene(args, &scene, &args.output);
+        return render_scene(args, &scene, &args.output, start.elapsed());
     };
     let (a, b) = parse_frames(frames)?;
     let fps = rootray::scene::load(&args.scene)?.options.fps;
     for n in a..=b {
+        let start = Instant::now();
         let scene = rootray::scene::format::load_at(&args.scene, n as f64 / fps)?;
-        render_scene(args, &scene, &frame_path(&args.output, n))?;
+        render_scene(args, &scene, &frame_path(&args.output, n), start.elapsed())?;
     }
     Ok(())
+}
+
+/// CPU seconds this process has used so far, in all its threads (user and
+/// system), or `None` where the platform does not say.
+fn process_cpu_seconds() -> Option<f64> {
+    #[cfg(unix)]
+    {
+        let mut usage = std::mem::MaybeUninit::<libc::rusage>::zeroed();
+        // SAFETY: getrusage writes the struct it is given and nothing else.
+        if unsafe { libc::getrusage(libc::RUSAGE_SELF, usage.as_mut_ptr()) } != 0 {
+            return None;
+        }
+        // SAFETY: initialised by the successful call above.
+        let u = unsafe { usage.assume_init() };
+        let secs = |t: libc::timeval| t.tv_sec as f64 + t.tv_usec as f64 * 1e-6;
+        Some(secs(u.ru_utime) + secs(u.ru_stime))
+    }
+    #[cfg(not(unix))]
+    {
+        None
+    }
 }
 
 /// `A..B` (inclusive, A <= B, at most 100,000 frames).
@@ -57,6 +81,7 @@ fn render_scene(
     args: &RenderArgs,
     scene: &rootray::scene::Scene,
     output: &std::path::Path,
+    load: Duration,
 ) -> Result<(), CliError> {
     let width = args.width.unwrap_or(scene.options.width);
     let height = args.height.unwrap_or(scene.options.height);
@@ -71,7 +96,9 @@ fn render_scene(
             "--spp {spp}: must be 1..={MAX_SPP}"
         )));
     }
+    let build_start = Instant::now();
     let accel = rootray::accel::build(scene.world.clone(), args.backend)?;
+    let build = build_start.elapsed();
     let req = RenderRequest {
         width,
         height,
@@ -80,19 +107,24 @@ fn render_scene(
         threads: args.threads,
     };
     let bar = progress_bar(!args.quiet);
+    let cpu_before = process_cpu_seconds();
     let result = render_with_progress(scene, accel.as_ref(), &req, &|done, all| {
         bar.set_length(all as u64);
         bar.set_position(done as u64);
     });
+    let render_cpu = cpu_before.zip(process_cpu_seconds()).map(|(a, b)| b - a);
     bar.finish_and_clear();
     let (film, stats) = result?;
     film.write_png(output)?;
     if !args.quiet {
+        let cpu = render_cpu.map_or(String::new(), |c| format!(" ({c:.3} CPU-s)"));
         eprintln!(
-            "{}: {width}x{height}, {spp} spp, {} backend, {} threads: {:.3} s, {} rays ({} primary, {} shadow, {} reflection), {:.2} Mrays/s",
+            "{}: {width}x{height}, {spp} spp, {} backend, {} threads: load {:.3} s, build {:.3} s, render {:.3} s{cpu}, {} rays ({} primary, {} shadow, {} reflection), {:.2} Mrays/s",
             output.display(),
             args.backend,
             stats.threads,
+            load.as_secs_f64(),
+            build.as_secs_f64(),
             stats.elapsed.as_secs_f64(),
             stats.rays.total(),
             stats.rays.primary,
