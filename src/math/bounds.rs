@@ -132,6 +132,7 @@ impl Aabb {
     /// Parametric range `[t_enter, t_exit]` of the ray inside the box, clipped
     /// to `[t0, t1]`. The far end is widened by `1 + 2 gamma(3)` so a hit on the
     /// box surface is never lost to rounding (pbrt-v4 `Bounds3::IntersectP`).
+    #[inline]
     pub fn ray_range(&self, ray: &Ray, t0: f64, t1: f64) -> Option<(f64, f64)> {
         let (mut lo, mut hi) = (t0, t1);
         for axis in 0..3 {

@@ -124,3 +124,78 @@ pub trait Shape: Send + Sync + Debug {
         std::mem::size_of_val(self)
     }
 }
+
+/// A surface intersected in two steps (pbrt-v4's `BasicIntersect` and
+/// `InteractionFromIntersection`): a root search that finds only the ray
+/// parameter, and the hit (normal, error bound) built at that parameter.
+/// Closest-hit and shadow rays share the one search, so they cannot
+/// disagree, and a shadow ray never pays for the hit; the [`Shape`]
+/// methods follow from these by the blanket implementation below.
+pub trait RootSurface: Send + Sync + Debug {
+    /// See [`Shape::kind`].
+    const KIND: &'static str;
+
+    /// See [`Shape::bounds`].
+    fn bounds(&self) -> Aabb;
+
+    /// The ray parameter of the nearest surface point with
+    /// `t_min <= t <= t_max`.
+    fn nearest_root(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<f64>;
+
+    /// The hit at a root found by [`RootSurface::nearest_root`] (or among
+    /// the crossings).
+    fn hit_at(&self, ray: &Ray, t: f64) -> SurfaceHit;
+
+    /// See [`Shape::crossings`]; every such surface bounds a solid.
+    fn crossings(&self, ray: &Ray, t_min: f64, t_max: f64, out: &mut Vec<Crossing>);
+
+    /// See [`Shape::contains`].
+    fn contains(&self, p: DVec3) -> bool;
+
+    /// See [`Shape::memory_bytes`].
+    fn memory_bytes(&self) -> usize {
+        std::mem::size_of_val(self)
+    }
+}
+
+impl<S: RootSurface> Shape for S {
+    fn kind(&self) -> &'static str {
+        S::KIND
+    }
+
+    fn bounds(&self) -> Aabb {
+        RootSurface::bounds(self)
+    }
+
+    #[inline]
+    fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<SurfaceHit> {
+        let t = self.nearest_root(ray, t_min, t_max)?;
+        Some(self.hit_at(ray, t))
+    }
+
+    /// Any hit: the nearest root decides, without the hit's normal and
+    /// error bound.
+    #[inline]
+    fn occluded(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
+        self.nearest_root(ray, t_min, t_max).is_some()
+    }
+
+    fn crossings(
+        &self,
+        ray: &Ray,
+        t_min: f64,
+        t_max: f64,
+        out: &mut Vec<Crossing>,
+    ) -> Result<(), NotSolid> {
+        RootSurface::crossings(self, ray, t_min, t_max, out);
+        Ok(())
+    }
+
+    fn contains(&self, p: DVec3) -> Option<bool> {
+        Some(RootSurface::contains(self, p))
+    }
+
+    fn memory_bytes(&self) -> usize {
+        RootSurface::memory_bytes(self)
+    }
+}

@@ -14,9 +14,9 @@
 //! gradient `2 (A p + b)`; `F < 0` is inside.
 
 use crate::math::{Aabb, DMat3, DMat4, DVec3, Ray};
-use crate::poly::{Poly, SolveMode, Solver};
-use crate::shapes::raypoly::{self, Clip, Eval, RaySegment};
-use crate::shapes::{Crossing, NotSolid, Shape, SurfaceHit};
+use crate::poly::{Poly, Solver};
+use crate::shapes::raypoly::{self, Clip, Eval, PolynomialSurface, RaySegment};
+use crate::shapes::SurfaceHit;
 use glam::DVec4;
 
 /// The named forms, in unit coordinates `(u, v, w)`; each is `F < 0` inside.
@@ -250,27 +250,6 @@ impl Quadric {
             d.dot(ad),
         ])
     }
-
-    /// The nearest root in `[t_min, t_max]` (inside the clip box).
-    #[inline(always)]
-    fn first_root(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<f64> {
-        let seg = RaySegment::new(&self.bounds, ray, t_min, t_max)?;
-        let roots = seg.solve(Solver::Analytic, &self.ray_poly(&seg), SolveMode::First);
-        roots.first().copied()
-    }
-
-    fn hit_at(&self, ray: &Ray, t: f64) -> SurfaceHit {
-        let p = ray.at(t);
-        let e = self.eval(p);
-        let n = e.grad;
-        SurfaceHit {
-            t,
-            normal: n,
-            shading_normal: n,
-            error: raypoly::hit_error(&e, ray, t, self.bounds.diagonal().length()),
-            part: 0,
-        }
-    }
 }
 
 /// Bounds of a quadric with definite `A` (an ellipsoid), else `None`:
@@ -302,47 +281,46 @@ fn ellipsoid_bounds(a: &DMat3, b: DVec3, c: f64) -> Option<Aabb> {
     Some(Aabb::new(x0 - h, x0 + h).padded(1e-9, 0.0))
 }
 
-impl Shape for Quadric {
-    fn kind(&self) -> &'static str {
-        "quadric"
-    }
+impl PolynomialSurface for Quadric {
+    const KIND: &'static str = "quadric";
 
+    #[inline]
     fn bounds(&self) -> Aabb {
         self.bounds
     }
 
-    fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<SurfaceHit> {
-        let t = self.first_root(ray, t_min, t_max)?;
-        Some(self.hit_at(ray, t))
+    #[inline(always)]
+    fn segment_poly(&self, seg: &RaySegment) -> Poly {
+        self.ray_poly(seg)
     }
 
-    /// Any hit (shadow rays): the nearest root decides, without the hit's
-    /// normal and error bound.
-    fn occluded(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
-        self.first_root(ray, t_min, t_max).is_some()
+    /// One shared implementation of the quadratic (see the module docs).
+    #[inline]
+    fn solver(&self) -> Solver {
+        Solver::Analytic
     }
 
-    fn crossings(
-        &self,
-        ray: &Ray,
-        t_min: f64,
-        t_max: f64,
-        out: &mut Vec<Crossing>,
-    ) -> Result<(), NotSolid> {
-        if let Some(seg) = RaySegment::new(&self.bounds, ray, t_min, t_max) {
-            let p = self.ray_poly(&seg);
-            let roots = seg.solve(Solver::Analytic, &p, SolveMode::All);
-            let clip = Clip {
-                aabb: self.bounds,
-                radius: None,
-            };
-            let clip = self.clipped.then_some(&clip);
-            raypoly::push_crossings(&p, &seg, &roots, clip, ray, |t| self.hit_at(ray, t), out);
+    fn clip(&self) -> Option<Clip> {
+        self.clipped.then_some(Clip {
+            aabb: self.bounds,
+            radius: None,
+        })
+    }
+
+    fn hit_at(&self, ray: &Ray, t: f64) -> SurfaceHit {
+        let p = ray.at(t);
+        let e = self.eval(p);
+        let n = e.grad;
+        SurfaceHit {
+            t,
+            normal: n,
+            shading_normal: n,
+            error: raypoly::hit_error(&e, ray, t, self.bounds.diagonal().length()),
+            part: 0,
         }
-        Ok(())
     }
 
-    fn contains(&self, p: DVec3) -> Option<bool> {
-        Some(self.eval(p).f <= 0.0 && (!self.clipped || self.bounds.contains(p)))
+    fn contains(&self, p: DVec3) -> bool {
+        self.eval(p).f <= 0.0 && (!self.clipped || self.bounds.contains(p))
     }
 }

@@ -19,8 +19,8 @@
 
 use crate::math::float::gamma;
 use crate::math::{Aabb, DVec3, Ray};
-use crate::poly::{Poly, RayConditioning, SolveMode, Solver};
-use crate::shapes::{Crossing, NotSolid, Shape, SurfaceHit};
+use crate::poly::{Poly, RayConditioning, Roots, SolveMode, Solver};
+use crate::shapes::{Crossing, RootSurface, SurfaceHit};
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct RatioEllipsoid {
@@ -59,9 +59,9 @@ impl RatioEllipsoid {
     }
 
     /// Roots in `[t0, t1]` (inside the box).
-    fn roots(&self, ray: &Ray, t_min: f64, t_max: f64, mode: SolveMode) -> Vec<f64> {
+    fn roots(&self, ray: &Ray, t_min: f64, t_max: f64, mode: SolveMode) -> Roots {
         let Some((t0, t1)) = self.bounds.ray_range(ray, t_min, t_max) else {
-            return Vec::new();
+            return Roots::new();
         };
         let cond = RayConditioning::from_interval(t0, t1);
         let (o, d) = cond.ray(ray.origin.to_array(), ray.dir.to_array());
@@ -87,14 +87,29 @@ impl RatioEllipsoid {
             .add(&mul(&n[2], &d01))
             .add(&all.scale(-1.0));
         let (s0, s1) = cond.s_interval(t0, t1);
-        Solver::Auto
-            .solve(&p, s0.max(0.0), s1.min(1.0), mode)
-            .iter()
-            .map(|&s| cond.to_t(s).clamp(t0, t1))
-            .collect()
+        let mut roots = Solver::Auto.solve(&p, s0.max(0.0), s1.min(1.0), mode);
+        for r in roots.iter_mut() {
+            *r = cond.to_t(*r).clamp(t0, t1);
+        }
+        roots
+    }
+}
+
+impl RootSurface for RatioEllipsoid {
+    const KIND: &'static str = "ratioellipsoid";
+
+    #[inline]
+    fn bounds(&self) -> Aabb {
+        self.bounds
     }
 
-    fn hit(&self, ray: &Ray, t: f64) -> SurfaceHit {
+    fn nearest_root(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<f64> {
+        self.roots(ray, t_min, t_max, SolveMode::First)
+            .first()
+            .copied()
+    }
+
+    fn hit_at(&self, ray: &Ray, t: f64) -> SurfaceHit {
         let p = ray.at(t);
         let n = self.gradient(p);
         let n = if n.is_finite() && n != DVec3::ZERO {
@@ -111,37 +126,10 @@ impl RatioEllipsoid {
             part: 0,
         }
     }
-}
 
-impl Shape for RatioEllipsoid {
-    fn kind(&self) -> &'static str {
-        "ratioellipsoid"
-    }
-
-    fn bounds(&self) -> Aabb {
-        self.bounds
-    }
-
-    fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<SurfaceHit> {
-        let t = *self.roots(ray, t_min, t_max, SolveMode::First).first()?;
-        Some(self.hit(ray, t))
-    }
-
-    /// Any hit (shadow rays): the nearest root decides, without the hit's
-    /// normal and error bound.
-    fn occluded(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
-        !self.roots(ray, t_min, t_max, SolveMode::First).is_empty()
-    }
-
-    fn crossings(
-        &self,
-        ray: &Ray,
-        t_min: f64,
-        t_max: f64,
-        out: &mut Vec<Crossing>,
-    ) -> Result<(), NotSolid> {
-        for t in self.roots(ray, t_min, t_max, SolveMode::All) {
-            let hit = self.hit(ray, t);
+    fn crossings(&self, ray: &Ray, t_min: f64, t_max: f64, out: &mut Vec<Crossing>) {
+        for &t in self.roots(ray, t_min, t_max, SolveMode::All).iter() {
+            let hit = self.hit_at(ray, t);
             let slope = hit.normal.dot(ray.dir);
             if slope != 0.0 {
                 out.push(Crossing {
@@ -150,10 +138,9 @@ impl Shape for RatioEllipsoid {
                 });
             }
         }
-        Ok(())
     }
 
-    fn contains(&self, p: DVec3) -> Option<bool> {
-        Some(self.bounds.contains(p) && self.value(p) < 0.0)
+    fn contains(&self, p: DVec3) -> bool {
+        self.bounds.contains(p) && self.value(p) < 0.0
     }
 }

@@ -12,7 +12,93 @@
 use crate::math::float::gamma;
 use crate::math::{Aabb, DVec3, Ray};
 use crate::poly::{Poly, RayConditioning, Roots, SolveMode, Solver};
-use crate::shapes::{Crossing, SurfaceHit};
+use crate::shapes::{Crossing, RootSurface, SurfaceHit};
+
+/// A surface whose ray equation is a polynomial on the conditioned segment
+/// of the ray inside its bounds: the root search of [`RootSurface`] is then
+/// the same for every such surface (segment, polynomial, solver, with
+/// `First` for hits and shadow rays and `All` for CSG crossings), and only
+/// the polynomial and the hit differ.
+pub trait PolynomialSurface: Send + Sync + std::fmt::Debug {
+    /// See [`Shape::kind`](crate::shapes::Shape::kind).
+    const KIND: &'static str;
+
+    /// Every hit lies inside.
+    fn bounds(&self) -> Aabb;
+
+    /// The conditioned piece of the ray that can meet the surface: by
+    /// default the part of `[t_min, t_max]` inside the bounds.
+    #[inline(always)]
+    fn segment(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<RaySegment> {
+        RaySegment::new(&self.bounds(), ray, t_min, t_max)
+    }
+
+    /// `F(o + s d)` on the segment.
+    fn segment_poly(&self, seg: &RaySegment) -> Poly;
+
+    /// The root finder used for this object.
+    fn solver(&self) -> Solver;
+
+    /// The region that cuts the solid `{F < 0}` (its faces are crossings
+    /// where `F < 0`), if any.
+    fn clip(&self) -> Option<Clip>;
+
+    /// See [`RootSurface::hit_at`].
+    fn hit_at(&self, ray: &Ray, t: f64) -> SurfaceHit;
+
+    /// See [`RootSurface::contains`].
+    fn contains(&self, p: glam::DVec3) -> bool;
+
+    /// See [`RootSurface::memory_bytes`].
+    fn memory_bytes(&self) -> usize {
+        std::mem::size_of_val(self)
+    }
+}
+
+impl<P: PolynomialSurface> RootSurface for P {
+    const KIND: &'static str = P::KIND;
+
+    fn bounds(&self) -> Aabb {
+        PolynomialSurface::bounds(self)
+    }
+
+    #[inline(always)]
+    fn nearest_root(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<f64> {
+        let seg = self.segment(ray, t_min, t_max)?;
+        let roots = seg.solve(self.solver(), &self.segment_poly(&seg), SolveMode::First);
+        roots.first().copied()
+    }
+
+    #[inline]
+    fn hit_at(&self, ray: &Ray, t: f64) -> SurfaceHit {
+        PolynomialSurface::hit_at(self, ray, t)
+    }
+
+    fn crossings(&self, ray: &Ray, t_min: f64, t_max: f64, out: &mut Vec<Crossing>) {
+        if let Some(seg) = self.segment(ray, t_min, t_max) {
+            let p = self.segment_poly(&seg);
+            let roots = seg.solve(self.solver(), &p, SolveMode::All);
+            let clip = self.clip();
+            push_crossings(
+                &p,
+                &seg,
+                &roots,
+                clip.as_ref(),
+                ray,
+                |t| PolynomialSurface::hit_at(self, ray, t),
+                out,
+            );
+        }
+    }
+
+    fn contains(&self, p: glam::DVec3) -> bool {
+        PolynomialSurface::contains(self, p)
+    }
+
+    fn memory_bytes(&self) -> usize {
+        PolynomialSurface::memory_bytes(self)
+    }
+}
 
 /// The piece of a ray inside a bounding box, conditioned: the point
 /// `o + s d` for `s in [0, 1]` is the ray at `t = lo + s (hi - lo)`.
@@ -32,6 +118,7 @@ pub struct RaySegment {
 
 impl RaySegment {
     /// The part of `[t_min, t_max]` inside `bounds`, or `None`.
+    #[inline(always)]
     pub fn new(bounds: &Aabb, ray: &Ray, t_min: f64, t_max: f64) -> Option<Self> {
         // The whole line's range first, so an end is known to be a box face
         // even when the caller's interval is exactly the box range (CSG).
@@ -43,6 +130,7 @@ impl RaySegment {
         Some(Self::from_range(ray, lo, hi, blo >= t_min, bhi <= t_max))
     }
 
+    #[inline(always)]
     pub fn from_range(ray: &Ray, lo: f64, hi: f64, lo_is_box: bool, hi_is_box: bool) -> Self {
         let cond = RayConditioning::from_interval(lo, hi);
         let (o, d) = cond.ray(ray.origin.to_array(), ray.dir.to_array());

@@ -6,7 +6,7 @@
 
 use crate::math::float::gamma;
 use crate::math::{Aabb, DVec3, Ray};
-use crate::shapes::{Crossing, NotSolid, Shape, SurfaceHit};
+use crate::shapes::{Crossing, RootSurface, SurfaceHit};
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Sphere {
@@ -49,10 +49,19 @@ impl Sphere {
         }
         Some((t0, t1))
     }
+}
 
-    /// The nearest root in `[t_min, t_max]`.
+impl RootSurface for Sphere {
+    const KIND: &'static str = "sphere";
+
+    #[inline]
+    fn bounds(&self) -> Aabb {
+        let r = DVec3::splat(self.radius);
+        Aabb::new(self.center - r, self.center + r)
+    }
+
     #[inline(always)]
-    fn first_root(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<f64> {
+    fn nearest_root(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<f64> {
         let (t0, t1) = self.roots(ray)?;
         if t0 >= t_min && t0 <= t_max {
             Some(t0)
@@ -80,36 +89,8 @@ impl Sphere {
             part: 0,
         }
     }
-}
 
-impl Shape for Sphere {
-    fn kind(&self) -> &'static str {
-        "sphere"
-    }
-
-    fn bounds(&self) -> Aabb {
-        let r = DVec3::splat(self.radius);
-        Aabb::new(self.center - r, self.center + r)
-    }
-
-    fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<SurfaceHit> {
-        let t = self.first_root(ray, t_min, t_max)?;
-        Some(self.hit_at(ray, t))
-    }
-
-    /// Any hit (shadow rays): the nearest root decides, without the hit's
-    /// normal and error bound.
-    fn occluded(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
-        self.first_root(ray, t_min, t_max).is_some()
-    }
-
-    fn crossings(
-        &self,
-        ray: &Ray,
-        t_min: f64,
-        t_max: f64,
-        out: &mut Vec<Crossing>,
-    ) -> Result<(), NotSolid> {
+    fn crossings(&self, ray: &Ray, t_min: f64, t_max: f64, out: &mut Vec<Crossing>) {
         if let Some((t0, t1)) = self.roots(ray) {
             for (t, entering) in [(t0, true), (t1, false)] {
                 if t >= t_min && t <= t_max {
@@ -120,10 +101,9 @@ impl Shape for Sphere {
                 }
             }
         }
-        Ok(())
     }
 
-    fn contains(&self, p: DVec3) -> Option<bool> {
-        Some((p - self.center).length_squared() <= self.radius * self.radius)
+    fn contains(&self, p: DVec3) -> bool {
+        (p - self.center).length_squared() <= self.radius * self.radius
     }
 }

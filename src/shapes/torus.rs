@@ -16,9 +16,9 @@
 
 use crate::math::float::gamma;
 use crate::math::{Aabb, DVec3, Ray};
-use crate::poly::{Poly, SolveMode, Solver};
-use crate::shapes::raypoly::{self, Eval, RaySegment};
-use crate::shapes::{Crossing, NotSolid, Shape, SurfaceHit};
+use crate::poly::{Poly, Solver};
+use crate::shapes::raypoly::{self, Clip, Eval, PolynomialSurface, RaySegment};
+use crate::shapes::SurfaceHit;
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Torus {
@@ -57,6 +57,7 @@ impl Torus {
     /// The quartic in `s` on the conditioned segment; with
     /// `Q(s) = |o + s d|² + c² - a² = dd s² + 2 od s + k`:
     /// `F = Q² - 4c² ((ox + s dx)² + (oy + s dy)²)`.
+    #[inline]
     pub fn ray_poly(&self, o: DVec3, d: DVec3) -> Poly {
         let (c, a) = (self.major, self.minor);
         let dd = d.length_squared();
@@ -74,21 +75,41 @@ impl Torus {
             dd * dd,
         ])
     }
+}
 
-    /// The nearest root in `[t_min, t_max]`. (Segment and polynomial are
-    /// not returned together in an `Option`: moving the 144-byte `Poly`
-    /// into it was a `memcpy` call per ray.)
+impl PolynomialSurface for Torus {
+    const KIND: &'static str = "torus";
+
+    #[inline]
+    fn bounds(&self) -> Aabb {
+        let r = self.major + self.minor;
+        let a = self.minor;
+        Aabb::new(DVec3::new(-r, -r, -a), DVec3::new(r, r, a))
+    }
+
     #[inline(always)]
-    fn first_root(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<f64> {
-        let seg = RaySegment::new(&self.bounds(), ray, t_min, t_max)?;
-        let roots = seg.solve(self.solver, &self.ray_poly(seg.o, seg.d), SolveMode::First);
-        roots.first().copied()
+    fn segment_poly(&self, seg: &RaySegment) -> Poly {
+        self.ray_poly(seg.o, seg.d)
+    }
+
+    #[inline]
+    fn solver(&self) -> Solver {
+        self.solver
+    }
+
+    fn clip(&self) -> Option<Clip> {
+        None
     }
 
     fn hit_at(&self, ray: &Ray, t: f64) -> SurfaceHit {
         let p = ray.at(t);
         let e = self.eval(p);
-        let error = raypoly::hit_error(&e, ray, t, self.bounds().diagonal().length());
+        let error = raypoly::hit_error(
+            &e,
+            ray,
+            t,
+            PolynomialSurface::bounds(self).diagonal().length(),
+        );
         let rxy = p.x.hypot(p.y);
         // Nearest point of the tube's center circle; on the axis every
         // direction is as near, take +x.
@@ -110,46 +131,8 @@ impl Torus {
             part: 0,
         }
     }
-}
 
-impl Shape for Torus {
-    fn kind(&self) -> &'static str {
-        "torus"
-    }
-
-    fn bounds(&self) -> Aabb {
-        let r = self.major + self.minor;
-        let a = self.minor;
-        Aabb::new(DVec3::new(-r, -r, -a), DVec3::new(r, r, a))
-    }
-
-    fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<SurfaceHit> {
-        let t = self.first_root(ray, t_min, t_max)?;
-        Some(self.hit_at(ray, t))
-    }
-
-    /// Any hit (shadow rays): the nearest root decides, without the hit's
-    /// normal and error bound.
-    fn occluded(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
-        self.first_root(ray, t_min, t_max).is_some()
-    }
-
-    fn crossings(
-        &self,
-        ray: &Ray,
-        t_min: f64,
-        t_max: f64,
-        out: &mut Vec<Crossing>,
-    ) -> Result<(), NotSolid> {
-        if let Some(seg) = RaySegment::new(&self.bounds(), ray, t_min, t_max) {
-            let p = self.ray_poly(seg.o, seg.d);
-            let roots = seg.solve(self.solver, &p, SolveMode::All);
-            raypoly::push_crossings(&p, &seg, &roots, None, ray, |t| self.hit_at(ray, t), out);
-        }
-        Ok(())
-    }
-
-    fn contains(&self, p: DVec3) -> Option<bool> {
-        Some(self.eval(p).f <= 0.0)
+    fn contains(&self, p: DVec3) -> bool {
+        self.eval(p).f <= 0.0
     }
 }

@@ -20,8 +20,8 @@ pub mod trivariate;
 
 use crate::math::{Aabb, DVec3, Ray};
 use crate::poly::{Poly, SolveMode, Solver};
-use crate::shapes::raypoly::{self, Clip, Eval, RaySegment};
-use crate::shapes::{Crossing, NotSolid, Shape, SurfaceHit};
+use crate::shapes::raypoly::{self, Clip, Eval, PolynomialSurface, RaySegment};
+use crate::shapes::SurfaceHit;
 
 pub use parse::ParseError;
 pub use trivariate::{NestedHorner, Trivariate};
@@ -143,14 +143,37 @@ impl Algebraic {
         }
         Some(seg)
     }
+}
 
-    /// The nearest root in `[t_min, t_max]` (inside the clip).
+impl PolynomialSurface for Algebraic {
+    const KIND: &'static str = "algebraic";
+
+    #[inline]
+    fn bounds(&self) -> Aabb {
+        self.bounds
+    }
+
     #[inline(always)]
-    fn first_root(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<f64> {
-        let seg = self.segment(ray, t_min, t_max)?;
-        let p = self.horner.ray_poly(seg.o, seg.d);
-        let roots = seg.solve(self.solver, &p, SolveMode::First);
-        roots.first().copied()
+    fn segment(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<RaySegment> {
+        Algebraic::segment(self, ray, t_min, t_max)
+    }
+
+    #[inline(always)]
+    fn segment_poly(&self, seg: &RaySegment) -> Poly {
+        self.horner.ray_poly(seg.o, seg.d)
+    }
+
+    #[inline]
+    fn solver(&self) -> Solver {
+        self.solver
+    }
+
+    /// The box (and sphere) cut the solid.
+    fn clip(&self) -> Option<Clip> {
+        Some(Clip {
+            aabb: self.bounds,
+            radius: self.clip_radius,
+        })
     }
 
     fn hit_at(&self, ray: &Ray, t: f64) -> SurfaceHit {
@@ -168,61 +191,11 @@ impl Algebraic {
             part: 0,
         }
     }
-}
 
-impl Shape for Algebraic {
-    fn kind(&self) -> &'static str {
-        "algebraic"
-    }
-
-    fn bounds(&self) -> Aabb {
-        self.bounds
-    }
-
-    fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<SurfaceHit> {
-        let t = self.first_root(ray, t_min, t_max)?;
-        Some(self.hit_at(ray, t))
-    }
-
-    /// Any hit (shadow rays): the nearest root decides, without the hit's
-    /// normal and error bound.
-    fn occluded(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
-        self.first_root(ray, t_min, t_max).is_some()
-    }
-
-    fn crossings(
-        &self,
-        ray: &Ray,
-        t_min: f64,
-        t_max: f64,
-        out: &mut Vec<Crossing>,
-    ) -> Result<(), NotSolid> {
-        if let Some(seg) = self.segment(ray, t_min, t_max) {
-            let p = self.horner.ray_poly(seg.o, seg.d);
-            let roots = seg.solve(self.solver, &p, SolveMode::All);
-            // The box (and sphere) cut the solid: their faces are crossings
-            // where F < 0.
-            let clip = Clip {
-                aabb: self.bounds,
-                radius: self.clip_radius,
-            };
-            raypoly::push_crossings(
-                &p,
-                &seg,
-                &roots,
-                Some(&clip),
-                ray,
-                |t| self.hit_at(ray, t),
-                out,
-            );
-        }
-        Ok(())
-    }
-
-    fn contains(&self, p: DVec3) -> Option<bool> {
+    fn contains(&self, p: DVec3) -> bool {
         let in_clip =
             self.bounds.contains(p) && self.clip_radius.is_none_or(|r| p.length_squared() <= r * r);
-        Some(in_clip && self.f.eval(p) <= 0.0)
+        in_clip && self.f.eval(p) <= 0.0
     }
 
     fn memory_bytes(&self) -> usize {
