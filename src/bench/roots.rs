@@ -68,9 +68,7 @@ impl Method {
     /// Solves one case into the caller's reused `out` (cleared first: the
     /// roots in the interval, sorted) and returns their number. Every
     /// method writes into the same reused buffer, as a renderer's hot loop
-    /// does. (Until session 4 our solvers went through a fresh `Roots`
-    /// copied out whole per solve, a cost the baselines did not pay: about
-    /// 1 % of our degree-4 mean, timed side by side outside the repo.)
+    /// does, so no method pays for a copy the others do not.
     pub fn solve(&self, c: &Case, mode: SolveMode, out: &mut Roots) -> usize {
         match self {
             Method::Ours(s) => {
@@ -96,10 +94,8 @@ mod baselines {
     ) -> usize {
         // Straight into `out` and sorted in place by the sorting network
         // our solvers use (branch-free up to four roots): the harness must
-        // not charge the baselines more than our own epilogue costs. (A
-        // copy through a local buffer and `sort_by` cost `kurbo` about 65
-        // instructions and one mispredicted branch per degree-4 solve,
-        // cachegrind.)
+        // not charge the baselines more than our own epilogue costs (a copy
+        // through a local buffer and `sort_by` would).
         out.clear();
         for r in roots {
             if r >= c.t0 && r <= c.t1 && r.is_finite() {

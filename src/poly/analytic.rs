@@ -30,11 +30,10 @@ pub(crate) const CLOSED_FORM_NEGLIGIBLE: f64 = 1e-6;
 cpu_dispatch! {
     /// The closed forms use `mul_add` (Kahan's discriminant, the compensated
     /// Taylor shift) and the polish compensated Horner: with FMA each is one
-    /// instruction instead of a library call. (No explicit vector code:
-    /// session 3's four-lane AVX polish, an out-of-line call with lane
-    /// packing, took about as many instructions per solve as the unrolled
-    /// scalar lanes, and timed within this host's noise of them in
-    /// session 4; the simpler code was kept.)
+    /// instruction instead of a library call. There is no explicit vector
+    /// code: a four-lane AVX polish, an out-of-line call with lane packing,
+    /// was measured no faster than the unrolled scalar lanes
+    /// (`docs/benchmarks.md`), so the simpler code stays.
     pub fn solve_into(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) = solve_body["fma"];
 }
 
@@ -100,8 +99,7 @@ pub(crate) fn solve_coeffs(p: &[f64], t0: f64, t1: f64, mode: SolveMode, out: &m
     // few ulps of the roots of its f64 coefficients (one rounded division;
     // Kahan's discriminant, an fma-exact product, then no cancellation),
     // which is all the polish could give: its roots are reported as
-    // settled, unpolished (session 5: the quadratic then costs 30 % fewer
-    // instructions, with the same errors on every degree-2 suite; test
+    // settled, unpolished (test
     // `unpolished_quadratic_is_within_ulps_of_the_exact_roots`). Decided on
     // the degree, which the fast path knows at compile time.
     if n <= 2 {
@@ -367,9 +365,8 @@ fn newton_monic_cubic(a: f64, b: f64, c: f64, mut s: f64) -> f64 {
         let f = ((s + a) * s + b) * s + c;
         let d = (3.0 * s + 2.0 * a) * s + b;
         // f = 0 (an exact root, common on the `ends` suite) needs no test:
-        // the step is then zero. d = 0 makes the step non-finite. (The
-        // test was a data-dependent branch; cachegrind counted it
-        // mispredicted on a third of the `ends` solves.)
+        // the step is then zero, and such a test would be a data-dependent,
+        // often mispredicted branch. d = 0 makes the step non-finite.
         let sn = s - f / d;
         if !sn.is_finite() {
             break;
@@ -436,8 +433,8 @@ fn monic_cubic(a: f64, b: f64, c: f64, buf: &mut [f64; 3]) -> usize {
 /// where the two larger roots of the cubic meet), and its error vanishes
 /// with `w`, i.e. with the gap between those roots. Estrin's scheme: depth
 /// four instead of Horner's eight: eight multiply-adds instead of libm's
-/// `acos` and `cos` (23 and 27 ns each on the benchmark machine, measured
-/// outside the repo), and every caller polishes the root it seeds.
+/// `acos` and `cos`, each several times costlier, and every caller
+/// polishes the root it seeds.
 #[inline(always)]
 pub(crate) fn trisection_cos(w: f64) -> f64 {
     const R: [f64; 8] = [

@@ -14,10 +14,8 @@
 //!   `Sturm` 10x fewer but is 15x slower).
 //!
 //! With both rules `Auto` is faster than the third-party baselines at
-//! degrees 6–16 in each of the nine sweeps of 2026-12-16, 10:28–10:46
-//! UTC (session 5, commit a592e86): `polycool` by 1.33–4.22x and the
-//! `roots` crate by 1.19–1.62x (session 3's sweeps: 1.01–1.45x), while
-//! that crate misses 71–90 % of the roots (`docs/benchmarks.md`). Bernstein/Descartes
+//! degrees 6–16, and those baselines miss roots it finds (the sweeps are in
+//! `docs/benchmarks.md`, "Auto against the baselines"). Bernstein/Descartes
 //! subdivision was not tried: the `magnitudes` suite (roots over 12 decades
 //! on `[0, 2e6]`) needs deep subdivision, and tangent roots would need the
 //! derivative levels anyway.

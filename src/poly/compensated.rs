@@ -179,10 +179,8 @@ fn polish_from(c: &[f64], x: f64, f: f64, d: f64) -> f64 {
 /// which is the whole polish for almost every root from a backward-stable
 /// closed form; a lane that needs more steps (a poor estimate, a cluster)
 /// continues in the scalar loop. Same bits as polishing one root at a
-/// time. (Session 4: cachegrind counts about 2 % fewer instructions per
-/// degree-4 solve than a loop of `n` single polishes, whose evaluations
-/// the compiler cannot interleave, and about as many as session 3's
-/// explicit AVX lanes with their out-of-line call and lane packing.)
+/// time, and fewer instructions than a loop of `n` single polishes, whose
+/// evaluations the compiler cannot interleave.
 #[inline(always)]
 pub(crate) fn polish_roots_inline(c: &[f64], xs: &mut [f64; 4], n: usize) {
     // A per-lane copy, not `copy_from_slice`, which with a runtime `n` was

@@ -39,8 +39,8 @@ macro_rules! cpu_dispatch {
             }
             // Out of line, so that the entry point stays a feature test
             // and a jump: inlined, the portable body's prologue (six saved
-            // registers, a 1.3 KB stack frame for the quartic) ran on every
-            // call, before the test (cachegrind, session 4).
+            // registers, a 1.3 KB stack frame for the quartic) would run on
+            // every call, before the test.
             #[inline(never)]
             fn portable($($arg: $ty),*) $(-> $ret)? {
                 $body::<$($($generic,)+)? false>($($arg),*)

@@ -5,13 +5,10 @@
 //! slice kernels it shares with the general path inline with their loops
 //! unrolled and nothing is copied into a 17-coefficient [`Poly`](super::Poly).
 //!
-//! * Degree 4 (session 3): the general path spent about 40 % of its
-//!   instructions outside the closed form (`docs/benchmarks.md`).
-//! * Degrees 2 and 3 (session 5): through the general path a quadratic
-//!   cost 946 instructions per solve against the baselines' 154–167, and a
-//!   cubic 1358 against 531–564 (cachegrind, out-of-repo harness, all
-//!   suites of the degree); every sphere, cylinder and cone hit of
-//!   [`crate::shapes::quadric`] is such a quadratic.
+//! The general path's copies, out-of-line conditioning and dispatch cost
+//! more than the closed form itself at these degrees (the figures are in
+//! `docs/benchmarks.md`), and every quadric and torus hit in the renderer is
+//! such a polynomial.
 //!
 //! Each degree has its own entry point, so a quadratic does not pay the
 //! quartic's register saves and stack frame. Only input whose leading term

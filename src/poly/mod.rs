@@ -165,8 +165,8 @@ impl Solver {
     }
 
     /// Everything but the [fast path](fast_path) of degrees 2 to 4. Out
-    /// of line: its 400-byte frame for the conditioned copy made every
-    /// fast-path call pay a prologue (cachegrind, session 4).
+    /// of line, so its 400-byte frame for the conditioned copy does not
+    /// make every fast-path call pay a prologue.
     #[inline(never)]
     fn solve_general(&self, p: &Poly, t0: f64, t1: f64, mode: SolveMode, r: &mut Roots) {
         let mut q = Poly::zero();

@@ -87,8 +87,8 @@ impl Poly {
     #[inline]
     pub fn new(coeffs: &[f64]) -> Self {
         // Filled in place, not unwrapped from `try_new`: moving the 144-byte
-        // value out of the `Option` was a `memcpy` call per ray polynomial
-        // (cachegrind, session 6).
+        // value out of the `Option` compiles to a `memcpy` call per ray
+        // polynomial.
         let mut p = Poly::zero();
         assert!(p.set_coeffs(coeffs), "polynomial degree exceeds MAX_DEGREE");
         p
@@ -113,11 +113,11 @@ impl Poly {
         if n > MAX_DEGREE + 1 {
             return false;
         }
-        // All of `coeffs` by selects (its length is known where this
-        // inlines, so the copy is a few moves; copying `..n`, or resetting
-        // the dropped leading zeros (possibly -0) with `fill`, was a
-        // `memcpy` or `memset` call per ray polynomial, by cachegrind in
-        // sessions 5 and 6). Trailing zeros beyond the 17 slots are allowed.
+        // All of `coeffs` by selects: its length is known where this
+        // inlines, so the copy is a few moves, where copying `..n` or
+        // resetting the dropped leading zeros (possibly -0) with `fill`
+        // compiles to a `memcpy` or `memset` call per ray polynomial.
+        // Trailing zeros beyond the 17 slots are allowed.
         let m = coeffs.len().min(MAX_DEGREE + 1);
         for (i, (c, &v)) in self.c.iter_mut().zip(&coeffs[..m]).enumerate() {
             *c = if i < n { v } else { 0.0 };

@@ -15,9 +15,8 @@
 //! * Resolvent: in `z = 6s - b` the resolvent is `z^3 - 3 I z + J` with the
 //!   quartic's invariants, so its largest root needs one square root and
 //!   the trisection `cos(acos(v)/3)` by a polynomial
-//!   ([`analytic::trisection_cos`]) instead of libm's `acos` and `cos`
-//!   (about 50 ns on the benchmark machine, measured outside the repo), then
-//!   one Halley step.
+//!   ([`analytic::trisection_cos`]) instead of libm's `acos` and `cos`,
+//!   then one Halley step.
 //! * No-root certificate: a ray that misses a torus gives a quartic without
 //!   real roots; [`quartic_has_no_real_root`] proves that from the
 //!   discriminant and two sign invariants, with rigorous rounding bounds,
@@ -249,10 +248,10 @@ pub(crate) fn factor(c: &[f64], out: &mut Found) -> bool {
     let s = resolvent_root(a, b, cc, d);
     // Matching p = (x^2 + l1 x + s)^2 + d2 (x + l3)^2 term by term:
     // x^3: l1 = a/2; x^2: d2 = b - l1^2 - 2s; x: 2 d2 l3 = c - a s;
-    // 1: d2 l3^2 = d - s^2. (Session 2 fixed `e` here, which used
-    // `b - l1 a`: the first two candidates were then never backward stable
-    // and every solve paid for all three plus the selection;
-    // test `first_candidate_is_backward_stable` below.)
+    // 1: d2 l3^2 = d - s^2. `e` is `b - l1^2`, not `b - l1 a`: with the
+    // latter the first two candidates are never backward stable and every
+    // solve pays for all three plus the selection (test
+    // `first_candidate_is_backward_stable` below).
     let l1 = 0.5 * a;
     let e = b - l1 * l1;
     let g = cc - a * s; // = 2 d2 l3
@@ -348,8 +347,8 @@ const TRIPLE_TOL: f64 = 1e-10;
 /// (near-)triple root, or `false`. Such a quartic has both invariants
 /// `I`, `J` near zero, so the resolvent has a triple root known only to
 /// about `u^(1/3)`, and the factors share a root (a singular refinement):
-/// that is why [`factor`] fails on 10 % of the `triple` and 4.5 % of the
-/// 1e-8-cluster quartics (session 4, cachegrind call counts). A triple
+/// that is why [`factor`] fails on such quartics (a tenth of the `triple`
+/// suite). A triple
 /// root `r` of `p` is a simple root of `p''` (for `(x-r)^3 (x-s)`,
 /// `p'' = 6 (x-r)(2x - r - s)`), so it is computed to full precision as the
 /// root of `p''/2 = 6x^2 + 3ax + b` where `p'` is smaller; the fourth root

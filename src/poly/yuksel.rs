@@ -17,15 +17,15 @@
 //! very different magnitudes), from a start on a model of `q` that is flat
 //! at the critical bracket ends ([`Lane::start`]).
 //!
-//! Speed (measured side by side against the previous version, Newton from
-//! a regula-falsi start, one bracket at a time): one iteration is one Horner pass, a
+//! Speed: one iteration is one Horner pass, a
 //! chain of dependent multiply-adds whose latency sets its time, and the
 //! brackets of one level are independent; so they iterate four at a time
 //! in lockstep, their Horner passes in one AVX register
 //! ([`newton_lanes`]), and the solver runs compiled with FMA when the CPU
 //! has it (runtime-detected; the fused operations round once, so the error
-//! bounds written for unfused ones still hold). Iterations per bracket at
-//! degree 16: 6.0 → 3.2 (`random`), 10 → 4.0 (`magnitudes`).
+//! bounds written for unfused ones still hold). Against Newton from a
+//! regula-falsi start, the Laguerre step from this start takes about half
+//! the iterations per bracket at degree 16 (`docs/benchmarks.md`).
 //!
 //! Precision: critical points stop once plain Horner's value is within its
 //! own error bound, or when the step sequence predicts an error below an

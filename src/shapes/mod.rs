@@ -27,10 +27,9 @@ use crate::math::{Aabb, DVec3, Ray, Transform};
 ///
 /// It has no surface `(u, v)`: nothing reads one yet, and computing it
 /// for every hit (an `atan2` and an `acos` for the spheres, quadrics, tori
-/// and algebraic surfaces) was about a sixth of a quadric sphere's
-/// intersection cost (1031 -> 856 instructions per ray, cachegrind).
-/// Textures or a `uv` output should compute it from the hit point when a
-/// scene asks for them.
+/// and algebraic surfaces) is a large part of a quadric's intersection
+/// cost. Textures or a `uv` output should compute it from the hit point
+/// when a scene asks for them.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct SurfaceHit {
     pub t: f64,

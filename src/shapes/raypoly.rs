@@ -177,10 +177,9 @@ impl RaySegment {
         })
     }
 
-    /// The roots of `p(s)` on the segment, as ray parameters (mapped in
-    /// place: `t` is increasing in `s`, so the order is kept; a second
-    /// `Roots` cost two 136-byte copies per ray, 8 % of a quadric's
-    /// instructions by cachegrind in session 5).
+    /// The roots of `p(s)` on the segment, as ray parameters, mapped in
+    /// place (`t` is increasing in `s`, so the order is kept) because a
+    /// second `Roots` would be two copies of a 136-byte value per ray.
     #[inline]
     pub fn solve(&self, solver: Solver, p: &Poly, mode: SolveMode) -> Roots {
         let (s0, s1) = self.s_range();
