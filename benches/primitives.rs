@@ -9,6 +9,7 @@
 use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use rootray::bench::suites::Rng;
 use rootray::math::{Aabb, DVec3, Ray};
 use rootray::poly::Solver;
 use rootray::shapes::algebraic::{parse::parse, Algebraic, NestedHorner, NormalMethod};
@@ -20,25 +21,8 @@ use rootray::shapes::Shape;
 const N: usize = 1024;
 
 fn rays(seed: u64, spread: f64) -> Vec<Ray> {
-    let mut s = seed;
-    let mut next = move || {
-        s = s
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (s >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    };
-    (0..N)
-        .map(|_| {
-            let o = loop {
-                let v = DVec3::new(next(), next(), next());
-                if v.length() > 0.2 && v.length() <= 1.0 {
-                    break v.normalize() * 6.0;
-                }
-            };
-            let aim = DVec3::new(next(), next(), next()) * spread;
-            Ray::new(o, aim - o)
-        })
-        .collect()
+    let mut rng = Rng::new(seed);
+    (0..N).map(|_| rng.ray_at(6.0, spread)).collect()
 }
 
 fn per_ray(c: &mut Criterion, group: &str, cases: Vec<(String, Box<dyn Shape>)>, spread: f64) {

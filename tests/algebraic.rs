@@ -104,7 +104,7 @@ fn known_hits_up_to_degree_16() {
 fn hit_points_lie_on_the_surface_for_every_solver() {
     for solver in Solver::ALL {
         for (name, s) in gallery(solver) {
-            let mut rng = Rng(21);
+            let mut rng = Rng::new(21);
             let mut hits = 0;
             for _ in 0..1500 {
                 let dist = rng.range(4.0, 1e3);
@@ -142,7 +142,7 @@ fn hit_points_lie_on_the_surface_for_every_solver() {
 
 #[test]
 fn substitution_and_nested_horner_agree() {
-    let mut rng = Rng(4);
+    let mut rng = Rng::new(4);
     for (name, s) in gallery(Solver::Auto) {
         let f = s.polynomial();
         let h = NestedHorner::new(f);
@@ -152,7 +152,7 @@ fn substitution_and_nested_horner_agree() {
                 rng.range(-2.0, 2.0),
                 rng.range(-2.0, 2.0),
             );
-            let d = rng.unit() * rng.range(0.5, 4.0);
+            let d = rng.unit_vector() * rng.range(0.5, 4.0);
             let (a, b) = (f.ray_poly_naive(o, d), h.ray_poly(o, d));
             assert_eq!(a.degree(), b.degree(), "{name}");
             let scale = a.coeffs().iter().fold(0.0f64, |m, c| m.max(c.abs()));
@@ -165,7 +165,7 @@ fn substitution_and_nested_horner_agree() {
 
 #[test]
 fn crossings_agree_with_contains() {
-    let mut rng = Rng(13);
+    let mut rng = Rng::new(13);
     for (name, s) in gallery(Solver::Sturm) {
         let rays: Vec<Ray> = (0..600).map(|_| rng.ray_at(6.0, 1.5)).collect();
         let n = check_crossings_vs_contains(&s, &rays);
@@ -211,7 +211,7 @@ fn central_difference_normal_angle_error_is_bounded() {
             let cd = s
                 .clone()
                 .with_normals(NormalMethod::CentralDifference { h });
-            let mut rng = Rng(8);
+            let mut rng = Rng::new(8);
             for _ in 0..800 {
                 let ray = rng.ray_at(8.0, 1.5);
                 let (Some(a), Some(b)) = (

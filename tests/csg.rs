@@ -8,6 +8,7 @@ use std::path::Path;
 use std::sync::Arc;
 
 use proptest::prelude::*;
+use rootray::bench::suites::Rng;
 use rootray::csg::{spans, Csg, CsgOp};
 use rootray::math::{DVec3, Ray, Transform};
 use rootray::shapes::cuboid::Cuboid;
@@ -15,36 +16,17 @@ use rootray::shapes::placed::Placed;
 use rootray::shapes::sphere::Sphere;
 use rootray::shapes::Shape;
 
-/// A small deterministic generator for trees (proptest drives its seed).
-struct Gen(u64);
-
-impl Gen {
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next()
-    }
-    fn vec(&mut self, r: f64) -> DVec3 {
-        DVec3::new(self.range(-r, r), self.range(-r, r), self.range(-r, r))
-    }
-}
-
-fn leaf(g: &mut Gen) -> Arc<dyn Shape> {
-    let s: Arc<dyn Shape> = if g.next() < 0.5 {
-        Arc::new(Sphere::new(g.vec(0.6), g.range(0.3, 0.9)))
+fn leaf(g: &mut Rng) -> Arc<dyn Shape> {
+    let s: Arc<dyn Shape> = if g.unit() < 0.5 {
+        Arc::new(Sphere::new(g.in_cube(0.6), g.range(0.3, 0.9)))
     } else {
-        let c = g.vec(0.6);
+        let c = g.in_cube(0.6);
         let h = DVec3::new(g.range(0.2, 0.8), g.range(0.2, 0.8), g.range(0.2, 0.8));
         Arc::new(Cuboid::new(c - h, c + h))
     };
-    if g.next() < 0.4 {
+    if g.unit() < 0.4 {
         // Non-uniform scale and rotation: exercises the normal and t mapping.
-        let xf = Transform::rotate(g.vec(1.0) + DVec3::X * 0.01, g.range(0.0, 180.0))
+        let xf = Transform::rotate(g.in_cube(1.0) + DVec3::X * 0.01, g.range(0.0, 180.0))
             .unwrap()
             .then(
                 &Transform::scale(DVec3::new(
@@ -60,13 +42,13 @@ fn leaf(g: &mut Gen) -> Arc<dyn Shape> {
     }
 }
 
-fn tree(g: &mut Gen, depth: u32) -> Arc<dyn Shape> {
+fn tree(g: &mut Rng, depth: u32) -> Arc<dyn Shape> {
     if depth == 0 {
         return leaf(g);
     }
-    let op = [CsgOp::Union, CsgOp::Intersection, CsgOp::Difference][(g.next() * 3.0) as usize % 3];
+    let op = [CsgOp::Union, CsgOp::Intersection, CsgOp::Difference][(g.unit() * 3.0) as usize % 3];
     // Unbalanced trees reach the full depth with few leaves.
-    let (l, r) = if g.next() < 0.5 {
+    let (l, r) = if g.unit() < 0.5 {
         (tree(g, depth - 1), leaf(g))
     } else {
         (leaf(g), tree(g, depth - 1))
@@ -74,9 +56,9 @@ fn tree(g: &mut Gen, depth: u32) -> Arc<dyn Shape> {
     Arc::new(Csg::new(op, l, r))
 }
 
-fn random_ray(g: &mut Gen) -> Ray {
-    let o = g.vec(1.0).normalize() * 4.0;
-    let target = g.vec(0.7);
+fn random_ray(g: &mut Rng) -> Ray {
+    let o = g.in_cube(1.0).normalize() * 4.0;
+    let target = g.in_cube(0.7);
     Ray::new(o, target - o)
 }
 
@@ -104,8 +86,8 @@ fn check_against_oracle(csg: &Csg, ray: &Ray) -> Result<(), TestCaseError> {
     Ok(())
 }
 
-fn csg_tree(g: &mut Gen, depth: u32) -> Csg {
-    let op = [CsgOp::Union, CsgOp::Intersection, CsgOp::Difference][(g.next() * 3.0) as usize % 3];
+fn csg_tree(g: &mut Rng, depth: u32) -> Csg {
+    let op = [CsgOp::Union, CsgOp::Intersection, CsgOp::Difference][(g.unit() * 3.0) as usize % 3];
     Csg::new(op, tree(g, depth - 1), leaf(g))
 }
 
@@ -114,7 +96,7 @@ proptest! {
 
     #[test]
     fn interval_lists_match_point_membership(seed in any::<u64>(), depth in 1u32..=12) {
-        let mut g = Gen(seed);
+        let mut g = Rng::new(seed);
         let csg = csg_tree(&mut g, depth);
         for _ in 0..8 {
             let ray = random_ray(&mut g);
@@ -124,7 +106,7 @@ proptest! {
 
     #[test]
     fn nearest_hit_is_the_first_surviving_boundary(seed in any::<u64>(), depth in 1u32..=12) {
-        let mut g = Gen(seed);
+        let mut g = Rng::new(seed);
         let csg = csg_tree(&mut g, depth);
         for _ in 0..8 {
             let ray = random_ray(&mut g);
@@ -248,7 +230,7 @@ fn random_trees_are_not_trivially_empty() {
     // Guards the property tests above: their rays do meet the solids.
     let (mut rays, mut nonempty, mut multi) = (0, 0, 0);
     for seed in 0..200u64 {
-        let mut g = Gen(seed.wrapping_mul(0x9e37_79b9_7f4a_7c15));
+        let mut g = Rng::new(seed.wrapping_mul(0x9e37_79b9_7f4a_7c15));
         let csg = csg_tree(&mut g, 1 + (seed % 12) as u32);
         for _ in 0..8 {
             let n = csg.spans(&random_ray(&mut g)).len();
@@ -276,7 +258,7 @@ fn closed_meshes_are_solids_and_match_the_oracle() {
         ico,
         Arc::new(Sphere::new(DVec3::new(0.0, 0.0, 0.9), 0.5)),
     );
-    let mut g = Gen(7);
+    let mut g = Rng::new(7);
     let mut nonempty = 0;
     for _ in 0..300 {
         let ray = random_ray(&mut g);

@@ -101,7 +101,7 @@ fn known_rays_hit_at_known_t() {
 
 #[test]
 fn hit_points_lie_on_the_surface_and_in_the_bounds() {
-    let mut rng = Rng(7);
+    let mut rng = Rng::new(7);
     for q in all_forms() {
         let mut hits = 0;
         for _ in 0..4000 {
@@ -202,7 +202,7 @@ fn general_matrix_equals_the_named_form() {
         (gb.min - nb.min).abs().max_element() < 1e-8
             && (gb.max - nb.max).abs().max_element() < 1e-8
     );
-    let mut rng = Rng(3);
+    let mut rng = Rng::new(3);
     for _ in 0..2000 {
         let ray = rng.ray_at(10.0, 3.0);
         let (a, b) = (
@@ -231,7 +231,7 @@ fn general_matrix_equals_the_named_form() {
 
 #[test]
 fn crossings_agree_with_contains() {
-    let mut rng = Rng(11);
+    let mut rng = Rng::new(11);
     for q in all_forms() {
         let rays: Vec<Ray> = (0..1500).map(|_| rng.ray_at(6.0, 1.5)).collect();
         let n = check_crossings_vs_contains(&q, &rays);

@@ -58,7 +58,7 @@ fn check(shape: &dyn Shape, ray: &Ray, t_min: f64, t_max: f64) -> bool {
 
 #[test]
 fn occluded_answers_exactly_whether_intersect_hits() {
-    let mut rng = Rng(17);
+    let mut rng = Rng::new(17);
     for shape in shapes() {
         let shape = shape.as_ref();
         let (mut hits, mut misses, mut grazing) = (0, 0, 0);
@@ -67,7 +67,7 @@ fn occluded_answers_exactly_whether_intersect_hits() {
             // starts inside the box (rays leaving the surface).
             let ray = if i % 4 == 3 {
                 let r = rng.range(0.0, 1.5);
-                Ray::new(rng.unit() * r, rng.unit())
+                Ray::new(rng.unit_vector() * r, rng.unit_vector())
             } else {
                 let dist = rng.range(2.0, 8.0);
                 rng.ray_at(dist, 1.6)
@@ -99,7 +99,7 @@ fn occluded_answers_exactly_whether_intersect_hits() {
             // Grazing rays: through the hit point moved off the surface
             // by 0 to 1e-6 along the normal, tangent to the surface there.
             let n = h.normal.normalize();
-            let tangent = n.cross(rng.unit()).normalize();
+            let tangent = n.cross(rng.unit_vector()).normalize();
             let p = ray.at(h.t);
             for off in [0.0, 1e-12, -1e-12, 1e-9, -1e-9, 1e-6, -1e-6] {
                 let graze = Ray::new(p + off * n - 3.0 * tangent, tangent);

@@ -104,7 +104,7 @@ fn hit_points_lie_on_the_surface_for_every_solver() {
     for solver in SOLVERS {
         for &(c, a) in &[(1.0, 0.25), (1.0, 0.6), (2.0, 0.05)] {
             let t = Torus::new(c, a, solver);
-            let mut rng = Rng(5);
+            let mut rng = Rng::new(5);
             let mut hits = 0;
             for _ in 0..3000 {
                 let dist = rng.range(2.0, 1e3) * c;
@@ -131,7 +131,7 @@ fn hit_points_lie_on_the_surface_for_every_solver() {
 
 #[test]
 fn crossings_agree_with_contains() {
-    let mut rng = Rng(9);
+    let mut rng = Rng::new(9);
     for solver in SOLVERS {
         let t = Torus::new(1.0, 0.35, solver);
         let rays: Vec<Ray> = (0..2000).map(|_| rng.ray_at(4.0, 1.3)).collect();

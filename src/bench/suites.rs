@@ -13,10 +13,13 @@
 //! Generation is deterministic (SplitMix64 seeded per suite) so tests and
 //! benchmark rows are reproducible.
 
+use crate::math::{DVec3, Ray};
 use crate::poly::{DoubleDouble, Poly, RayConditioning, SolveMode, MAX_DEGREE};
 use std::ops::{Add, Mul, Sub};
 
-/// SplitMix64: tiny, fast, good enough for test-case generation.
+/// SplitMix64: tiny, fast, good enough for test-case generation. The one
+/// generator of the benchmarks and the tests (suites, random rays, random
+/// CSG trees), so every generated case is reproducible from its seed.
 #[derive(Clone, Debug)]
 pub struct Rng(u64);
 
@@ -40,6 +43,27 @@ impl Rng {
     }
     pub fn below(&mut self, n: usize) -> usize {
         (self.next_u64() % n as u64) as usize
+    }
+    /// Uniform in the cube `[-r, r]³`.
+    pub fn in_cube(&mut self, r: f64) -> DVec3 {
+        DVec3::new(self.range(-r, r), self.range(-r, r), self.range(-r, r))
+    }
+    /// A uniformly distributed unit vector.
+    pub fn unit_vector(&mut self) -> DVec3 {
+        loop {
+            let v = self.in_cube(1.0);
+            let l = v.length();
+            if l > 1e-3 && l <= 1.0 {
+                return v / l;
+            }
+        }
+    }
+    /// A ray from a random point at distance `dist` of the origin aimed at
+    /// a random point of the cube `[-spread, spread]³`, its direction not
+    /// normalised: a mix of hits and misses on an object about the origin.
+    pub fn ray_at(&mut self, dist: f64, spread: f64) -> Ray {
+        let o = self.unit_vector() * dist;
+        Ray::new(o, self.in_cube(spread) - o)
     }
 }
 

@@ -316,13 +316,8 @@ mod tests {
             DVec3::new(0.5, 1.5, 0.3),
         );
         let s = Skeleton::Polygon(vec![a, b, c]);
-        let mut seed = 12345u64;
-        let mut rnd = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64 * 4.0 - 1.5
-        };
+        let mut rng = crate::bench::suites::Rng::new(12345);
+        let mut rnd = || rng.range(-1.5, 2.5);
         for _ in 0..200 {
             let p = DVec3::new(rnd(), rnd(), rnd());
             let (d2, _) = s.dist2(p);

@@ -30,7 +30,7 @@
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use super::interval::Interval;
-use crate::math::float::EPS64;
+use crate::math::float::UNIT_ROUNDOFF;
 
 /// Per-ray cap on segment evaluations.
 pub const MAX_EVALS: u32 = 1 << 16;
@@ -81,7 +81,7 @@ pub enum Method {
 /// `scale` = the shape's box). Below it the tape cannot resolve anything.
 pub fn min_width(origin_mag: f64, dir_mag: f64, t_mag: f64, scale: f64) -> f64 {
     let p = origin_mag + t_mag * dir_mag + scale;
-    (8.0 * EPS64 * p / dir_mag).max(f64::MIN_POSITIVE)
+    (8.0 * UNIT_ROUNDOFF * p / dir_mag).max(f64::MIN_POSITIVE)
 }
 
 /// `s(v)`: inside (< 0) or not; NaN is "undefined".

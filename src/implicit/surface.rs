@@ -18,7 +18,7 @@ use super::dual::Dual;
 use super::interval::Interval;
 use super::solve::{self, Method, RayFunction, Root, RootKind};
 use super::tape::Tape;
-use crate::math::float::{gamma, EPS64};
+use crate::math::float::{gamma, UNIT_ROUNDOFF};
 use crate::math::{Aabb, DVec3, Ray};
 use crate::shapes::{Crossing, NotSolid, Shape, SurfaceHit};
 
@@ -174,7 +174,7 @@ impl ImplicitSurface {
     /// Gradient by central differences (the lecture's formula) with the step
     /// scaled to the box.
     pub fn gradient_central(&self, p: DVec3) -> DVec3 {
-        let h = EPS64.cbrt() * self.scale().max(f64::MIN_POSITIVE);
+        let h = UNIT_ROUNDOFF.cbrt() * self.scale().max(f64::MIN_POSITIVE);
         let f = |q: DVec3| self.value(q);
         DVec3::new(
             f(p + DVec3::X * h) - f(p - DVec3::X * h),

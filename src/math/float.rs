@@ -1,14 +1,21 @@
 //! Floating-point error bounds and rounding helpers.
 
-/// Unit roundoff of f64.
-pub const EPS64: f64 = f64::EPSILON * 0.5;
+/// Unit roundoff of f64 (half an ulp of 1).
+pub const UNIT_ROUNDOFF: f64 = f64::EPSILON * 0.5;
 
-/// Bound on the relative error of `n` chained f64 operations: `n u / (1 - n u)`
-/// (Higham; pbrt-v4 `gamma`).
-#[inline]
-pub fn gamma(n: u32) -> f64 {
-    let nu = n as f64 * EPS64;
-    nu / (1.0 - nu)
+/// Bound on the relative error of `n` chained f64 operations, Higham's
+/// `gamma(n) = n u / (1 - n u)` (pbrt-v4 `gamma`), as an upper bound without
+/// the division, which would sit on every error bound's critical path: for
+/// `n u <= 1e-13`, i.e. `n` below 900, `1 / (1 - n u) < 1 + 2e-13`. Larger
+/// `n` take the exact formula.
+#[inline(always)]
+pub fn gamma(n: usize) -> f64 {
+    let nu = n as f64 * UNIT_ROUNDOFF;
+    if n < 900 {
+        nu * (1.0 + 2e-13)
+    } else {
+        nu / (1.0 - nu)
+    }
 }
 
 /// Smallest f32 that is >= `x` (so Embree/obvhs never cull a hit at `x`).

@@ -13,11 +13,9 @@
 //! roots of the test suites.
 
 use super::dispatch::cpu_dispatch;
-use super::polynomial::{gamma, Poly};
+use super::polynomial::Poly;
+use crate::math::float::{gamma, UNIT_ROUNDOFF};
 use std::ops::{Add, Div, Mul, Neg, Sub};
-
-/// Unit roundoff of f64 (half an ulp of 1).
-pub const UNIT_ROUNDOFF: f64 = f64::EPSILON * 0.5;
 
 /// `a + b = s + e` exactly (Knuth's TwoSum, no branch on magnitudes).
 #[inline(always)]

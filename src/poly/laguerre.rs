@@ -23,9 +23,10 @@
 //! `|Im z| <= 1e-4 |z|` the real part is polished and reported if
 //! [`Poly::touches_zero`] holds there.
 
-use super::compensated::{polish_root, UNIT_ROUNDOFF};
-use super::polynomial::gamma;
+use super::compensated::polish_root;
 use super::{Poly, Roots, SolveMode, MAX_DEGREE};
+use crate::math::float::gamma;
+use crate::math::float::UNIT_ROUNDOFF;
 
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 struct Complex {

@@ -8,26 +8,12 @@
 
 use super::compensated::{
     dd_mul_conjugate_pair, dd_mul_linear, horner_compensated, two_prod, two_sum, DoubleDouble,
-    UNIT_ROUNDOFF,
 };
 use super::ordered::max_sel;
+use crate::math::float::{gamma, UNIT_ROUNDOFF};
 
 /// Highest degree a [`Poly`] can hold.
 pub const MAX_DEGREE: usize = 16;
-
-/// An upper bound of `gamma(n) = n u / (1 - n u)`, Higham's constant
-/// bounding `n` roundings, without the division (it sat on every error
-/// bound's critical path): for `n u <= 1e-13`, i.e. `n` below 900, `1 / (1 -
-/// n u) < 1 + 2e-13`. Larger `n` (never used here) take the exact formula.
-#[inline(always)]
-pub(crate) fn gamma(n: usize) -> f64 {
-    let nu = n as f64 * UNIT_ROUNDOFF;
-    if n < 900 {
-        nu * (1.0 + 2e-13)
-    } else {
-        nu / (1.0 - nu)
-    }
-}
 
 /// How many times the plain-Horner error bound a local extremum of `p` may
 /// sit away from zero and still be reported as a tangent (double) root. The

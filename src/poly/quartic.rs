@@ -23,9 +23,9 @@
 //!   for a fraction of the closed form's cost.
 
 use super::analytic::{self, cbrt_approx, diff_of_products, quadratic, Found};
-use super::compensated::UNIT_ROUNDOFF;
 use super::ordered::{clamp_unit, max_sel, sign_of};
-use super::polynomial::gamma;
+use crate::math::float::gamma;
+use crate::math::float::UNIT_ROUNDOFF;
 
 /// True only if the polynomial with coefficients `c` (constant term first)
 /// provably has no real root, by a test far cheaper than solving: for

@@ -1,9 +1,9 @@
 //! [`Roots`]: the fixed-capacity, sorted result of a solve.
 
-use super::compensated::UNIT_ROUNDOFF;
 use super::ordered::{max_sel, min_sel};
 use super::polynomial::MAX_DEGREE;
 use super::SolveMode;
+use crate::math::float::UNIT_ROUNDOFF;
 use std::ops::Deref;
 
 /// `[t0, t1]` widened by the slack accepted at its ends: roots computed up

@@ -25,8 +25,9 @@
 //! Clusters that bisection cannot separate within 60 halvings (or down to a
 //! few ulps) are reported once, at the interval midpoint.
 
-use super::compensated::{polish_root, UNIT_ROUNDOFF};
+use super::compensated::polish_root;
 use super::{Accepted, DoubleDouble, Poly, Roots, SolveMode, MAX_DEGREE};
+use crate::math::float::UNIT_ROUNDOFF;
 
 /// Remainders smaller than this, relative to the dividend, are zero: well
 /// above the double-double noise, far below anything the f64 input can

@@ -42,10 +42,11 @@
 //! [`Poly::touches_zero`] holds there. In `First` mode the scan stops at the
 //! first bracket (or tangent point) that yields a root.
 
-use super::compensated::{compensated_body, UNIT_ROUNDOFF};
+use super::compensated::compensated_body;
 use super::dispatch::cpu_dispatch;
-use super::polynomial::gamma;
 use super::{analytic, Poly, Roots, SolveMode, MAX_DEGREE};
+use crate::math::float::gamma;
+use crate::math::float::UNIT_ROUNDOFF;
 
 /// Brackets whose iterations run in lockstep (see [`newton_lanes`]).
 const LANES: usize = 4;

@@ -150,7 +150,7 @@ impl Trivariate {
             f += v;
             mag += v.abs();
         }
-        (f, gamma(2 * n as u32 + 3) * mag)
+        (f, gamma(2 * n + 3) * mag)
     }
 
     pub fn eval(&self, p: DVec3) -> f64 {
