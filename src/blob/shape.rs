@@ -31,11 +31,12 @@
 //! the analytic gradient. `contains(p)` is `P(p) > τ`.
 
 use std::cell::RefCell;
+use std::ops::ControlFlow;
 
 use smallvec::SmallVec;
 
 use crate::blob::field::{Component, FieldVal, Iv, PointVal, RangeVal};
-use crate::blob::spans::{self, ComponentBvh, EventKind, Scratch};
+use crate::blob::spans::{self, ComponentBvh, Scratch};
 use crate::blob::tree::{BlendOp, Tree};
 use crate::math::float::gamma;
 use crate::math::{Aabb, DVec3, Ray};
@@ -87,6 +88,19 @@ fn with_scratch<R>(f: impl FnOnce(&mut Scratch) -> R) -> R {
     let r = f(&mut s);
     SCRATCH.with(|p| p.borrow_mut().push(s));
     r
+}
+
+/// The state of one ray's sweep across its spans.
+struct SpanSweep<'r> {
+    ray: &'r Ray,
+    dir_len: f64,
+    t_min: f64,
+    t_max: f64,
+    /// Inside the blob at the current span's start (`None` until known:
+    /// the ray starts inside a support).
+    state: Option<bool>,
+    /// Reused by every span's solve.
+    res: SpanResult,
 }
 
 /// What a span solve found: roots strictly inside, and the inside state of
@@ -501,103 +515,96 @@ impl Blob {
                 &mut s.events,
             );
             s.active.clear();
-            s.poly.clear();
-            let mut state = if clipped { None } else { Some(false) };
-            let mut non_poly = 0usize;
-            let mut res = SpanResult::default();
+            let mut sweep = SpanSweep {
+                ray,
+                dir_len,
+                t_min,
+                t_max,
+                state: if clipped { None } else { Some(false) },
+                res: SpanResult::default(),
+            };
             let events = std::mem::take(&mut s.events);
             let mut i = 0;
             let n = events.len();
-            'spans: while i < n {
+            while i < n {
                 let t0 = events[i].t;
                 while i < n && events[i].t == t0 {
-                    let e = events[i];
-                    let comp = e.comp;
-                    match e.kind {
-                        EventKind::Enter => {
-                            let c = &self.comps[comp as usize];
-                            let p =
-                                self.quadratic[comp as usize] && c.kernel.polynomial_below() >= 1.0;
-                            s.active.push(comp);
-                            s.poly.push(p);
-                            non_poly += !p as usize;
-                        }
-                        EventKind::Exit => {
-                            if let Some(k) = s.active.iter().position(|&a| a == comp) {
-                                non_poly -= !s.poly[k] as usize;
-                                s.active.swap_remove(k);
-                                s.poly.swap_remove(k);
-                            }
-                        }
-                        EventKind::CoreEnter | EventKind::CoreExit => {
-                            if let Some(k) = s.active.iter().position(|&a| a == comp) {
-                                let p = e.kind == EventKind::CoreEnter;
-                                if s.poly[k] != p {
-                                    s.poly[k] = p;
-                                    if p {
-                                        non_poly -= 1;
-                                    } else {
-                                        non_poly += 1;
-                                    }
-                                }
-                            }
-                        }
-                    }
+                    let c = events[i].comp as usize;
+                    let polynomial =
+                        self.quadratic[c] && self.comps[c].kernel.polynomial_below() >= 1.0;
+                    s.active.apply(&events[i], polynomial);
                     i += 1;
                 }
                 if i >= n || t0 > t_max {
                     break;
                 }
-                let t1 = events[i].t;
-                if s.active.is_empty() {
-                    if state == Some(true) {
-                        // Only rounding gets here (the field is 0 < τ on an
-                        // empty span): leave with the last span's normal.
-                        let hit = self.hit_at(&s.sorted, ray, t0, t1 - t0);
-                        if t0 >= t_min
-                            && !emit(Crossing {
-                                hit,
-                                entering: false,
-                            })
-                        {
-                            break;
-                        }
-                    }
-                    state = Some(false);
-                    continue;
+                if self
+                    .sweep_span(&mut sweep, s, t0, events[i].t, &mut emit)
+                    .is_break()
+                {
+                    break;
                 }
-                // A sorted copy makes the sums independent of event order.
-                let mut sorted = std::mem::take(&mut s.sorted);
-                sorted.clear();
-                sorted.extend_from_slice(&s.active);
-                sorted.sort_unstable();
-                self.solve_span(&sorted, ray, dir_len, t0, t1, non_poly == 0, &mut res);
-                let mut at = t0;
-                for (k, &inside) in res.states.iter().enumerate() {
-                    let changed = state.is_some_and(|st| st != inside);
-                    if changed && at >= t_min {
-                        if at > t_max {
-                            s.sorted = sorted;
-                            break 'spans;
-                        }
-                        let hit = self.hit_at(&sorted, ray, at, t1 - t0);
-                        if !emit(Crossing {
-                            hit,
-                            entering: inside,
-                        }) {
-                            s.sorted = sorted;
-                            break 'spans;
-                        }
-                    }
-                    state = Some(inside);
-                    if k < res.roots.len() {
-                        at = res.roots[k];
-                    }
-                }
-                s.sorted = sorted;
             }
             s.events = events;
         });
+    }
+
+    /// The crossings on one span `[t0, t1]` between events, with the active
+    /// set of `s`; `Break` once `emit` wants no more or `t_max` is passed.
+    fn sweep_span(
+        &self,
+        sw: &mut SpanSweep,
+        s: &mut Scratch,
+        t0: f64,
+        t1: f64,
+        emit: &mut impl FnMut(Crossing) -> bool,
+    ) -> ControlFlow<()> {
+        let ray = sw.ray;
+        if s.active.comps.is_empty() {
+            if sw.state == Some(true) {
+                // Only rounding gets here (the field is 0 < τ on an empty
+                // span): leave with the last span's normal.
+                let hit = self.hit_at(&s.sorted, ray, t0, t1 - t0);
+                if t0 >= sw.t_min
+                    && !emit(Crossing {
+                        hit,
+                        entering: false,
+                    })
+                {
+                    return ControlFlow::Break(());
+                }
+            }
+            sw.state = Some(false);
+            return ControlFlow::Continue(());
+        }
+        // A sorted copy makes the sums independent of event order.
+        s.sorted.clear();
+        s.sorted.extend_from_slice(&s.active.comps);
+        s.sorted.sort_unstable();
+        let sorted = &s.sorted;
+        let all_poly = s.active.all_polynomial();
+        self.solve_span(sorted, ray, sw.dir_len, t0, t1, all_poly, &mut sw.res);
+        let mut at = t0;
+        for (k, &inside) in sw.res.states.iter().enumerate() {
+            let changed = sw.state.is_some_and(|st| st != inside);
+            if changed && at >= sw.t_min {
+                if at > sw.t_max {
+                    return ControlFlow::Break(());
+                }
+                let hit = self.hit_at(sorted, ray, at, t1 - t0);
+                if !emit(Crossing {
+                    hit,
+                    entering: inside,
+                }) {
+                    return ControlFlow::Break(());
+                }
+            }
+            sw.state = Some(inside);
+            if k < sw.res.roots.len() {
+                at = sw.res.roots[k];
+            }
+        }
+        ControlFlow::Continue(())
     }
 }
 

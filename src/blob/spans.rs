@@ -171,11 +171,66 @@ pub struct Event {
 #[derive(Default, Debug)]
 pub struct Scratch {
     pub events: Vec<Event>,
-    pub active: Vec<u32>,
-    /// Per active slot: is the component polynomial on the current span.
-    pub poly: Vec<bool>,
+    pub active: ActiveSet,
     /// The active set sorted (sums in a fixed order).
     pub sorted: Vec<u32>,
+}
+
+/// The components whose support the ray is in on the current span, and for
+/// each whether its field is a polynomial along the ray there (its kernel's
+/// polynomial core), kept up to date event by event.
+#[derive(Default, Debug)]
+pub struct ActiveSet {
+    pub comps: Vec<u32>,
+    poly: Vec<bool>,
+    /// How many active components are not polynomial on the span.
+    non_poly: usize,
+}
+
+impl ActiveSet {
+    pub fn clear(&mut self) {
+        self.comps.clear();
+        self.poly.clear();
+        self.non_poly = 0;
+    }
+
+    /// Whether every active component is polynomial on the span.
+    pub fn all_polynomial(&self) -> bool {
+        self.non_poly == 0
+    }
+
+    /// Applies one event; `polynomial` says whether an entering component's
+    /// field is polynomial on entry.
+    pub fn apply(&mut self, e: &Event, polynomial: bool) {
+        let slot = || self.comps.iter().position(|&a| a == e.comp);
+        match e.kind {
+            EventKind::Enter => {
+                self.comps.push(e.comp);
+                self.poly.push(polynomial);
+                self.non_poly += !polynomial as usize;
+            }
+            EventKind::Exit => {
+                if let Some(k) = slot() {
+                    self.non_poly -= !self.poly[k] as usize;
+                    self.comps.swap_remove(k);
+                    self.poly.swap_remove(k);
+                }
+            }
+            EventKind::CoreEnter | EventKind::CoreExit => {
+                if let Some(k) = slot() {
+                    let p = e.kind == EventKind::CoreEnter;
+                    if self.poly[k] != p {
+                        self.poly[k] = p;
+                        if p {
+                            self.non_poly -= 1;
+                        } else {
+                            self.non_poly += 1;
+                        }
+                    }
+                }
+            }
+        }
+    }
 }
 
 /// Collects the events of the components the ray meets in `[t_min, t_max]`.

@@ -27,6 +27,7 @@ use embree4_sys as sys;
 use crate::accel::{Accel, AccelError, Backend};
 use crate::math::float::{next_down_f32, next_up_f32};
 use crate::math::Ray;
+use crate::shapes::mesh::TriangleMesh;
 use crate::world::{GeometryKind, Hit, World};
 
 pub use device::Device;
@@ -69,90 +70,27 @@ unsafe impl Sync for EmbreeAccel {}
 impl EmbreeAccel {
     pub fn build(world: Arc<World>) -> Result<Self, AccelError> {
         let device = Device::new()?;
-        let dev = device.raw();
         let mut user_data = Vec::new();
         let mut prototypes = Vec::with_capacity(world.prototypes.len());
+        // SAFETY: every handle below comes from `device` and is released by
+        // `Drop` (scenes) or by Embree with its scene (geometries); the
+        // user-data boxes outlive the scenes, being owned by `Self`.
         unsafe {
             for (pi, proto) in world.prototypes.iter().enumerate() {
-                let scene = sys::rtcNewScene(dev);
+                let scene = sys::rtcNewScene(device.raw());
                 sys::rtcSetSceneFlags(scene, sys::RTCSceneFlags::ROBUST);
                 sys::rtcSetSceneBuildQuality(scene, sys::RTCBuildQuality::MEDIUM);
                 for (gi, geom) in proto.geometries.iter().enumerate() {
+                    let data = Box::new(UserGeometry {
+                        world: Arc::as_ptr(&world),
+                        prototype: pi as u32,
+                        geometry: gi as u32,
+                    });
                     let g = match &geom.kind {
-                        GeometryKind::Mesh(mesh) => {
-                            let g = sys::rtcNewGeometry(dev, sys::RTCGeometryType::TRIANGLE);
-                            let vb = sys::rtcSetNewGeometryBuffer(
-                                g,
-                                sys::RTCBufferType::VERTEX,
-                                0,
-                                sys::RTCFormat::FLOAT3,
-                                12,
-                                mesh.positions.len(),
-                            ) as *mut [f32; 3];
-                            let ib = sys::rtcSetNewGeometryBuffer(
-                                g,
-                                sys::RTCBufferType::INDEX,
-                                0,
-                                sys::RTCFormat::UINT3,
-                                12,
-                                mesh.indices.len(),
-                            ) as *mut [u32; 3];
-                            if vb.is_null() || ib.is_null() {
-                                return Err(device.error_or("cannot allocate mesh buffers"));
-                            }
-                            std::ptr::copy_nonoverlapping(
-                                mesh.positions.as_ptr(),
-                                vb,
-                                mesh.positions.len(),
-                            );
-                            std::ptr::copy_nonoverlapping(
-                                mesh.indices.as_ptr(),
-                                ib,
-                                mesh.indices.len(),
-                            );
-                            let data = Box::new(UserGeometry {
-                                world: Arc::as_ptr(&world),
-                                prototype: pi as u32,
-                                geometry: gi as u32,
-                            });
-                            sys::rtcSetGeometryUserData(
-                                g,
-                                &*data as *const UserGeometry as *mut c_void,
-                            );
-                            sys::rtcSetGeometryIntersectFilterFunction(
-                                g,
-                                Some(callbacks::triangle_intersect_filter),
-                            );
-                            sys::rtcSetGeometryOccludedFilterFunction(
-                                g,
-                                Some(callbacks::triangle_occluded_filter),
-                            );
-                            user_data.push(data);
-                            g
-                        }
-                        GeometryKind::Shape(_) => {
-                            let g = sys::rtcNewGeometry(dev, sys::RTCGeometryType::USER);
-                            let data = Box::new(UserGeometry {
-                                world: Arc::as_ptr(&world),
-                                prototype: pi as u32,
-                                geometry: gi as u32,
-                            });
-                            sys::rtcSetGeometryUserPrimitiveCount(g, 1);
-                            sys::rtcSetGeometryUserData(
-                                g,
-                                &*data as *const UserGeometry as *mut c_void,
-                            );
-                            sys::rtcSetGeometryBoundsFunction(
-                                g,
-                                Some(callbacks::bounds),
-                                std::ptr::null_mut(),
-                            );
-                            sys::rtcSetGeometryIntersectFunction(g, Some(callbacks::intersect));
-                            sys::rtcSetGeometryOccludedFunction(g, Some(callbacks::occluded));
-                            user_data.push(data);
-                            g
-                        }
+                        GeometryKind::Mesh(mesh) => new_mesh(&device, mesh, &data)?,
+                        GeometryKind::Shape(_) => new_shape(&device, &data),
                     };
+                    user_data.push(data);
                     sys::rtcCommitGeometry(g);
                     sys::rtcAttachGeometryByID(scene, g, gi as u32);
                     sys::rtcReleaseGeometry(g);
@@ -160,23 +98,7 @@ impl EmbreeAccel {
                 sys::rtcCommitScene(scene);
                 prototypes.push(scene);
             }
-            let top = sys::rtcNewScene(dev);
-            sys::rtcSetSceneFlags(top, sys::RTCSceneFlags::ROBUST);
-            for (ii, inst) in world.instances.iter().enumerate() {
-                let g = sys::rtcNewGeometry(dev, sys::RTCGeometryType::INSTANCE);
-                sys::rtcSetGeometryInstancedScene(g, prototypes[inst.prototype as usize]);
-                let m = inst.transform.to_embree_3x4();
-                sys::rtcSetGeometryTransform(
-                    g,
-                    0,
-                    sys::RTCFormat::FLOAT3X4_COLUMN_MAJOR,
-                    m.as_ptr() as *const c_void,
-                );
-                sys::rtcCommitGeometry(g);
-                sys::rtcAttachGeometryByID(top, g, ii as u32);
-                sys::rtcReleaseGeometry(g);
-            }
-            sys::rtcCommitScene(top);
+            let top = new_instances(&device, &world, &prototypes);
             if let Some(e) = device.take_error() {
                 return Err(AccelError::Embree(e));
             }
@@ -203,6 +125,90 @@ impl EmbreeAccel {
             best: None,
         }
     }
+}
+
+/// A native triangle geometry holding a copy of the mesh, whose f32
+/// candidates the filter functions confirm in f64 (module docs).
+///
+/// # Safety
+/// `data` must outlive the geometry (the caller keeps it in `Self`).
+unsafe fn new_mesh(
+    device: &Device,
+    mesh: &TriangleMesh,
+    data: &UserGeometry,
+) -> Result<sys::RTCGeometry, AccelError> {
+    let g = sys::rtcNewGeometry(device.raw(), sys::RTCGeometryType::TRIANGLE);
+    let vb = sys::rtcSetNewGeometryBuffer(
+        g,
+        sys::RTCBufferType::VERTEX,
+        0,
+        sys::RTCFormat::FLOAT3,
+        12,
+        mesh.positions.len(),
+    ) as *mut [f32; 3];
+    let ib = sys::rtcSetNewGeometryBuffer(
+        g,
+        sys::RTCBufferType::INDEX,
+        0,
+        sys::RTCFormat::UINT3,
+        12,
+        mesh.indices.len(),
+    ) as *mut [u32; 3];
+    if vb.is_null() || ib.is_null() {
+        sys::rtcReleaseGeometry(g);
+        return Err(device.error_or("cannot allocate mesh buffers"));
+    }
+    std::ptr::copy_nonoverlapping(mesh.positions.as_ptr(), vb, mesh.positions.len());
+    std::ptr::copy_nonoverlapping(mesh.indices.as_ptr(), ib, mesh.indices.len());
+    sys::rtcSetGeometryUserData(g, data as *const UserGeometry as *mut c_void);
+    sys::rtcSetGeometryIntersectFilterFunction(g, Some(callbacks::triangle_intersect_filter));
+    sys::rtcSetGeometryOccludedFilterFunction(g, Some(callbacks::triangle_occluded_filter));
+    Ok(g)
+}
+
+/// A user geometry of one primitive whose callbacks run the shared Rust
+/// shape code.
+///
+/// # Safety
+/// `data` must outlive the geometry (the caller keeps it in `Self`).
+unsafe fn new_shape(device: &Device, data: &UserGeometry) -> sys::RTCGeometry {
+    let g = sys::rtcNewGeometry(device.raw(), sys::RTCGeometryType::USER);
+    sys::rtcSetGeometryUserPrimitiveCount(g, 1);
+    sys::rtcSetGeometryUserData(g, data as *const UserGeometry as *mut c_void);
+    sys::rtcSetGeometryBoundsFunction(g, Some(callbacks::bounds), std::ptr::null_mut());
+    sys::rtcSetGeometryIntersectFunction(g, Some(callbacks::intersect));
+    sys::rtcSetGeometryOccludedFunction(g, Some(callbacks::occluded));
+    g
+}
+
+/// The committed top scene: one `INSTANCE` of its prototype's scene per
+/// instance, with `geomID` = instance index.
+///
+/// # Safety
+/// The prototype scenes must be committed and alive.
+unsafe fn new_instances(
+    device: &Device,
+    world: &World,
+    prototypes: &[sys::RTCScene],
+) -> sys::RTCScene {
+    let top = sys::rtcNewScene(device.raw());
+    sys::rtcSetSceneFlags(top, sys::RTCSceneFlags::ROBUST);
+    for (ii, inst) in world.instances.iter().enumerate() {
+        let g = sys::rtcNewGeometry(device.raw(), sys::RTCGeometryType::INSTANCE);
+        sys::rtcSetGeometryInstancedScene(g, prototypes[inst.prototype as usize]);
+        let m = inst.transform.to_embree_3x4();
+        sys::rtcSetGeometryTransform(
+            g,
+            0,
+            sys::RTCFormat::FLOAT3X4_COLUMN_MAJOR,
+            m.as_ptr() as *const c_void,
+        );
+        sys::rtcCommitGeometry(g);
+        sys::rtcAttachGeometryByID(top, g, ii as u32);
+        sys::rtcReleaseGeometry(g);
+    }
+    sys::rtcCommitScene(top);
+    top
 }
 
 fn embree_ray(ray: &Ray, t_min: f64, t_max: f64) -> sys::RTCRay {
