@@ -446,36 +446,6 @@ fn animation_frames_are_deterministic() {
     assert_eq!(shape0.contains(DVec3::ZERO), Some(false));
 }
 
-/// `ROOTRAY_WRITE_STRIP=1 cargo test --release --test blob strip` writes
-/// docs/blob-anim-strip.png (8 frames of blob-anim, 160x120 each).
-#[test]
-fn strip() {
-    if std::env::var_os("ROOTRAY_WRITE_STRIP").is_none() {
-        return;
-    }
-    let (w, h) = (160u32, 120u32);
-    let frames = [0u32, 6, 12, 18, 24, 30, 36, 42];
-    let mut img = image::RgbImage::new(w * frames.len() as u32, h);
-    for (k, &n) in frames.iter().enumerate() {
-        let px = anim_frame(n, 0, w, h);
-        for y in 0..h {
-            for x in 0..w {
-                let i = 3 * (y * w + x) as usize;
-                img.put_pixel(
-                    k as u32 * w + x,
-                    y,
-                    image::Rgb([px[i], px[i + 1], px[i + 2]]),
-                );
-            }
-        }
-    }
-    img.save(Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/blob-anim-strip.png"))
-        .unwrap();
-}
-
-#[allow(dead_code)]
-fn _uses(_: Arc<Blob>) {}
-
 #[cfg(feature = "cli")]
 #[test]
 fn render_frames_writes_numbered_files() {

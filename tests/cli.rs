@@ -72,6 +72,8 @@ fn render_writes_a_png_and_a_closing_line() {
 #[test]
 fn every_aov_and_backend_renders() {
     let dir = tempfile::tempdir().unwrap();
+    let (w, h) = (40u32, 30u32);
+    let mut images: std::collections::HashMap<&str, Vec<u8>> = Default::default();
     for backend in rootray::accel::Backend::available() {
         for aov in ["color", "depth", "normal", "id", "hit"] {
             let out = dir.path().join(format!("{backend}-{aov}.png"));
@@ -82,9 +84,9 @@ fn every_aov_and_backend_renders() {
                 "-o",
                 out.to_str().unwrap(),
                 "--width",
-                "40",
+                &w.to_string(),
                 "--height",
-                "30",
+                &h.to_string(),
                 "--backend",
                 &b,
                 "--aov",
@@ -92,9 +94,40 @@ fn every_aov_and_backend_renders() {
                 "--quiet",
             ]);
             assert!(o.status.success(), "{b} {aov}: {}", stderr(&o));
-            assert!(out.exists());
+            let img = image::open(&out).unwrap().to_rgb8();
+            assert_eq!(img.dimensions(), (w, h), "{b} {aov}");
+            let px = img.into_raw();
+            // Every backend draws the same image.
+            let first = images.entry(aov).or_insert_with(|| px.clone());
+            assert!(*first == px, "{aov}: {b} differs from the first backend");
         }
     }
+    let black = |p: &[u8]| p == [0, 0, 0];
+    let hit: Vec<bool> = images["hit"]
+        .chunks(3)
+        .map(|p| {
+            assert!(p == [255, 255, 255] || black(p), "hit mask pixel {p:?}");
+            !black(p)
+        })
+        .collect();
+    let hits = hit.iter().filter(|&&h| h).count();
+    assert!(
+        hits > 0 && hits < hit.len(),
+        "{hits} of {} pixels hit",
+        hit.len()
+    );
+    // Depth, normal and id are black exactly where nothing is hit.
+    for aov in ["depth", "normal", "id"] {
+        for (i, p) in images[aov].chunks(3).enumerate() {
+            assert_eq!(!black(p), hit[i], "{aov}: pixel {i} is {p:?}");
+        }
+    }
+    // Depth is gray, the nearest hit white.
+    let depth = &images["depth"];
+    assert!(depth.chunks(3).all(|p| p[0] == p[1] && p[1] == p[2]));
+    assert!(depth.chunks(3).any(|p| p[0] == 255));
+    // The shaded image is not a mask.
+    assert!(images["color"] != images["hit"]);
 }
 
 #[test]

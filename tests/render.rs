@@ -91,12 +91,10 @@ fn images_are_identical_for_any_thread_count() {
     }
 }
 
+#[cfg(feature = "embree")]
 #[test]
 fn both_backends_render_the_same_image() {
     let scene = common::scene_of(common::mixed_world());
-    if Backend::available().len() < 2 {
-        return;
-    }
     let e = accel::build(scene.world.clone(), Backend::Embree).unwrap();
     let b = accel::build(scene.world.clone(), Backend::Bvh).unwrap();
     let (ie, se) = render(&scene, e.as_ref(), &request(160, 120, 1, Aov::Color, 0)).unwrap();

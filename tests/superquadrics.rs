@@ -35,10 +35,15 @@ fn grid_rays() -> Vec<Ray> {
 /// Reference: sign changes at 8000 steps over the box, then the exact
 /// implicit value decides (much finer than any pixel).
 fn reference(s: &ImplicitSurface, ray: &Ray) -> bool {
+    marched(s, ray, 8000)
+}
+
+/// Whether `F` changes sign between any two of `steps + 1` equally spaced
+/// points of the ray's piece inside the box.
+fn marched(s: &ImplicitSurface, ray: &Ray, steps: u32) -> bool {
     let Some((t0, t1)) = s.bounds().ray_range(ray, 0.0, f64::INFINITY) else {
         return false;
     };
-    let steps = 8000;
     let dt = (t1 - t0) / steps as f64;
     let mut prev = s.value(ray.at(t0)) < 0.0;
     for i in 1..=steps {
@@ -95,11 +100,20 @@ fn check_mask(name: &str, s: &ImplicitSurface) {
                     let q = y as usize * N + x as usize;
                     !ours[q] && !refm[q]
                 });
-                stray += isolated as u32;
+                // An isolated speck must be a feature thinner than the
+                // reference's step (a spike's tip), which a march 64 times
+                // finer finds; otherwise it is a stray pixel.
+                if isolated && !marched(s, ray, 64 * 8000) {
+                    stray += 1;
+                }
             }
         }
     }
-    eprintln!("{name}: {a} hits, reference {b}, {differ} differ (thin parts the reference steps over), {stray} isolated");
+    eprintln!("{name}: {a} hits, reference {b}, {differ} differ (thin parts the reference steps over), {stray} stray");
+    assert_eq!(
+        stray, 0,
+        "{name}: {stray} stray pixels (isolated hits no finer march confirms)"
+    );
     assert!(a > 0);
     // Isolated extra pixels are allowed only because each was just verified
     // to be a genuine crossing (a spike tip thinner than the reference step).
