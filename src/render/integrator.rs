@@ -79,8 +79,13 @@ impl Integrator<'_> {
                 continue;
             }
             let diffuse = mat.diffuse * cos * mat.color;
-            let half = (to_light + view).normalize_or_zero();
-            let spec = mat.specular * sp.ns.dot(half).max(0.0).powf(mat.shininess);
+            // A lobe of no weight is exactly 0 (its cosine power is finite).
+            let spec = if mat.specular > 0.0 {
+                let half = (to_light + view).normalize_or_zero();
+                mat.specular * highlight(sp.ns.dot(half).max(0.0), mat.shininess)
+            } else {
+                0.0
+            };
             color += radiance * (diffuse + DVec3::splat(spec));
         }
         if mat.reflect > 0.0 && depth < self.scene.options.max_depth {
@@ -96,5 +101,28 @@ impl Integrator<'_> {
             color = (1.0 - mat.reflect) * color + mat.reflect * self.trace(&refl, depth + 1, count);
         }
         color
+    }
+}
+
+/// The Blinn-Phong lobe `c^e` for `c` in `[0, 1]`. An integer exponent up to
+/// 2^16 (nearly every scene's) is taken by binary powering: at most
+/// `2 log2(e) <= 32` roundings, a relative error below `32 u ≈ 3.6e-15`,
+/// where libm's `pow` is within an ulp but costs several times more; other
+/// exponents go to `pow`.
+#[inline]
+fn highlight(c: f64, e: f64) -> f64 {
+    if e.fract() == 0.0 && (0.0..=65536.0).contains(&e) {
+        let mut n = e as u32;
+        let (mut base, mut acc) = (c, 1.0);
+        while n > 0 {
+            if n & 1 == 1 {
+                acc *= base;
+            }
+            base *= base;
+            n >>= 1;
+        }
+        acc
+    } else {
+        c.powf(e)
     }
 }
