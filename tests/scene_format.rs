@@ -226,6 +226,270 @@ fn missing_and_repeated_keys() {
     assert_error("sphere 1 2 3", 1, 8, "sphere", "takes no arguments");
 }
 
+// The keys a node accepts are the keys its decoder reads: whatever it did not
+// read (a key, a positional argument) is refused after it returns, wherever the
+// node is nested.
+
+#[test]
+fn unread_keys_are_refused_with_the_keys_the_decoder_read() {
+    assert_error(
+        "torus { major 1; minr 0.2 }",
+        1,
+        18,
+        "minr",
+        "unknown key `minr` in `torus`; expected one of: major, minor, solver, material",
+    );
+    // A key of another primitive is unknown here.
+    assert_error(
+        "sphere { radii 1 2 3 }",
+        1,
+        10,
+        "radii",
+        "unknown key `radii` in `sphere`",
+    );
+    assert_error(
+        "settings width=8 colour=1",
+        1,
+        18,
+        "colour",
+        "unknown key `colour` in `settings`; expected one of: width, height, spp, max-depth, fps",
+    );
+    assert_error(
+        "point-light { position 0 1 0; colour 1 1 1 }",
+        1,
+        31,
+        "colour",
+        "unknown key `colour` in `point-light`",
+    );
+    assert_error(
+        "material \"m\" { color 1 0 0; shine 2 }",
+        1,
+        29,
+        "shine",
+        "unknown key `shine` in `material`",
+    );
+    assert_error(
+        "object \"a\" { sphere }\ninstance-array \"a\" { count 2; spaceing 1 1 1 }",
+        2,
+        31,
+        "spaceing",
+        "unknown key `spaceing` in `instance-array`",
+    );
+}
+
+#[test]
+fn unread_keys_inside_composites_are_refused() {
+    assert_error(
+        "union {\n  sphere\n  box\n  colour \"red\"\n}",
+        4,
+        3,
+        "colour",
+        "unknown key `colour` in `union`; expected one of: sphere, plane, mesh, box,",
+    );
+    assert_error(
+        "difference {\n  box\n  sphere { radiu 1 }\n}",
+        3,
+        12,
+        "radiu",
+        "unknown key `radiu` in `sphere`; expected one of: center, radius, material",
+    );
+    assert_error(
+        "transform { translate 1 0 0; skew 1; sphere }",
+        1,
+        30,
+        "skew",
+        "unknown key `skew` in `transform`",
+    );
+    // Operands are nodes: a property of the same name is not an operand.
+    assert_error(
+        "union sphere=1 { sphere; box }",
+        1,
+        7,
+        "sphere",
+        "a node of its own",
+    );
+}
+
+#[test]
+fn unread_keys_inside_blob_members_are_refused() {
+    assert_error(
+        "blob {\n  point { center 0 0 0; radiu 1 }\n}",
+        2,
+        25,
+        "radiu",
+        "unknown key `radiu` in `point`; expected one of: kernel, radius, b, d, cutoff, weight, center, material",
+    );
+    // Each member kind takes its own skeleton keys only.
+    assert_error(
+        "blob { point { from 0 0 0 } }",
+        1,
+        16,
+        "from",
+        "unknown key `from` in `point`",
+    );
+    assert_error(
+        "blob { sum { max { segment { from 0 0 0; to 1 0 0; center 0 0 0 } } } }",
+        1,
+        52,
+        "center",
+        "unknown key `center` in `segment`",
+    );
+    // An ellipsoid takes rotations, not the other transform lines.
+    assert_error(
+        "blob { ellipsoid { rotate-x 10; translate 1 0 0 } }",
+        1,
+        33,
+        "translate",
+        "unknown key `translate` in `ellipsoid`",
+    );
+    assert_error(
+        "blob { implicit { equation \"x\"; bounds 0 0 0 1 1 1; kernel \"gaussian\" } }",
+        1,
+        53,
+        "kernel",
+        "unknown key `kernel` in `implicit`",
+    );
+    // The transform lines of a blob are similarities: no matrix.
+    assert_error(
+        "blob { point; matrix 1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1 }",
+        1,
+        15,
+        "matrix",
+        "`matrix` is not allowed in a blob",
+    );
+}
+
+#[test]
+fn single_keys_given_twice_are_refused() {
+    assert_error(
+        "torus { major 1; minor 0.2; major 2 }",
+        1,
+        29,
+        "major",
+        "`major` is given twice in `torus`",
+    );
+    assert_error(
+        "quadric form=\"sphere\" { form \"ellipsoid\" }",
+        1,
+        25,
+        "form",
+        "`form` is given twice in `quadric`",
+    );
+    // Also for a key whose presence is all the decoder asks about.
+    assert_error(
+        "superellipsoid { shape 1 1; exponents 2 2 2; exponents 2 2 2 }",
+        1,
+        46,
+        "exponents",
+        "`exponents` is given twice",
+    );
+    assert_error(
+        "blob { point { center 0 0 0; center 1 0 0 } }",
+        1,
+        30,
+        "center",
+        "`center` is given twice in `point`",
+    );
+    assert_error(
+        "object \"a\" { sphere }\ninstance \"a\" { material \"default\"; material \"default\" }",
+        2,
+        36,
+        "material",
+        "`material` is given twice in `instance`",
+    );
+    assert_error(
+        "object \"a\" nesting=\"flatten\" { sphere; nesting \"forward\" }",
+        1,
+        40,
+        "nesting",
+        "`nesting` is given twice in `object`",
+    );
+}
+
+#[test]
+fn repeatable_keys_may_repeat() {
+    let t = instance_transform("translate 1 0 0; translate 0 2 0; rotate-z 90; rotate-z 90");
+    let origin = t.point(DVec3::ZERO);
+    assert!(
+        (origin - DVec3::new(-1.0, -2.0, 0.0)).length() < 1e-12,
+        "{origin:?}"
+    );
+    let s = load(
+        "union { sphere; sphere { center 1 0 0 }; box }
+        object \"a\" { sphere; sphere; instance \"b\"; instance \"b\" }
+        object \"b\" { box }
+        instance \"a\"",
+    )
+    .unwrap();
+    assert_eq!(s.world.instances.len(), 4);
+    for text in [
+        "blob { point; point { center 1 0 0 }; sum { point; point }; translate 1 0 0; translate 0 1 0 }",
+        "blob { ellipsoid { rotate-x 10; rotate-x 20; rotate-y 5 } }",
+    ] {
+        load(text).unwrap_or_else(|e| panic!("{text}: {e}"));
+    }
+}
+
+#[test]
+fn keys_read_only_in_some_branches_are_accepted() {
+    for text in [
+        "superellipsoid { shape 1 0.5 }",
+        "superellipsoid { exponents 2 2 2 }",
+        "quadric { coefficients 1 1 1 0 0 0 0 0 0 -1; clip -1 -1 -1 1 1 1 }",
+        "quadric { form \"cylinder\"; radius 0.5; clip-z -1 1 }",
+        "quadric { form \"ellipsoid\"; radii 1 2 3 }",
+        "algebraic { equation \"x^2 + y^2 + z^2 - 1\"; bounds -1 -1 -1 1 1 1; normal \"central-difference\"; normal-step 0.001 }",
+    ] {
+        load(text).unwrap_or_else(|e| panic!("{text}: {e}"));
+    }
+}
+
+#[test]
+fn unread_positional_arguments_are_refused() {
+    assert_error(
+        "torus 1 { major 2 }",
+        1,
+        7,
+        "torus",
+        "`torus` takes no arguments (write values as children, e.g. `radius 1`), found 1",
+    );
+    assert_error(
+        "mesh \"scenes/meshes/icosphere.obj\" \"again.obj\"",
+        1,
+        36,
+        "mesh",
+        "`mesh` takes one argument, found 2",
+    );
+    assert_error(
+        "object \"a\" \"b\" { sphere }",
+        1,
+        12,
+        "object",
+        "`object` takes one argument, found 2",
+    );
+    assert_error(
+        "union { sphere 2; box }",
+        1,
+        16,
+        "sphere",
+        "`sphere` takes no arguments",
+    );
+    assert_error(
+        "blob { point 1 }",
+        1,
+        14,
+        "point",
+        "`point` takes no arguments",
+    );
+    assert_error(
+        "object \"a\" { sphere }\ninstance \"a\" \"b\"",
+        2,
+        14,
+        "instance",
+        "`instance` takes one argument, found 2",
+    );
+}
+
 #[test]
 fn bad_values() {
     assert_error("sphere { radius #nan }", 1, 17, "radius", "must be finite");

@@ -10,6 +10,7 @@ use std::sync::Arc;
 use kdl::KdlNode;
 
 use super::fields::{Field, Fields};
+use super::instance::{Line, LINES};
 use super::materials::Materials;
 use super::primitives::{Context, ShapeDesc};
 use super::source::Source;
@@ -20,46 +21,31 @@ use crate::blob::tree::{BlendOp, NodeDesc, Operand};
 use crate::blob::{Blob, Component, ImplicitLeaf, Kernel, March, Skeleton};
 use crate::math::{DMat3, DVec3};
 
-const COMPONENTS: &[&str] = &["point", "segment", "triangle", "polygon", "ellipsoid"];
-const GROUPS: &[&str] = &["sum", "max", "min", "difference", "implicit"];
-const IMPLICIT_LEAF_KEYS: &[&str] = &["equation", "params", "bounds", "weight", "material"];
-const KERNEL_KEYS: &[&str] = &["kernel", "radius", "b", "d", "cutoff", "weight"];
-/// The transform lines of `instance` but `matrix`: blob transforms are
-/// similarities.
-const TRANSFORM_KEYS: &[&str] = super::instance::KEYS.split_at(6).0;
-const ROTATE_KEYS: &[&str] = &["rotate", "rotate-x", "rotate-y", "rotate-z"];
+/// A member of a blob node: a component (with the reader of its skeleton),
+/// an implicit leaf, or a nested node.
+#[derive(Clone, Copy)]
+enum Member {
+    Component(SkeletonOf),
+    Leaf,
+    Node(BlendOp),
+}
 
-/// Keys of `blob`, and those that may repeat (children, transform lines).
-pub const BLOB_KEYS: &[&str] = &[
-    "threshold",
-    "material",
-    "march",
-    "kernel",
-    "radius",
-    "b",
-    "d",
-    "cutoff",
-    "weight",
-    "translate",
-    "rotate",
-    "rotate-x",
-    "rotate-y",
-    "rotate-z",
-    "scale",
-    "point",
-    "segment",
-    "triangle",
-    "polygon",
-    "ellipsoid",
-    "sum",
-    "max",
-    "min",
-    "difference",
-    "implicit",
+/// The members a blob node may hold, by key.
+const MEMBERS: &[(&str, Member)] = &[
+    ("point", Member::Component(point)),
+    ("segment", Member::Component(segment)),
+    ("triangle", Member::Component(triangle)),
+    ("polygon", Member::Component(polygon)),
+    ("ellipsoid", Member::Component(ellipsoid)),
+    ("sum", Member::Node(BlendOp::Sum)),
+    ("max", Member::Node(BlendOp::Max)),
+    ("min", Member::Node(BlendOp::Min)),
+    ("difference", Member::Node(BlendOp::Difference)),
+    ("implicit", Member::Leaf),
 ];
-/// The repeatable keys: the tail of [`BLOB_KEYS`] after the blob's own
-/// settings and the kernel keys (transform lines, components, nodes, leaves).
-pub const BLOB_REPEATABLE: &[&str] = BLOB_KEYS.split_at(3 + 6).1;
+
+/// A component's skeleton, from its keys.
+type SkeletonOf = for<'a> fn(&Cx<'a>, &Fields<'a>) -> Result<Skeleton>;
 
 pub const KERNELS: &[&str] = &[
     "inverse-square",
@@ -167,15 +153,15 @@ impl<'a> Cx<'a> {
         })
     }
 
-    fn get<const N: usize>(&self, f: &Fields<'a>, key: &str) -> Result<Option<[f64; N]>> {
-        f.get(key).map(|fl| self.array::<N>(fl, key)).transpose()
+    fn get<const N: usize>(&self, f: &Fields<'a>, key: &'static str) -> Result<Option<[f64; N]>> {
+        f.field(key)?.map(|fl| self.array::<N>(fl, key)).transpose()
     }
 
-    fn number(&self, f: &Fields<'a>, key: &str) -> Result<Option<f64>> {
+    fn number(&self, f: &Fields<'a>, key: &'static str) -> Result<Option<f64>> {
         Ok(self.get::<1>(f, key)?.map(|[v]| v))
     }
 
-    fn vec3(&self, f: &Fields<'a>, key: &str) -> Result<Option<DVec3>> {
+    fn vec3(&self, f: &Fields<'a>, key: &'static str) -> Result<Option<DVec3>> {
         Ok(self.get::<3>(f, key)?.map(DVec3::from_array))
     }
 
@@ -215,56 +201,52 @@ impl<'a> Cx<'a> {
         Ok(s)
     }
 
-    /// The transform lines of a node, composed in order (similarities only).
-    fn transform(&self, node: &'a KdlNode, keys: &[&str]) -> Result<Similarity> {
+    /// The node's transform lines of `table`, composed in order (each
+    /// applies after the lines above it).
+    fn similarity(&self, f: &Fields<'a>, table: &[(&'static str, Line)]) -> Result<Similarity> {
         let mut t = Similarity::IDENTITY;
-        for c in node.children().into_iter().flat_map(|d| d.nodes()) {
-            let key = c.name().value();
-            if !keys.contains(&key) {
-                continue;
-            }
-            let f = Field::Child(c);
-            let bad = |m: &str| {
-                self.src
-                    .error(c.span().offset(), key, format!("`{key}` {m}"))
-            };
-            let rot = |axis: DVec3, deg: f64| Similarity {
-                rot: DMat3::from_axis_angle(axis, deg.to_radians()),
-                ..Similarity::IDENTITY
-            };
-            let step = match key {
-                "translate" => Similarity {
-                    translate: DVec3::from_array(self.array::<3>(f, key)?),
-                    ..Similarity::IDENTITY
-                },
-                "rotate" => {
-                    let [x, y, z, deg] = self.array::<4>(f, key)?;
-                    let axis = DVec3::new(x, y, z)
-                        .try_normalize()
-                        .ok_or_else(|| bad("needs a non-zero axis"))?;
-                    rot(axis, deg)
-                }
-                "rotate-x" => rot(DVec3::X, self.array::<1>(f, key)?[0]),
-                "rotate-y" => rot(DVec3::Y, self.array::<1>(f, key)?[0]),
-                "rotate-z" => rot(DVec3::Z, self.array::<1>(f, key)?[0]),
-                "scale" => {
-                    let v = self.numbers(f, key)?;
-                    let [s] = v.as_slice() else {
-                        return Err(bad("takes one number: blob transforms are similarities (uniform scale), which keep distances Euclidean"));
-                    };
-                    if *s <= 0.0 {
-                        return Err(bad("must be positive"));
-                    }
-                    Similarity {
-                        scale: *s,
-                        ..Similarity::IDENTITY
-                    }
-                }
-                _ => continue,
-            };
-            t = step.then(&t);
+        for (field, line) in f.lines(table) {
+            t = self.step(line, field, field.key())?.then(&t);
         }
         Ok(t)
+    }
+
+    /// One transform line as a similarity: blob transforms are baked into
+    /// the skeletons, so they must keep distances Euclidean.
+    fn step(&self, line: Line, field: Field<'a>, key: &str) -> Result<Similarity> {
+        let bad = |m: &str| self.src.error(field.offset(), key, format!("`{key}` {m}"));
+        let turn = |axis: DVec3, deg: f64| Similarity {
+            rot: DMat3::from_axis_angle(axis, deg.to_radians()),
+            ..Similarity::IDENTITY
+        };
+        Ok(match line {
+            Line::Translate => Similarity {
+                translate: DVec3::from_array(self.array::<3>(field, key)?),
+                ..Similarity::IDENTITY
+            },
+            Line::Rotate => {
+                let [x, y, z, deg] = self.array::<4>(field, key)?;
+                let axis = DVec3::new(x, y, z)
+                    .try_normalize()
+                    .ok_or_else(|| bad("needs a non-zero axis"))?;
+                turn(axis, deg)
+            }
+            Line::AxisRotation(axis) => turn(axis, self.array::<1>(field, key)?[0]),
+            Line::Scale => {
+                let v = self.numbers(field, key)?;
+                let [s] = v.as_slice() else {
+                    return Err(bad("takes one number: blob transforms are similarities (uniform scale), which keep distances Euclidean"));
+                };
+                if *s <= 0.0 {
+                    return Err(bad("must be positive"));
+                }
+                Similarity {
+                    scale: *s,
+                    ..Similarity::IDENTITY
+                }
+            }
+            Line::Matrix => return Err(bad("is not allowed in a blob: blob transforms are similarities (translate, rotate, uniform scale), which keep distances Euclidean")),
+        })
     }
 
     fn kernel(&self, f: &Fields<'a>, s: KernelSpec) -> Result<Kernel> {
@@ -301,138 +283,70 @@ impl<'a> Cx<'a> {
 
     /// `implicit { equation "..."; params ...; bounds ...; weight w }`: a
     /// general implicit leaf (potential `w (τ - F)` in its box).
-    fn implicit_leaf(&self, node: &'a KdlNode, xf: &Similarity, part: u32) -> Result<Component> {
-        let f = Fields::new(self.src, node, IMPLICIT_LEAF_KEYS, 0)?;
-        let part = self.part(&f, part)?;
-        let expr = super::implicits::equation(&f)?;
+    fn implicit_leaf(&self, f: &Fields<'a>, xf: &Similarity, part: u32) -> Result<Component> {
+        let expr = super::implicits::equation(f)?;
         let bounds = f.aabb("bounds")?;
         let bounds = f.required("bounds", bounds).map_err(|mut e| {
             e.message
                 .push_str(" (`bounds x0 y0 z0 x1 y1 z1`: the leaf is { F < 0 } inside this box)");
             e
         })?;
-        let weight = self.number(&f, "weight")?.unwrap_or(1.0);
+        let weight = self.number(f, "weight")?.unwrap_or(1.0);
         let leaf = ImplicitLeaf::new(&expr, bounds, xf, self.tau);
         let mut c = Component::implicit(leaf, weight);
-        c.part = part;
+        c.part = self.part(f, part)?;
         Ok(c)
     }
 
+    /// A component: the kernel keys, `weight`, `material` and the keys of
+    /// its skeleton.
     fn component(
         &self,
-        node: &'a KdlNode,
+        f: &Fields<'a>,
+        skeleton_of: SkeletonOf,
         up: KernelSpec<'a>,
         xf: &Similarity,
         part: u32,
     ) -> Result<Component> {
-        let kind = node.name().value();
-        let own: &[&str] = match kind {
-            "point" => &["center"],
-            "segment" => &["from", "to"],
-            "triangle" | "polygon" => &["vertices"],
-            _ => &[
-                "center", "radii", "rotate", "rotate-x", "rotate-y", "rotate-z",
-            ],
-        };
-        let keys: Vec<&str> = KERNEL_KEYS
-            .iter()
-            .chain(own)
-            .chain(&["material"])
-            .copied()
-            .collect();
-        let f = Fields::new_repeatable(self.src, node, &keys, 0, ROTATE_KEYS)?;
-        let part = self.part(&f, part)?;
-        let spec = self.spec(&f, up)?;
-        let weight = self.number(&f, "weight")?.unwrap_or(1.0);
-        let need = |key: &str| -> Result<DVec3> { f.required(key, self.vec3(&f, key)?) };
-        let skeleton = match kind {
-            "point" => Skeleton::Point(self.vec3(&f, "center")?.unwrap_or_default()),
-            "segment" => Skeleton::Segment(need("from")?, need("to")?),
-            "triangle" | "polygon" => {
-                let v = f.required("vertices", f.get("vertices"))?;
-                let v = self.numbers(v, "vertices")?;
-                let n = if kind == "triangle" { 9 } else { v.len() };
-                if v.len() != n || n % 3 != 0 || n < 9 {
-                    return Err(f.error("vertices", format!("`vertices` of a `{kind}` takes {} numbers (x y z per vertex), found {}", if kind == "triangle" { "9" } else { "3n, n >= 3," }, v.len())));
-                }
-                let pts: Vec<DVec3> = v.chunks(3).map(|c| DVec3::new(c[0], c[1], c[2])).collect();
-                check_polygon(&pts).map_err(|m| f.error("vertices", m))?;
-                Skeleton::Polygon(pts)
-            }
-            _ => {
-                let radii = self.vec3(&f, "radii")?.unwrap_or(DVec3::ONE);
-                f.check("radii", radii.min_element() > 0.0, "three positive numbers")?;
-                let axes = self.transform(node, ROTATE_KEYS)?.rot;
-                Skeleton::Ellipsoid {
-                    center: self.vec3(&f, "center")?.unwrap_or_default(),
-                    axes,
-                    radii,
-                }
-            }
-        };
-        let kernel = self.kernel(&f, spec)?;
+        let spec = self.spec(f, up)?;
+        let weight = self.number(f, "weight")?.unwrap_or(1.0);
+        let skeleton = skeleton_of(self, f)?;
+        let kernel = self.kernel(f, spec)?;
         let kernel = if skeleton.metric_scales() {
             kernel.scaled(xf.scale)
         } else {
             kernel
         };
         let mut c = Component::new(skeleton.transformed(xf), kernel, weight);
-        c.part = part;
+        c.part = self.part(f, part)?;
         Ok(c)
     }
 
+    /// A blend node's kernel keys, `weight`, lines and members (its
+    /// `material`, if any, is read by the caller: the root's is the
+    /// geometry's, not a part).
     fn group(
         &self,
-        node: &'a KdlNode,
+        f: &Fields<'a>,
         op: BlendOp,
         up: KernelSpec<'a>,
         outer: &Similarity,
-        extra: &[&str],
         part: u32,
     ) -> Result<NodeDesc> {
-        let keys: Vec<&str> = KERNEL_KEYS
-            .iter()
-            .chain(TRANSFORM_KEYS)
-            .chain(COMPONENTS)
-            .chain(GROUPS)
-            .chain(extra)
-            .chain(if extra.is_empty() {
-                &["material"][..]
-            } else {
-                &[][..]
-            })
-            .copied()
-            .collect();
-        let f = Fields::new_repeatable(self.src, node, &keys, 0, BLOB_REPEATABLE)?;
-        let spec = self.spec(&f, up)?;
-        // The root's `material` is the geometry's, not a part.
-        let part = if extra.is_empty() {
-            self.part(&f, part)?
-        } else {
-            part
-        };
-        let weight = self.number(&f, "weight")?.unwrap_or(1.0);
-        let xf = outer.then(&self.transform(node, TRANSFORM_KEYS)?);
+        let spec = self.spec(f, up)?;
+        let weight = self.number(f, "weight")?.unwrap_or(1.0);
+        let xf = outer.then(&self.similarity(f, LINES)?);
         let mut operands = Vec::new();
-        for c in node.children().into_iter().flat_map(|d| d.nodes()) {
-            let name = c.name().value();
-            if COMPONENTS.contains(&name) {
-                operands.push(Operand::Component(self.component(c, spec, &xf, part)?));
-            } else if name == "implicit" {
-                operands.push(Operand::Component(self.implicit_leaf(c, &xf, part)?));
-            } else if let Some(op) = group_op(name) {
-                operands.push(Operand::Node(self.group(c, op, spec, &xf, &[], part)?));
-            }
+        for (field, member) in f.lines(MEMBERS) {
+            operands.push(self.operand(field.node(self.src)?, member, spec, &xf, part)?);
         }
         let min = if op == BlendOp::Difference { 2 } else { 1 };
         if operands.len() < min {
+            let kind = f.kind();
             return Err(self.src.error(
-                node.span().offset(),
-                node.name().value(),
-                format!(
-                    "`{}` needs at least {min} component or node",
-                    node.name().value()
-                ),
+                f.node.span().offset(),
+                kind,
+                format!("`{kind}` needs at least {min} component or node"),
             ));
         }
         Ok(NodeDesc {
@@ -441,16 +355,87 @@ impl<'a> Cx<'a> {
             operands,
         })
     }
+
+    /// One member of a node, decoded with its own keys.
+    fn operand(
+        &self,
+        node: &'a KdlNode,
+        member: Member,
+        spec: KernelSpec<'a>,
+        xf: &Similarity,
+        part: u32,
+    ) -> Result<Operand> {
+        Fields::decode(self.src, node, |f| {
+            Ok(match member {
+                Member::Component(skeleton_of) => {
+                    Operand::Component(self.component(f, skeleton_of, spec, xf, part)?)
+                }
+                Member::Leaf => Operand::Component(self.implicit_leaf(f, xf, part)?),
+                Member::Node(op) => {
+                    let part = self.part(f, part)?;
+                    Operand::Node(self.group(f, op, spec, xf, part)?)
+                }
+            })
+        })
+    }
 }
 
-fn group_op(name: &str) -> Option<BlendOp> {
-    match name {
-        "sum" => Some(BlendOp::Sum),
-        "max" => Some(BlendOp::Max),
-        "min" => Some(BlendOp::Min),
-        "difference" => Some(BlendOp::Difference),
-        _ => None,
+fn point<'a>(cx: &Cx<'a>, f: &Fields<'a>) -> Result<Skeleton> {
+    Ok(Skeleton::Point(cx.vec3(f, "center")?.unwrap_or_default()))
+}
+
+fn segment<'a>(cx: &Cx<'a>, f: &Fields<'a>) -> Result<Skeleton> {
+    let from = cx.vec3(f, "from")?;
+    let from = f.required("from", from)?;
+    let to = cx.vec3(f, "to")?;
+    Ok(Skeleton::Segment(from, f.required("to", to)?))
+}
+
+fn triangle<'a>(cx: &Cx<'a>, f: &Fields<'a>) -> Result<Skeleton> {
+    polygon_of(cx, f, Some(3))
+}
+
+fn polygon<'a>(cx: &Cx<'a>, f: &Fields<'a>) -> Result<Skeleton> {
+    polygon_of(cx, f, None)
+}
+
+/// `vertices x y z ...`: a planar convex polygon of `corners` vertices, or
+/// of any number from three.
+fn polygon_of<'a>(cx: &Cx<'a>, f: &Fields<'a>, corners: Option<usize>) -> Result<Skeleton> {
+    let v = f.required("vertices", f.field("vertices")?)?;
+    let v = cx.numbers(v, "vertices")?;
+    let n = corners.map_or(v.len(), |c| 3 * c);
+    if v.len() != n || !n.is_multiple_of(3) || n < 9 {
+        let wanted = corners.map_or("3n, n >= 3,".to_string(), |c| (3 * c).to_string());
+        return Err(f.error(
+            "vertices",
+            format!(
+                "`vertices` of a `{}` takes {wanted} numbers (x y z per vertex), found {}",
+                f.kind(),
+                v.len()
+            ),
+        ));
     }
+    let pts: Vec<DVec3> = v.chunks(3).map(|c| DVec3::new(c[0], c[1], c[2])).collect();
+    check_polygon(&pts).map_err(|m| f.error("vertices", m))?;
+    Ok(Skeleton::Polygon(pts))
+}
+
+/// `ellipsoid { center ..; radii ..; <rotation lines> }`: the rotations
+/// turn its axes.
+fn ellipsoid<'a>(cx: &Cx<'a>, f: &Fields<'a>) -> Result<Skeleton> {
+    let rotations: Vec<(&str, Line)> = LINES
+        .iter()
+        .copied()
+        .filter(|&(_, line)| line.is_rotation())
+        .collect();
+    let radii = cx.vec3(f, "radii")?.unwrap_or(DVec3::ONE);
+    f.check("radii", radii.min_element() > 0.0, "three positive numbers")?;
+    Ok(Skeleton::Ellipsoid {
+        axes: cx.similarity(f, &rotations)?.rot,
+        center: cx.vec3(f, "center")?.unwrap_or_default(),
+        radii,
+    })
 }
 
 /// `blob { threshold τ; kernel defaults; transform lines; components and
@@ -476,11 +461,10 @@ pub fn blob(f: &Fields, cx: &Context) -> Result<ShapeDesc> {
         other => return Err(f.error("march", format!("unknown march `{other}` (auto|robust)"))),
     };
     let root = c.group(
-        f.node,
+        f,
         BlendOp::Sum,
         KernelSpec::default(),
         &Similarity::IDENTITY,
-        &["threshold", "material", "march"],
         0,
     )?;
     let blob = Blob::from_tree(root, tau)

@@ -5,8 +5,11 @@
 //! single numbers, strings and booleans, as a property of the node
 //! (`radius=1`). Vectors and colors are always child nodes. [`Field`] is one
 //! such value wherever it was written, and [`Fields`] is the set of values of a
-//! node whose keys are known: it refuses unknown, repeated and (on request)
-//! missing keys, so every decoder gets those errors for free.
+//! node. The keys a decoder reads are the keys its node accepts: [`Fields`]
+//! refuses unknown, repeated and (on request) missing keys, so every decoder
+//! gets those errors for free.
+
+use std::cell::{Cell, RefCell};
 
 use kdl::{KdlEntry, KdlNode, KdlValue};
 
@@ -26,10 +29,34 @@ pub enum Field<'a> {
 }
 
 impl<'a> Field<'a> {
+    /// The key the value is written under.
+    pub fn key(&self) -> &'a str {
+        match self {
+            Field::Prop(e) => e.name().map_or("", |n| n.value()),
+            Field::Child(n) => n.name().value(),
+        }
+    }
+
     pub fn offset(&self) -> usize {
         match self {
             Field::Prop(e) => e.span().offset(),
             Field::Child(n) => n.span().offset(),
+        }
+    }
+
+    /// The value as a node of its own (a member with a body, such as a CSG
+    /// operand), which cannot be written as a property.
+    pub fn node(&self, src: &Source) -> Result<&'a KdlNode> {
+        match self {
+            Field::Child(n) => Ok(n),
+            Field::Prop(e) => {
+                let key = self.key();
+                Err(src.error(
+                    e.span().offset(),
+                    key,
+                    format!("`{key}` is a node of its own (`{key} {{ ... }}`), not a property"),
+                ))
+            }
         }
     }
 
@@ -164,117 +191,168 @@ fn number(src: &Source, e: &KdlEntry, key: &str) -> Result<f64> {
     Ok(v)
 }
 
-/// The values of one node, by key.
+/// "no arguments", "one argument", "n arguments": what a node takes.
+fn arguments(n: usize) -> String {
+    match n {
+        0 => "no arguments (write values as children, e.g. `radius 1`)".to_string(),
+        1 => "one argument".to_string(),
+        n => format!("{n} arguments"),
+    }
+}
+
+/// The values of one node, by key, and the keys its decoder asked for.
+///
+/// A decoder states what a node accepts by reading it: every getter records
+/// its key, and [`Fields::decode`] refuses, after the decoder has returned,
+/// every key of the node that no getter asked for and every positional
+/// argument no [`Fields::argument`] call read. So a node's key names are
+/// written once, where they are read. The single-value getters refuse a key
+/// written twice; [`Fields::all`], [`Fields::nodes`] and [`Fields::lines`]
+/// read keys that may repeat.
 pub struct Fields<'a> {
     pub src: &'a Source<'a>,
     pub node: &'a KdlNode,
-    found: Vec<(&'a str, Field<'a>)>,
+    /// The node's keyed values as written: properties, then children.
+    written: Vec<Field<'a>>,
+    /// The keys the decoder asked for, in the order first asked: the keys
+    /// this node accepts, as listed in the "unknown key" error.
+    asked: RefCell<Vec<&'static str>>,
+    /// How many leading positional arguments the decoder read.
+    arguments_read: Cell<usize>,
 }
 
 impl<'a> Fields<'a> {
-    /// The node's values; `arity` is how many leading positional arguments
-    /// the node itself takes (a name or a path), which [`Fields::argument`]
-    /// reads.
-    pub fn new(
+    /// Runs `decoder` on the values of `node`, then refuses what it left
+    /// unread: keys it never asked for and surplus positional arguments.
+    pub fn decode<T>(
         src: &'a Source<'a>,
         node: &'a KdlNode,
-        keys: &[&str],
-        arity: usize,
-    ) -> Result<Self> {
-        Self::new_repeatable(src, node, keys, arity, &[])
+        decoder: impl FnOnce(&Fields<'a>) -> Result<T>,
+    ) -> Result<T> {
+        let fields = Self::new(src, node);
+        let value = decoder(&fields)?;
+        fields.refuse_unread_arguments()?;
+        fields.refuse_unasked_keys()?;
+        Ok(value)
     }
 
-    /// As [`Fields::new`], but keys in `repeatable` may occur more than once
-    /// (their caller reads them in order from the node; `get` gives the first).
-    pub fn new_repeatable(
-        src: &'a Source<'a>,
-        node: &'a KdlNode,
-        keys: &[&str],
-        arity: usize,
-        repeatable: &[&str],
-    ) -> Result<Self> {
-        let kind = node.name().value();
-        let expected = || {
-            if keys.is_empty() {
-                format!("`{kind}` takes no keys")
-            } else {
-                format!("expected one of: {}", keys.join(", "))
-            }
-        };
-        let positional: Vec<&KdlEntry> = node
-            .entries()
-            .iter()
-            .filter(|e| e.name().is_none())
-            .collect();
-        if positional.len() != arity {
-            let at = positional
-                .get(arity)
-                .map_or(node.span().offset(), |e| e.span().offset());
-            let wanted = match arity {
-                0 => "no arguments (write values as children, e.g. `radius 1`)".to_string(),
-                1 => "one argument".to_string(),
-                n => format!("{n} arguments"),
-            };
-            return Err(src.error(
-                at,
-                kind,
-                format!("`{kind}` takes {wanted}, found {}", positional.len()),
-            ));
-        }
-        let mut found: Vec<(&str, Field)> = Vec::new();
+    fn new(src: &'a Source<'a>, node: &'a KdlNode) -> Self {
         let props = node
             .entries()
             .iter()
-            .filter_map(|e| e.name().map(|n| (n.value(), Field::Prop(e))));
+            .filter(|e| e.name().is_some())
+            .map(Field::Prop);
         let children = node
             .children()
             .into_iter()
             .flat_map(|d| d.nodes())
-            .map(|c| (c.name().value(), Field::Child(c)));
-        for (key, field) in props.chain(children) {
-            if !keys.contains(&key) {
-                return Err(src.error(
-                    field.offset(),
-                    key,
-                    format!("unknown key `{key}` in `{kind}`; {}", expected()),
-                ));
-            }
-            if !repeatable.contains(&key) && found.iter().any(|(k, _)| *k == key) {
-                return Err(src.error(
-                    field.offset(),
-                    key,
-                    format!("`{key}` is given twice in `{kind}`"),
-                ));
-            }
-            found.push((key, field));
+            .map(Field::Child);
+        Self {
+            src,
+            node,
+            written: props.chain(children).collect(),
+            asked: RefCell::new(Vec::new()),
+            arguments_read: Cell::new(0),
         }
-        Ok(Self { src, node, found })
     }
 
     pub fn kind(&self) -> &'a str {
         self.node.name().value()
     }
 
-    pub fn get(&self, key: &str) -> Option<Field<'a>> {
-        self.found.iter().find(|(k, _)| *k == key).map(|(_, f)| *f)
+    fn ask(&self, key: &'static str) {
+        let mut asked = self.asked.borrow_mut();
+        if !asked.contains(&key) {
+            asked.push(key);
+        }
+    }
+
+    /// The first value written under `key`, without asking for it (for
+    /// positions in errors).
+    fn first(&self, key: &str) -> Option<Field<'a>> {
+        self.written.iter().find(|f| f.key() == key).copied()
+    }
+
+    /// The value of a key that may be written once; a second one is an error.
+    pub fn field(&self, key: &'static str) -> Result<Option<Field<'a>>> {
+        self.ask(key);
+        let mut written = self.written.iter().filter(|f| f.key() == key);
+        let first = written.next().copied();
+        if let Some(second) = written.next() {
+            return Err(self.src.error(
+                second.offset(),
+                key,
+                format!("`{key}` is given twice in `{}`", self.kind()),
+            ));
+        }
+        Ok(first)
+    }
+
+    /// Whether a key that may be written once is given.
+    pub fn has(&self, key: &'static str) -> Result<bool> {
+        Ok(self.field(key)?.is_some())
+    }
+
+    /// Every value written under any of `keys`, which may repeat, in the
+    /// order written (transform lines, whose order is their meaning).
+    pub fn all(&self, keys: impl IntoIterator<Item = &'static str>) -> Vec<Field<'a>> {
+        let keys: Vec<&'static str> = keys.into_iter().collect();
+        for &key in &keys {
+            self.ask(key);
+        }
+        self.written
+            .iter()
+            .filter(|f| keys.contains(&f.key()))
+            .copied()
+            .collect()
+    }
+
+    /// As [`Fields::all`], for members that are nodes of their own (the
+    /// operands of a composite, the contents of an object).
+    pub fn nodes(&self, keys: impl IntoIterator<Item = &'static str>) -> Result<Vec<&'a KdlNode>> {
+        self.all(keys)
+            .into_iter()
+            .map(|field| field.node(self.src))
+            .collect()
+    }
+
+    /// As [`Fields::all`] for the keys of `table`, each value with its
+    /// key's row: lines whose meaning is looked up by key.
+    pub fn lines<T: Copy>(&self, table: &[(&'static str, T)]) -> Vec<(Field<'a>, T)> {
+        self.all(table.iter().map(|&(key, _)| key))
+            .into_iter()
+            .filter_map(|field| {
+                let &(_, row) = table.iter().find(|(key, _)| *key == field.key())?;
+                Some((field, row))
+            })
+            .collect()
+    }
+
+    fn positional(&self) -> Vec<&'a KdlEntry> {
+        self.node
+            .entries()
+            .iter()
+            .filter(|e| e.name().is_none())
+            .collect()
     }
 
     /// The node's `i`-th positional argument as a string (names and paths).
     pub fn argument(&self, i: usize, what: &str) -> Result<&'a str> {
         let kind = self.kind();
-        let e = self
-            .node
-            .entries()
-            .iter()
-            .filter(|e| e.name().is_none())
-            .nth(i)
-            .ok_or_else(|| {
-                self.src.error(
-                    self.node.span().offset(),
-                    kind,
-                    format!("`{kind}` needs a {what}"),
-                )
-            })?;
+        self.arguments_read
+            .set(self.arguments_read.get().max(i + 1));
+        let positional = self.positional();
+        let e = positional.get(i).ok_or_else(|| {
+            self.src.error(
+                self.node.span().offset(),
+                kind,
+                format!(
+                    "`{kind}` takes {}, found {} (the {what})",
+                    arguments(i + 1),
+                    positional.len()
+                ),
+            )
+        })?;
         let s = e.value().as_string().ok_or_else(|| {
             type_error(self.src, e, kind, &format!("followed by a {what} string"))
         })?;
@@ -288,10 +366,45 @@ impl<'a> Fields<'a> {
         Ok(s)
     }
 
+    fn refuse_unread_arguments(&self) -> Result<()> {
+        let (read, positional) = (self.arguments_read.get(), self.positional());
+        let Some(surplus) = positional.get(read) else {
+            return Ok(());
+        };
+        let kind = self.kind();
+        Err(self.src.error(
+            surplus.span().offset(),
+            kind,
+            format!(
+                "`{kind}` takes {}, found {}",
+                arguments(read),
+                positional.len()
+            ),
+        ))
+    }
+
+    fn refuse_unasked_keys(&self) -> Result<()> {
+        let asked = self.asked.borrow();
+        let Some(unknown) = self.written.iter().find(|f| !asked.contains(&f.key())) else {
+            return Ok(());
+        };
+        let (key, kind) = (unknown.key(), self.kind());
+        let expected = if asked.is_empty() {
+            format!("`{kind}` takes no keys")
+        } else {
+            format!("expected one of: {}", asked.join(", "))
+        };
+        Err(self.src.error(
+            unknown.offset(),
+            key,
+            format!("unknown key `{key}` in `{kind}`; {expected}"),
+        ))
+    }
+
     /// An error about `key`, at its value if present, else at the node.
     pub fn error(&self, key: &str, message: impl Into<String>) -> crate::scene::SceneError {
         let at = self
-            .get(key)
+            .first(key)
             .map_or(self.node.span().offset(), |f| f.offset());
         self.src.error(at, key, message)
     }
@@ -316,43 +429,47 @@ impl<'a> Fields<'a> {
         }
     }
 
-    pub fn number(&self, key: &str) -> Result<Option<f64>> {
+    pub fn number(&self, key: &'static str) -> Result<Option<f64>> {
         Ok(self.array::<1>(key)?.map(|[v]| v))
     }
 
-    pub fn array<const N: usize>(&self, key: &str) -> Result<Option<[f64; N]>> {
-        self.get(key)
+    pub fn array<const N: usize>(&self, key: &'static str) -> Result<Option<[f64; N]>> {
+        self.field(key)?
             .map(|f| f.array::<N>(self.src, key))
             .transpose()
     }
 
-    pub fn vec3(&self, key: &str) -> Result<Option<DVec3>> {
+    pub fn vec3(&self, key: &'static str) -> Result<Option<DVec3>> {
         Ok(self.array::<3>(key)?.map(DVec3::from_array))
     }
 
-    pub fn string(&self, key: &str) -> Result<Option<&'a str>> {
-        self.get(key).map(|f| f.string(self.src, key)).transpose()
+    pub fn string(&self, key: &'static str) -> Result<Option<&'a str>> {
+        self.field(key)?
+            .map(|f| f.string(self.src, key))
+            .transpose()
     }
 
-    pub fn boolean(&self, key: &str) -> Result<Option<bool>> {
-        self.get(key).map(|f| f.boolean(self.src, key)).transpose()
+    pub fn boolean(&self, key: &'static str) -> Result<Option<bool>> {
+        self.field(key)?
+            .map(|f| f.boolean(self.src, key))
+            .transpose()
     }
 
-    pub fn integer(&self, key: &str, lo: u32, hi: u32) -> Result<Option<u32>> {
-        self.get(key)
+    pub fn integer(&self, key: &'static str, lo: u32, hi: u32) -> Result<Option<u32>> {
+        self.field(key)?
             .map(|f| f.integer(self.src, key, lo, hi))
             .transpose()
     }
 
     /// A number that must be `>= 0`, or the default.
-    pub fn non_negative(&self, key: &str, default: f64) -> Result<f64> {
+    pub fn non_negative(&self, key: &'static str, default: f64) -> Result<f64> {
         let v = self.number(key)?.unwrap_or(default);
         self.check(key, v >= 0.0, "non-negative")?;
         Ok(v)
     }
 
     /// A color: three non-negative numbers.
-    pub fn color(&self, key: &str) -> Result<Option<DVec3>> {
+    pub fn color(&self, key: &'static str) -> Result<Option<DVec3>> {
         let c = self.vec3(key)?;
         if let Some(c) = c {
             self.check(
@@ -365,7 +482,7 @@ impl<'a> Fields<'a> {
     }
 
     /// A non-zero direction vector.
-    pub fn direction(&self, key: &str) -> Result<Option<DVec3>> {
+    pub fn direction(&self, key: &'static str) -> Result<Option<DVec3>> {
         let d = self.vec3(key)?;
         if let Some(d) = d {
             self.check(key, d.try_normalize().is_some(), "a non-zero vector")?;
@@ -377,7 +494,7 @@ impl<'a> Fields<'a> {
     pub fn params(&self) -> Result<std::collections::HashMap<String, f64>> {
         let f = self;
         let mut out = std::collections::HashMap::new();
-        let Some(field) = f.get("params") else {
+        let Some(field) = f.field("params")? else {
             return Ok(out);
         };
         let Field::Child(node) = field else {
@@ -436,7 +553,7 @@ impl<'a> Fields<'a> {
     /// the source text differ from the value).
     pub fn string_start(&self, key: &str, value: &str) -> usize {
         let f = self;
-        let Some(field) = f.get(key) else {
+        let Some(field) = f.first(key) else {
             return f.node.span().offset();
         };
         let entry = match field {
@@ -455,7 +572,7 @@ impl<'a> Fields<'a> {
     }
 
     /// `key x0 y0 z0 x1 y1 z1`: a box with min < max on every axis.
-    pub fn aabb(&self, key: &str) -> Result<Option<crate::math::Aabb>> {
+    pub fn aabb(&self, key: &'static str) -> Result<Option<crate::math::Aabb>> {
         let Some(v) = self.array::<6>(key)? else {
             return Ok(None);
         };

@@ -15,15 +15,6 @@ use crate::implicit::{parse, NormalMode};
 use crate::math::{DVec2, DVec3};
 use crate::shapes::ratioquadric::RatioEllipsoid;
 
-pub const SUPERELLIPSOID_KEYS: &[&str] = &["radii", "exponents", "shape", "material"];
-pub const RATIOELLIPSOID_KEYS: &[&str] = &["radii", "exponents", "material"];
-pub const SUPERHYPERBOLOID_KEYS: &[&str] = &["radii", "exponents", "box", "material"];
-pub const SUPERTOROID_KEYS: &[&str] = &["radii", "m", "n", "q", "r", "p", "d", "e", "material"];
-pub const IMPLICIT_KEYS: &[&str] = &[
-    "equation", "params", "bounds", "method", "normal", "material",
-];
-pub const IMPLICIT_2D_KEYS: &[&str] = &["equation", "params", "bounds", "depth", "material"];
-
 fn radii(f: &Fields) -> Result<DVec3> {
     let r = f.vec3("radii")?.unwrap_or(DVec3::ONE);
     f.check("radii", r.min_element() > 0.0, "three positive numbers")?;
@@ -45,18 +36,18 @@ fn exponents(f: &Fields) -> Result<DVec3> {
     Ok(p)
 }
 
-fn exponent(f: &Fields, key: &str, default: f64) -> Result<f64> {
+fn exponent(f: &Fields, key: &'static str, default: f64) -> Result<f64> {
     let v = f.number(key)?.unwrap_or(default);
     f.check(key, exponent_ok(v), "in [0.01, 100]")?;
     Ok(v)
 }
 
 pub fn superellipsoid(f: &Fields, _: &Context) -> Result<ShapeDesc> {
-    let s = match (f.get("exponents"), f.array::<2>("shape")?) {
-        (Some(_), Some(_)) => {
+    let s = match (f.has("exponents")?, f.array::<2>("shape")?) {
+        (true, Some(_)) => {
             return Err(f.error("shape", "give `exponents p q r` or `shape e n`, not both"))
         }
-        (None, Some([e, n])) => {
+        (false, Some([e, n])) => {
             f.check(
                 "shape",
                 exponent_ok(2.0 / e) && exponent_ok(2.0 / n),

@@ -5,109 +5,115 @@
 use kdl::KdlNode;
 
 use super::fields::{Field, Fields};
+use super::materials::Materials;
 use super::source::Source;
 use super::Result;
 use crate::math::{DVec3, Transform};
 
-/// Keys of an instance body (all but `material` repeatable, in order).
-pub const KEYS: &[&str] = &[
-    "translate",
-    "rotate",
-    "rotate-x",
-    "rotate-y",
-    "rotate-z",
-    "scale",
-    "matrix",
-    "material",
+/// What a transform line does. Blob nodes read the same lines as
+/// similarities (`super::blobs`).
+#[derive(Clone, Copy)]
+pub enum Line {
+    Translate,
+    Rotate,
+    /// `rotate-x`, `rotate-y`, `rotate-z`: about a coordinate axis.
+    AxisRotation(DVec3),
+    Scale,
+    Matrix,
+}
+
+impl Line {
+    pub fn is_rotation(self) -> bool {
+        matches!(self, Line::Rotate | Line::AxisRotation(_))
+    }
+}
+
+/// The transform lines, by key.
+pub const LINES: &[(&str, Line)] = &[
+    ("translate", Line::Translate),
+    ("rotate", Line::Rotate),
+    ("rotate-x", Line::AxisRotation(DVec3::X)),
+    ("rotate-y", Line::AxisRotation(DVec3::Y)),
+    ("rotate-z", Line::AxisRotation(DVec3::Z)),
+    ("scale", Line::Scale),
+    ("matrix", Line::Matrix),
 ];
 
-/// The transform lines (repeatable, applied in order): all of [`KEYS`] but
-/// `material`.
-pub const TRANSFORM_KEYS: &[&str] = KEYS.split_at(7).0;
-
-/// The keys of a `transform` node besides its primitive child.
-pub const TRANSFORM_KEYS_AND_MATERIAL: &[&str] = KEYS;
-
-/// One transform line.
-fn step(src: &Source, node: &KdlNode) -> Result<Option<Transform>> {
-    let key = node.name().value();
-    let field = Field::Child(node);
-    let bad = |what: &str| src.error(node.span().offset(), key, format!("`{key}` {what}"));
-    let axis_rotation = |axis: DVec3| -> Result<Option<Transform>> {
-        let [deg] = field.array::<1>(src, key)?;
-        Ok(Transform::rotate(axis, deg))
+/// One transform line's transform.
+fn step(src: &Source, line: Line, field: Field, key: &str) -> Result<Transform> {
+    let bad = |what: &str| src.error(field.offset(), key, format!("`{key}` {what}"));
+    let rotation = |axis: DVec3, deg: f64| {
+        Transform::rotate(axis, deg).ok_or_else(|| bad("needs a non-zero axis"))
     };
-    let t = match key {
-        "translate" => Some(Transform::translate(DVec3::from_array(
+    match line {
+        Line::Translate => Ok(Transform::translate(DVec3::from_array(
             field.array::<3>(src, key)?,
         ))),
-        "rotate" => {
+        Line::Rotate => {
             let [x, y, z, deg] = field.array::<4>(src, key)?;
-            Some(
-                Transform::rotate(DVec3::new(x, y, z), deg)
-                    .ok_or_else(|| bad("needs a non-zero axis"))?,
-            )
+            rotation(DVec3::new(x, y, z), deg)
         }
-        "rotate-x" => axis_rotation(DVec3::X)?,
-        "rotate-y" => axis_rotation(DVec3::Y)?,
-        "rotate-z" => axis_rotation(DVec3::Z)?,
-        "scale" => {
+        Line::AxisRotation(axis) => rotation(axis, field.array::<1>(src, key)?[0]),
+        Line::Scale => {
             let s = match field.numbers(src, key)?.as_slice() {
                 [s] => DVec3::splat(*s),
                 [x, y, z] => DVec3::new(*x, *y, *z),
                 v => return Err(bad(&format!("takes 1 or 3 numbers, found {}", v.len()))),
             };
-            Some(Transform::scale(s).ok_or_else(|| bad("must not be zero on any axis"))?)
+            Transform::scale(s).ok_or_else(|| bad("must not be zero on any axis"))
         }
-        "matrix" => {
+        Line::Matrix => {
             let v = field.array::<16>(src, key)?;
             let rows = [0, 1, 2, 3].map(|r| [v[4 * r], v[4 * r + 1], v[4 * r + 2], v[4 * r + 3]]);
-            Some(Transform::from_rows(rows).ok_or_else(|| {
+            Transform::from_rows(rows).ok_or_else(|| {
                 bad("must be an invertible affine matrix (row-major, last row 0 0 0 1)")
-            })?)
-        }
-        _ => None,
-    };
-    Ok(t)
-}
-
-/// A decoded instance: the object's name, the composed transform, and the
-/// fields (for the `material` override, resolved by the caller).
-pub struct InstanceDesc<'a> {
-    pub object: &'a str,
-    pub transform: Transform,
-    pub fields: Fields<'a>,
-}
-
-/// The transform lines among a node's children, composed in order (each
-/// applies after the ones above it); other children are ignored here.
-pub fn compose(src: &Source, node: &KdlNode) -> Result<Transform> {
-    let mut transform = Transform::IDENTITY;
-    for child in node.children().into_iter().flat_map(|d| d.nodes()) {
-        if let Some(t) = step(src, child)? {
-            transform = t.then(&transform);
+            })
         }
     }
+}
+
+/// The node's transform lines, composed in order (each applies after the
+/// ones above it).
+pub fn compose(f: &Fields) -> Result<Transform> {
+    let mut transform = Transform::IDENTITY;
+    for (field, line) in f.lines(LINES) {
+        transform = step(f.src, line, field, field.key())?.then(&transform);
+    }
     if Transform::from_affine(transform.m).is_none() {
-        return Err(src.error(
-            node.span().offset(),
-            node.name().value(),
+        return Err(f.src.error(
+            f.node.span().offset(),
+            f.kind(),
             "the composed transform is singular or not finite",
         ));
     }
     Ok(transform)
 }
 
-pub fn decode<'a>(src: &'a Source<'a>, node: &'a KdlNode) -> Result<InstanceDesc<'a>> {
-    // Fields checks the keys and the argument; the transform lines are
-    // repeatable, so they are then read in order from the children.
-    let fields = Fields::new_repeatable(src, node, KEYS, 1, TRANSFORM_KEYS)?;
-    let transform = compose(src, node)?;
-    Ok(InstanceDesc {
-        object: fields.argument(0, "object name")?,
-        transform,
-        fields,
+/// One placement: the object's name, the composed transform, and the
+/// `material` override.
+pub struct Placement<'a> {
+    pub object: &'a str,
+    pub transform: Transform,
+    pub material: Option<u32>,
+}
+
+/// What `instance` and `instance-array` share: the object's name, the
+/// transform lines and `material`.
+fn placement<'a>(f: &Fields<'a>, materials: &Materials) -> Result<Placement<'a>> {
+    Ok(Placement {
+        object: f.argument(0, "object name")?,
+        transform: compose(f)?,
+        material: materials.resolve(f, "material")?,
     })
+}
+
+/// `instance "object" { <transform lines>; material "m" }`.
+pub fn decode<'a>(
+    src: &'a Source<'a>,
+    materials: &Materials,
+    node: &'a KdlNode,
+) -> Result<Placement<'a>> {
+    Fields::decode(src, node, |f| placement(f, materials))
 }
 
 /// Largest `instance-array`: beyond this the flattened instance table alone
@@ -124,18 +130,8 @@ pub const MAX_ARRAY: u64 = 1 << 27;
 pub struct ArrayDesc<'a> {
     pub object: &'a str,
     pub transforms: Vec<Transform>,
-    pub fields: Fields<'a>,
+    pub material: Option<u32>,
 }
-
-/// Keys of `instance-array` besides those of `instance`.
-const ARRAY_KEYS: &[&str] = &[
-    "count",
-    "spacing",
-    "origin",
-    "jitter",
-    "random-rotate-y",
-    "seed",
-];
 
 fn mix(mut z: u64) -> u64 {
     z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
@@ -148,41 +144,59 @@ fn signed_unit(h: u64) -> f64 {
     (h >> 11) as f64 * (2.0 / (1u64 << 53) as f64) - 1.0
 }
 
-pub fn decode_array<'a>(src: &'a Source<'a>, node: &'a KdlNode) -> Result<ArrayDesc<'a>> {
-    let keys: Vec<&str> = KEYS.iter().chain(ARRAY_KEYS).copied().collect();
-    let fields = Fields::new_repeatable(src, node, &keys, 1, TRANSFORM_KEYS)?;
-    let base = compose(src, node)?;
-    let count = match fields.get("count") {
-        None => return Err(fields.error("count", "`instance-array` needs `count nx [ny nz]`")),
-        Some(c) => c.numbers(src, "count")?,
+pub fn decode_array<'a>(
+    src: &'a Source<'a>,
+    materials: &Materials,
+    node: &'a KdlNode,
+) -> Result<ArrayDesc<'a>> {
+    Fields::decode(src, node, |f| {
+        let base = placement(f, materials)?;
+        Ok(ArrayDesc {
+            object: base.object,
+            transforms: grid(f, &base.transform)?,
+            material: base.material,
+        })
+    })
+}
+
+/// `count nx [ny nz]`: the grid's size on each axis.
+fn counts(f: &Fields) -> Result<[u64; 3]> {
+    let count = match f.field("count")? {
+        None => return Err(f.error("count", "`instance-array` needs `count nx [ny nz]`")),
+        Some(c) => c.numbers(f.src, "count")?,
     };
     let counts: [f64; 3] = match count.as_slice() {
         [n] => [*n, 1.0, 1.0],
         [x, y, z] => [*x, *y, *z],
         v => {
-            return Err(fields.error(
+            return Err(f.error(
                 "count",
                 format!("`count` takes 1 or 3 numbers, found {}", v.len()),
             ))
         }
     };
     if counts.iter().any(|&c| c < 1.0 || c.fract() != 0.0) {
-        return Err(fields.error("count", "`count` must be positive whole numbers"));
+        return Err(f.error("count", "`count` must be positive whole numbers"));
     }
     let total = counts.iter().product::<f64>();
     if total > MAX_ARRAY as f64 {
-        return Err(fields.error(
+        return Err(f.error(
             "count",
             format!("`count` asks for {total:e} instances; at most {MAX_ARRAY}"),
         ));
     }
-    let spacing = fields.vec3("spacing")?.unwrap_or(DVec3::ONE);
-    let origin = fields.vec3("origin")?.unwrap_or(DVec3::ZERO);
-    let jitter = fields.non_negative("jitter", 0.0)?;
-    let spin = fields.boolean("random-rotate-y")?.unwrap_or(false);
-    let seed = fields.integer("seed", 0, u32::MAX)?.unwrap_or(0) as u64;
-    let [nx, ny, nz] = counts.map(|c| c as u64);
-    let mut transforms = Vec::with_capacity(total as usize);
+    Ok(counts.map(|c| c as u64))
+}
+
+/// The transforms of the grid's elements, each after `base`.
+fn grid(f: &Fields, base: &Transform) -> Result<Vec<Transform>> {
+    let [nx, ny, nz] = counts(f)?;
+    let spacing = f.vec3("spacing")?.unwrap_or(DVec3::ONE);
+    let origin = f.vec3("origin")?.unwrap_or(DVec3::ZERO);
+    let jitter = f.non_negative("jitter", 0.0)?;
+    let spin = f.boolean("random-rotate-y")?.unwrap_or(false);
+    let seed = f.integer("seed", 0, u32::MAX)?.unwrap_or(0) as u64;
+    let mut transforms = Vec::with_capacity((nx * ny * nz) as usize);
     for k in 0..nz {
         for j in 0..ny {
             for i in 0..nx {
@@ -196,7 +210,7 @@ pub fn decode_array<'a>(src: &'a Source<'a>, node: &'a KdlNode) -> Result<ArrayD
                 let at = origin
                     + DVec3::new(i as f64, j as f64, k as f64) * spacing
                     + jitter * offset * spacing;
-                let mut t = base;
+                let mut t = *base;
                 if spin {
                     let deg = 180.0 * signed_unit(mix(h ^ 3));
                     t = Transform::rotate(DVec3::Y, deg)
@@ -207,9 +221,5 @@ pub fn decode_array<'a>(src: &'a Source<'a>, node: &'a KdlNode) -> Result<ArrayD
             }
         }
     }
-    Ok(ArrayDesc {
-        object: fields.argument(0, "object name")?,
-        transforms,
-        fields,
-    })
+    Ok(transforms)
 }

@@ -59,7 +59,7 @@ impl Materials {
     }
 
     /// The index of the material named by `key` in `fields`, if given.
-    pub fn resolve(&self, fields: &Fields, key: &str) -> Result<Option<u32>> {
+    pub fn resolve(&self, fields: &Fields, key: &'static str) -> Result<Option<u32>> {
         let Some(name) = fields.string(key)? else {
             return Ok(None);
         };

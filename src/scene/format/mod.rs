@@ -130,6 +130,18 @@ struct ObjectDef<'a> {
     forward: bool,
 }
 
+/// `nesting` of an object: whether it is placed as one forwarded group.
+fn nesting(f: &Fields) -> Result<bool> {
+    match f.string("nesting")? {
+        None | Some("flatten") => Ok(false),
+        Some("forward") => Ok(true),
+        Some(other) => Err(f.error(
+            "nesting",
+            format!("`nesting` is \"flatten\" or \"forward\", not `{other}`"),
+        )),
+    }
+}
+
 /// A mesh file's geometries, shared by every `mesh` node naming it.
 type MeshFile = Arc<Vec<(Arc<TriangleMesh>, Option<u32>)>>;
 
@@ -253,29 +265,18 @@ impl<'a> Loader<'a> {
     }
 
     fn object(&mut self, node: &'a KdlNode) -> Result<()> {
-        let repeatable: Vec<&str> = primitives::names()
-            .chain(PLACEMENTS.iter().copied())
-            .collect();
-        let keys: Vec<&str> = repeatable.iter().copied().chain(["nesting"]).collect();
-        let f = Fields::new_repeatable(self.src, node, &keys, 1, &repeatable)?;
-        let name = f.argument(0, "name")?;
-        let forward = match f.string("nesting")? {
-            None | Some("flatten") => false,
-            Some("forward") => true,
-            Some(other) => {
-                return Err(f.error(
-                    "nesting",
-                    format!("`nesting` is \"flatten\" or \"forward\", not `{other}`"),
-                ))
-            }
-        };
+        let (name, forward, contents) = Fields::decode(self.src, node, |f| {
+            let name = f.argument(0, "name")?;
+            let forward = nesting(f)?;
+            let contents = f.nodes(primitives::names().chain(PLACEMENTS.iter().copied()))?;
+            Ok((name, forward, contents))
+        })?;
         if self.objects.contains_key(name) {
             return Err(self.error(node, format!("object `{name}` is defined twice")));
         }
         let mut geometries = Vec::new();
         let mut children = Vec::new();
-        for child in node.children().into_iter().flat_map(|d| d.nodes()) {
-            // Fields has already refused every other child.
+        for child in contents {
             if let Some(desc) = self.decode_primitive(child) {
                 geometries.extend(self.build(desc?)?);
             } else {
@@ -314,20 +315,18 @@ impl<'a> Loader<'a> {
     /// stands for: one for `instance`, many for `instance-array`.
     fn placements_of(&self, node: &'a KdlNode) -> Result<Vec<(&'a str, Transform, Option<u32>)>> {
         if node.name().value() == "instance-array" {
-            let a = instance::decode_array(self.src, node)?;
-            let material = self.materials.resolve(&a.fields, "material")?;
+            let a = instance::decode_array(self.src, &self.materials, node)?;
             if a.transforms.len() > MAX_INSTANCES {
                 return Err(self.error(node, format!("more than {MAX_INSTANCES} instances")));
             }
             return Ok(a
                 .transforms
                 .into_iter()
-                .map(|t| (a.object, t, material))
+                .map(|t| (a.object, t, a.material))
                 .collect());
         }
-        let desc = instance::decode(self.src, node)?;
-        let material = self.materials.resolve(&desc.fields, "material")?;
-        Ok(vec![(desc.object, desc.transform, material)])
+        let p = instance::decode(self.src, &self.materials, node)?;
+        Ok(vec![(p.object, p.transform, p.material)])
     }
 
     /// Places `object` with `transform`: its own geometry as one instance,

@@ -1,11 +1,17 @@
-//! The primitive registry: the node names that make geometry, each with its
-//! keys and a decoder to a [`ShapeDesc`]. Decoding is separate from building
-//! (turning a description into `world::Geometry`, which may load files), so a
-//! composite primitive later (CSG `union { ... }`, `group`) decodes its
-//! children with [`decode`] and builds them with the same code.
+//! The primitive registry: the node names that make geometry, each with a
+//! decoder to a [`ShapeDesc`]. A decoder reads its keys with the getters of
+//! [`Fields`], and what it reads is what the node accepts: [`decode`] refuses
+//! every other key once the decoder has returned. Decoding is separate from
+//! building (turning a description into `world::Geometry`, which may load
+//! files), so composite nodes (CSG, `transform`) decode their operands with
+//! [`decode`] and build them with the same code.
 //!
-//! To add a primitive: add a [`ShapeDesc`] variant, a decoder, a row in
-//! [`PRIMITIVES`], and its build arm in `super::build`.
+//! To add a primitive: write its decoder, returning [`ShapeDesc::Shape`], in
+//! a file of this module (declared in `format/mod.rs`), and add its row to
+//! [`PRIMITIVES`]. Only a kind that is not one shape when decoded needs more,
+//! a [`ShapeDesc`] variant and its arms in `Loader::build` and
+//! `Loader::shape_of`: `mesh` (a file, loaded while building), CSG and
+//! `transform` (trees of other primitives).
 
 use std::path::PathBuf;
 
@@ -56,17 +62,9 @@ pub struct PrimitiveDesc {
     pub offset: usize,
 }
 
-struct Kind {
-    name: &'static str,
-    /// Composite nodes (CSG, `transform`) also take primitives as children,
-    /// any number of them, which their decoder reads in order.
-    composite: bool,
-    /// Keys besides `material`, which every primitive takes.
-    keys: &'static [&'static str],
-    /// Positional arguments of the node itself (a path for `mesh`).
-    arity: usize,
-    decode: fn(&Fields, &Context) -> Result<ShapeDesc>,
-}
+/// A primitive's decoder: the node's values to its description (`material`
+/// is read by [`decode`] for every primitive).
+type Decoder = fn(&Fields, &Context) -> Result<ShapeDesc>;
 
 /// What decoders may need from the scene.
 pub struct Context<'a> {
@@ -76,170 +74,46 @@ pub struct Context<'a> {
     pub time: f64,
 }
 
-const PRIMITIVES: &[Kind] = &[
-    Kind {
-        name: "sphere",
-        composite: false,
-        keys: &["center", "radius", "material"],
-        arity: 0,
-        decode: sphere,
-    },
-    Kind {
-        name: "plane",
-        composite: false,
-        keys: &["point", "normal", "size", "material"],
-        arity: 0,
-        decode: plane,
-    },
-    Kind {
-        name: "mesh",
-        composite: false,
-        keys: &["material"],
-        arity: 1,
-        decode: mesh,
-    },
-    Kind {
-        name: "box",
-        composite: false,
-        keys: &["min", "max", "material"],
-        arity: 0,
-        decode: cuboid,
-    },
-    Kind {
-        name: "quadric",
-        composite: false,
-        keys: super::surfaces::QUADRIC_KEYS,
-        arity: 0,
-        decode: super::surfaces::quadric,
-    },
-    Kind {
-        name: "torus",
-        composite: false,
-        keys: super::surfaces::TORUS_KEYS,
-        arity: 0,
-        decode: super::surfaces::torus,
-    },
-    Kind {
-        name: "algebraic",
-        composite: false,
-        keys: super::surfaces::ALGEBRAIC_KEYS,
-        arity: 0,
-        decode: super::surfaces::algebraic,
-    },
-    Kind {
-        name: "superellipsoid",
-        composite: false,
-        keys: super::implicits::SUPERELLIPSOID_KEYS,
-        arity: 0,
-        decode: super::implicits::superellipsoid,
-    },
-    Kind {
-        name: "superhyperboloid",
-        composite: false,
-        keys: super::implicits::SUPERHYPERBOLOID_KEYS,
-        arity: 0,
-        decode: super::implicits::superhyperboloid,
-    },
-    Kind {
-        name: "supertoroid",
-        composite: false,
-        keys: super::implicits::SUPERTOROID_KEYS,
-        arity: 0,
-        decode: super::implicits::supertoroid,
-    },
-    Kind {
-        name: "ratioellipsoid",
-        composite: false,
-        keys: super::implicits::RATIOELLIPSOID_KEYS,
-        arity: 0,
-        decode: super::implicits::ratioellipsoid,
-    },
-    Kind {
-        name: "implicit",
-        composite: false,
-        keys: super::implicits::IMPLICIT_KEYS,
-        arity: 0,
-        decode: super::implicits::implicit,
-    },
-    Kind {
-        name: "implicit-2d",
-        composite: false,
-        keys: super::implicits::IMPLICIT_2D_KEYS,
-        arity: 0,
-        decode: super::implicits::implicit_2d,
-    },
-    Kind {
-        name: "union",
-        composite: true,
-        keys: &["material"],
-        arity: 0,
-        decode: csg_union,
-    },
-    Kind {
-        name: "intersection",
-        composite: true,
-        keys: &["material"],
-        arity: 0,
-        decode: csg_intersection,
-    },
-    Kind {
-        name: "difference",
-        composite: true,
-        keys: &["material"],
-        arity: 0,
-        decode: csg_difference,
-    },
-    Kind {
-        name: "blob",
-        composite: false,
-        keys: super::blobs::BLOB_KEYS,
-        arity: 0,
-        decode: super::blobs::blob,
-    },
-    Kind {
-        name: "transform",
-        composite: true,
-        keys: super::instance::TRANSFORM_KEYS_AND_MATERIAL,
-        arity: 0,
-        decode: transformed,
-    },
+/// Every geometry node, by name.
+const PRIMITIVES: &[(&str, Decoder)] = &[
+    ("sphere", sphere),
+    ("plane", plane),
+    ("mesh", mesh),
+    ("box", cuboid),
+    ("quadric", super::surfaces::quadric),
+    ("torus", super::surfaces::torus),
+    ("algebraic", super::surfaces::algebraic),
+    ("superellipsoid", super::implicits::superellipsoid),
+    ("superhyperboloid", super::implicits::superhyperboloid),
+    ("supertoroid", super::implicits::supertoroid),
+    ("ratioellipsoid", super::implicits::ratioellipsoid),
+    ("implicit", super::implicits::implicit),
+    ("implicit-2d", super::implicits::implicit_2d),
+    ("union", csg_union),
+    ("intersection", csg_intersection),
+    ("difference", csg_difference),
+    ("blob", super::blobs::blob),
+    ("transform", transformed),
 ];
 
 pub fn is_primitive(name: &str) -> bool {
-    PRIMITIVES.iter().any(|k| k.name == name)
+    names().any(|n| n == name)
 }
 
 pub fn names() -> impl Iterator<Item = &'static str> {
-    PRIMITIVES.iter().map(|k| k.name)
+    PRIMITIVES.iter().map(|&(name, _)| name)
 }
 
 /// Decodes a primitive node; `None` if the name is not a primitive.
 pub fn decode(cx: &Context, node: &KdlNode) -> Option<Result<PrimitiveDesc>> {
-    let kind = PRIMITIVES.iter().find(|k| k.name == node.name().value())?;
-    Some((|| {
-        let f = if kind.composite {
-            let keys: Vec<&str> = kind.keys.iter().copied().chain(names()).collect();
-            let repeatable: Vec<&str> = names()
-                .chain(super::instance::TRANSFORM_KEYS.iter().copied())
-                .collect();
-            Fields::new_repeatable(cx.src, node, &keys, kind.arity, &repeatable)?
-        } else if kind.name == "blob" {
-            Fields::new_repeatable(
-                cx.src,
-                node,
-                kind.keys,
-                kind.arity,
-                super::blobs::BLOB_REPEATABLE,
-            )?
-        } else {
-            Fields::new(cx.src, node, kind.keys, kind.arity)?
-        };
+    let &(_, decoder) = PRIMITIVES.iter().find(|(n, _)| *n == node.name().value())?;
+    Some(Fields::decode(cx.src, node, |f| {
         Ok(PrimitiveDesc {
-            shape: (kind.decode)(&f, cx)?,
-            material: cx.materials.resolve(&f, "material")?,
+            shape: decoder(f, cx)?,
+            material: cx.materials.resolve(f, "material")?,
             offset: node.span().offset(),
         })
-    })())
+    }))
 }
 
 fn sphere(f: &Fields, _: &Context) -> Result<ShapeDesc> {
@@ -282,10 +156,8 @@ fn cuboid(f: &Fields, _: &Context) -> Result<ShapeDesc> {
 
 /// The primitive children of a composite node, in order.
 fn operands(f: &Fields, cx: &Context) -> Result<Vec<PrimitiveDesc>> {
-    f.node
-        .children()
+    f.nodes(names())?
         .into_iter()
-        .flat_map(|d| d.nodes())
         .filter_map(|child| decode(cx, child))
         .collect()
 }
@@ -320,7 +192,7 @@ fn csg_difference(f: &Fields, cx: &Context) -> Result<ShapeDesc> {
 /// `transform { <transform lines>; <one primitive> }`: the lines compose as
 /// in an instance.
 fn transformed(f: &Fields, cx: &Context) -> Result<ShapeDesc> {
-    let transform = super::instance::compose(cx.src, f.node)?;
+    let transform = super::instance::compose(f)?;
     let mut children = operands(f, cx)?;
     if children.len() != 1 {
         return Err(f.error(

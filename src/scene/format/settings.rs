@@ -19,21 +19,18 @@ pub const MAX_SPP: u32 = 1 << 16;
 pub const MAX_DEPTH: u32 = 1024;
 
 pub fn settings(src: &Source, node: &KdlNode) -> Result<RenderOptions> {
-    let f = Fields::new(
-        src,
-        node,
-        &["width", "height", "spp", "max-depth", "fps"],
-        0,
-    )?;
-    let d = RenderOptions::default();
-    let o = RenderOptions {
-        width: f.integer("width", 1, MAX_SIDE)?.unwrap_or(d.width),
-        height: f.integer("height", 1, MAX_SIDE)?.unwrap_or(d.height),
-        spp: f.integer("spp", 1, MAX_SPP)?.unwrap_or(d.spp),
-        max_depth: f.integer("max-depth", 0, MAX_DEPTH)?.unwrap_or(d.max_depth),
-        fps: f.number("fps")?.unwrap_or(d.fps),
-    };
-    f.check("fps", o.fps > 0.0 && o.fps <= 1000.0, "in (0, 1000]")?;
+    let o = Fields::decode(src, node, |f| {
+        let d = RenderOptions::default();
+        let o = RenderOptions {
+            width: f.integer("width", 1, MAX_SIDE)?.unwrap_or(d.width),
+            height: f.integer("height", 1, MAX_SIDE)?.unwrap_or(d.height),
+            spp: f.integer("spp", 1, MAX_SPP)?.unwrap_or(d.spp),
+            max_depth: f.integer("max-depth", 0, MAX_DEPTH)?.unwrap_or(d.max_depth),
+            fps: f.number("fps")?.unwrap_or(d.fps),
+        };
+        f.check("fps", o.fps > 0.0 && o.fps <= 1000.0, "in (0, 1000]")?;
+        Ok(o)
+    })?;
     if o.width as u64 * o.height as u64 > MAX_PIXELS {
         return Err(src.error(
             node.span().offset(),
@@ -58,37 +55,16 @@ pub fn background(src: &Source, node: &KdlNode) -> Result<DVec3> {
 }
 
 pub fn camera(src: &Source, node: &KdlNode) -> Result<Camera> {
-    let f = Fields::new(
-        src,
-        node,
-        &["position", "look-at", "up", "fov", "fov-axis"],
-        0,
-    )?;
-    let d = Camera::default();
-    let fov = f.number("fov")?.unwrap_or(d.fov);
-    f.check(
-        "fov",
-        fov > 0.0 && fov < 180.0,
-        "between 0 and 180 degrees (exclusive)",
-    )?;
-    let fov_axis = match f.string("fov-axis")? {
-        None => d.fov_axis,
-        Some("vertical") => FovAxis::Vertical,
-        Some("horizontal") => FovAxis::Horizontal,
-        Some(other) => {
-            return Err(f.error(
-                "fov-axis",
-                format!("`fov-axis` must be \"vertical\" or \"horizontal\", found \"{other}\""),
-            ))
-        }
-    };
-    let cam = Camera {
-        position: f.vec3("position")?.unwrap_or(d.position),
-        look_at: f.vec3("look-at")?.unwrap_or(d.look_at),
-        up: f.direction("up")?.unwrap_or(d.up),
-        fov,
-        fov_axis,
-    };
+    let cam = Fields::decode(src, node, |f| {
+        let d = Camera::default();
+        Ok(Camera {
+            position: f.vec3("position")?.unwrap_or(d.position),
+            look_at: f.vec3("look-at")?.unwrap_or(d.look_at),
+            up: f.direction("up")?.unwrap_or(d.up),
+            fov: fov(f, d.fov)?,
+            fov_axis: fov_axis(f, d.fov_axis)?,
+        })
+    })?;
     if cam.frame(1, 1).is_none() {
         return Err(src.error(
             node.span().offset(),
@@ -99,6 +75,28 @@ pub fn camera(src: &Source, node: &KdlNode) -> Result<Camera> {
     Ok(cam)
 }
 
+fn fov(f: &Fields, default: f64) -> Result<f64> {
+    let fov = f.number("fov")?.unwrap_or(default);
+    f.check(
+        "fov",
+        fov > 0.0 && fov < 180.0,
+        "between 0 and 180 degrees (exclusive)",
+    )?;
+    Ok(fov)
+}
+
+fn fov_axis(f: &Fields, default: FovAxis) -> Result<FovAxis> {
+    match f.string("fov-axis")? {
+        None => Ok(default),
+        Some("vertical") => Ok(FovAxis::Vertical),
+        Some("horizontal") => Ok(FovAxis::Horizontal),
+        Some(other) => Err(f.error(
+            "fov-axis",
+            format!("`fov-axis` must be \"vertical\" or \"horizontal\", found \"{other}\""),
+        )),
+    }
+}
+
 /// `color` times `intensity` (default white, 1).
 fn light_color(f: &Fields) -> Result<DVec3> {
     let color = f.color("color")?.unwrap_or(DVec3::ONE);
@@ -106,43 +104,37 @@ fn light_color(f: &Fields) -> Result<DVec3> {
 }
 
 pub fn point_light(src: &Source, node: &KdlNode) -> Result<Light> {
-    let f = Fields::new(src, node, &["position", "color", "intensity", "falloff"], 0)?;
-    Ok(Light::Point {
-        position: f.required("position", f.vec3("position")?)?,
-        color: light_color(&f)?,
-        falloff: f.boolean("falloff")?.unwrap_or(false),
+    Fields::decode(src, node, |f| {
+        Ok(Light::Point {
+            position: f.required("position", f.vec3("position")?)?,
+            color: light_color(f)?,
+            falloff: f.boolean("falloff")?.unwrap_or(false),
+        })
     })
 }
 
 pub fn directional_light(src: &Source, node: &KdlNode) -> Result<Light> {
-    let f = Fields::new(src, node, &["direction", "color", "intensity"], 0)?;
-    Ok(Light::Directional {
-        direction: f.required("direction", f.direction("direction")?)?,
-        color: light_color(&f)?,
+    Fields::decode(src, node, |f| {
+        Ok(Light::Directional {
+            direction: f.required("direction", f.direction("direction")?)?,
+            color: light_color(f)?,
+        })
     })
 }
 
 /// `material "name" { ... }`: the name and the material.
 pub fn material<'a>(src: &'a Source, node: &'a KdlNode) -> Result<(&'a str, Material)> {
-    let keys = [
-        "color",
-        "ambient",
-        "diffuse",
-        "specular",
-        "shininess",
-        "reflect",
-    ];
-    let f = Fields::new(src, node, &keys, 1)?;
-    let d = Material::default();
-    let reflect = f.non_negative("reflect", d.reflect)?;
-    f.check("reflect", reflect <= 1.0, "in [0, 1]")?;
-    let m = Material {
-        color: f.color("color")?.unwrap_or(d.color),
-        ambient: f.non_negative("ambient", d.ambient)?,
-        diffuse: f.non_negative("diffuse", d.diffuse)?,
-        specular: f.non_negative("specular", d.specular)?,
-        shininess: f.non_negative("shininess", d.shininess)?,
-        reflect,
-    };
-    Ok((f.argument(0, "name")?, m))
+    Fields::decode(src, node, |f| {
+        let d = Material::default();
+        let m = Material {
+            color: f.color("color")?.unwrap_or(d.color),
+            ambient: f.non_negative("ambient", d.ambient)?,
+            diffuse: f.non_negative("diffuse", d.diffuse)?,
+            specular: f.non_negative("specular", d.specular)?,
+            shininess: f.non_negative("shininess", d.shininess)?,
+            reflect: f.non_negative("reflect", d.reflect)?,
+        };
+        f.check("reflect", m.reflect <= 1.0, "in [0, 1]")?;
+        Ok((f.argument(0, "name")?, m))
+    })
 }

@@ -12,29 +12,6 @@ use crate::shapes::algebraic::{parse, Algebraic, NormalMethod};
 use crate::shapes::quadric::{Quadric, QuadricError, QuadricForm};
 use crate::shapes::torus::Torus;
 
-pub const QUADRIC_KEYS: &[&str] = &[
-    "form",
-    "center",
-    "radii",
-    "radius",
-    "matrix",
-    "coefficients",
-    "clip",
-    "clip-z",
-    "material",
-];
-pub const TORUS_KEYS: &[&str] = &["major", "minor", "solver", "material"];
-pub const ALGEBRAIC_KEYS: &[&str] = &[
-    "equation",
-    "params",
-    "bounds",
-    "clip-radius",
-    "solver",
-    "normal",
-    "normal-step",
-    "material",
-];
-
 fn solver(f: &Fields) -> Result<Solver> {
     match f.string("solver")? {
         None => Ok(Solver::Auto),
@@ -43,15 +20,14 @@ fn solver(f: &Fields) -> Result<Solver> {
 }
 
 pub fn quadric(f: &Fields, _: &Context) -> Result<ShapeDesc> {
+    let form_name = f.string("form")?;
     let clip = f.aabb("clip")?;
     let clip_z = f.array::<2>("clip-z")?;
     if let Some([z0, z1]) = clip_z {
         f.check("clip-z", z0 < z1, "`z0 z1` with z0 < z1")?;
     }
-    let general = f.get("matrix").is_some() || f.get("coefficients").is_some();
-    let form_name = f
-        .string("form")?
-        .unwrap_or(if general { "general" } else { "sphere" });
+    let general = f.has("matrix")? || f.has("coefficients")?;
+    let form_name = form_name.unwrap_or(if general { "general" } else { "sphere" });
     let form = QuadricForm::NAMED
         .iter()
         .find(|(n, _)| *n == form_name)
@@ -68,7 +44,7 @@ pub fn quadric(f: &Fields, _: &Context) -> Result<ShapeDesc> {
         })?;
     let built = if form == QuadricForm::General {
         for k in ["center", "radii", "radius", "clip-z"] {
-            if f.get(k).is_some() {
+            if f.has(k)? {
                 return Err(f.error(k, format!("`{k}` is for the named forms, not `general`")));
             }
         }
@@ -92,7 +68,7 @@ pub fn quadric(f: &Fields, _: &Context) -> Result<ShapeDesc> {
         }
     } else {
         for k in ["matrix", "coefficients"] {
-            if f.get(k).is_some() {
+            if f.has(k)? {
                 return Err(f.error(k, format!("`{k}` needs form \"general\"")));
             }
         }
@@ -105,11 +81,7 @@ pub fn quadric(f: &Fields, _: &Context) -> Result<ShapeDesc> {
             (None, Some(r)) => DVec3::splat(r),
             (None, None) => DVec3::ONE,
         };
-        let key = if f.get("radii").is_some() {
-            "radii"
-        } else {
-            "radius"
-        };
+        let key = if f.has("radii")? { "radii" } else { "radius" };
         f.check(key, radii.min_element() > 0.0, "positive")?;
         if form_name == "sphere" && (radii.x != radii.y || radii.y != radii.z) {
             return Err(f.error("radii", "a sphere has one radius; use form \"ellipsoid\""));
@@ -175,7 +147,7 @@ pub fn algebraic(f: &Fields, _: &Context) -> Result<ShapeDesc> {
     }
     let normals = match f.string("normal")?.unwrap_or("gradient") {
         "gradient" => {
-            if f.get("normal-step").is_some() {
+            if f.has("normal-step")? {
                 return Err(f.error(
                     "normal-step",
                     "`normal-step` needs normal \"central-difference\"",
