@@ -1,0 +1,250 @@
+#!/usr/bin/env python3
+"""Writes the generated scene pairs of the POV-Ray race into OUT_DIR
+(default target/povray-race/gen): the ones too large or too repetitive to
+commit. Deterministic: the same files on every run and machine.
+
+  blob.pov / blob.kdl               120 sphere components on a (3,2) torus knot
+  heightfield.pov / heightfield.kdl  512x512 16-bit PGM height field / the
+                                     same heights as a 522,242-triangle OBJ
+  instances.pov / instances.kdl      a small CSG object placed 10,000 times
+  meshes.pov / meshes.kdl            a 2,304-triangle mesh placed 10,000 times
+
+Coordinates are written in rootray's right-handed frame; the POV-Ray files
+get every z negated (POV-Ray is left-handed), so both images match. The POV
+files include scenes/common.inc (run POV-Ray with +L pointing there).
+"""
+import math
+import os
+import sys
+
+ROOT = os.path.dirname(os.path.abspath(__file__))
+HEADER_KDL = """settings width=640 height=480 spp=1 max-depth=0
+background 0.1 0.1 0.15
+point-light { position -5 8 6 }
+"""
+
+
+def mat_kdl(name, c):
+    return (f'material "{name}" {{ color {c[0]} {c[1]} {c[2]}; ambient 0.1; '
+            f'diffuse 0.9; specular 0.4; shininess 40 }}\n')
+
+
+def cam(pos, at, fov):
+    """The camera line of both files; fov is horizontal."""
+    kdl = (f"camera {{ position {pos[0]} {pos[1]} {pos[2]}; look-at {at[0]} {at[1]} {at[2]}; "
+           f'fov {fov}; fov-axis "horizontal" }}\n')
+    pov = (f'#include "common.inc"\nCam(<{pos[0]}, {pos[1]}, {-pos[2]}>, <{at[0]}, {at[1]}, {-at[2]}>, {fov})\n'
+           "Light(<-5, 8, -6>, <0.1, 0.1, 0.15>)\n")
+    return kdl, pov
+
+
+class Rng:
+    """splitmix64: the same stream on every Python."""
+
+    def __init__(self, seed):
+        self.s = seed & 0xFFFFFFFFFFFFFFFF
+
+    def next(self):
+        self.s = (self.s + 0x9E3779B97F4A7C15) & 0xFFFFFFFFFFFFFFFF
+        z = self.s
+        z = ((z ^ (z >> 30)) * 0xBF58476D1CE4E5B9) & 0xFFFFFFFFFFFFFFFF
+        z = ((z ^ (z >> 27)) * 0x94D049BB133111EB) & 0xFFFFFFFFFFFFFFFF
+        return (z ^ (z >> 31)) / 2.0**64
+
+    def uniform(self, a, b):
+        return a + (b - a) * self.next()
+
+
+def write(out, name, text):
+    with open(os.path.join(out, name), "w") as f:
+        f.write(text)
+
+
+def blob(out):
+    kdl_cam, pov_cam = cam((0, 2.5, 11), (0, 0, 0), 50)
+    comps = []
+    n = 120
+    for i in range(n):
+        u = 2 * math.pi * i / n
+        r = 2 + math.cos(3 * u)
+        p = (1.1 * r * math.cos(2 * u), 1.1 * r * math.sin(2 * u), 1.1 * math.sin(3 * u))
+        radius = 0.55 + 0.25 * math.sin(5 * u) ** 2
+        # Every 12th component carves (negative strength).
+        strength = -0.6 if i % 12 == 5 else 1.0
+        comps.append((p, radius, strength))
+    kdl = ["// Family blob (generated): rootray twin of blob.pov. `quartic` kernel =\n",
+           "// POV-Ray's strength (1 - r²/R²)² density.\n", HEADER_KDL, kdl_cam,
+           mat_kdl("m", (0.9, 0.5, 0.3)),
+           'transform {\n    rotate-x -30\n    blob material="m" {\n        kernel "quartic"; threshold 0.5\n']
+    pov = ["// Family blob (generated): 120 sphere components on a (3,2) torus knot,\n",
+           "// radius 0.55..0.8, strength 1 (every 12th -0.6), threshold 0.5.\n", pov_cam,
+           "blob {\n  threshold 0.5\n"]
+    for (p, radius, s) in comps:
+        kdl.append(f"        point {{ center {p[0]:.6f} {p[1]:.6f} {p[2]:.6f}; radius {radius:.6f}; weight {s} }}\n")
+        pov.append(f"  sphere {{ <{p[0]:.6f}, {p[1]:.6f}, {-p[2]:.6f}>, {radius:.6f}, {s} }}\n")
+    kdl.append("    }\n}\n")
+    pov.append("  rotate x*30\n  Mat(0.9, 0.5, 0.3)\n}\n")
+    write(out, "blob.kdl", "".join(kdl))
+    write(out, "blob.pov", "".join(pov))
+
+
+def height(x, z):
+    """Terrain height in [0, 1] at (x, z) in [0, 1]²: ridges and bumps."""
+    h = 0.35 + 0.18 * math.sin(9 * x + 2 * math.sin(5 * z)) * math.cos(7 * z)
+    h += 0.12 * math.sin(23 * x * z + 1.3) + 0.05 * math.sin(61 * x) * math.sin(47 * z)
+    for (cx, cz, r, a) in ((0.3, 0.35, 0.12, 0.35), (0.7, 0.6, 0.18, 0.3), (0.55, 0.2, 0.08, -0.2)):
+        d2 = ((x - cx) ** 2 + (z - cz) ** 2) / (r * r)
+        h += a * math.exp(-d2)
+    return min(max(h, 0.0), 1.0)
+
+
+def heightfield(out):
+    n = 512
+    size, tall = 10.0, 2.0
+    # POV-Ray: image column i is x = i / (n - 1); image row r is z = (n - 1 - r) / (n - 1)
+    # (the bottom row is z = 0); height = value / 65536 (source/parser, heightfield.cpp).
+    vals = [[int(round(65535 * height(i / (n - 1), (n - 1 - r) / (n - 1)))) for i in range(n)] for r in range(n)]
+    with open(os.path.join(out, "heightfield.pgm"), "wb") as f:
+        f.write(b"P5\n%d %d\n65535\n" % (n, n))
+        f.write(b"".join(v.to_bytes(2, "big") for row in vals for v in row))
+    # The mesh: vertex (i, j) with j the POV z index, mapped like the POV object
+    # (translate -0.5 in x and z, scale size/tall/size) and then z negated.
+    lines = ["# generated by benches/povray/generate.py: heightfield.pgm as triangles\n"]
+    for j in range(n):
+        r = n - 1 - j
+        for i in range(n):
+            x = (i / (n - 1) - 0.5) * size
+            y = vals[r][i] / 65536 * tall
+            z = (j / (n - 1) - 0.5) * size
+            lines.append(f"v {x:.6f} {y:.6f} {-z:.6f}\n")
+    vid = lambda i, j: j * n + i + 1
+    # POV-Ray's two triangles per cell: (x,z) (x+1,z) (x,z+1) and (x+1,z+1) (x,z+1) (x+1,z).
+    for j in range(n - 1):
+        for i in range(n - 1):
+            lines.append(f"f {vid(i, j)} {vid(i + 1, j)} {vid(i, j + 1)}\n")
+            lines.append(f"f {vid(i + 1, j + 1)} {vid(i, j + 1)} {vid(i + 1, j)}\n")
+    write(out, "heightfield.obj", "".join(lines))
+    kdl_cam, pov_cam = cam((0, 7, 13), (0, 0.3, 0), 55)
+    write(out, "heightfield.kdl", "// Family heightfield (generated): rootray twin of heightfield.pov,\n"
+          "// the height field's own triangles as a mesh (flat shaded).\n" + HEADER_KDL + kdl_cam
+          + mat_kdl("m", (0.55, 0.75, 0.4)) + 'mesh "heightfield.obj" material="m"\n')
+    write(out, "heightfield.pov", "// Family heightfield (generated): a 512x512 16-bit height field, 10 x 2 x 10.\n"
+          + pov_cam + 'height_field { pgm "heightfield.pgm" translate <-0.5, 0, -0.5> '
+          f"scale <{size}, {tall}, {size}> Mat(0.55, 0.75, 0.4) }}\n")
+
+
+def placements(seed, count):
+    """(scale, rotate-y degrees, x, y, z) on a field receding from the camera."""
+    rng = Rng(seed)
+    out = []
+    for _ in range(count):
+        s = rng.uniform(0.5, 1.0)
+        a = rng.uniform(0, 360)
+        x, z = rng.uniform(-30, 30), rng.uniform(-60, 6)
+        y = rng.uniform(0, 1.5)
+        out.append((s, a, x, y, z))
+    return out
+
+
+def place_lines(seed, count, name):
+    kdl, pov = [], []
+    for (s, a, x, y, z) in placements(seed, count):
+        kdl.append(f'instance "{name}" {{ scale {s:.6f}; rotate-y {a:.6f}; translate {x:.6f} {y:.6f} {z:.6f} }}\n')
+        # rootray's rotate-y a is POV's rotate y*-a once z is negated.
+        pov.append(f"object {{ {name} scale {s:.6f} rotate y*{-a:.6f} translate <{x:.6f}, {y:.6f}, {-z:.6f}> }}\n")
+    return kdl, pov
+
+
+def instances(out):
+    kdl_cam, pov_cam = cam((0, 9, 14), (0, 0, -12), 60)
+    kdl_p, pov_p = place_lines(12, 10000, "Piece")
+    kdl = ["// Family instances (generated): rootray twin of instances.pov.\n", HEADER_KDL, kdl_cam,
+           mat_kdl("m", (0.9, 0.6, 0.3)), mat_kdl("cut", (0.3, 0.6, 0.9)),
+           'object "Piece" {\n    difference material="m" {\n'
+           "        intersection { box { min -0.5 -0.5 -0.5; max 0.5 0.5 0.5 }; sphere { radius 0.65 } }\n"
+           '        transform { rotate-x -90; quadric material="cut" { form "cylinder"; radius 0.25; clip-z -0.6 0.6 } }\n'
+           '        transform { rotate-y 90; quadric material="cut" { form "cylinder"; radius 0.25; clip-z -0.6 0.6 } }\n'
+           "    }\n}\n"] + kdl_p
+    pov = ["// Family instances (generated): a small CSG piece (box ∩ sphere minus two\n",
+           "// cylinders) placed 10,000 times: random scale, turn about y, position.\n", pov_cam,
+           "#declare Piece = difference {\n"
+           "  intersection { box { -0.5, 0.5 } sphere { 0, 0.65 } }\n"
+           "  cylinder { <0, -0.6, 0>, <0, 0.6, 0>, 0.25 Mat(0.3, 0.6, 0.9) }\n"
+           "  cylinder { <-0.6, 0, 0>, <0.6, 0, 0>, 0.25 Mat(0.3, 0.6, 0.9) }\n"
+           "  Mat(0.9, 0.6, 0.3)\n}\n"] + pov_p
+    write(out, "instances.kdl", "".join(kdl))
+    write(out, "instances.pov", "".join(pov))
+
+
+def knot_mesh(segments=96, sides=12):
+    """A (2,3) torus-knot tube, unit-ish size: vertices, normals, triangles."""
+    def curve(t):
+        r = 0.5 + 0.2 * math.cos(3 * t)
+        return (r * math.cos(2 * t), r * math.sin(2 * t), 0.2 * math.sin(3 * t))
+    verts, norms, faces = [], [], []
+    tube = 0.09
+    for i in range(segments):
+        t = 2 * math.pi * i / segments
+        p = curve(t)
+        q = curve(t + 1e-4)
+        tan = [b - a for a, b in zip(p, q)]
+        ln = math.sqrt(sum(c * c for c in tan))
+        tan = [c / ln for c in tan]
+        # A frame from the radial direction (never parallel to this knot's tangent).
+        rad = (p[0], p[1], 0.0)
+        rl = math.hypot(rad[0], rad[1])
+        rad = (rad[0] / rl, rad[1] / rl, 0.0)
+        d = sum(a * b for a, b in zip(rad, tan))
+        n1 = [a - d * b for a, b in zip(rad, tan)]
+        l1 = math.sqrt(sum(c * c for c in n1))
+        n1 = [c / l1 for c in n1]
+        n2 = (tan[1] * n1[2] - tan[2] * n1[1], tan[2] * n1[0] - tan[0] * n1[2], tan[0] * n1[1] - tan[1] * n1[0])
+        for k in range(sides):
+            a = 2 * math.pi * k / sides
+            nrm = [math.cos(a) * u + math.sin(a) * v for u, v in zip(n1, n2)]
+            verts.append(tuple(c + tube * m for c, m in zip(p, nrm)))
+            norms.append(tuple(nrm))
+    for i in range(segments):
+        for k in range(sides):
+            a = i * sides + k
+            b = ((i + 1) % segments) * sides + k
+            c = ((i + 1) % segments) * sides + (k + 1) % sides
+            d = i * sides + (k + 1) % sides
+            faces += [(a, b, c), (a, c, d)]
+    return verts, norms, faces
+
+
+def meshes(out):
+    verts, norms, faces = knot_mesh()
+    obj = ["# generated by benches/povray/generate.py: (2,3) torus-knot tube\n"]
+    obj += [f"v {v[0]:.6f} {v[1]:.6f} {v[2]:.6f}\n" for v in verts]
+    obj += [f"vn {n[0]:.6f} {n[1]:.6f} {n[2]:.6f}\n" for n in norms]
+    obj += [f"f {a + 1}//{a + 1} {b + 1}//{b + 1} {c + 1}//{c + 1}\n" for a, b, c in faces]
+    write(out, "knot.obj", "".join(obj))
+    kdl_cam, pov_cam = cam((0, 9, 14), (0, 0, -12), 60)
+    kdl_p, pov_p = place_lines(13, 10000, "Knot")
+    kdl = ["// Family meshes (generated): rootray twin of meshes.pov.\n", HEADER_KDL, kdl_cam,
+           mat_kdl("m", (0.4, 0.7, 0.9)), 'object "Knot" { mesh "knot.obj" material="m" }\n'] + kdl_p
+    pov = [f"// Family meshes (generated): a {len(faces)}-triangle torus-knot mesh2 (smooth normals)\n",
+           "// declared once and placed 10,000 times.\n", pov_cam, "#declare Knot = mesh2 {\n",
+           f"  vertex_vectors {{ {len(verts)},\n"]
+    pov += [f"    <{v[0]:.6f}, {v[1]:.6f}, {-v[2]:.6f}>\n" for v in verts]
+    pov.append(f"  }}\n  normal_vectors {{ {len(norms)},\n")
+    pov += [f"    <{n[0]:.6f}, {n[1]:.6f}, {-n[2]:.6f}>\n" for n in norms]
+    pov.append(f"  }}\n  face_indices {{ {len(faces)},\n")
+    pov += [f"    <{a}, {b}, {c}>\n" for a, b, c in faces]
+    pov.append("  }\n  Mat(0.4, 0.7, 0.9)\n}\n")
+    pov += pov_p
+    write(out, "meshes.kdl", "".join(kdl))
+    write(out, "meshes.pov", "".join(pov))
+
+
+def main():
+    out = sys.argv[1] if len(sys.argv) > 1 else os.path.join(ROOT, "..", "..", "target", "povray-race", "gen")
+    os.makedirs(out, exist_ok=True)
+    for f in (blob, heightfield, instances, meshes):
+        f(out)
+
+
+if __name__ == "__main__":
+    main()
