@@ -1002,3 +1002,49 @@ fn documented_example_loads() {
     let s = load_str(text, &root().join("scenes/example.kdl")).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(s.world.instances.len(), 3);
 }
+
+/// An animation reads its scene once: mesh files are imported by the first
+/// decode and shared by every frame, and a scene without keyframed values
+/// is decoded once for all times.
+#[test]
+fn frames_share_meshes_and_still_scenes_decode_once() {
+    use rootray::scene::format::SceneFile;
+    use rootray::world::GeometryKind;
+    let dir = root().join("scenes");
+    let mesh_of = |s: &Scene| {
+        s.world
+            .prototypes
+            .iter()
+            .flat_map(|p| &p.geometries)
+            .find_map(|g| match &g.kind {
+                GeometryKind::Mesh(m) => Some(m.clone()),
+                _ => None,
+            })
+            .expect("a mesh")
+    };
+    // An animated blob beside a mesh: decoded per frame, the mesh shared.
+    let text = r#"
+        mesh "meshes/icosphere.obj"
+        blob {
+            point { center { key 0 0 0 0; key 1 1 0 0 } }
+        }
+    "#;
+    let mut file = SceneFile::from_text(text.to_string(), &dir.join("anim.kdl"));
+    let (a, b) = (file.at(0.0).unwrap(), file.at(1.0).unwrap());
+    assert!(std::sync::Arc::ptr_eq(&mesh_of(&a), &mesh_of(&b)));
+    assert!(!std::sync::Arc::ptr_eq(&a.world, &b.world), "re-decoded");
+    let blob_at_origin = |s: &Scene| {
+        let GeometryKind::Shape(blob) = &s.world.prototypes[1].geometries[0].kind else {
+            panic!("the blob")
+        };
+        blob.contains(rootray::math::DVec3::ZERO).unwrap()
+    };
+    assert!(
+        blob_at_origin(&a) && !blob_at_origin(&b),
+        "keyframes sampled"
+    );
+    // Without keyframes: one decode serves every time.
+    let mut still = SceneFile::read(&dir.join("meshes.kdl")).unwrap();
+    let (c, d) = (still.at(0.0).unwrap(), still.at(5.0).unwrap());
+    assert!(std::sync::Arc::ptr_eq(&c.world, &d.world));
+}

@@ -7,19 +7,22 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use super::{CliError, RenderArgs};
 use rootray::render::{render_with_progress, RenderRequest};
-use rootray::scene::format::{MAX_PIXELS, MAX_SPP};
+use rootray::scene::format::{SceneFile, MAX_PIXELS, MAX_SPP};
 
 pub fn run(args: &RenderArgs) -> Result<(), CliError> {
+    let start = Instant::now();
+    let mut file = SceneFile::read(&args.scene)?;
+    let first = file.at(0.0)?;
     let Some(frames) = &args.frames else {
-        let start = Instant::now();
-        let scene = rootray::scene::load(&args.scene)?;
-        return render_scene(args, &scene, &args.output, start.elapsed());
+        return render_scene(args, &first, &args.output, start.elapsed());
     };
     let (a, b) = parse_frames(frames)?;
-    let fps = rootray::scene::load(&args.scene)?.options.fps;
+    let fps = first.options.fps;
     for n in a..=b {
+        // Meshes were imported by the first decode; a scene without
+        // keyframes is not decoded again.
         let start = Instant::now();
-        let scene = rootray::scene::format::load_at(&args.scene, n as f64 / fps)?;
+        let scene = file.at(n as f64 / fps)?;
         render_scene(args, &scene, &frame_path(&args.output, n), start.elapsed())?;
     }
     Ok(())

@@ -12,7 +12,7 @@ use kdl::KdlNode;
 use super::fields::{Field, Fields};
 use super::instance::{Line, LINES};
 use super::materials::Materials;
-use super::primitives::{Context, ShapeDesc};
+use super::primitives::{Context, SceneClock, ShapeDesc};
 use super::source::Source;
 use super::Result;
 use crate::blob::animation::{Interp, Track};
@@ -68,7 +68,7 @@ struct KernelSpec<'a> {
 
 struct Cx<'a> {
     src: &'a Source<'a>,
-    time: f64,
+    clock: &'a SceneClock,
     materials: &'a Materials,
     /// Materials of the parts `1..` named so far.
     parts: RefCell<Vec<Option<u32>>>,
@@ -139,7 +139,7 @@ impl<'a> Cx<'a> {
                 format!("keyframed `{key}` has no `key`"),
             ));
         }
-        Ok(Track::new(interp, keys).sample(self.time))
+        Ok(self.clock.sample(&Track::new(interp, keys)))
     }
 
     fn array<const N: usize>(&self, field: Field<'a>, key: &str) -> Result<[f64; N]> {
@@ -443,7 +443,7 @@ fn ellipsoid<'a>(cx: &Cx<'a>, f: &Fields<'a>) -> Result<Skeleton> {
 pub fn blob(f: &Fields, cx: &Context) -> Result<ShapeDesc> {
     let mut c = Cx {
         src: cx.src,
-        time: cx.time,
+        clock: cx.clock,
         materials: cx.materials,
         parts: RefCell::new(Vec::new()),
         tau: 0.5,

@@ -28,11 +28,11 @@ use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use kdl::KdlNode;
+use kdl::{KdlDocument, KdlNode};
 
 use self::fields::Fields;
 use self::materials::Materials;
-use self::primitives::{Context, PrimitiveDesc, ShapeDesc};
+use self::primitives::{Context, PrimitiveDesc, SceneClock, ShapeDesc};
 use self::source::Source;
 use crate::accel::group::Group;
 use crate::csg::Csg;
@@ -57,16 +57,65 @@ type Result<T> = std::result::Result<T, SceneError>;
 /// inside that.
 pub const MAX_INSTANCES: usize = 1 << 31;
 
+/// A scene file read once and decoded at any scene time (the frames of an
+/// animation): the text is kept, mesh files are imported on the first decode
+/// only, and a scene without keyframed values is decoded once for all times.
+pub struct SceneFile {
+    path: PathBuf,
+    text: String,
+    meshes: HashMap<PathBuf, MeshFile>,
+    /// The last decode and its time, while the scene has no keyframes.
+    still: Option<Scene>,
+}
+
+impl SceneFile {
+    /// Reads the file; errors name the path.
+    pub fn read(path: &Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path).map_err(|e| SceneError {
+            file: path.to_path_buf(),
+            line: 0,
+            col: 0,
+            key: None,
+            message: format!("cannot read the scene: {e}"),
+        })?;
+        Ok(Self::from_text(text, path))
+    }
+
+    /// Scene text; `path` names the file in errors and is the base of
+    /// relative mesh paths.
+    pub fn from_text(text: String, path: &Path) -> Self {
+        Self {
+            path: path.to_path_buf(),
+            text,
+            meshes: HashMap::new(),
+            still: None,
+        }
+    }
+
+    /// The scene at scene time `time` seconds (an animation frame is at
+    /// `frame / fps`), keyframed values (blobs) sampled there.
+    pub fn at(&mut self, time: f64) -> Result<Scene> {
+        if let Some(scene) = &self.still {
+            return Ok(scene.clone());
+        }
+        let clock = SceneClock::at(time);
+        let src = Source::new(&self.path, &self.text);
+        let doc = src.parse()?;
+        let mut l = Loader::new(&src, &clock, std::mem::take(&mut self.meshes));
+        let decoded = l.decode_document(&doc);
+        self.meshes = std::mem::take(&mut l.meshes);
+        decoded?;
+        let scene = l.finish();
+        if !clock.sampled() {
+            self.still = Some(scene.clone());
+        }
+        Ok(scene)
+    }
+}
+
 /// Reads and decodes a scene file at scene time `time` (seconds).
 pub fn load_at(path: &Path, time: f64) -> Result<Scene> {
-    let text = std::fs::read_to_string(path).map_err(|e| SceneError {
-        file: path.to_path_buf(),
-        line: 0,
-        col: 0,
-        key: None,
-        message: format!("cannot read the scene: {e}"),
-    })?;
-    load_str_at(&text, path, time)
+    SceneFile::read(path)?.at(time)
 }
 
 /// Reads and decodes a scene file at scene time 0.
@@ -83,22 +132,7 @@ pub fn load_str(text: &str, path: &Path) -> Result<Scene> {
 /// Decodes scene text with keyframed values (blobs) sampled at `time`
 /// seconds (an animation frame is at `frame / fps`).
 pub fn load_str_at(text: &str, path: &Path, time: f64) -> Result<Scene> {
-    let src = Source::new(path, text);
-    let doc = src.parse()?;
-    let mut l = Loader::new(&src);
-    l.time = time;
-    for node in doc.nodes() {
-        l.scene_node(node)?;
-    }
-    for node in doc.nodes() {
-        l.geometry_node(node)?;
-    }
-    for node in doc.nodes() {
-        if PLACEMENTS.contains(&node.name().value()) {
-            l.placement(node)?;
-        }
-    }
-    Ok(l.finish())
+    SceneFile::from_text(text.to_string(), path).at(time)
 }
 
 /// Top-level keys besides the primitives.
@@ -160,12 +194,11 @@ struct Loader<'a> {
     groups: HashMap<String, u32>,
     instances: Vec<Instance>,
     meshes: HashMap<PathBuf, MeshFile>,
-    /// Scene time for keyframed values.
-    time: f64,
+    clock: &'a SceneClock,
 }
 
 impl<'a> Loader<'a> {
-    fn new(src: &'a Source<'a>) -> Self {
+    fn new(src: &'a Source<'a>, clock: &'a SceneClock, meshes: HashMap<PathBuf, MeshFile>) -> Self {
         Self {
             src,
             options: None,
@@ -178,9 +211,26 @@ impl<'a> Loader<'a> {
             objects: HashMap::new(),
             groups: HashMap::new(),
             instances: Vec::new(),
-            meshes: HashMap::new(),
-            time: 0.0,
+            meshes,
+            clock,
         }
+    }
+
+    /// The three passes over the document, so the order of top-level nodes
+    /// does not matter (module docs).
+    fn decode_document(&mut self, doc: &'a KdlDocument) -> Result<()> {
+        for node in doc.nodes() {
+            self.scene_node(node)?;
+        }
+        for node in doc.nodes() {
+            self.geometry_node(node)?;
+        }
+        for node in doc.nodes() {
+            if PLACEMENTS.contains(&node.name().value()) {
+                self.placement(node)?;
+            }
+        }
+        Ok(())
     }
 
     fn error(&self, node: &KdlNode, message: impl Into<String>) -> SceneError {
@@ -259,7 +309,7 @@ impl<'a> Loader<'a> {
         let cx = Context {
             src: self.src,
             materials: &self.materials,
-            time: self.time,
+            clock: self.clock,
         };
         primitives::decode(&cx, node)
     }

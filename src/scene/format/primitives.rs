@@ -13,6 +13,7 @@
 //! `Loader::shape_of`: `mesh` (a file, loaded while building), CSG and
 //! `transform` (trees of other primitives).
 
+use std::cell::Cell;
 use std::path::PathBuf;
 
 use kdl::KdlNode;
@@ -23,6 +24,7 @@ use super::source::Source;
 use super::Result;
 use std::sync::Arc;
 
+use crate::blob::animation::Track;
 use crate::csg::CsgOp;
 use crate::math::Transform;
 use crate::shapes::cuboid::Cuboid;
@@ -70,8 +72,36 @@ type Decoder = fn(&Fields, &Context) -> Result<ShapeDesc>;
 pub struct Context<'a> {
     pub src: &'a Source<'a>,
     pub materials: &'a Materials,
-    /// Scene time in seconds (`frame / fps`), for keyframed values.
+    pub clock: &'a SceneClock,
+}
+
+/// The scene time (seconds, `frame / fps`) at which keyframed values are
+/// sampled, and whether the scene has any: a scene without them is the same
+/// at every time, so an animation decodes it once.
+#[derive(Debug, Default)]
+pub struct SceneClock {
     pub time: f64,
+    sampled: Cell<bool>,
+}
+
+impl SceneClock {
+    pub fn at(time: f64) -> Self {
+        Self {
+            time,
+            sampled: Cell::new(false),
+        }
+    }
+
+    /// A keyframed value at the scene time.
+    pub fn sample(&self, track: &Track) -> Vec<f64> {
+        self.sampled.set(true);
+        track.sample(self.time)
+    }
+
+    /// Whether any keyframed value was sampled.
+    pub fn sampled(&self) -> bool {
+        self.sampled.get()
+    }
 }
 
 /// Every geometry node, by name.
