@@ -205,13 +205,7 @@ impl Extruded2d {
                 let p = ray.at(t);
                 if self.inside_2d(p.x, p.y) {
                     let n = DVec3::new(0.0, 0.0, nz);
-                    let hit = SurfaceHit {
-                        t,
-                        normal: n,
-                        shading_normal: n,
-                        error: gamma(8) * (p.abs().max_element() + scale),
-                        part: 0,
-                    };
+                    let hit = SurfaceHit::new(t, n, gamma(8) * (p.abs().max_element() + scale));
                     out.push((hit, n.dot(ray.dir) < 0.0));
                 }
             }

@@ -218,13 +218,7 @@ impl ImplicitSurface {
         let error = ray.dir.abs().max_element() * root.width
             + if fr.is_finite() { fr } else { 0.0 }
             + gamma(4) * (p.abs().max_element() + self.scale());
-        SurfaceHit {
-            t: root.t,
-            normal: n,
-            shading_normal: n,
-            error,
-            part: 0,
-        }
+        SurfaceHit::new(root.t, n, error)
     }
 
     fn cap(&self, ray: &Ray, t: f64, axis: usize, entering: bool) -> SurfaceHit {
@@ -236,13 +230,7 @@ impl ImplicitSurface {
             -1.0
         };
         let p = ray.at(t);
-        SurfaceHit {
-            t,
-            normal: n,
-            shading_normal: n,
-            error: gamma(8) * (p.abs().max_element() + self.scale()),
-            part: 0,
-        }
+        SurfaceHit::new(t, n, gamma(8) * (p.abs().max_element() + self.scale()))
     }
 
     /// Every boundary event in `[t_min, t_max]`: caps and roots. The tape's

@@ -64,13 +64,7 @@ impl Cuboid {
         let p = p.clamp(self.min, self.max);
         let mut n = DVec3::ZERO;
         n[axis] = side;
-        SurfaceHit {
-            t,
-            normal: n,
-            shading_normal: n,
-            error: gamma(3) * p.abs().max_element(),
-            part: 0,
-        }
+        SurfaceHit::new(t, n, gamma(3) * p.abs().max_element())
     }
 }
 

@@ -47,6 +47,19 @@ pub struct SurfaceHit {
 }
 
 impl SurfaceHit {
+    /// A hit of a simple shape (part 0) whose shading normal is its
+    /// geometric normal.
+    #[inline]
+    pub fn new(t: f64, normal: DVec3, error: f64) -> SurfaceHit {
+        SurfaceHit {
+            t,
+            normal,
+            shading_normal: normal,
+            error,
+            part: 0,
+        }
+    }
+
     /// The hit in the space outside `xf` (object to outer), for the outer
     /// ray `ray` that was taken into object space by `xf`'s inverse: normals
     /// by the inverse transpose (not renormalised), and the error bound grown

@@ -311,13 +311,11 @@ impl PolynomialSurface for Quadric {
         let p = ray.at(t);
         let e = self.eval(p);
         let n = e.grad;
-        SurfaceHit {
+        SurfaceHit::new(
             t,
-            normal: n,
-            shading_normal: n,
-            error: raypoly::hit_error(&e, ray, t, self.bounds.diagonal().length()),
-            part: 0,
-        }
+            n,
+            raypoly::hit_error(&e, ray, t, self.bounds.diagonal().length()),
+        )
     }
 
     fn contains(&self, p: DVec3) -> bool {

@@ -311,13 +311,11 @@ fn clip_crossing(c: &Clip, ray: &Ray, t: f64, entering: bool) -> Crossing {
     }
     let n = best.1;
     Crossing {
-        hit: SurfaceHit {
+        hit: SurfaceHit::new(
             t,
-            normal: n,
-            shading_normal: n,
-            error: gamma(3) * (ray.origin.abs() + (t * ray.dir).abs()).max_element() + best.0,
-            part: 0,
-        },
+            n,
+            gamma(3) * (ray.origin.abs() + (t * ray.dir).abs()).max_element() + best.0,
+        ),
         entering,
     }
 }

@@ -81,13 +81,7 @@ impl RootSurface for Sphere {
             p *= self.radius / len;
         }
         let n = p / self.radius;
-        SurfaceHit {
-            t,
-            normal: n,
-            shading_normal: n,
-            error: gamma(5) * (p.abs() + self.center.abs()).max_element(),
-            part: 0,
-        }
+        SurfaceHit::new(t, n, gamma(5) * (p.abs() + self.center.abs()).max_element())
     }
 
     fn crossings(&self, ray: &Ray, t_min: f64, t_max: f64, out: &mut Vec<Crossing>) {

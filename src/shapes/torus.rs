@@ -123,13 +123,7 @@ impl PolynomialSurface for Torus {
             .unwrap_or_else(|| e.grad.normalize_or_zero());
         // Same side as the gradient (which points outward).
         let n = if n.dot(e.grad) < 0.0 { -n } else { n };
-        SurfaceHit {
-            t,
-            normal: n,
-            shading_normal: n,
-            error,
-            part: 0,
-        }
+        SurfaceHit::new(t, n, error)
     }
 
     fn contains(&self, p: DVec3) -> bool {

@@ -183,13 +183,11 @@ impl PolynomialSurface for Algebraic {
             NormalMethod::Gradient => e.grad,
             NormalMethod::CentralDifference { .. } => self.normal_at(p),
         };
-        SurfaceHit {
+        SurfaceHit::new(
             t,
-            normal: n,
-            shading_normal: n,
-            error: raypoly::hit_error(&e, ray, t, self.bounds.diagonal().length()),
-            part: 0,
-        }
+            n,
+            raypoly::hit_error(&e, ray, t, self.bounds.diagonal().length()),
+        )
     }
 
     fn contains(&self, p: DVec3) -> bool {
