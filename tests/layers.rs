@@ -179,3 +179,69 @@ fn the_scan_sees_grouped_and_inline_paths() {
     );
     assert_eq!(lines, [(2, "use crate::math; ".to_string())]);
 }
+
+/// Whether a comment reads like a log entry: a work session's number, a
+/// commit hash or a date. Such history belongs in commit messages and
+/// `docs/benchmarks.md`; comments say why.
+fn reads_like_history(comment: &str) -> bool {
+    let lower = comment.to_lowercase();
+    let words: Vec<&str> = lower
+        .split(|c: char| !c.is_alphanumeric() && c != '-')
+        .filter(|w| !w.is_empty())
+        .collect();
+    let session = words
+        .windows(2)
+        .any(|w| w[0] == "session" && w[1].chars().all(|c| c.is_ascii_digit()))
+        || words.iter().any(|w| {
+            w.strip_prefix("session-")
+                .is_some_and(|n| n.parse::<u32>().is_ok())
+        });
+    let hash = words.iter().any(|w| {
+        (7..=40).contains(&w.len())
+            && w.chars().all(|c| c.is_ascii_hexdigit())
+            && w.chars().any(|c| c.is_ascii_digit())
+            && w.chars().any(|c| c.is_ascii_alphabetic())
+    });
+    let date = words.iter().any(|w| {
+        let parts: Vec<&str> = w.split('-').collect();
+        parts.len() == 3
+            && parts[0].len() == 4
+            && parts[0].starts_with("20")
+            && parts.iter().all(|p| p.parse::<u32>().is_ok())
+    });
+    session || hash || date
+}
+
+#[test]
+fn no_comment_carries_history() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut files = Vec::new();
+    rust_files(&src, &mut files);
+    let mut found = Vec::new();
+    for file in &files {
+        let text = std::fs::read_to_string(file).unwrap();
+        for (i, line) in text.lines().enumerate() {
+            if let Some(k) = line.find("//") {
+                if reads_like_history(&line[k..]) {
+                    found.push(format!("{}:{}: {}", file.display(), i + 1, line.trim()));
+                }
+            }
+        }
+    }
+    assert!(
+        found.is_empty(),
+        "comments with history:\n{}",
+        found.join("\n")
+    );
+}
+
+#[test]
+fn the_history_scan_sees_sessions_hashes_and_dates() {
+    assert!(reads_like_history("// measured in session 5"));
+    assert!(reads_like_history("// since commit a592e86"));
+    assert!(reads_like_history("// the sweep of 2026-12-16"));
+    assert!(!reads_like_history(
+        "// the seed 0x9e3779b9 and 4 sessions of users"
+    ));
+    assert!(!reads_like_history("// add the deadbeef constant"));
+}
