@@ -51,17 +51,28 @@ fn assert_error(text: &str, line: usize, col: usize, key: &str, fragment: &str) 
 
 // --- the shipped scenes ------------------------------------------------------
 
+/// Geometries as placed: each instance's prototype's geometries.
+fn placed_geometries(w: &rootray::world::World) -> usize {
+    w.instances
+        .iter()
+        .map(|i| w.prototypes[i.prototype as usize].geometries.len())
+        .sum()
+}
+
 #[test]
 fn shipped_scenes_load() {
-    for (name, instances) in [
-        ("spheres", 5),
-        ("meshes", 7),
-        ("instances", 51),
-        ("showcase", 12),
+    // (scene, instances, geometries as placed): the primitives written at
+    // the top level are one object placed once.
+    for (name, instances, placed) in [
+        ("spheres", 1, 5),
+        ("meshes", 7, 7),
+        ("instances", 51, 101),
+        ("showcase", 4, 12),
     ] {
         let scene = rootray::scene::load(&root().join(format!("scenes/{name}.kdl")))
             .unwrap_or_else(|e| panic!("{e}"));
-        assert_eq!(scene.world.instances.len(), instances, "{name}");
+        let w = &scene.world;
+        assert_eq!((w.instances.len(), placed_geometries(w)), (instances, placed), "{name}");
         assert!(!scene.lights.is_empty(), "{name}");
         assert_eq!(scene.materials.len(), scene.material_names.len());
     }
@@ -115,15 +126,17 @@ fn values_and_defaults() {
         rootray::scene::material::Material::default().ambient
     );
     let w = &s.world;
-    assert_eq!((w.prototypes.len(), w.instances.len()), (2, 2));
+    // Both top-level primitives in one object, placed once.
+    assert_eq!((w.prototypes.len(), w.instances.len()), (1, 1));
+    assert_eq!(w.prototypes[0].geometries.len(), 2);
     assert_eq!(w.prototypes[0].geometries[0].material, 1);
     assert_eq!(
-        w.prototypes[1].geometries[0].material, 0,
+        w.prototypes[0].geometries[1].material, 0,
         "default material"
     );
-    let b = w.prototypes[0].bounds();
+    let b = w.prototypes[0].geometries[0].bounds();
     assert_eq!((b.min.y, b.max.y), (-1.0, 3.0));
-    let plane = w.prototypes[1].bounds();
+    let plane = w.prototypes[0].geometries[1].bounds();
     assert_eq!(plane.max.x, 50.0, "default plane size 100");
 }
 
@@ -1000,7 +1013,7 @@ fn documented_example_loads() {
     let text = block.split("```").next().unwrap();
     // The example's mesh path is relative to scenes/.
     let s = load_str(text, &root().join("scenes/example.kdl")).unwrap_or_else(|e| panic!("{e}"));
-    assert_eq!(s.world.instances.len(), 3);
+    assert_eq!(placed_geometries(&s.world), 3);
 }
 
 /// An animation reads its scene once: mesh files are imported by the first
@@ -1034,7 +1047,7 @@ fn frames_share_meshes_and_still_scenes_decode_once() {
     assert!(std::sync::Arc::ptr_eq(&mesh_of(&a), &mesh_of(&b)));
     assert!(!std::sync::Arc::ptr_eq(&a.world, &b.world), "re-decoded");
     let blob_at_origin = |s: &Scene| {
-        let GeometryKind::Shape(blob) = &s.world.prototypes[1].geometries[0].kind else {
+        let GeometryKind::Shape(blob) = &s.world.prototypes[0].geometries[1].kind else {
             panic!("the blob")
         };
         blob.contains(rootray::math::DVec3::ZERO).unwrap()

@@ -152,6 +152,10 @@ const TOP_LEVEL: &[&str] = &[
 /// a group).
 const PLACEMENTS: &[&str] = &["instance", "instance-array"];
 
+/// The name of the prototype holding the primitives written at the top
+/// level.
+const TOP_LEVEL_OBJECT: &str = "(top level)";
+
 /// Deepest nesting of groups (objects placing objects).
 pub const MAX_GROUP_DEPTH: usize = 64;
 
@@ -193,6 +197,12 @@ struct Loader<'a> {
     /// Prototypes of forwarded groups, by object name.
     groups: HashMap<String, u32>,
     instances: Vec<Instance>,
+    /// The prototype of the primitives written at the top level, placed once
+    /// (the first instance): one object of many geometries, not an instance
+    /// per primitive, so a ray meets them in one acceleration structure
+    /// without an instance transform per primitive. Their order, and so the
+    /// order of hit addresses, is the order in the file.
+    top_level: Option<u32>,
     meshes: HashMap<PathBuf, MeshFile>,
     clock: &'a SceneClock,
 }
@@ -211,6 +221,7 @@ impl<'a> Loader<'a> {
             objects: HashMap::new(),
             groups: HashMap::new(),
             instances: Vec::new(),
+            top_level: None,
             meshes,
             clock,
         }
@@ -300,9 +311,17 @@ impl<'a> Loader<'a> {
             return Ok(());
         };
         let geometries = self.build(desc?)?;
-        let (line, col) = self.src.position(node.span().offset());
-        let proto = self.add_prototype(format!("{}@{line}:{col}", node.name().value()), geometries);
-        self.add_instance(node, proto, Transform::IDENTITY, None)
+        match self.top_level {
+            Some(proto) => {
+                self.prototypes[proto as usize].geometries.extend(geometries);
+                Ok(())
+            }
+            None => {
+                let proto = self.add_prototype(TOP_LEVEL_OBJECT.to_string(), geometries);
+                self.top_level = Some(proto);
+                self.add_instance(node, proto, Transform::IDENTITY, None)
+            }
+        }
     }
 
     fn decode_primitive(&self, node: &KdlNode) -> Option<Result<PrimitiveDesc>> {
