@@ -65,7 +65,7 @@ fn random_ray(g: &mut Rng) -> Ray {
 /// Compares span membership with `contains` at many points along the ray,
 /// away from boundaries (where either answer is right).
 fn check_against_oracle(csg: &Csg, ray: &Ray) -> Result<(), TestCaseError> {
-    let spans = csg.spans(ray);
+    let spans = csg.spans(ray).list;
     for w in spans.windows(2) {
         prop_assert!(w[0].exit.t <= w[1].enter.t, "spans sorted and disjoint");
     }
@@ -110,7 +110,7 @@ proptest! {
         let csg = csg_tree(&mut g, depth);
         for _ in 0..8 {
             let ray = random_ray(&mut g);
-            let spans = csg.spans(&ray);
+            let spans = csg.spans(&ray).list;
             let hit = csg.intersect(&ray, 0.0, f64::INFINITY);
             // Rays start outside every box, so the first span's entry is the hit.
             match (spans.first(), hit) {
@@ -170,12 +170,13 @@ fn seed_figure_sphere_and_box() {
         )),
     );
     let along = Ray::new(DVec3::new(-5.0, 0.0, 0.0), DVec3::X);
-    let s = two.spans(&along);
+    let spans = two.spans(&along);
+    let s = &spans.list;
     assert_eq!(s.len(), 2);
     assert!((s[0].exit.t - 4.8).abs() < 1e-12 && (s[1].enter.t - 5.2).abs() < 1e-12);
     // The exit face of the first span bounds the subtracted slab: its
     // outward normal points along +x, out of the result.
-    let exit = s[0].exit.outward_hit().unwrap();
+    let exit = spans.outward_hit(&s[0].exit).unwrap();
     assert!(exit.normal.x > 0.0, "{:?}", exit.normal);
 }
 
@@ -192,12 +193,12 @@ fn coincident_faces_leave_no_sliver() {
     // Down through the shared region x = 0.5: A - B is empty there.
     let ray = Ray::new(DVec3::new(0.5, 0.3, 5.0), DVec3::new(0.0, 0.0, -1.0));
     assert!(diff.intersect(&ray, 0.0, f64::INFINITY).is_none());
-    assert!(diff.spans(&ray).is_empty());
+    assert!(diff.spans(&ray).list.is_empty());
     assert!((inter.intersect(&ray, 0.0, f64::INFINITY).unwrap().t - 4.0).abs() < 1e-12);
     // Union across the shared face x = 0 of A ∪ B... along x: one span,
     // the inner coincident boundaries merge.
     let along = Ray::new(DVec3::new(-5.0, 0.2, 0.2), DVec3::X);
-    let s = union.spans(&along);
+    let s = union.spans(&along).list;
     assert_eq!(s.len(), 1, "{s:?}");
     assert!((s[0].enter.t - 4.0).abs() < 1e-12 && (s[0].exit.t - 7.0).abs() < 1e-12);
 }
@@ -233,7 +234,7 @@ fn random_trees_are_not_trivially_empty() {
         let mut g = Rng::new(seed.wrapping_mul(0x9e37_79b9_7f4a_7c15));
         let csg = csg_tree(&mut g, 1 + (seed % 12) as u32);
         for _ in 0..8 {
-            let n = csg.spans(&random_ray(&mut g)).len();
+            let n = csg.spans(&random_ray(&mut g)).list.len();
             rays += 1;
             nonempty += (n > 0) as u32;
             multi += (n > 1) as u32;
@@ -263,7 +264,7 @@ fn closed_meshes_are_solids_and_match_the_oracle() {
     for _ in 0..300 {
         let ray = random_ray(&mut g);
         check_against_oracle(&csg, &ray).unwrap();
-        nonempty += (!csg.spans(&ray).is_empty()) as u32;
+        nonempty += (!csg.spans(&ray).list.is_empty()) as u32;
     }
     assert!(nonempty > 100, "{nonempty}");
 }

@@ -72,7 +72,11 @@ fn shipped_scenes_load() {
         let scene = rootray::scene::load(&root().join(format!("scenes/{name}.kdl")))
             .unwrap_or_else(|e| panic!("{e}"));
         let w = &scene.world;
-        assert_eq!((w.instances.len(), placed_geometries(w)), (instances, placed), "{name}");
+        assert_eq!(
+            (w.instances.len(), placed_geometries(w)),
+            (instances, placed),
+            "{name}"
+        );
         assert!(!scene.lights.is_empty(), "{name}");
         assert_eq!(scene.materials.len(), scene.material_names.len());
     }

@@ -13,4 +13,4 @@ pub mod node;
 pub mod spans;
 
 pub use node::{Csg, CsgOp};
-pub use spans::{Boundary, Span, SpanList};
+pub use spans::{Boundary, Span, Spans};

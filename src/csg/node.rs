@@ -10,7 +10,7 @@
 use std::cell::RefCell;
 use std::sync::Arc;
 
-use crate::csg::spans::{self, Op, SpanList};
+use crate::csg::spans::{self, Event, Op, Span, Spans};
 use crate::math::{Aabb, DVec3, Ray};
 use crate::shapes::{Crossing, NotSolid, Shape, SurfaceHit};
 
@@ -25,17 +25,22 @@ pub struct Csg {
     left_parts: u32,
 }
 
-thread_local! {
-    /// Reused crossing buffers: no allocation per ray once warm.
-    static SCRATCH: RefCell<Vec<Vec<Crossing>>> = const { RefCell::new(Vec::new()) };
+/// What one node needs per ray, reused across rays: no allocation once
+/// warm, and no span list copied between the steps.
+#[derive(Default)]
+struct Scratch {
+    crossings: Vec<Crossing>,
+    left: Vec<Span>,
+    right: Vec<Span>,
+    events: Vec<Event>,
+    result: Spans,
 }
 
-fn with_scratch<R>(f: impl FnOnce(&mut Vec<Crossing>) -> R) -> R {
-    let mut buf = SCRATCH.with(|s| s.borrow_mut().pop()).unwrap_or_default();
-    buf.clear();
-    let r = f(&mut buf);
-    SCRATCH.with(|s| s.borrow_mut().push(buf));
-    r
+thread_local! {
+    /// A stack, not one value: a node's operands may be CSG nodes, which
+    /// take their own scratch while the parent holds its.
+    /// (Boxed, so taking one out and putting it back moves a pointer.)
+    static SCRATCH: RefCell<Vec<Box<Scratch>>> = const { RefCell::new(Vec::new()) };
 }
 
 impl Csg {
@@ -65,59 +70,108 @@ impl Csg {
         shape.crossings(&probe, 0.0, 0.0, &mut out)
     }
 
-    /// Spans of one operand along the whole line within its box, its parts
-    /// renumbered into this node's part range.
-    fn child_spans(&self, child: &dyn Shape, part_offset: u32, ray: &Ray) -> SpanList {
+    /// Appends the spans of one operand along the whole line within its
+    /// box to `out`, its parts renumbered into this node's part range.
+    fn child_spans(
+        &self,
+        child: &dyn Shape,
+        part_offset: u32,
+        ray: &Ray,
+        crossings: &mut Vec<Crossing>,
+        out: &mut Vec<Span>,
+        hits: &mut Vec<SurfaceHit>,
+    ) {
         let Some((lo, hi)) = child
             .bounds()
             .ray_range(ray, f64::NEG_INFINITY, f64::INFINITY)
         else {
-            return SpanList::new();
+            return;
         };
-        with_scratch(|buf| {
-            if child.crossings(ray, lo, hi, buf).is_err() {
-                return SpanList::new();
+        crossings.clear();
+        if child.crossings(ray, lo, hi, crossings).is_err() {
+            return;
+        }
+        if part_offset != 0 {
+            for c in crossings.iter_mut() {
+                c.hit.part += part_offset;
             }
-            if part_offset != 0 {
-                for c in buf.iter_mut() {
-                    c.hit.part += part_offset;
-                }
-            }
-            spans::from_crossings(buf, lo, hi)
-        })
+        }
+        spans::from_crossings(crossings, lo, hi, ray.dir.length(), out, hits);
     }
 
-    /// The result's spans along the ray (empty when the ray misses the box).
-    pub fn spans(&self, ray: &Ray) -> SpanList {
+    /// The result's spans along the ray into `s.result` (empty when the ray
+    /// misses the box).
+    fn spans_into(&self, ray: &Ray, s: &mut Scratch) {
+        s.result.clear();
+        s.left.clear();
+        s.right.clear();
         if self.bounds.is_empty()
             || self
                 .bounds
                 .ray_range(ray, f64::NEG_INFINITY, f64::INFINITY)
                 .is_none()
         {
-            return SpanList::new();
+            return;
         }
-        let a = self.child_spans(self.left.as_ref(), 0, ray);
+        let hits = &mut s.result.hits;
+        self.child_spans(
+            self.left.as_ref(),
+            0,
+            ray,
+            &mut s.crossings,
+            &mut s.left,
+            hits,
+        );
         // Skip the right operand where it cannot change the result.
-        if a.is_empty() && self.op != Op::Union {
-            return a;
+        if s.left.is_empty() && self.op != Op::Union {
+            return;
         }
-        let b = self.child_spans(self.right.as_ref(), self.left_parts, ray);
-        let mut out = match (self.op, b.is_empty()) {
-            (Op::Union | Op::Difference, true) => a,
-            _ => spans::combine(self.op, &a, &b),
-        };
-        spans::remove_slivers(&mut out, ray.dir.length());
-        out
+        let right_parts = self.left_parts;
+        self.child_spans(
+            self.right.as_ref(),
+            right_parts,
+            ray,
+            &mut s.crossings,
+            &mut s.right,
+            hits,
+        );
+        match (self.op, s.right.is_empty()) {
+            (Op::Union | Op::Difference, true) => std::mem::swap(&mut s.result.list, &mut s.left),
+            _ => spans::combine(
+                self.op,
+                &s.left,
+                &s.right,
+                &mut s.events,
+                &mut s.result.list,
+            ),
+        }
+        spans::remove_slivers(&mut s.result.list);
+    }
+
+    /// Runs `f` on the result's spans along the ray.
+    fn with_spans<R>(&self, ray: &Ray, f: impl FnOnce(&Spans) -> R) -> R {
+        let mut s = SCRATCH.with(|p| p.borrow_mut().pop()).unwrap_or_default();
+        self.spans_into(ray, &mut s);
+        let r = f(&s.result);
+        SCRATCH.with(|p| p.borrow_mut().push(s));
+        r
+    }
+
+    /// The result's spans along the ray (empty when the ray misses the box),
+    /// for tests and oracles; rendering reads them in place.
+    pub fn spans(&self, ray: &Ray) -> Spans {
+        self.with_spans(ray, Spans::clone)
     }
 
     /// Nearest surface boundary in `[t_min, t_max]`.
     fn first_boundary(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<SurfaceHit> {
-        self.spans(ray)
-            .iter()
-            .flat_map(|s| [s.enter, s.exit])
-            .find(|b| b.hit.is_some() && b.t >= t_min && b.t <= t_max)
-            .and_then(|b| b.outward_hit())
+        self.with_spans(ray, |s| {
+            s.list
+                .iter()
+                .flat_map(|sp| [sp.enter, sp.exit])
+                .find(|b| b.is_surface() && b.t >= t_min && b.t <= t_max)
+                .and_then(|b| s.outward_hit(&b))
+        })
     }
 }
 
@@ -145,15 +199,17 @@ impl Shape for Csg {
         t_max: f64,
         out: &mut Vec<Crossing>,
     ) -> Result<(), NotSolid> {
-        for s in self.spans(ray) {
-            for (b, entering) in [(s.enter, true), (s.exit, false)] {
-                if let Some(hit) = b.outward_hit() {
-                    if b.t >= t_min && b.t <= t_max {
-                        out.push(Crossing { hit, entering });
+        self.with_spans(ray, |s| {
+            for sp in &s.list {
+                for (b, entering) in [(sp.enter, true), (sp.exit, false)] {
+                    if let Some(hit) = s.outward_hit(&b) {
+                        if b.t >= t_min && b.t <= t_max {
+                            out.push(Crossing { hit, entering });
+                        }
                     }
                 }
             }
-        }
+        });
         Ok(())
     }
 

@@ -10,46 +10,38 @@
 //! coincident faces); [`remove_slivers`] drops it. The bound comes from the
 //! hits' own error estimates, not from a constant.
 
-use smallvec::SmallVec;
-
 use crate::shapes::{Crossing, SurfaceHit};
 
-/// One end of a span: where and by which surface hit (None where the span
-/// is cut by the ends of the ray range rather than by a surface).
+/// The `hit` of a boundary that is no surface (a clip end of the ray range).
+const NO_HIT: u32 = u32::MAX;
+
+/// One end of a span: where, how uncertain, and by which surface hit (an
+/// index into [`Spans::hits`], so spans stay small: they are sorted, merged
+/// and copied at every node of a tree).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Boundary {
     pub t: f64,
-    pub hit: Option<SurfaceHit>,
+    /// Bound on the error of `t`: the hit point's error along the ray.
+    t_error: f64,
+    hit: u32,
     /// Normals of this boundary point into the result (it bounds a
     /// subtracted solid); flip them for an outward normal.
     pub flip: bool,
 }
 
 impl Boundary {
+    /// A span end cut by the ends of the ray range rather than by a surface.
     pub fn clip(t: f64) -> Self {
         Self {
             t,
-            hit: None,
+            t_error: 0.0,
+            hit: NO_HIT,
             flip: false,
         }
     }
 
-    /// Error bound of `t`, from the hit point's error along a ray of
-    /// direction length `dir_len`.
-    fn t_error(&self, dir_len: f64) -> f64 {
-        self.hit
-            .map_or(0.0, |h| h.error / dir_len.max(f64::MIN_POSITIVE))
-    }
-
-    /// The hit as it bounds the result: outward normal.
-    pub fn outward_hit(&self) -> Option<SurfaceHit> {
-        self.hit.map(|mut h| {
-            if self.flip {
-                h.normal = -h.normal;
-                h.shading_normal = -h.shading_normal;
-            }
-            h
-        })
+    pub fn is_surface(&self) -> bool {
+        self.hit != NO_HIT
     }
 }
 
@@ -59,28 +51,62 @@ pub struct Span {
     pub exit: Boundary,
 }
 
-/// Most rays cross few spans: keep them on the stack.
-pub type SpanList = SmallVec<[Span; 8]>;
+/// A solid's spans along one ray and the surface hits their boundaries
+/// name.
+#[derive(Clone, Debug, Default)]
+pub struct Spans {
+    pub list: Vec<Span>,
+    pub hits: Vec<SurfaceHit>,
+}
 
-/// Spans of a solid from its crossings (sorted by t) within `[t_lo, t_hi]`,
-/// the ray's range inside the solid's bounds: at `t_lo` the ray is outside
-/// unless the first crossing says otherwise (an exit before any entry).
-pub fn from_crossings(crossings: &[Crossing], t_lo: f64, t_hi: f64) -> SpanList {
-    let mut out = SpanList::new();
+impl Spans {
+    pub fn clear(&mut self) {
+        self.list.clear();
+        self.hits.clear();
+    }
+
+    /// The hit of a boundary as it bounds the result: outward normal.
+    pub fn outward_hit(&self, b: &Boundary) -> Option<SurfaceHit> {
+        let mut h = *self.hits.get(b.hit as usize)?;
+        if b.flip {
+            h.normal = -h.normal;
+            h.shading_normal = -h.shading_normal;
+        }
+        Some(h)
+    }
+}
+
+/// Appends to `out` the spans of a solid from its crossings (sorted by t)
+/// within `[t_lo, t_hi]`, the ray's range inside the solid's bounds: at
+/// `t_lo` the ray is outside unless the first crossing says otherwise (an
+/// exit before any entry). The crossings' hits go to `hits`; `dir_len` is
+/// the length of the ray's direction, which turns a point's error into an
+/// error of `t`.
+pub fn from_crossings(
+    crossings: &[Crossing],
+    t_lo: f64,
+    t_hi: f64,
+    dir_len: f64,
+    out: &mut Vec<Span>,
+    hits: &mut Vec<SurfaceHit>,
+) {
+    let first = out.len();
     let mut open: Option<Boundary> = None;
     for c in crossings {
         let b = Boundary {
             t: c.hit.t,
-            hit: Some(c.hit),
+            t_error: c.hit.error / dir_len.max(f64::MIN_POSITIVE),
+            hit: hits.len() as u32,
             flip: false,
         };
+        hits.push(c.hit);
         match (c.entering, open) {
             (true, None) => open = Some(b),
             (false, Some(enter)) => {
                 out.push(Span { enter, exit: b });
                 open = None;
             }
-            (false, None) if out.is_empty() => out.push(Span {
+            (false, None) if out.len() == first => out.push(Span {
                 enter: Boundary::clip(t_lo),
                 exit: b,
             }),
@@ -95,7 +121,6 @@ pub fn from_crossings(crossings: &[Crossing], t_lo: f64, t_hi: f64) -> SpanList 
             exit: Boundary::clip(t_hi),
         });
     }
-    out
 }
 
 /// The boolean operations, as functions of the two inside-states.
@@ -116,12 +141,15 @@ impl Op {
     }
 }
 
-/// Combines two span lists. At equal t, exits are processed before entries
-/// (and `a` before `b`), so coincident faces give a zero-length span at most,
-/// which [`remove_slivers`] then drops: results are predictable.
-pub fn combine(op: Op, a: &[Span], b: &[Span]) -> SpanList {
-    // Events: (t, is_entry, from_b, boundary).
-    let mut events: SmallVec<[(f64, bool, bool, Boundary); 32]> = SmallVec::new();
+/// A span boundary in the merge: `(t, is_entry, from_b, boundary)`.
+pub type Event = (f64, bool, bool, Boundary);
+
+/// Combines two span lists into `out` (`events` is scratch). At equal t,
+/// exits are processed before entries (and `a` before `b`), so coincident
+/// faces give a zero-length span at most, which [`remove_slivers`] then
+/// drops: results are predictable.
+pub fn combine(op: Op, a: &[Span], b: &[Span], events: &mut Vec<Event>, out: &mut Vec<Span>) {
+    events.clear();
     for (list, from_b) in [(a, false), (b, true)] {
         for s in list {
             events.push((s.enter.t, true, from_b, s.enter));
@@ -135,9 +163,8 @@ pub fn combine(op: Op, a: &[Span], b: &[Span]) -> SpanList {
     });
     let (mut in_a, mut in_b) = (false, false);
     let mut inside = false;
-    let mut out = SpanList::new();
     let mut open: Option<Boundary> = None;
-    for (_, entry, from_b, mut boundary) in events {
+    for &(_, entry, from_b, mut boundary) in events.iter() {
         if from_b {
             in_b = entry;
         } else {
@@ -161,14 +188,13 @@ pub fn combine(op: Op, a: &[Span], b: &[Span]) -> SpanList {
         }
         inside = now;
     }
-    out
 }
 
 /// Drops spans thinner than their boundaries' error bounds.
-pub fn remove_slivers(spans: &mut SpanList, dir_len: f64) {
+pub fn remove_slivers(spans: &mut Vec<Span>) {
     spans.retain(|s| {
         let width = s.exit.t - s.enter.t;
-        width > s.enter.t_error(dir_len) + s.exit.t_error(dir_len)
+        width > s.enter.t_error + s.exit.t_error
     });
 }
 

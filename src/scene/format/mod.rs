@@ -313,7 +313,9 @@ impl<'a> Loader<'a> {
         let geometries = self.build(desc?)?;
         match self.top_level {
             Some(proto) => {
-                self.prototypes[proto as usize].geometries.extend(geometries);
+                self.prototypes[proto as usize]
+                    .geometries
+                    .extend(geometries);
                 Ok(())
             }
             None => {
