@@ -39,7 +39,9 @@ struct Scratch {
 thread_local! {
     /// A stack, not one value: a node's operands may be CSG nodes, which
     /// take their own scratch while the parent holds its.
-    /// (Boxed, so taking one out and putting it back moves a pointer.)
+    /// (Boxed, so taking one out and putting it back moves a pointer, not
+    /// the scratch itself.)
+    #[allow(clippy::vec_box)]
     static SCRATCH: RefCell<Vec<Box<Scratch>>> = const { RefCell::new(Vec::new()) };
 }
 
