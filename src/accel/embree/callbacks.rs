@@ -34,7 +34,7 @@ pub(super) unsafe extern "C" fn intersect(args: *const sys::RTCIntersectFunction
     let user = &*(args.geometryUserPtr as *const UserGeometry);
     let world = &*user.world;
     let ctx = &mut *(args.context as *mut QueryContext);
-    let instance = ctx.base.instID[0];
+    let instance = user.instance(ctx.base.instID[0]);
     let prim = PrimRef {
         instance,
         geometry: user.geometry,
@@ -74,7 +74,7 @@ pub(super) unsafe extern "C" fn occluded(args: *const sys::RTCOccludedFunctionNA
     let world = &*user.world;
     let ctx = &*(args.context as *const QueryContext);
     let prim = PrimRef {
-        instance: ctx.base.instID[0],
+        instance: user.instance(ctx.base.instID[0]),
         geometry: user.geometry,
         prim: args.primID,
     };
@@ -98,7 +98,7 @@ unsafe fn filter_prim(
     let n = args.N as usize;
     let ids = args.hit as *const u32;
     PrimRef {
-        instance: *ids.add(hitn::INST_ID * n + lane),
+        instance: user.instance(*ids.add(hitn::INST_ID * n + lane)),
         geometry: user.geometry,
         prim: *ids.add(hitn::PRIM_ID * n + lane),
     }

@@ -37,6 +37,26 @@ pub(crate) struct UserGeometry {
     pub world: *const World,
     pub prototype: u32,
     pub geometry: u32,
+    /// The instance, for a geometry attached directly to the top scene
+    /// ([`INSTANCED`] for one inside an instanced prototype scene, whose
+    /// instance Embree reports in the context).
+    pub instance: u32,
+}
+
+/// [`UserGeometry::instance`] of a geometry reached through an Embree
+/// instance.
+pub(crate) const INSTANCED: u32 = u32::MAX;
+
+impl UserGeometry {
+    /// The instance of a hit, given the one Embree reports.
+    #[inline]
+    pub fn instance(&self, embree_instance: u32) -> u32 {
+        if self.instance == INSTANCED {
+            embree_instance
+        } else {
+            self.instance
+        }
+    }
 }
 
 /// The query context: Embree's context first (Embree passes a pointer to it to
@@ -68,23 +88,38 @@ unsafe impl Send for EmbreeAccel {}
 unsafe impl Sync for EmbreeAccel {}
 
 impl EmbreeAccel {
+    /// Prototypes placed once and without a transform (the primitives
+    /// written at the top level of a scene) are attached directly to the
+    /// top scene: a ray then meets them without an instance step.
     pub fn build(world: Arc<World>) -> Result<Self, AccelError> {
         let device = Device::new()?;
         let mut user_data = Vec::new();
+        let inline = inline_instances(&world);
         let mut prototypes = Vec::with_capacity(world.prototypes.len());
         // SAFETY: every handle below comes from `device` and is released by
         // `Drop` (scenes) or by Embree with its scene (geometries); the
         // user-data boxes outlive the scenes, being owned by `Self`.
         unsafe {
+            let top = sys::rtcNewScene(device.raw());
+            sys::rtcSetSceneFlags(top, sys::RTCSceneFlags::ROBUST);
+            // Instances take geomID = instance index; directly attached
+            // geometries the IDs after them.
+            let mut next_direct_id = world.instances.len() as u32;
             for (pi, proto) in world.prototypes.iter().enumerate() {
-                let scene = sys::rtcNewScene(device.raw());
-                sys::rtcSetSceneFlags(scene, sys::RTCSceneFlags::ROBUST);
-                sys::rtcSetSceneBuildQuality(scene, sys::RTCBuildQuality::MEDIUM);
+                let (scene, instance) = match inline[pi] {
+                    Some(ii) => (top, ii),
+                    None => (sys::rtcNewScene(device.raw()), INSTANCED),
+                };
+                if instance == INSTANCED {
+                    sys::rtcSetSceneFlags(scene, sys::RTCSceneFlags::ROBUST);
+                    sys::rtcSetSceneBuildQuality(scene, sys::RTCBuildQuality::MEDIUM);
+                }
                 for (gi, geom) in proto.geometries.iter().enumerate() {
                     let data = Box::new(UserGeometry {
                         world: Arc::as_ptr(&world),
                         prototype: pi as u32,
                         geometry: gi as u32,
+                        instance,
                     });
                     let g = match &geom.kind {
                         GeometryKind::Mesh(mesh) => new_mesh(&device, mesh, &data)?,
@@ -92,13 +127,24 @@ impl EmbreeAccel {
                     };
                     user_data.push(data);
                     sys::rtcCommitGeometry(g);
-                    sys::rtcAttachGeometryByID(scene, g, gi as u32);
+                    let id = if instance == INSTANCED {
+                        gi as u32
+                    } else {
+                        next_direct_id += 1;
+                        next_direct_id - 1
+                    };
+                    sys::rtcAttachGeometryByID(scene, g, id);
                     sys::rtcReleaseGeometry(g);
                 }
-                sys::rtcCommitScene(scene);
-                prototypes.push(scene);
+                if instance == INSTANCED {
+                    sys::rtcCommitScene(scene);
+                    prototypes.push(scene);
+                } else {
+                    prototypes.push(std::ptr::null_mut());
+                }
             }
-            let top = new_instances(&device, &world, &prototypes);
+            attach_instances(&device, &world, &prototypes, &inline, top);
+            sys::rtcCommitScene(top);
             if let Some(e) = device.take_error() {
                 return Err(AccelError::Embree(e));
             }
@@ -181,19 +227,39 @@ unsafe fn new_shape(device: &Device, data: &UserGeometry) -> sys::RTCGeometry {
     g
 }
 
-/// The committed top scene: one `INSTANCE` of its prototype's scene per
-/// instance, with `geomID` = instance index.
+/// For each prototype, the instance that places it if that is its only
+/// placement and it has no transform.
+fn inline_instances(world: &World) -> Vec<Option<u32>> {
+    let mut placements = vec![0u32; world.prototypes.len()];
+    for inst in &world.instances {
+        placements[inst.prototype as usize] += 1;
+    }
+    let mut inline = vec![None; world.prototypes.len()];
+    for (ii, inst) in world.instances.iter().enumerate() {
+        let p = inst.prototype as usize;
+        if placements[p] == 1 && inst.transform.is_identity() {
+            inline[p] = Some(ii as u32);
+        }
+    }
+    inline
+}
+
+/// Attaches one `INSTANCE` of its prototype's scene per instance whose
+/// prototype is not inline, with `geomID` = instance index.
 ///
 /// # Safety
 /// The prototype scenes must be committed and alive.
-unsafe fn new_instances(
+unsafe fn attach_instances(
     device: &Device,
     world: &World,
     prototypes: &[sys::RTCScene],
-) -> sys::RTCScene {
-    let top = sys::rtcNewScene(device.raw());
-    sys::rtcSetSceneFlags(top, sys::RTCSceneFlags::ROBUST);
+    inline: &[Option<u32>],
+    top: sys::RTCScene,
+) {
     for (ii, inst) in world.instances.iter().enumerate() {
+        if inline[inst.prototype as usize].is_some() {
+            continue;
+        }
         let g = sys::rtcNewGeometry(device.raw(), sys::RTCGeometryType::INSTANCE);
         sys::rtcSetGeometryInstancedScene(g, prototypes[inst.prototype as usize]);
         let m = inst.transform.to_embree_3x4();
@@ -207,8 +273,6 @@ unsafe fn new_instances(
         sys::rtcAttachGeometryByID(top, g, ii as u32);
         sys::rtcReleaseGeometry(g);
     }
-    sys::rtcCommitScene(top);
-    top
 }
 
 fn embree_ray(ray: &Ray, t_min: f64, t_max: f64) -> sys::RTCRay {
@@ -271,7 +335,7 @@ impl Drop for EmbreeAccel {
     fn drop(&mut self) {
         unsafe {
             sys::rtcReleaseScene(self.top);
-            for s in &self.prototypes {
+            for s in self.prototypes.iter().filter(|s| !s.is_null()) {
                 sys::rtcReleaseScene(*s);
             }
         }
