@@ -11,7 +11,7 @@ use sys::{hitn, rayn};
 
 use super::{QueryContext, UserGeometry};
 use crate::math::float::next_up_f32;
-use crate::world::PrimRef;
+use crate::world::{Hit, PrimRef};
 
 pub(super) unsafe extern "C" fn bounds(args: *const sys::RTCBoundsFunctionArguments) {
     let args = &*args;
@@ -40,15 +40,18 @@ pub(super) unsafe extern "C" fn intersect(args: *const sys::RTCIntersectFunction
         geometry: user.geometry,
         prim: args.primID,
     };
+    let geometry = &*user.shape;
+    let ray = user.object_ray(world, instance, &ctx.world_ray);
     let fields = args.rayhit as *mut f32;
     for lane in 0..n {
         if *args.valid.add(lane) != -1 {
             continue;
         }
         let limit = ctx.best.map_or(ctx.t_max, |b| b.t());
-        let Some(hit) = world.intersect_primitive(prim, &ctx.world_ray, ctx.t_min, limit) else {
+        let Some(surface) = geometry.intersect(0, &ray, ctx.t_min, limit) else {
             continue;
         };
+        let hit = Hit { prim, surface };
         if !hit.improves(&ctx.best) {
             continue;
         }
@@ -78,12 +81,14 @@ pub(super) unsafe extern "C" fn occluded(args: *const sys::RTCOccludedFunctionNA
         geometry: user.geometry,
         prim: args.primID,
     };
+    let geometry = &*user.shape;
+    let ray = user.object_ray(world, prim.instance, &ctx.world_ray);
     let fields = args.ray as *mut f32;
     for lane in 0..n {
         if *args.valid.add(lane) != -1 {
             continue;
         }
-        if world.occluded_primitive(prim, &ctx.world_ray, ctx.t_min, ctx.t_max) {
+        if geometry.occluded(0, &ray, ctx.t_min, ctx.t_max) {
             *fields.add(rayn::TFAR * n + lane) = f32::NEG_INFINITY;
         }
     }

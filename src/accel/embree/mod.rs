@@ -28,13 +28,15 @@ use crate::accel::{Accel, AccelError, Backend};
 use crate::math::float::{next_down_f32, next_up_f32};
 use crate::math::Ray;
 use crate::shapes::mesh::TriangleMesh;
-use crate::world::{GeometryKind, Hit, World};
+use crate::world::{Geometry, GeometryKind, Hit, World};
 
 pub use device::Device;
 
 /// What a user geometry's `geometryUserPtr` points at.
 pub(crate) struct UserGeometry {
     pub world: *const World,
+    /// The geometry itself, resolved once at build time.
+    pub shape: *const Geometry,
     pub prototype: u32,
     pub geometry: u32,
     /// The instance, for a geometry attached directly to the top scene
@@ -48,6 +50,17 @@ pub(crate) struct UserGeometry {
 pub(crate) const INSTANCED: u32 = u32::MAX;
 
 impl UserGeometry {
+    /// The world ray in the object space of `instance` (the world ray itself
+    /// for a geometry attached directly, whose instance has no transform).
+    #[inline]
+    pub fn object_ray(&self, world: &World, instance: u32, world_ray: &Ray) -> Ray {
+        if self.instance == INSTANCED {
+            world.object_ray(instance, world_ray)
+        } else {
+            *world_ray
+        }
+    }
+
     /// The instance of a hit, given the one Embree reports.
     #[inline]
     pub fn instance(&self, embree_instance: u32) -> u32 {
@@ -117,6 +130,7 @@ impl EmbreeAccel {
                 for (gi, geom) in proto.geometries.iter().enumerate() {
                     let data = Box::new(UserGeometry {
                         world: Arc::as_ptr(&world),
+                        shape: geom,
                         prototype: pi as u32,
                         geometry: gi as u32,
                         instance,

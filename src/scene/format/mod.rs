@@ -512,9 +512,11 @@ impl<'a> Loader<'a> {
                     material: desc.material.or(*own).unwrap_or(0),
                 })
                 .collect(),
+            // The geometry's own material applies to every part without
+            // one, so the shape needs no material wrapper of its own.
             other => shape(GeometryKind::Shape(self.shape_of(
                 other,
-                desc.material,
+                None,
                 desc.offset,
             )?)),
         })
