@@ -22,6 +22,7 @@ pub struct Film {
 }
 
 /// The sRGB transfer function (IEC 61966-2-1).
+#[inline]
 pub fn linear_to_srgb(x: f64) -> f64 {
     let x = x.clamp(0.0, 1.0);
     if x <= 0.003_130_8 {
@@ -29,6 +30,42 @@ pub fn linear_to_srgb(x: f64) -> f64 {
     } else {
         1.055 * x.powf(1.0 / 2.4) - 0.055
     }
+}
+
+/// The 8-bit sRGB code of a linear value: `round(255 linear_to_srgb(v))`.
+#[inline]
+fn srgb8_exact(v: f64) -> u8 {
+    (linear_to_srgb(v) * 255.0 + 0.5) as u8
+}
+
+/// The smallest f64 at which each 8-bit code `1..=255` of [`srgb8_exact`]
+/// begins, computed once by bisection on the f64 bit patterns of `[0, 1]`
+/// (the code is a non-decreasing step function of `v`).
+fn srgb8_steps() -> &'static [f64; 255] {
+    static STEPS: std::sync::OnceLock<[f64; 255]> = std::sync::OnceLock::new();
+    STEPS.get_or_init(|| {
+        std::array::from_fn(|k| {
+            let code = k as u8 + 1;
+            let (mut lo, mut hi) = (0u64, 1f64.to_bits());
+            while lo < hi {
+                let mid = lo + (hi - lo) / 2;
+                if srgb8_exact(f64::from_bits(mid)) >= code {
+                    hi = mid;
+                } else {
+                    lo = mid + 1;
+                }
+            }
+            f64::from_bits(lo)
+        })
+    })
+}
+
+/// [`srgb8_exact`] without a `pow` per channel: the number of code steps at
+/// or below `v` (same bytes, test `srgb_table_matches_the_formula`; NaN
+/// compares false everywhere and gets code 0, as the formula gives it).
+#[inline]
+fn srgb8(v: f64) -> u8 {
+    srgb8_steps().partition_point(|&s| s <= v) as u8
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -62,12 +99,11 @@ impl Film {
     /// 8-bit RGB bytes, sRGB-encoded if the film is linear.
     pub fn to_rgb8(&self) -> Vec<u8> {
         let encode = |v: f64| -> u8 {
-            let v = if self.linear {
-                linear_to_srgb(v)
+            if self.linear {
+                srgb8(v)
             } else {
-                v.clamp(0.0, 1.0)
-            };
-            (v * 255.0 + 0.5) as u8
+                (v.clamp(0.0, 1.0) * 255.0 + 0.5) as u8
+            }
         };
         self.pixels
             .iter()
@@ -110,5 +146,37 @@ impl Film {
         tmp.as_file().sync_all().map_err(io)?;
         tmp.persist(path).map_err(|e| io(e.error))?;
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The table gives the formula's byte at every step and its neighbours,
+    /// on a dense sweep of `[0, 1]` and on values outside it.
+    #[test]
+    fn srgb_table_matches_the_formula() {
+        let mut values = vec![
+            f64::NAN,
+            f64::NEG_INFINITY,
+            f64::INFINITY,
+            -1.0,
+            -0.0,
+            0.0,
+            f64::MIN_POSITIVE,
+            1.0,
+            1.0 + f64::EPSILON,
+            7.5,
+        ];
+        values.extend((0..=1_000_000u32).map(|k| k as f64 / 1e6));
+        for &s in srgb8_steps() {
+            values.extend([s.next_down(), s, s.next_up()]);
+        }
+        for v in values {
+            assert_eq!(srgb8(v), srgb8_exact(v), "{v:e}");
+        }
+        // Every code occurs, in order.
+        assert!(srgb8_steps().windows(2).all(|w| w[0] < w[1]));
     }
 }
