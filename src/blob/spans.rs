@@ -9,7 +9,7 @@
 //! a span knows whether every active component is polynomial on it.
 
 use crate::blob::field::Component;
-use crate::math::{Aabb, Ray};
+use crate::math::{Aabb, DVec3, Ray};
 
 #[derive(Clone, Copy, Debug)]
 struct BvhNode {
@@ -105,11 +105,12 @@ impl ComponentBvh {
         if self.nodes.is_empty() {
             return;
         }
+        let inv_dir = DVec3::ONE / ray.dir;
         let mut stack: smallvec::SmallVec<[u32; 64]> = smallvec::SmallVec::new();
         stack.push(0);
         while let Some(i) = stack.pop() {
             let n = &self.nodes[i as usize];
-            if n.bounds.ray_range(ray, t0, t1).is_none() {
+            if n.bounds.ray_range_inv(ray, inv_dir, t0, t1).is_none() {
                 continue;
             }
             if n.count > 0 {

@@ -134,9 +134,17 @@ impl Aabb {
     /// box surface is never lost to rounding (pbrt-v4 `Bounds3::IntersectP`).
     #[inline]
     pub fn ray_range(&self, ray: &Ray, t0: f64, t1: f64) -> Option<(f64, f64)> {
+        self.ray_range_inv(ray, DVec3::ONE / ray.dir, t0, t1)
+    }
+
+    /// [`Aabb::ray_range`] with the reciprocal direction `1 / ray.dir`
+    /// given, for a ray tested against many boxes (the same bits: the
+    /// division is the same one, done once).
+    #[inline]
+    pub fn ray_range_inv(&self, ray: &Ray, inv_dir: DVec3, t0: f64, t1: f64) -> Option<(f64, f64)> {
         let (mut lo, mut hi) = (t0, t1);
         for axis in 0..3 {
-            let inv = 1.0 / ray.dir[axis];
+            let inv = inv_dir[axis];
             let mut tn = (self.min[axis] - ray.origin[axis]) * inv;
             let mut tf = (self.max[axis] - ray.origin[axis]) * inv;
             if tn > tf {
