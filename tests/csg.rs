@@ -294,3 +294,41 @@ fn open_or_misoriented_meshes_are_refused_in_csg() {
     let ok = "difference {\n    mesh \"meshes/icosphere.obj\"\n    sphere { center 0 0 1; radius 0.5 }\n}\n";
     rootray::scene::format::load_str(ok, &dir.join("inline.kdl")).unwrap();
 }
+
+/// An operand that is a union of separate pieces must not shadow the gap
+/// between them: sphere ∩ (slab ∪ slab far outside the sphere) seen from
+/// just above the lower slab's top face, looking up. The exit of the lower
+/// slab lies just behind the shadow ray's origin, at a negative t, which the
+/// whole-line box range of the slab once cut away, leaving the slab's span
+/// open to the far end.
+#[test]
+fn no_phantom_shadow_from_a_union_operand() {
+    let slabs: Arc<dyn Shape> = Arc::new(Csg::new(
+        CsgOp::Union,
+        Arc::new(Cuboid::new(
+            DVec3::new(-2.0, -0.4, -2.0),
+            DVec3::new(2.0, 0.2, 2.0),
+        )),
+        Arc::new(Cuboid::new(
+            DVec3::new(-2.0, 5.5, -2.0),
+            DVec3::new(2.0, 5.9, 2.0),
+        )),
+    ));
+    let cap = Csg::new(
+        CsgOp::Intersection,
+        Arc::new(Sphere::new(DVec3::ZERO, 1.2)),
+        slabs,
+    );
+    let mut rng = Rng::new(3);
+    for _ in 0..2000 {
+        let (x, z) = (rng.range(-1.0, 1.0), rng.range(-1.0, 1.0));
+        for lift in [1e-12, 1e-9, 1e-6, 1e-3] {
+            let up = Ray::new(DVec3::new(x, 0.2 + lift, z), DVec3::new(0.01, 1.0, -0.02));
+            assert!(
+                !cap.occluded(&up, 0.0, 20.0),
+                "shadow ray from ({x}, 0.2 + {lift}, {z}) is occluded"
+            );
+            assert!(cap.intersect(&up, 0.0, 20.0).is_none());
+        }
+    }
+}

@@ -130,8 +130,11 @@ impl Aabb {
     }
 
     /// Parametric range `[t_enter, t_exit]` of the ray inside the box, clipped
-    /// to `[t0, t1]`. The far end is widened by `1 + 2 gamma(3)` so a hit on the
-    /// box surface is never lost to rounding (pbrt-v4 `Bounds3::IntersectP`).
+    /// to `[t0, t1]`. The far end is widened by a relative `2 gamma(3)` so a
+    /// hit on the box surface is never lost to rounding (pbrt-v4
+    /// `Bounds3::IntersectP`); a negative end (CSG asks for the whole line)
+    /// is widened away from the box too, or an exit just behind the origin
+    /// would fall outside its own box's range.
     #[inline]
     pub fn ray_range(&self, ray: &Ray, t0: f64, t1: f64) -> Option<(f64, f64)> {
         self.ray_range_inv(ray, DVec3::ONE / ray.dir, t0, t1)
@@ -150,7 +153,15 @@ impl Aabb {
             if tn > tf {
                 std::mem::swap(&mut tn, &mut tf);
             }
-            tf *= 1.0 + 2.0 * gamma(3);
+            // Positive: as pbrt-v4. Negative: the same margin, outward.
+            tf *= if tf < 0.0 {
+                1.0 - 2.0 * gamma(3)
+            } else {
+                1.0 + 2.0 * gamma(3)
+            };
+            if tn < 0.0 {
+                tn *= 1.0 + 2.0 * gamma(3);
+            }
             // NaN (0 * inf when the origin lies on a slab of a parallel ray) must
             // not shrink the range: compare so that NaN keeps the old bound.
             if tn > lo {
