@@ -9,7 +9,9 @@
 //!   Newton; optional Lipschitz sphere tracing with derived bounds);
 //! - [`surface`]: the [`surface::ImplicitSurface`] shape (`F < 0` inside);
 //! - [`extrude`]: 2D implicit curves extruded to solids (the Batman logo);
-//! - [`superquadric`]: the lecture's superquadrics as tapes.
+//! - [`superquadric`]: the lecture's superquadrics as tapes;
+//! - [`superellipsoid`]: the superellipsoid's dedicated intersector (convex
+//!   or concave along the ray), the tape only for mixed exponents.
 
 // `!(a <= b)` is deliberate throughout: it is true for NaN, which must count
 // as "not ordered" (an undefined value), and `Interval::add` etc. are named
@@ -21,6 +23,7 @@ pub mod extrude;
 pub mod interval;
 pub mod parse;
 pub mod solve;
+pub mod superellipsoid;
 pub mod superquadric;
 pub mod surface;
 pub mod tape;

@@ -10,6 +10,7 @@ use super::primitives::{Context, ShapeDesc};
 use super::Result;
 use crate::implicit::extrude::Extruded2d;
 use crate::implicit::solve::Method;
+use crate::implicit::superellipsoid::Superellipsoid;
 use crate::implicit::superquadric::{self, Supertoroid, MAX_EXPONENT, MIN_EXPONENT};
 use crate::implicit::{parse, NormalMode};
 use crate::math::{DVec2, DVec3};
@@ -53,9 +54,9 @@ pub fn superellipsoid(f: &Fields, _: &Context) -> Result<ShapeDesc> {
                 exponent_ok(2.0 / e) && exponent_ok(2.0 / n),
                 "two numbers in [0.02, 200] (Barr's e n)",
             )?;
-            superquadric::superellipsoid_en(radii(f)?, e, n)
+            Superellipsoid::barr(radii(f)?, e, n)
         }
-        _ => superquadric::superellipsoid(radii(f)?, exponents(f)?),
+        _ => Superellipsoid::new(radii(f)?, exponents(f)?),
     };
     Ok(ShapeDesc::Shape(Arc::new(s)))
 }
