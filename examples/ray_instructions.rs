@@ -11,10 +11,16 @@
 //! with the set-up (shape and ray generation) subtracted. The rays are those
 //! of `benches/primitives.rs`: 1024 rays from 6 units away aimed into the
 //! object's box, a mix of hits and misses.
+//!
+//! `superellipsoid-E-N` is Barr's `shape E N` through the dedicated
+//! intersector, `tape-superellipsoid-E-N` the same surface through the
+//! generic interval solver over its tape (the reference it replaced).
 
 use std::hint::black_box;
 
 use rootray::bench::suites::Rng;
+use rootray::implicit::superellipsoid::Superellipsoid;
+use rootray::implicit::superquadric;
 use rootray::math::{DVec3, Ray};
 use rootray::poly::Solver;
 use rootray::shapes::quadric::{Quadric, QuadricForm};
@@ -40,13 +46,26 @@ fn shape(name: &str) -> Option<(Box<dyn Shape>, f64)> {
         "cylinder" => (quadric(QuadricForm::Cylinder, z), 1.2),
         "hyperboloid" => (quadric(QuadricForm::Hyperboloid, z), 1.2),
         "torus" => (Box::new(Torus::new(1.0, 0.3, Solver::Auto)), 1.3),
-        _ => return None,
+        _ => {
+            let (tape, en) = match name.strip_prefix("tape-") {
+                Some(rest) => (true, rest.strip_prefix("superellipsoid-")?),
+                None => (false, name.strip_prefix("superellipsoid-")?),
+            };
+            let (e, n) = en.split_once('-')?;
+            let (e, n) = (e.parse().ok()?, n.parse().ok()?);
+            let s: Box<dyn Shape> = if tape {
+                Box::new(superquadric::superellipsoid_en(DVec3::ONE, e, n))
+            } else {
+                Box::new(Superellipsoid::barr(DVec3::ONE, e, n))
+            };
+            (s, 1.2)
+        }
     })
 }
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    let usage = "usage: ray_instructions sphere|quadric-sphere|cylinder|hyperboloid|torus intersect|occluded REPS";
+    let usage = "usage: ray_instructions sphere|quadric-sphere|cylinder|hyperboloid|torus|[tape-]superellipsoid-E-N intersect|occluded REPS";
     let (Some(name), Some(mode), Some(reps)) = (args.get(1), args.get(2), args.get(3)) else {
         eprintln!("{usage}");
         std::process::exit(2);

@@ -7,6 +7,7 @@
 mod polysurf;
 
 use polysurf::Rng;
+use rootray::implicit::superellipsoid::Superellipsoid;
 use rootray::math::{Aabb, DVec3, Ray};
 use rootray::poly::Solver;
 use rootray::shapes::algebraic::{parse::parse, Algebraic, NormalMethod};
@@ -41,6 +42,17 @@ fn shapes() -> Vec<Box<dyn Shape>> {
             DVec3::new(1.0, 0.8, 1.2),
             DVec3::splat(3.0),
         )),
+        // The dedicated superellipsoid: convex (boxy), concave (a star with
+        // cusps), and Barr's form.
+        Box::new(Superellipsoid::new(
+            DVec3::new(1.0, 0.8, 1.2),
+            DVec3::new(6.0, 3.0, 2.5),
+        )),
+        Box::new(Superellipsoid::new(
+            DVec3::new(1.0, 0.8, 1.2),
+            DVec3::splat(0.8),
+        )),
+        Box::new(Superellipsoid::barr(DVec3::new(1.0, 0.8, 1.2), 0.3, 1.0)),
     ]
 }
 

@@ -5,6 +5,7 @@
 
 use std::collections::HashMap;
 
+use rootray::implicit::superellipsoid::Superellipsoid;
 use rootray::implicit::superquadric::{self, Supertoroid};
 use rootray::implicit::{compile, ImplicitSurface};
 use rootray::math::{DVec3, Ray};
@@ -57,10 +58,17 @@ fn marched(s: &ImplicitSurface, ray: &Ray, steps: u32) -> bool {
 }
 
 fn check_mask(name: &str, s: &ImplicitSurface) {
+    assert!(check_mask_of(name, s, s) > 0);
+}
+
+/// The mask of `shape` (the tape's surface, or the dedicated superellipsoid
+/// of the same formula) against the march over the tape `s`; returns the
+/// number of hits.
+fn check_mask_of(name: &str, s: &ImplicitSurface, shape: &dyn Shape) -> usize {
     let rays = grid_rays();
     let ours: Vec<bool> = rays
         .iter()
-        .map(|r| s.intersect(r, 0.0, f64::INFINITY).is_some())
+        .map(|r| shape.intersect(r, 0.0, f64::INFINITY).is_some())
         .collect();
     let refm: Vec<bool> = rays.iter().map(|r| reference(s, r)).collect();
     let (a, b) = (
@@ -82,11 +90,24 @@ fn check_mask(name: &str, s: &ImplicitSurface) {
                 // Where only ours hits, the hit must be genuine: F changes
                 // sign across it (a spike thinner than the reference's step).
                 let ray = &rays[k];
-                let h = s.intersect(ray, 0.0, f64::INFINITY).unwrap();
+                let h = shape.intersect(ray, 0.0, f64::INFINITY).unwrap();
                 let d = ray.dir.normalize() * (2.0 * h.error + 1e-14);
                 let p = ray.at(h.t);
+                // Or the point lies on a coordinate plane (to its error)
+                // where the solid is a plate thinner than any step: an
+                // exponent of 0.01 keeps `|z|^0.01 < 1/2` only for
+                // `|z| < 1e-30`, and the plate's inside shows with the
+                // coordinate set to exactly 0.
+                let zeroed = DVec3::from_array(p.to_array().map(|c| {
+                    if c.abs() <= 2.0 * h.error + 1e-14 {
+                        0.0
+                    } else {
+                        c
+                    }
+                }));
+                let plate = s.value(zeroed) < 0.0;
                 assert!(
-                    (s.value(p - d) < 0.0) != (s.value(p + d) < 0.0),
+                    plate || (s.value(p - d) < 0.0) != (s.value(p + d) < 0.0),
                     "{name}: pixel {i},{j}: no sign change at {p:?}"
                 );
                 // A stray pixel: differs while every neighbour agrees with
@@ -103,7 +124,7 @@ fn check_mask(name: &str, s: &ImplicitSurface) {
                 // An isolated speck must be a feature thinner than the
                 // reference's step (a spike's tip), which a march 64 times
                 // finer finds; otherwise it is a stray pixel.
-                if isolated && !marched(s, ray, 64 * 8000) {
+                if isolated && !plate && !marched(s, ray, 64 * 8000) {
                     stray += 1;
                 }
             }
@@ -114,10 +135,9 @@ fn check_mask(name: &str, s: &ImplicitSurface) {
         stray, 0,
         "{name}: {stray} stray pixels (isolated hits no finer march confirms)"
     );
-    assert!(a > 0);
     // Isolated extra pixels are allowed only because each was just verified
     // to be a genuine crossing (a spike tip thinner than the reference step).
-    let _ = stray;
+    a
 }
 
 #[test]
@@ -149,6 +169,44 @@ fn superellipsoid_hit_masks_match_a_fine_reference() {
         e: 0.6,
     };
     check_mask("pinched supertoroid", &superquadric::supertoroid(&t));
+}
+
+/// The dedicated intersector (`Superellipsoid`), on the same masks and at
+/// the extreme exponents allowed; the tape's `F` is the march's reference.
+#[test]
+fn dedicated_superellipsoid_hit_masks_match_a_fine_reference() {
+    let (lo, hi) = (superquadric::MIN_EXPONENT, superquadric::MAX_EXPONENT);
+    for (e, n) in [
+        (0.05, 0.05),
+        (0.25, 0.25),
+        (1.0, 0.3),
+        (0.3, 1.0),
+        (2.0, 0.5),
+        (0.5, 2.0),
+        (1.0, 1.0),
+        (2.0, 2.0),
+        (2.5, 2.5),
+        (3.0, 3.0),
+        (4.0, 4.0),
+        (2.0 / hi, 2.0 / hi),
+        (2.0 / hi, 1.0),
+        (2.0 / lo, 2.0 / lo),
+    ] {
+        let s = superquadric::superellipsoid_en(DVec3::ONE, e, n);
+        let d = Superellipsoid::barr(DVec3::ONE, e, n);
+        assert!(d.is_dedicated() || (e - 2.0) * (n - 2.0) < 0.0);
+        let hits = check_mask_of(&format!("dedicated superellipsoid <{e}, {n}>"), &s, &d);
+        // Exponents 0.01 leave needles no pixel ray meets.
+        assert!(hits > 0 || e == 2.0 / lo);
+    }
+    for p in [lo, 0.3, 0.8, 1.0, 2.0, 10.0, hi] {
+        let r = DVec3::new(1.0, 0.7, 0.9);
+        let p = DVec3::new(p, p, if p < 1.0 { 0.9 } else { 1.5 });
+        let s = superquadric::superellipsoid(r, p);
+        let d = Superellipsoid::new(r, p);
+        let hits = check_mask_of(&format!("dedicated superellipsoid p={p}"), &s, &d);
+        assert!(hits > 0 || p.x == lo);
+    }
 }
 
 #[test]
