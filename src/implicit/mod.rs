@@ -22,6 +22,7 @@ pub mod dual;
 pub mod extrude;
 pub mod interval;
 pub mod parse;
+pub mod power;
 pub mod solve;
 pub mod superellipsoid;
 pub mod superquadric;

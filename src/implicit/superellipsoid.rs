@@ -46,6 +46,7 @@
 
 use std::sync::Arc;
 
+use super::power::Power;
 use super::solve::min_width;
 use super::superquadric;
 use super::surface::ImplicitSurface;
@@ -81,6 +82,12 @@ pub struct Superellipsoid {
     /// `px, py, pz` and `k` of `S = (X^px + Y^py)^k + Z^pz`.
     p: [f64; 3],
     k: f64,
+    /// The same as [`Power`]s, and the `1/m` of `G = S^(1/m) - 1`.
+    pw: [Power; 3],
+    pk: Power,
+    pm: Power,
+    /// Relative rounding bound of the computed `S` at an exact point.
+    rel_s: f64,
     bounds: Aabb,
     search: Search,
 }
@@ -110,18 +117,20 @@ struct Local {
     d: [f64; 3],
 }
 
-/// Error bound of `v = b^p` computed by libm (< 1 ulp, so `2u v`) from a
-/// base `b >= 0` known to `± e`: first order `2 p (e / b) v` while
-/// `p e / b <= 1/2` and `e / b <= 1/2` (then `|(1 ± δ)^p - 1| <= 2 p δ` for
-/// every `p > 0`); otherwise the whole range `[0, (b + e)^p]`.
+/// Error bound of `v = b^p` computed by `pw` (its own relative error
+/// [`Power::rel`]) from a base `b >= 0` known to `± e`: first order
+/// `2 p (e / b) v` while `p e / b <= 1/2` and `e / b <= 1/2` (then
+/// `|(1 ± δ)^p - 1| <= 2 p δ` for every `p > 0`); otherwise the whole range
+/// `[0, (b + e)^p]`.
 #[inline]
-fn pow_err(b: f64, e: f64, p: f64, v: f64) -> f64 {
+fn pow_err(b: f64, e: f64, pw: &Power, v: f64) -> f64 {
+    let p = pw.p;
     if e == 0.0 {
-        return 2.0 * U * v;
+        return pw.rel * v;
     }
     let rel = e / b;
     if rel <= 0.5 && p * rel <= 0.5 {
-        v * (2.0 * p * rel + 2.0 * U)
+        v * (2.0 * p * rel + pw.rel)
     } else {
         (b + e).powf(p) * (1.0 + 2.0 * U)
     }
@@ -187,11 +196,30 @@ impl Superellipsoid {
         } else {
             Search::Tape(Arc::new(tape()))
         };
+        let inv_m = match search {
+            Search::Dedicated { inv_m, .. } => inv_m,
+            Search::Tape(_) => 1.0,
+        };
+        let (pw, pk) = (p.map(Power::new), Power::new(k));
+        // Each term within its power's bound, one rounding for `X^px +
+        // Y^py`, which the inner power amplifies `k`-fold, and one for `+ Z^pz`
+        // (a 1 % margin over the first-order bound).
+        let rel_xy = pw[0].rel.max(pw[1].rel) + U;
+        let rel_h = if k == 1.0 {
+            rel_xy
+        } else {
+            k * rel_xy + pk.rel
+        };
+        let rel_s = 1.01 * (rel_h.max(pw[2].rel) + U);
         Self {
             radii,
             inv_radii: radii.recip(),
             p,
             k,
+            pw,
+            pk,
+            pm: Power::new(inv_m),
+            rel_s,
             // Strictly around the zero set (see `superquadric::padded`).
             bounds: Aabb::new(-radii, radii).padded(1e-9, 0.0),
             search,
@@ -210,17 +238,13 @@ impl Superellipsoid {
     /// `F(p) = S - 1`, negative inside.
     pub fn value(&self, p: DVec3) -> f64 {
         let u = p * self.inv_radii;
-        let t = [0, 1, 2].map(|i| u[i].abs().powf(self.p[i]));
+        let t = [0, 1, 2].map(|i| self.pw[i].of(u[i].abs()));
         self.inner(t[0] + t[1]) + t[2] - 1.0
     }
 
     #[inline]
     fn inner(&self, sum: f64) -> f64 {
-        if self.k == 1.0 {
-            sum
-        } else {
-            sum.powf(self.k)
-        }
+        self.pk.of(sum)
     }
 
     /// `F` at `p` with its rounding bound and the analytic gradient of `F`
@@ -231,7 +255,7 @@ impl Superellipsoid {
         let mut g = [0.0; 3];
         for i in 0..3 {
             let x = u[i].abs();
-            t[i] = x.powf(self.p[i]);
+            t[i] = self.pw[i].of(x);
             // d/dx |x/a|^p = p |u|^p / u / a.
             g[i] = if u[i] != 0.0 {
                 self.p[i] * t[i] / u[i] * self.inv_radii[i]
@@ -264,7 +288,7 @@ impl Superellipsoid {
                 grad = p;
             }
         }
-        // Terms < 1 ulp each (libm pow), the inner power, two sums; and the
+        // The rounding of `S` (`rel_s`) and of `- 1`; and the
         // rounding of `p / a` (one ulp per coordinate) through the gradient.
         let scaled = (DVec3::from_array(g) * p).abs();
         let from_point = if scaled.is_finite() {
@@ -274,7 +298,7 @@ impl Superellipsoid {
         };
         HitEval {
             f,
-            f_bound: gamma(6) * (h + t[2] + 1.0) + from_point,
+            f_bound: (self.rel_s + gamma(2)) * (h + t[2] + 1.0) + from_point,
             grad,
         }
     }
@@ -298,9 +322,9 @@ impl Superellipsoid {
                 (r.o[i] + td, 3.0 * U * (r.o[i].abs() + td.abs()))
             };
             let x = u.abs();
-            let v = x.powf(p);
+            let v = self.pw[i].of(x);
             tv[i] = v;
-            et[i] = pow_err(x, eu, p, v);
+            et[i] = pow_err(x, eu, &self.pw[i], v);
             if u != 0.0 {
                 let dt = p * v / u * r.d[i];
                 dv[i] = dt;
@@ -337,8 +361,8 @@ impl Superellipsoid {
         } else {
             let k = self.k;
             let es = et[0] + et[1] + U * sum;
-            let h = sum.powf(k);
-            let eh = pow_err(sum, es, k, h);
+            let h = self.pk.of(sum);
+            let eh = pow_err(sum, es, &self.pk, h);
             let ds = dv[0] + dv[1];
             let (dh, edh) = if sum > 0.0 {
                 let c = k * h / sum;
@@ -363,10 +387,8 @@ impl Superellipsoid {
         let ds = dh + dv[2];
         let es = eh + et[2] + U * s;
         let eds = edh + ed[2] + U * ds.abs();
-        // Without the point's rounding: every pow within 1 ulp (`2u`
-        // relative), the inner power amplifying its base's error `k`-fold,
-        // and three sums.
-        let rel_s = U * (5.0 + 3.0 * self.k.max(1.0));
+        // Without the point's rounding (see `rel_s`).
+        let rel_s = self.rel_s;
         if inv_m == 1.0 {
             return Eval {
                 g: s - 1.0,
@@ -385,7 +407,7 @@ impl Superellipsoid {
                 ed: 0.0,
             };
         }
-        let root = s.powf(inv_m);
+        let root = self.pm.of(s);
         let c = inv_m * root / s;
         let rel = (inv_m - 1.0).abs() * es / s;
         let ec = if rel <= 0.25 {
@@ -396,8 +418,8 @@ impl Superellipsoid {
         Eval {
             g: root - 1.0,
             dg: c * ds,
-            eg: pow_err(s, es, inv_m, root) + U * (root + 1.0),
-            eb: root * (inv_m * rel_s * 1.01 + 2.0 * U) + U * (root + 1.0),
+            eg: pow_err(s, es, &self.pm, root) + U * (root + 1.0),
+            eb: root * (1.01 * inv_m * rel_s + self.pm.rel) + U * (root + 1.0),
             ed: c * eds + ec * ds.abs(),
         }
     }
