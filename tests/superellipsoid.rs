@@ -8,7 +8,7 @@
 
 mod polysurf;
 
-use polysurf::{check_crossings_vs_contains, Rng};
+use polysurf::{barr_shapes, check_crossings_vs_contains, Rng};
 use rootray::implicit::superellipsoid::Superellipsoid;
 use rootray::implicit::superquadric::{self, MAX_EXPONENT, MIN_EXPONENT};
 use rootray::implicit::ImplicitSurface;
@@ -39,25 +39,9 @@ fn cases() -> Vec<(String, Superellipsoid, ImplicitSurface)> {
             superquadric::superellipsoid(r, p),
         ));
     }
-    let (e_min, e_max) = (2.0 / MAX_EXPONENT, 2.0 / MIN_EXPONENT);
-    for (e, n) in [
-        (0.25, 0.25),
-        (1.0, 0.3),
-        (0.3, 1.0),
-        (2.0, 0.5),
-        (0.5, 2.0),
-        (1.0, 1.0),
-        (2.0, 2.0),
-        (2.5, 2.5),
-        (3.0, 3.0),
-        (4.0, 4.0),
-        (e_min, e_min),
-        (e_min, 1.0),
-        (e_max, e_max),
-        (e_max, 2.0),
-        (2.5, 1.0),
-        (0.1, 2.5),
-    ] {
+    let e_max = 2.0 / MIN_EXPONENT;
+    let extra = [(e_max, 2.0), (2.5, 1.0), (0.1, 2.5)];
+    for (e, n) in barr_shapes().into_iter().chain(extra) {
         out.push((
             format!("shape {e} {n}"),
             Superellipsoid::barr(r, e, n),

@@ -3,8 +3,11 @@
 //! the surface, caps of the clipped super-hyperboloid, the ratio-ellipsoid's
 //! polynomial path against the generic tape.
 
+mod polysurf;
+
 use std::collections::HashMap;
 
+use polysurf::barr_shapes;
 use rootray::implicit::superellipsoid::Superellipsoid;
 use rootray::implicit::superquadric::{self, Supertoroid};
 use rootray::implicit::{compile, ImplicitSurface};
@@ -176,22 +179,8 @@ fn superellipsoid_hit_masks_match_a_fine_reference() {
 #[test]
 fn dedicated_superellipsoid_hit_masks_match_a_fine_reference() {
     let (lo, hi) = (superquadric::MIN_EXPONENT, superquadric::MAX_EXPONENT);
-    for (e, n) in [
-        (0.05, 0.05),
-        (0.25, 0.25),
-        (1.0, 0.3),
-        (0.3, 1.0),
-        (2.0, 0.5),
-        (0.5, 2.0),
-        (1.0, 1.0),
-        (2.0, 2.0),
-        (2.5, 2.5),
-        (3.0, 3.0),
-        (4.0, 4.0),
-        (2.0 / hi, 2.0 / hi),
-        (2.0 / hi, 1.0),
-        (2.0 / lo, 2.0 / lo),
-    ] {
+    // The sharp cube of `scenes/superellipsoids.kdl` too.
+    for (e, n) in barr_shapes().into_iter().chain([(0.05, 0.05)]) {
         let s = superquadric::superellipsoid_en(DVec3::ONE, e, n);
         let d = Superellipsoid::barr(DVec3::ONE, e, n);
         assert!(d.is_dedicated() || (e - 2.0) * (n - 2.0) < 0.0);

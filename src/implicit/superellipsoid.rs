@@ -136,6 +136,22 @@ fn pow_err(b: f64, e: f64, pw: &Power, v: f64) -> f64 {
     }
 }
 
+/// The factor `d(b^k)/db = k v / b` of the chain rule at `v = b^k`, and its
+/// error bound for a base known to `± e`: `b^(k-1)` moves by `|k - 1| e / b`
+/// relative (twice that covers the second order while it is `<= 1/4`), and
+/// the two products and the division round. Beyond that: unbounded.
+#[inline]
+fn chain_factor(k: f64, v: f64, b: f64, e: f64) -> (f64, f64) {
+    let c = k * v / b;
+    let rel = (k - 1.0).abs() * e / b;
+    let ec = if rel <= 0.25 {
+        c * (2.0 * rel + 6.0 * U)
+    } else {
+        f64::INFINITY
+    };
+    (c, ec)
+}
+
 /// How a root was reached.
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Kind {
@@ -359,19 +375,12 @@ impl Superellipsoid {
                 ed[0] + ed[1] + U * (dv[0].abs() + dv[1].abs()),
             )
         } else {
-            let k = self.k;
             let es = et[0] + et[1] + U * sum;
             let h = self.pk.of(sum);
             let eh = pow_err(sum, es, &self.pk, h);
             let ds = dv[0] + dv[1];
             let (dh, edh) = if sum > 0.0 {
-                let c = k * h / sum;
-                let rel = (k - 1.0).abs() * es / sum;
-                let ec = if rel <= 0.25 {
-                    c * (2.0 * rel + 6.0 * U)
-                } else {
-                    f64::INFINITY
-                };
+                let (c, ec) = chain_factor(self.k, h, sum, es);
                 (
                     c * ds,
                     c * (ed[0] + ed[1] + U * (dv[0].abs() + dv[1].abs())) + ec * ds.abs(),
@@ -408,13 +417,7 @@ impl Superellipsoid {
             };
         }
         let root = self.pm.of(s);
-        let c = inv_m * root / s;
-        let rel = (inv_m - 1.0).abs() * es / s;
-        let ec = if rel <= 0.25 {
-            c * (2.0 * rel + 6.0 * U)
-        } else {
-            f64::INFINITY
-        };
+        let (c, ec) = chain_factor(inv_m, root, s, es);
         Eval {
             g: root - 1.0,
             dg: c * ds,

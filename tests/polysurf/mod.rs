@@ -1,11 +1,35 @@
 //! Helpers shared by tests/quadrics.rs, tests/torus.rs, tests/algebraic.rs,
-//! tests/shadow_rays.rs.
-#![allow(dead_code)]
+//! tests/shadow_rays.rs, tests/superellipsoid.rs, tests/superquadrics.rs.
+// Each test crate uses a part of these (the re-exported `Rng` included).
+#![allow(dead_code, unused_imports)]
 
 use rootray::math::Ray;
 use rootray::shapes::{Crossing, Shape};
 
 pub use rootray::bench::suites::Rng;
+
+/// Barr's `shape e n` of the superellipsoid tests: boxy to round to the
+/// octahedron (convex: `e, n <= 2`), the pinched stars (concave: `e, n >=
+/// 2`), and the extreme exponents allowed (`2/e`, `2/n` of 100 and 0.01).
+pub fn barr_shapes() -> Vec<(f64, f64)> {
+    use rootray::implicit::superquadric::{MAX_EXPONENT, MIN_EXPONENT};
+    let (e_min, e_max) = (2.0 / MAX_EXPONENT, 2.0 / MIN_EXPONENT);
+    vec![
+        (0.25, 0.25),
+        (1.0, 0.3),
+        (0.3, 1.0),
+        (2.0, 0.5),
+        (0.5, 2.0),
+        (1.0, 1.0),
+        (2.0, 2.0),
+        (2.5, 2.5),
+        (3.0, 3.0),
+        (4.0, 4.0),
+        (e_min, e_min),
+        (e_min, 1.0),
+        (e_max, e_max),
+    ]
+}
 
 /// Between consecutive crossings (and before the first, after the last) the
 /// midpoints' `contains` must agree with the `entering` flags; returns the
