@@ -46,3 +46,125 @@ pub fn next_down_f32(x: f64) -> f32 {
 pub fn round_to_f32(v: glam::DVec3) -> glam::DVec3 {
     glam::DVec3::new(v.x as f32 as f64, v.y as f32 as f64, v.z as f32 as f64)
 }
+
+/// Half-width, relative, of the band around a power of two (for
+/// [`floor_log2`]) or around `√2` times one (for [`round_log2`]) in which
+/// the answer is left to libm's `log2`: outside it the exact logarithm is
+/// more than `6e-7` from the nearest integer (half-integer), millions of
+/// ulps of any `log2` value below 1100, so every `log2` accurate to that
+/// (glibc's is to one ulp) gives the answer the exponent bits give.
+const LOG2_BAND: f64 = 1.0 / (1u64 << 20) as f64;
+
+/// The binary exponent `e` and the significand `m` in `[1, 2)` of a
+/// normal `x` (`x = ±m 2^e`), or `None` for zero, subnormals, infinities
+/// and NaN.
+#[inline(always)]
+fn exponent_and_significand(x: f64) -> Option<(i32, f64)> {
+    let bits = x.to_bits();
+    let biased = ((bits >> 52) & 0x7ff) as i32;
+    if biased == 0 || biased == 0x7ff {
+        return None;
+    }
+    let m = f64::from_bits((bits & ((1u64 << 52) - 1)) | (1023u64 << 52));
+    Some((biased - 1023, m))
+}
+
+/// `x.log2().floor() as i32`, read from the exponent bits where that is
+/// certain (see [`LOG2_BAND`]), from libm's `log2` elsewhere (near powers
+/// of two, zero, subnormals, non-finite `x`): the same value, without the
+/// library call in all but a few cases per million.
+#[inline]
+pub fn floor_log2(x: f64) -> i32 {
+    match exponent_and_significand(x) {
+        Some((e, m)) if (1.0 + LOG2_BAND..=2.0 - 2.0 * LOG2_BAND).contains(&m) => e,
+        _ => x.log2().floor() as i32,
+    }
+}
+
+/// `x.log2().round() as i32`, like [`floor_log2`]: from the exponent bits
+/// unless the significand is near `√2` (where the logarithm is near a
+/// half-integer) or `x` is not a normal number.
+#[inline]
+pub fn round_log2(x: f64) -> i32 {
+    match exponent_and_significand(x) {
+        Some((e, m)) if (m - std::f64::consts::SQRT_2).abs() > LOG2_BAND => {
+            e + (m > std::f64::consts::SQRT_2) as i32
+        }
+        _ => x.log2().round() as i32,
+    }
+}
+
+/// `2f64.powi(e)`: built from the bits for `-1022 <= e <= 1023`, where
+/// `powi` (repeated squaring, and a reciprocal for negative `e`) is exact;
+/// `powi` itself beyond.
+#[inline]
+pub fn pow2(e: i32) -> f64 {
+    if (-1022..=1023).contains(&e) {
+        f64::from_bits(((e + 1023) as u64) << 52)
+    } else {
+        pow2_by_powi(e)
+    }
+}
+
+/// Out of line and cold: inlined, the `powi` call is cheap enough for the
+/// compiler to make it on every path and select its result afterwards.
+#[cold]
+#[inline(never)]
+fn pow2_by_powi(e: i32) -> f64 {
+    2f64.powi(e)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The bit-built values are libm's and `powi`'s exactly: all the
+    /// exponents for `pow2`; for the logarithms, a sweep of magnitudes
+    /// with significands at, just inside and just outside the bands, and
+    /// every special value.
+    #[test]
+    fn exponent_helpers_match_libm() {
+        for e in (-1200..=1200).chain([i32::MIN, i32::MIN + 1, i32::MAX]) {
+            assert_eq!(pow2(e).to_bits(), 2f64.powi(e).to_bits(), "2^{e}");
+        }
+        let mut xs = vec![
+            0.0,
+            -0.0,
+            5e-324,
+            1e-310,
+            f64::MIN_POSITIVE,
+            f64::MAX,
+            f64::INFINITY,
+            f64::NAN,
+            -1.0,
+        ];
+        let edges = [1.0, std::f64::consts::SQRT_2, 2.0];
+        for e in -1022..=1023 {
+            let p = pow2(e);
+            for &m in &edges {
+                for k in [1.0, 2.0, 4.0, 1e3] {
+                    for s in [-1.0, 1.0] {
+                        xs.push(p * m * (1.0 + s * k * LOG2_BAND));
+                    }
+                }
+                let mut x = p * m;
+                for _ in 0..4 {
+                    xs.push(x);
+                    x = x.next_up();
+                }
+                let mut x = p * m;
+                for _ in 0..4 {
+                    x = x.next_down();
+                    xs.push(x);
+                }
+            }
+            for i in 1..16 {
+                xs.push(p * (1.0 + i as f64 / 16.0));
+            }
+        }
+        for x in xs {
+            assert_eq!(floor_log2(x), x.log2().floor() as i32, "floor log2 {x:e}");
+            assert_eq!(round_log2(x), x.log2().round() as i32, "round log2 {x:e}");
+        }
+    }
+}

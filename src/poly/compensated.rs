@@ -97,7 +97,8 @@ pub(crate) fn compensated_body(coeffs: &[f64], x: f64) -> (f64, f64, f64) {
 }
 
 cpu_dispatch! {
-    /// Polishes a root estimate of `p` by Newton steps whose residual is
+    /// Polishes a root estimate of the polynomial with coefficients `c`
+    /// (constant term first) by Newton steps whose residual is
     /// computed by compensated Horner. Usually one step suffices: once a step is
     /// below `1e-11 |x|`, quadratic convergence puts the next one under an ulp,
     /// so the loop ends without evaluating again. A poor estimate (e.g. a small
@@ -108,13 +109,19 @@ cpu_dispatch! {
     /// residual; otherwise the estimate is not in Newton's basin (typically a
     /// double root or the vertex of a near-tangent conjugate pair, where `p'`
     /// vanishes and Newton wanders) and the last accepted point is kept.
-    pub fn polish_root(p: &Poly, x: f64) -> f64 = polish_dispatched["fma"];
+    pub fn polish_root_coeffs(c: &[f64], x: f64) -> f64 = polish_dispatched["fma"];
+}
+
+/// [`polish_root_coeffs`] of `p`'s coefficients.
+#[inline]
+pub fn polish_root(p: &Poly, x: f64) -> f64 {
+    polish_root_coeffs(p.coeffs(), x)
 }
 
 /// [`polish_root_inline`] in the shape [`cpu_dispatch!`] expects.
 #[inline(always)]
-fn polish_dispatched<const FMA: bool>(p: &Poly, x: f64) -> f64 {
-    polish_root_inline(p.coeffs(), x)
+fn polish_dispatched<const FMA: bool>(c: &[f64], x: f64) -> f64 {
+    polish_root_inline(c, x)
 }
 
 /// [`polish_root`] for callers already compiled with (or knowingly

@@ -33,7 +33,7 @@
 //! | --- | --- | --- |
 //! | `Analytic` | linear, cancellation-free quadratic, trigonometric/Cardano cubic with stable deflation, quartic by the LDLᵀ factorisation of Orellana & De Michele (ACM TOMS 1010) with Newton refinement of the factors, its resolvent root from the invariants `I`, `J` (polynomial trisection, one Halley step); roots clustered far from the origin are solved after a compensated shift to their centroid; a (near-)triple root, on which the factorisation cannot be made backward stable, is taken as the simple root of `p''` when the model `(x-r)^3 (x-s)` fits the coefficients; any other failed factorisation, and degree ≥ 5, fall back to `Yuksel`. Degree 2–4 input takes a fast path through all of `solve` on fixed-size arrays | `analytic.rs`, `quartic.rs`, `fast_path.rs` |
 //! | `Laguerre` | complex Laguerre with real-preserving deflation, restarts, polish on the undeflated polynomial | `laguerre.rs` |
-//! | `Sturm` | Sturm sequence (remainders in double-double) isolation + bisection, Illinois regula falsi with a bisection safeguard (POV-Ray's approach) | `sturm.rs` |
+//! | `Sturm` | Sturm sequence (remainders in double-double, built in place in arrays sized to the degree) isolation + bisection, Illinois regula falsi with a bisection safeguard (POV-Ray's approach) | `sturm.rs`, `sturm/` |
 //! | `Yuksel` | derivative-interval bracketing (Yuksel, HPG 2022) with safeguarded Laguerre steps, the brackets of a level iterated four at a time in one AVX register (FMA when the CPU has it); compensated Horner once plain Horner is in its noise | `yuksel.rs` |
 //! | `Auto` | the measured best per degree and mode: `Analytic` up to quartics, `Yuksel` above (`docs/benchmarks.md`) | `auto.rs` |
 //!

@@ -179,12 +179,7 @@ impl Poly {
     /// Horner evaluation.
     #[inline(always)]
     pub fn eval(&self, x: f64) -> f64 {
-        let c = self.coeffs();
-        let mut s = c[self.degree];
-        for &a in c[..self.degree].iter().rev() {
-            s = s * x + a;
-        }
-        s
+        horner(self.coeffs(), x)
     }
 
     /// `(p(x), p'(x))` in one Horner pass.
@@ -251,9 +246,7 @@ impl Poly {
         if self.degree == 0 {
             return d;
         }
-        for i in 1..=self.degree {
-            d.c[i - 1] = i as f64 * self.c[i];
-        }
+        derivative_into(self.coeffs(), &mut d.c);
         d.degree = self.degree - 1;
         d
     }
@@ -305,14 +298,7 @@ impl Poly {
 
     /// In-place [`Poly::normalized`].
     pub fn normalize(&mut self) {
-        let m = self.coeffs().iter().fold(0.0f64, |m, c| m.max(c.abs()));
-        if !m.is_finite() || m < f64::MIN_POSITIVE {
-            return;
-        }
-        let k = normalizing_scale(m);
-        for v in &mut self.c[..=self.degree] {
-            *v *= k;
-        }
+        normalize_coeffs(&mut self.c[..=self.degree]);
     }
 
     /// Drops leading coefficients that are negligible on `|x| <= x_max`:
@@ -411,6 +397,77 @@ impl Poly {
 // coefficients (constant term first) as a slice so that the quartic fast
 // path, which holds them in a `[f64; 5]`, inlines them with a known length
 // (loops unrolled) while `Poly` passes its runtime-degree slice.
+
+/// Horner evaluation of `c` (constant term first, at least one).
+#[inline(always)]
+pub(crate) fn horner(c: &[f64], x: f64) -> f64 {
+    let n = c.len() - 1;
+    let mut s = c[n];
+    for &a in c[..n].iter().rev() {
+        s = s * x + a;
+    }
+    s
+}
+
+/// The derivative of `c` (degree `n >= 1`) into `out[..n]`.
+#[inline(always)]
+pub(crate) fn derivative_into(c: &[f64], out: &mut [f64]) {
+    for (i, (o, &v)) in out.iter_mut().zip(&c[1..]).enumerate() {
+        *o = (i + 1) as f64 * v;
+    }
+}
+
+/// [`Poly::normalize`] on coefficients: the power-of-two scale that
+/// brings the largest magnitude into `[1, 2)`; nothing when it is zero,
+/// subnormal or not finite.
+#[inline(always)]
+pub(crate) fn normalize_coeffs(c: &mut [f64]) {
+    if let Some(k) = normalizing_factor(c) {
+        for v in c {
+            *v *= k;
+        }
+    }
+}
+
+/// The coefficients `Poly::new(c).normalized()` has, in place: exactly
+/// zero leading coefficients dropped (the zero polynomial kept as `[0]`),
+/// then [`normalize_coeffs`]. Returns their number.
+#[inline(always)]
+pub(crate) fn trim_and_normalize(c: &mut [f64]) -> usize {
+    let mut len = c.len();
+    while len > 0 && c[len - 1] == 0.0 {
+        len -= 1;
+    }
+    if len == 0 {
+        c[0] = 0.0;
+        len = 1;
+    }
+    normalize_coeffs(&mut c[..len]);
+    len
+}
+
+/// `c` normalised ([`normalize_coeffs`]) into `out` (as long as `c`), in
+/// one pass: a copy followed by the scaling compiles to a `memcpy` call.
+#[inline(always)]
+pub(crate) fn normalized_into(c: &[f64], out: &mut [f64]) {
+    match normalizing_factor(c) {
+        Some(k) => {
+            for (o, &v) in out.iter_mut().zip(c) {
+                *o = v * k;
+            }
+        }
+        None => out.copy_from_slice(c),
+    }
+}
+
+/// The scale of [`normalize_coeffs`], `None` when it leaves `c` as it is.
+#[inline(always)]
+fn normalizing_factor(c: &[f64]) -> Option<f64> {
+    // `max_sel(|v|, m)` is `f64::max(m, |v|)` here (`m` is never NaN: a NaN
+    // `|v|` leaves it), without the NaN test.
+    let m = c.iter().fold(0.0f64, |m, v| max_sel(v.abs(), m));
+    (m.is_finite() && m >= f64::MIN_POSITIVE).then(|| normalizing_scale(m))
+}
 
 /// Plain Horner value with its a-priori error bound
 /// `gamma(2n) * sum |c_i| |x|^i` (Higham, eq. 5.3).
@@ -702,6 +759,25 @@ mod tests {
         assert_eq!(p.scaled_derivative(1), p.derivative());
         assert_eq!(p.scaled_derivative(2).coeffs(), &[3.0, 12.0]);
         assert!(p.scaled_derivative(4).is_zero());
+    }
+
+    #[test]
+    fn normalizing_factor_is_that_of_the_f64_max_fold() {
+        // The select fold skips NaNs and ties as `f64::max` does.
+        let cases: [&[f64]; 7] = [
+            &[0.0, -0.0],
+            &[-0.0, 3.0, -7.5],
+            &[f64::NAN, 0.25],
+            &[0.25, f64::NAN, -0.5],
+            &[f64::NAN],
+            &[1.0, f64::INFINITY],
+            &[5e-324, -1e-310],
+        ];
+        for c in cases {
+            let m = c.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let want = (m.is_finite() && m >= f64::MIN_POSITIVE).then(|| normalizing_scale(m));
+            assert_eq!(normalizing_factor(c), want, "{c:?}");
+        }
     }
 
     #[test]

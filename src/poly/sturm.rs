@@ -24,225 +24,207 @@
 //! use `Yuksel`/`Auto` where grazing hits matter.
 //! Clusters that bisection cannot separate within 60 halvings (or down to a
 //! few ulps) are reported once, at the interval midpoint.
+//!
+//! Cost: a solve allocates nothing and copies no polynomial. Its arrays
+//! ([`workspace`]) are sized to the degree once per solve and shared by
+//! the levels of the tangent pass; the sequence is built in them in place
+//! ([`sequence`]), the only arithmetic-heavy part of the solver, compiled
+//! with FMA when the CPU has it. The results are those of the by-value
+//! construction (full `Poly`s per member, whole double-double copies per
+//! remainder) to the bit, which the tests check against it (`reference`).
 
-use super::compensated::polish_root;
-use super::{Accepted, DoubleDouble, Poly, Roots, SolveMode, MAX_DEGREE};
-use crate::math::float::UNIT_ROUNDOFF;
+#[cfg(test)]
+mod reference;
+mod sequence;
+mod workspace;
 
-/// Remainders smaller than this, relative to the dividend, are zero: well
-/// above the double-double noise, far below anything the f64 input can
-/// produce except an exact (or exact-to-~1e-14) multiple root. (It was
-/// 1e-24: roots spread over 12 decades — the `magnitudes` suite, roots
-/// 1e-6..1e6 on `[0, 2e6]` — have genuine remainders that small, and
-/// ending the sequence there lost the close small roots: 4382 missed per
-/// million at degree 16, 127 with 1e-28, the rest in `ends`.)
-const REMAINDER_ZERO: f64 = 1e-28;
-
-/// A Sturm sequence of a polynomial.
-pub struct SturmSequence {
-    seq: [Poly; MAX_DEGREE + 1],
-    len: usize,
-}
-
-/// A sequence member in double-double, constant term first, with degree.
-#[derive(Clone, Copy)]
-struct DdPoly {
-    c: [DoubleDouble; MAX_DEGREE + 1],
-    deg: usize,
-}
-
-impl DdPoly {
-    fn from_poly(p: &Poly) -> Self {
-        let mut c = [DoubleDouble::ZERO; MAX_DEGREE + 1];
-        for (d, &v) in c.iter_mut().zip(p.coeffs()) {
-            *d = DoubleDouble::new(v);
-        }
-        DdPoly { c, deg: p.degree() }
-    }
-
-    fn to_poly(self) -> Poly {
-        Poly::from_dd(&self.c[..=self.deg]).normalized()
-    }
-}
-
-impl SturmSequence {
-    pub fn new(p: &Poly) -> Self {
-        let mut seq = [Poly::zero(); MAX_DEGREE + 1];
-        seq[0] = p.normalized();
-        let mut len = 1;
-        let d = p.derivative();
-        if d.is_zero() {
-            return SturmSequence { seq, len };
-        }
-        seq[1] = d.normalized();
-        len = 2;
-        // The remainders are formed in double-double: in f64 their errors
-        // compound along the sequence (each remainder is a difference of
-        // large terms), which merges close roots and loses simple ones.
-        let (mut prev, mut cur) = (DdPoly::from_poly(&seq[0]), DdPoly::from_poly(&seq[1]));
-        while cur.deg > 0 {
-            let Some(r) = neg_remainder(&prev, &cur) else {
-                break;
-            };
-            seq[len] = r.to_poly();
-            len += 1;
-            (prev, cur) = (cur, r);
-        }
-        SturmSequence { seq, len }
-    }
-
-    /// Sign changes of the sequence at `x` (zeros skipped).
-    pub fn sign_changes(&self, x: f64) -> usize {
-        let mut changes = 0;
-        let mut last = 0.0f64;
-        for s in &self.seq[..self.len] {
-            let v = s.eval(x);
-            if v != 0.0 {
-                if last != 0.0 && (v < 0.0) != (last < 0.0) {
-                    changes += 1;
-                }
-                last = v;
-            }
-        }
-        changes
-    }
-}
-
-/// `-(a mod b)`, or `None` when it is zero to within `REMAINDER_ZERO` of
-/// the dividend's scale (the sequence then ends at the numerical gcd). The result is rescaled by a power of two (exact) so its
-/// largest coefficient is about one.
-fn neg_remainder(a: &DdPoly, b: &DdPoly) -> Option<DdPoly> {
-    let (n, m) = (a.deg, b.deg);
-    let mut r = a.c;
-    let lead = b.c[m];
-    // Relative to the dividend (members are normalised to max |c| ~ 1):
-    // the double-double arithmetic itself is far more accurate than this.
-    let size = a.c[..=n].iter().fold(0.0f64, |s, c| s.max(c.hi.abs()));
-    for k in (m..=n).rev() {
-        let q = r[k] / lead;
-        for j in 0..=m {
-            r[k - m + j] = r[k - m + j] - q * b.c[j];
-        }
-        r[k] = DoubleDouble::ZERO;
-    }
-    let mut out = DdPoly {
-        c: [DoubleDouble::ZERO; MAX_DEGREE + 1],
-        deg: m.saturating_sub(1),
-    };
-    for (o, v) in out.c[..m].iter_mut().zip(&r[..m]) {
-        *o = -*v;
-    }
-    let rmax = out.c[..m].iter().fold(0.0f64, |s, c| s.max(c.hi.abs()));
-    if rmax <= REMAINDER_ZERO * size {
-        return None;
-    }
-    // Leading coefficients at that noise level are not part of the
-    // remainder; left in, they would act as spurious huge roots.
-    while out.deg > 0 && out.c[out.deg].hi.abs() <= REMAINDER_ZERO * size {
-        out.c[out.deg] = DoubleDouble::ZERO;
-        out.deg -= 1;
-    }
-    let e = rmax.log2().floor() as i32;
-    let k = DoubleDouble::new(2f64.powi(-e));
-    for v in &mut out.c[..=out.deg] {
-        *v = *v * k;
-    }
-    Some(out)
-}
+use super::compensated::polish_root_coeffs;
+use super::polynomial::{
+    derivative_into, eval_with_bound, horner, normalize_coeffs, touches_zero, trim_and_normalize,
+};
+use super::{Accepted, DoubleDouble, Poly, Roots, SolveMode};
+use crate::math::float::{pow2, round_log2, UNIT_ROUNDOFF};
+use workspace::{with_workspace, SequenceStore};
 
 /// Number of distinct real roots of `p` in `(t0, t1]` by Sturm's theorem.
 pub fn count_roots(p: &Poly, t0: f64, t1: f64) -> usize {
     if p.degree() == 0 {
         return 0;
     }
-    let s = SturmSequence::new(p);
-    s.sign_changes(t0).saturating_sub(s.sign_changes(t1))
+    with_workspace(p.degree(), |w| {
+        let s = w.sequence.build(p.coeffs());
+        s.sign_changes(t0).saturating_sub(s.sign_changes(t1))
+    })
 }
 
+/// The distinct real roots of `p` in `[t0, t1]` into `out` (as
+/// [`Solver::solve_into`](super::Solver::solve_into) calls it, on the
+/// conditioned polynomial; the shared end-root test and
+/// [`Roots::finalize`] follow there).
 pub fn solve_into(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) {
-    solve_counted(p, t0, t1, mode, out);
-    add_tangent_roots(p, t0, t1, mode, out);
+    with_workspace(p.degree(), |w| {
+        let (sequence, scaled) = (&mut w.sequence, &mut *w.scaled);
+        solve_level(sequence, scaled, w.chain, p.coeffs(), t0, t1, mode, out);
+    });
 }
 
+/// The roots of `p`: those Sturm's count finds, then the tangent roots.
+///
 /// Sturm's count is of sign-changing, distinct roots: a double root that
 /// rounding lifted off the axis (a complex pair) is neither counted nor
 /// bracketed. Such a touch sits where `p'` vanishes and `p` cannot be told
 /// from zero, so the critical points (the roots of `p'`, found by this same
-/// solver one degree lower) are tested with the shared criterion
-/// ([`Poly::touches_zero`]); in `First` mode only those before the first
-/// root found can matter.
-fn add_tangent_roots(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) {
-    if p.degree() < 2 {
+/// solver one degree lower: the next level) are tested with the shared
+/// criterion ([`Poly::touches_zero`]). Each level takes its derivative's
+/// place from `chain` and hands the rest down; the sequence and scaled
+/// arrays are free again once a level's count is done, so all levels
+/// share them.
+#[allow(clippy::too_many_arguments)]
+fn solve_level(
+    sequence: &mut SequenceStore<'_>,
+    scaled: &mut [f64],
+    chain: &mut [f64],
+    p: &[f64],
+    t0: f64,
+    t1: f64,
+    mode: SolveMode,
+    out: &mut Roots,
+) {
+    solve_counted(sequence, scaled, p, t0, t1, mode, out);
+    let n = p.len() - 1;
+    let Some(end) = tangent_range_end(n, t0, t1, mode, out) else {
         return;
-    }
-    let first = out.iter().copied().fold(f64::INFINITY, f64::min);
-    let end = if mode == SolveMode::First {
-        t1.min(first)
-    } else {
-        t1
     };
-    // (NaN-safe: an empty or NaN range has nothing to test.)
-    if t0.partial_cmp(&end).is_none_or(|o| o.is_gt()) {
-        return;
-    }
+    let (d, chain) = chain.split_at_mut(n);
+    derivative_into(p, d);
+    normalize_coeffs(d);
     let mut critical = Roots::new();
-    solve_into(
-        &p.derivative().normalized(),
+    solve_level(
+        sequence,
+        scaled,
+        chain,
+        d,
         t0,
         end,
         SolveMode::All,
         &mut critical,
     );
-    for &c in critical.iter() {
+    add_touches(p, &critical, t0, t1, out);
+}
+
+/// Where the critical points of a degree-`n` polynomial need to be
+/// searched, `[t0, end]`, given the roots `found` so far: in `First` mode
+/// only those before the first root can matter. `None` when there is
+/// nothing to search (no critical point below degree 2, an empty or NaN
+/// range).
+fn tangent_range_end(n: usize, t0: f64, t1: f64, mode: SolveMode, found: &Roots) -> Option<f64> {
+    if n < 2 {
+        return None;
+    }
+    let first = found.iter().copied().fold(f64::INFINITY, f64::min);
+    let end = if mode == SolveMode::First {
+        t1.min(first)
+    } else {
+        t1
+    };
+    t0.partial_cmp(&end)
+        .is_some_and(|o| o.is_le())
+        .then_some(end)
+}
+
+/// Adds to `out` each critical point of `p` in `[t0, t1]` where `p`
+/// touches zero, unless a root already found is there.
+fn add_touches(p: &[f64], critical: &[f64], t0: f64, t1: f64, out: &mut Roots) {
+    for &c in critical {
         let known = out.iter().any(|&x| (x - c).abs() <= 1e-9 * (1.0 + c.abs()));
-        if !known && c >= t0 && c <= t1 && p.touches_zero(c) {
+        if !known && c >= t0 && c <= t1 && touches_zero(p, c) {
             out.push(c);
         }
     }
 }
 
-fn solve_counted(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) {
-    // The "numerically zero remainder" test is relative to the coefficient
-    // sizes, so it needs roots of order one: substitute x = k y with k the
-    // power of two nearest the interval's scale (exact), solve in y.
+/// The power of two nearest the scale of `[t0, t1]`, by which the variable
+/// is divided before counting: the "numerically zero remainder" test is
+/// relative to the coefficient sizes, so it needs roots of order one.
+fn interval_scale(t0: f64, t1: f64) -> f64 {
     let m = t0.abs().max(t1.abs());
-    let k = if m > 0.0 && m.is_finite() {
-        2f64.powi(m.log2().round() as i32)
+    if m > 0.0 && m.is_finite() {
+        pow2(round_log2(m))
     } else {
         1.0
-    };
+    }
+}
+
+fn solve_counted(
+    sequence: &mut SequenceStore<'_>,
+    scaled: &mut [f64],
+    p: &[f64],
+    t0: f64,
+    t1: f64,
+    mode: SolveMode,
+    out: &mut Roots,
+) {
+    // x = k y with k a power of two (exact); solved in y.
+    let k = interval_scale(t0, t1);
     if k != 1.0 {
-        let q = p.compose_affine(0.0, k).normalized();
+        let q = scale_variable(p, k, scaled);
         let mut r = Roots::new();
-        solve_unit(&q, t0 / k, t1 / k, mode, &mut r);
+        solve_unit(sequence, q, t0 / k, t1 / k, mode, &mut r);
         for &y in r.iter() {
-            out.push(polish_root(p, y * k));
+            out.push(polish_root_coeffs(p, y * k));
         }
         return;
     }
-    solve_unit(p, t0, t1, mode, out)
+    solve_unit(sequence, p, t0, t1, mode, out)
 }
 
-fn solve_unit(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) {
-    let s = SturmSequence::new(p);
+/// `p(k y)`, normalised, into `out`: the coefficients
+/// `Poly::compose_affine(0, k).normalized()` gives, without its Taylor
+/// shift by zero. (That shift leaves finite coefficients unchanged but for
+/// turning a `-0` below the leading term into `+0`, done here; with a
+/// non-finite coefficient the full composition runs.)
+fn scale_variable<'a>(p: &[f64], k: f64, out: &'a mut [f64]) -> &'a [f64] {
+    let n = p.len() - 1;
+    if !p.iter().all(|c| c.is_finite()) {
+        let q = Poly::new(p).compose_affine(0.0, k).normalized();
+        let c = q.coeffs();
+        out[..c.len()].copy_from_slice(c);
+        return &out[..c.len()];
+    }
+    let k = DoubleDouble::new(k);
+    let mut pow = DoubleDouble::ONE;
+    for (i, (o, &c)) in out.iter_mut().zip(p).enumerate() {
+        let c = if i < n && c == 0.0 { 0.0 } else { c };
+        *o = (DoubleDouble::new(c) * pow).to_f64();
+        pow = pow * k;
+    }
+    let len = trim_and_normalize(&mut out[..=n]);
+    &out[..len]
+}
+
+fn solve_unit(
+    sequence: &mut SequenceStore<'_>,
+    p: &[f64],
+    t0: f64,
+    t1: f64,
+    mode: SolveMode,
+    out: &mut Roots,
+) {
+    let s = sequence.build(p);
+    let count = |x| s.sign_changes(x);
     let Accepted { lo: a, hi: b } = Accepted::new(t0, t1);
-    isolate(
-        &s,
-        p,
-        a,
-        b,
-        s.sign_changes(a),
-        s.sign_changes(b),
-        0,
-        mode,
-        out,
-    );
+    let (na, nb) = (count(a), count(b));
+    isolate(&count, p, s.derivative, a, b, na, nb, 0, mode, out);
 }
 
+/// Bisects `(a, b]`, holding `na - nb` roots of `p` (derivative `d`) by
+/// the sign-change counts `count` of its Sturm sequence at the ends, down
+/// to intervals of one root, and finds those ([`single_root`]).
 #[allow(clippy::too_many_arguments)]
 fn isolate(
-    s: &SturmSequence,
-    p: &Poly,
+    count: &impl Fn(f64) -> usize,
+    p: &[f64],
+    d: &[f64],
     a: f64,
     b: f64,
     na: usize,
@@ -259,7 +241,7 @@ fn isolate(
     let m = 0.5 * (a + b);
     let exhausted = depth >= 60 || b - a <= 4.0 * UNIT_ROUNDOFF * a.abs().max(b.abs());
     if n == 1 {
-        match single_root(p, a, b) {
+        match single_root(p, d, a, b) {
             Some(x) => {
                 out.push(x);
                 return;
@@ -277,19 +259,20 @@ fn isolate(
         out.push(m);
         return;
     }
-    let nm = s.sign_changes(m).clamp(nb, na);
-    isolate(s, p, a, m, na, nm, depth + 1, mode, out);
+    let nm = count(m).clamp(nb, na);
+    isolate(count, p, d, a, m, na, nm, depth + 1, mode, out);
     if mode == SolveMode::First && !out.is_empty() {
         return;
     }
-    isolate(s, p, m, b, nm, nb, depth + 1, mode, out);
+    isolate(count, p, d, m, b, nm, nb, depth + 1, mode, out);
 }
 
-/// The single root of `p` in `(a, b]`: by Illinois if `p` changes sign,
-/// else the tangent root at the extremum (root of `p'`) if `p` touches zero
-/// there. `None` if neither applies yet (the caller bisects further).
-fn single_root(p: &Poly, a: f64, b: f64) -> Option<f64> {
-    let ((fa, ea), (fb, eb)) = (p.eval_with_bound(a), p.eval_with_bound(b));
+/// The single root of `p` (derivative `d`) in `(a, b]`: by Illinois if `p`
+/// changes sign, else the tangent root at the extremum (root of `p'`) if
+/// `p` touches zero there. `None` if neither applies yet (the caller
+/// bisects further).
+fn single_root(p: &[f64], d: &[f64], a: f64, b: f64) -> Option<f64> {
+    let ((fa, ea), (fb, eb)) = (eval_with_bound(p, a), eval_with_bound(p, b));
     if fb == 0.0 {
         return Some(b);
     }
@@ -300,13 +283,12 @@ fn single_root(p: &Poly, a: f64, b: f64) -> Option<f64> {
         return None;
     }
     if (fa < 0.0) != (fb < 0.0) {
-        return Some(polish_root(p, illinois(p, a, b, fa, fb)));
+        return Some(polish_root_coeffs(p, illinois(p, a, b, fa, fb)));
     }
-    let d = p.derivative();
-    let (da, db) = (d.eval(a), d.eval(b));
+    let (da, db) = (horner(d, a), horner(d, b));
     if da != 0.0 && db != 0.0 && (da < 0.0) != (db < 0.0) {
-        let x = illinois(&d, a, b, da, db);
-        if p.touches_zero(x) {
+        let x = illinois(d, a, b, da, db);
+        if touches_zero(p, x) {
             return Some(x);
         }
     }
@@ -317,7 +299,7 @@ fn single_root(p: &Poly, a: f64, b: f64) -> Option<f64> {
 /// value), which keeps superlinear convergence on convex pieces, plus a
 /// bisection safeguard: when two steps have not halved the bracket (e.g. an
 /// end value is tiny because another root sits just outside), bisect.
-fn illinois(p: &Poly, mut a: f64, mut b: f64, mut fa: f64, mut fb: f64) -> f64 {
+fn illinois(p: &[f64], mut a: f64, mut b: f64, mut fa: f64, mut fb: f64) -> f64 {
     let mut side = 0i8;
     let mut width = b - a;
     let mut x = 0.5 * (a + b);
@@ -336,7 +318,7 @@ fn illinois(p: &Poly, mut a: f64, mut b: f64, mut fa: f64, mut fb: f64) -> f64 {
             return xn;
         }
         x = xn;
-        let fx = p.eval(x);
+        let fx = horner(p, x);
         if fx == 0.0 {
             return x;
         }
@@ -362,6 +344,8 @@ fn illinois(p: &Poly, mut a: f64, mut b: f64, mut fa: f64, mut fb: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::bench::suites::{generate, Rng, SuiteKind};
+    use crate::poly::MAX_DEGREE;
 
     fn solve(p: &Poly, t0: f64, t1: f64, mode: SolveMode) -> Roots {
         let mut r = Roots::new();
@@ -381,6 +365,169 @@ mod tests {
         }
         let r = solve(&p, 0.0, 1.0, SolveMode::First);
         assert_eq!(r.len(), 1);
+    }
+
+    /// Bit patterns, for comparisons that tell `-0` from `0` and NaNs apart.
+    fn bits(r: &[f64]) -> Vec<u64> {
+        r.iter().map(|x| x.to_bits()).collect()
+    }
+
+    /// `Solver::Sturm` on `(p, t0, t1)` both ways: through the public
+    /// entry, and through the same conditioning and epilogue around the
+    /// reference solver.
+    fn solver_both(p: &Poly, t0: f64, t1: f64, mode: SolveMode) -> (Roots, Roots) {
+        let new = super::super::Solver::Sturm.solve(p, t0, t1, mode);
+        let mut old = Roots::new();
+        let mut q = Poly::zero();
+        if super::super::prepare(p, t0, t1, &mut q) {
+            reference::solve_into(&q, t0, t1, mode, &mut old);
+            super::super::add_end_roots_and_finalize(q.coeffs(), t0, t1, mode, &mut old);
+        }
+        (new, old)
+    }
+
+    /// Compares the in-place solver with the reference on one input, at
+    /// every layer: the public `Solver::Sturm`, the raw `solve_into` on the
+    /// input as given (before any conditioning; its output unsorted, as
+    /// found) and `count_roots`. Returns how many roots were compared.
+    fn assert_same(p: &Poly, t0: f64, t1: f64, what: &dyn Fn() -> String) -> usize {
+        let mut compared = 0;
+        for mode in [SolveMode::All, SolveMode::First] {
+            let (new, old) = solver_both(p, t0, t1, mode);
+            assert_eq!(
+                bits(&new),
+                bits(&old),
+                "Solver::Sturm {mode:?}: {}: {new:?} vs {old:?}",
+                what()
+            );
+            let (mut raw, mut raw_old) = (Roots::new(), Roots::new());
+            solve_into(p, t0, t1, mode, &mut raw);
+            reference::solve_into(p, t0, t1, mode, &mut raw_old);
+            assert_eq!(
+                bits(&raw),
+                bits(&raw_old),
+                "solve_into {mode:?}: {}: {raw:?} vs {raw_old:?}",
+                what()
+            );
+            compared += new.len() + raw.len();
+        }
+        assert_eq!(
+            count_roots(p, t0, t1),
+            reference::count_roots(p, t0, t1),
+            "count_roots: {}",
+            what()
+        );
+        compared
+    }
+
+    /// Every suite of `bench::suites` (the torus ones at their quartic),
+    /// degrees 2 to 16, both modes: the in-place solver returns the
+    /// reference's roots to the bit, in the same number and order.
+    #[test]
+    fn matches_the_reference_on_the_suites() {
+        let kinds = SuiteKind::FROM_ROOTS
+            .into_iter()
+            .chain(SuiteKind::torus(false))
+            .chain(SuiteKind::torus(true));
+        let mut compared = 0;
+        for kind in kinds {
+            let degrees = if kind.is_torus() { 4..=4 } else { 2..=16 };
+            for degree in degrees {
+                let count = if kind.is_torus() { 400 } else { 60 };
+                for (i, c) in generate(kind, degree, count, 11).iter().enumerate() {
+                    let what = || {
+                        format!(
+                            "{} degree {degree} case {i}: {:?} on [{}, {}]",
+                            kind.name(),
+                            c.poly,
+                            c.t0,
+                            c.t1
+                        )
+                    };
+                    compared += assert_same(&c.poly, c.t0, c.t1, &what);
+                }
+            }
+        }
+        assert!(compared > 50_000, "{compared}");
+    }
+
+    /// Inputs outside the suites: constants and lines, empty, inverted,
+    /// zero-width and non-finite intervals, intervals far from the origin
+    /// (the rescaled path), huge, tiny and subnormal coefficients,
+    /// multiple roots, signed zeros, non-finite coefficients (the raw
+    /// `solve_into` takes them), and random coefficients of random
+    /// magnitudes.
+    #[test]
+    fn matches_the_reference_on_edge_cases() {
+        let intervals = [
+            (0.0, 1.0),
+            (-1.0, 1.0),
+            (0.5, 0.5),
+            (0.0, 0.0),
+            (1.0, 0.0),
+            (-3.0, -1e-3),
+            (1e-300, 1e-299),
+            (1e6, 1e7),
+            (-1e12, 1e12),
+            (1e200, 1e300),
+            (f64::NAN, 1.0),
+            (0.0, f64::INFINITY),
+            (f64::NEG_INFINITY, f64::INFINITY),
+        ];
+        let mut polys = vec![
+            Poly::zero(),
+            Poly::new(&[1.0]),
+            Poly::new(&[-0.0]),
+            Poly::new(&[-0.5, 1.0]),
+            Poly::new(&[0.0, 1.0]),
+            Poly::new(&[-0.0, 0.0, 1.0]),
+            Poly::new(&[1.0, -0.0, -2.0, 0.0, 1.0]),
+            Poly::new(&[0.0, 0.0, 0.0, 1.0]),
+            Poly::new(&[1e300, -3e300, 2e300]),
+            Poly::new(&[1e-300, -3e-300, 2e-300]),
+            Poly::new(&[5e-324, -1e-323, 5e-324]),
+            Poly::new(&[1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1e-300]),
+            Poly::new(&[1e300, 1.0, 1e-300]),
+            Poly::new(&[f64::MAX, -f64::MAX, 1.0]),
+            Poly::new(&[f64::MIN_POSITIVE, 1.0, -f64::MIN_POSITIVE]),
+            Poly::from_roots(&[0.5, 0.5]),
+            Poly::from_roots(&[0.5, 0.5, 0.5]),
+            Poly::from_roots(&[0.25, 0.25, 0.75, 0.75, 0.75, 0.75]),
+            Poly::from_roots(&[0.3; 8]),
+            Poly::from_roots(&[0.1, 0.1 + 1e-12, 0.9]),
+            Poly::from_roots(&[1e6, 2e6, 3e6]),
+            Poly::from_roots(&[-1e-6, 1e-6, 0.0]),
+            Poly::from_roots_and_pairs(&[0.5], &[(0.5, 1e-9), (0.2, 1e-8)]),
+            Poly::from_roots(&(1..=16).map(f64::from).collect::<Vec<_>>()),
+            Poly::from_roots(&[0.5; 16]),
+            Poly::new(&[f64::NAN, 1.0, 1.0]),
+            Poly::new(&[1.0, f64::INFINITY, -1.0]),
+            Poly::new(&[-1.0, 2.0, f64::NEG_INFINITY]),
+        ];
+        let mut rng = Rng::new(2024);
+        for _ in 0..3000 {
+            let degree = rng.below(MAX_DEGREE + 1);
+            let spread = [0.0, 3.0, 30.0, 300.0][rng.below(4)];
+            let c: Vec<f64> = (0..=degree)
+                .map(|_| match rng.below(8) {
+                    0 => 0.0,
+                    1 => -0.0,
+                    _ => rng.range(-1.0, 1.0) * 10f64.powf(rng.range(-spread, spread)),
+                })
+                .collect();
+            polys.push(Poly::new(&c));
+        }
+        let mut compared = 0;
+        for (i, p) in polys.iter().enumerate() {
+            let random = [
+                (rng.range(-2.0, 0.5), rng.range(0.5, 2.0)),
+                (0.0, 10f64.powf(rng.range(-8.0, 8.0))),
+            ];
+            for &(t0, t1) in intervals.iter().chain(&random) {
+                compared += assert_same(p, t0, t1, &|| format!("poly {i} {p:?} on [{t0}, {t1}]"));
+            }
+        }
+        assert!(compared > 10_000, "{compared}");
     }
 
     #[test]
