@@ -15,7 +15,7 @@ use obvhs::{Boundable, BvhBuildParams};
 use crate::accel::{Accel, Backend};
 use crate::math::float::next_up_f32;
 use crate::math::{Aabb, Ray};
-use crate::world::{Hit, PrimRef, World};
+use crate::world::{ClosestHit, Hit, PrimRef, World};
 
 struct Leaf {
     aabb: obvhs::aabb::Aabb,
@@ -109,7 +109,8 @@ impl BvhAccel {
     }
 
     /// Calls `visit(instance, geometry, prim)` for every primitive whose boxes
-    /// the ray reaches before the current `t_max` that `visit` returns.
+    /// the ray reaches before the current cull bound, which `visit` returns
+    /// when it lowers it.
     fn traverse(
         &self,
         ray: &Ray,
@@ -164,23 +165,19 @@ impl Accel for BvhAccel {
     }
 
     fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<Hit> {
-        let mut best: Option<Hit> = None;
+        let mut closest = ClosestHit::new(t_max);
         self.traverse(ray, t_min, t_max, |prim, object_ray| {
-            let limit = best.map_or(t_max, |h| h.t());
             let surface = self.world.geometry(prim).intersect(
                 prim.prim as usize,
                 object_ray,
                 t_min,
-                limit,
+                closest.cull_bound(),
             )?;
-            let hit = Hit { prim, surface };
-            if !hit.improves(&best) {
-                return None;
-            }
-            best = Some(hit);
-            Some(surface.t)
+            closest
+                .offer(Hit { prim, surface }, object_ray.dir.length())
+                .then(|| closest.cull_bound())
         });
-        best
+        closest.finish()
     }
 
     fn occluded(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {

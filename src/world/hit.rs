@@ -40,3 +40,69 @@ impl Hit {
         best.as_ref().is_none_or(|b| self.precedes(b))
     }
 }
+
+/// The closest hit of one query, chosen by one rule whatever order a backend
+/// offers its candidates in.
+///
+/// Two hits whose `t` agree within their error bounds cannot be told apart
+/// by position (coincident surfaces, a shared triangle edge). Each hit `h`
+/// vouches that nothing beyond `t_h + 2 e_h` is in front of it (`e_h` the
+/// error bound of `t_h`); the window ends at the smallest such bound `B`, and
+/// of the hits with `t <= B` the one with the smallest address wins, so a
+/// region of coincident surfaces shows one surface, not noise. The nearest
+/// hit is always inside. `B` is a function of the set of hits, and it only
+/// shrinks as hits arrive, so culling at the current `B` never drops a hit
+/// that could still win: both backends, in any traversal order, give the
+/// same winner.
+#[derive(Clone, Debug)]
+pub struct ClosestHit {
+    bound: f64,
+    /// The hits with `t <= bound`.
+    kept: smallvec::SmallVec<[Hit; 4]>,
+}
+
+impl ClosestHit {
+    pub fn new(t_max: f64) -> Self {
+        Self {
+            bound: t_max,
+            kept: smallvec::SmallVec::new(),
+        }
+    }
+
+    /// Hits beyond this `t` cannot change the result: traversal may cull
+    /// them, and shapes need not report them.
+    #[inline]
+    pub fn cull_bound(&self) -> f64 {
+        self.bound
+    }
+
+    /// Offers a candidate found for a ray whose direction has length
+    /// `dir_len` in the space of the hit's error bound (its object space);
+    /// returns whether it is kept.
+    pub fn offer(&mut self, hit: Hit, dir_len: f64) -> bool {
+        // (NaN is never kept.)
+        if hit.t().partial_cmp(&self.bound).is_none_or(|o| o.is_gt()) {
+            return false;
+        }
+        // The point error bounds each component: across three, along the
+        // direction.
+        let t_error = hit.surface.error * 3f64.sqrt() / dir_len.max(f64::MIN_POSITIVE);
+        let vouched = hit.t() + 2.0 * t_error;
+        if vouched < self.bound {
+            self.bound = vouched;
+            let bound = self.bound;
+            self.kept.retain(|h| h.t() <= bound);
+        }
+        self.kept.push(hit);
+        true
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.kept.is_empty()
+    }
+
+    /// The winner: the smallest address inside the window.
+    pub fn finish(&self) -> Option<Hit> {
+        self.kept.iter().copied().min_by_key(|h| h.prim)
+    }
+}

@@ -18,7 +18,7 @@ use crate::math::{Aabb, Ray, Transform};
 use crate::shapes::mesh::TriangleMesh;
 use crate::shapes::{Shape, SurfaceHit};
 
-pub use hit::{Hit, PrimRef};
+pub use hit::{ClosestHit, Hit, PrimRef};
 pub use interaction::Interaction;
 
 #[derive(Clone, Debug)]

@@ -11,7 +11,7 @@ use sys::{hitn, rayn};
 
 use super::{QueryContext, UserGeometry};
 use crate::math::float::next_up_f32;
-use crate::world::{Hit, PrimRef};
+use crate::world::{Geometry, Hit, PrimRef};
 
 pub(super) unsafe extern "C" fn bounds(args: *const sys::RTCBoundsFunctionArguments) {
     let args = &*args;
@@ -47,18 +47,15 @@ pub(super) unsafe extern "C" fn intersect(args: *const sys::RTCIntersectFunction
         if *args.valid.add(lane) != -1 {
             continue;
         }
-        let limit = ctx.best.map_or(ctx.t_max, |b| b.t());
-        let Some(surface) = geometry.intersect(0, &ray, ctx.t_min, limit) else {
+        let Some(surface) = geometry.intersect(0, &ray, ctx.t_min, ctx.closest.cull_bound()) else {
             continue;
         };
-        let hit = Hit { prim, surface };
-        if !hit.improves(&ctx.best) {
+        if !ctx.closest.offer(Hit { prim, surface }, ray.dir.length()) {
             continue;
         }
-        ctx.best = Some(hit);
         let h = fields.add(rayn::HIT_OFFSET * n);
-        *fields.add(rayn::TFAR * n + lane) = next_up_f32(hit.t());
-        let ng = hit.surface.normal;
+        *fields.add(rayn::TFAR * n + lane) = next_up_f32(ctx.closest.cull_bound());
+        let ng = surface.normal;
         *h.add(hitn::NG_X * n + lane) = ng.x as f32;
         *h.add(hitn::NG_Y * n + lane) = ng.y as f32;
         *h.add(hitn::NG_Z * n + lane) = ng.z as f32;
@@ -94,6 +91,14 @@ pub(super) unsafe extern "C" fn occluded(args: *const sys::RTCOccludedFunctionNA
     }
 }
 
+/// The geometry a user pointer names.
+///
+/// # Safety
+/// `user.shape` points into the world the accelerator keeps alive.
+unsafe fn user_geometry(user: &UserGeometry) -> &Geometry {
+    &*user.shape
+}
+
 /// The primitive a triangle candidate names, in our addressing.
 unsafe fn filter_prim(
     args: &sys::RTCFilterFunctionNArguments,
@@ -110,8 +115,8 @@ unsafe fn filter_prim(
 }
 
 /// Triangle candidates of a closest-hit query: Embree found them in f32; the
-/// shared f64 watertight test decides, and the f64 best hit is kept in the
-/// context, exactly as the BVH backend does. Rejected lanes get `valid = 0`.
+/// shared f64 watertight test decides, and the selection is kept in the
+/// context, exactly as the BVH backend does.
 pub(super) unsafe extern "C" fn triangle_intersect_filter(
     args: *const sys::RTCFilterFunctionNArguments,
 ) {
@@ -125,10 +130,20 @@ pub(super) unsafe extern "C" fn triangle_intersect_filter(
             continue;
         }
         let prim = filter_prim(args, user, lane);
-        let limit = ctx.best.map_or(ctx.t_max, |b| b.t());
-        match world.intersect_primitive(prim, &ctx.world_ray, ctx.t_min, limit) {
-            Some(hit) if hit.improves(&ctx.best) => ctx.best = Some(hit),
-            _ => *valid = 0,
+        let ray = user.object_ray(world, prim.instance, &ctx.world_ray);
+        let limit = ctx.closest.cull_bound();
+        let kept = user_geometry(user)
+            .intersect(prim.prim as usize, &ray, ctx.t_min, limit)
+            .is_some_and(|surface| ctx.closest.offer(Hit { prim, surface }, ray.dir.length()));
+        if kept {
+            // While the filter runs, the ray's `tfar` is the candidate's f32
+            // `t`, which Embree keeps on acceptance: it becomes the cull
+            // bound instead, so a candidate tied within the window is still
+            // offered. (A rejected candidate's `tfar` is restored.)
+            *(args.ray as *mut f32).add(rayn::TFAR * args.N as usize + lane) =
+                next_up_f32(ctx.closest.cull_bound());
+        } else {
+            *valid = 0;
         }
     }
 }

@@ -12,9 +12,11 @@
 //! the f32 object-space ray that Embree computed and re-derive it from the
 //! f64 world ray kept in the query context, and triangle candidates that
 //! Embree finds in f32 are confirmed (or rejected) by filter functions running
-//! the same f64 watertight test that the BVH backend uses; the f64 best hit
-//! lives in the context. Embree's f32 `tfar` is only ever set to
-//! `next_up_f32(t)`, so it never culls a closer f64 hit.
+//! the same f64 watertight test that the BVH backend uses; the f64
+//! closest-hit selection ([`ClosestHit`]) lives in the context. Embree's f32
+//! `tfar` is only ever set to `next_up_f32` of its cull bound (triangle
+//! candidates are recorded and rejected, the filter setting `tfar` itself),
+//! so it never culls a hit that could still win.
 
 mod callbacks;
 mod device;
@@ -28,7 +30,7 @@ use crate::accel::{Accel, AccelError, Backend};
 use crate::math::float::{next_down_f32, next_up_f32};
 use crate::math::Ray;
 use crate::shapes::mesh::TriangleMesh;
-use crate::world::{Geometry, GeometryKind, Hit, World};
+use crate::world::{ClosestHit, Geometry, GeometryKind, Hit, World};
 
 pub use device::Device;
 
@@ -80,7 +82,8 @@ pub(crate) struct QueryContext {
     pub world_ray: Ray,
     pub t_min: f64,
     pub t_max: f64,
-    pub best: Option<Hit>,
+    /// The closest-hit selection, shared with the BVH backend's rule.
+    pub closest: ClosestHit,
 }
 
 pub struct EmbreeAccel {
@@ -182,7 +185,7 @@ impl EmbreeAccel {
             world_ray: *ray,
             t_min,
             t_max,
-            best: None,
+            closest: ClosestHit::new(t_max),
         }
     }
 }
@@ -331,8 +334,8 @@ impl Accel for EmbreeAccel {
         args.context = &mut ctx.base;
         unsafe { sys::rtcIntersect1(self.top, &mut rayhit, &mut args) };
         // Every accepted candidate, triangle (filter) or user geometry
-        // (callback), went through the shared f64 code into `ctx.best`.
-        ctx.best
+        // (callback), went through the shared f64 code into `ctx.closest`.
+        ctx.closest.finish()
     }
 
     fn occluded(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
