@@ -7,6 +7,7 @@ pub mod camera;
 pub mod error;
 pub mod format;
 pub mod import;
+pub mod kdl;
 pub mod light;
 pub mod material;
 

@@ -7,7 +7,7 @@
 use std::cell::RefCell;
 use std::sync::Arc;
 
-use kdl::KdlNode;
+use crate::scene::kdl::Node;
 
 use super::fields::{Field, Fields};
 use super::instance::{Line, LINES};
@@ -81,52 +81,49 @@ impl<'a> Cx<'a> {
         let Field::Child(n) = field else {
             return field.numbers(self.src, key);
         };
-        let Some(block) = n.children() else {
+        let Some(block) = n.children.as_deref() else {
             return field.numbers(self.src, key);
         };
         let err = |off: usize, m: String| self.src.error(off, key, m);
         let mut interp = Interp::Linear;
-        for e in n.entries() {
-            match e.name().map(|n| n.value()) {
+        for e in &n.entries {
+            match e.name() {
                 Some("interpolation") => {
-                    let s = e.value().as_string().unwrap_or("");
+                    let s = e.value.as_string().unwrap_or("");
                     interp = Interp::parse(s).ok_or_else(|| {
-                        err(e.span().offset(), format!("`interpolation` must be \"linear\", \"catmull-rom\" or \"step\", found {}", e.value()))
+                        err(e.span.start, format!("`interpolation` must be \"linear\", \"catmull-rom\" or \"step\", found {}", e.value))
                     })?;
                 }
                 _ => {
                     return Err(err(
-                        e.span().offset(),
+                        e.span.start,
                         format!("keyframed `{key}` takes only `interpolation=...` and a block of `key TIME VALUES...`"),
                     ))
                 }
             }
         }
         let mut keys: Vec<(f64, Vec<f64>)> = Vec::new();
-        for k in block.nodes() {
-            if k.name().value() != "key" {
+        for k in block {
+            if k.name() != "key" {
                 return Err(err(
-                    k.span().offset(),
+                    k.span.start,
                     format!(
                         "unknown `{}` in keyframed `{key}`; expected `key TIME VALUES...`",
-                        k.name().value()
+                        k.name()
                     ),
                 ));
             }
             let v = Field::Child(k).numbers(self.src, "key")?;
             if v.len() < 2 {
-                return Err(err(
-                    k.span().offset(),
-                    "a `key` needs a time and a value".into(),
-                ));
+                return Err(err(k.span.start, "a `key` needs a time and a value".into()));
             }
             if let Some((t_prev, prev)) = keys.last() {
                 if v[0] <= *t_prev {
-                    return Err(err(k.span().offset(), "key times must increase".into()));
+                    return Err(err(k.span.start, "key times must increase".into()));
                 }
                 if prev.len() != v.len() - 1 {
                     return Err(err(
-                        k.span().offset(),
+                        k.span.start,
                         format!("every key of `{key}` needs {} values", prev.len()),
                     ));
                 }
@@ -134,10 +131,7 @@ impl<'a> Cx<'a> {
             keys.push((v[0], v[1..].to_vec()));
         }
         if keys.is_empty() {
-            return Err(err(
-                n.span().offset(),
-                format!("keyframed `{key}` has no `key`"),
-            ));
+            return Err(err(n.span.start, format!("keyframed `{key}` has no `key`")));
         }
         Ok(self.clock.sample(&Track::new(interp, keys)))
     }
@@ -344,7 +338,7 @@ impl<'a> Cx<'a> {
         if operands.len() < min {
             let kind = f.kind();
             return Err(self.src.error(
-                f.node.span().offset(),
+                f.node.span.start,
                 kind,
                 format!("`{kind}` needs at least {min} component or node"),
             ));
@@ -359,7 +353,7 @@ impl<'a> Cx<'a> {
     /// One member of a node, decoded with its own keys.
     fn operand(
         &self,
-        node: &'a KdlNode,
+        node: &'a Node<'a>,
         member: Member,
         spec: KernelSpec<'a>,
         xf: &Similarity,

@@ -11,7 +11,9 @@
 
 use std::cell::{Cell, RefCell};
 
-use kdl::{KdlEntry, KdlNode, KdlValue};
+use smallvec::SmallVec;
+
+use crate::scene::kdl::{Entry, Node, Value};
 
 use super::source::Source;
 use super::Result;
@@ -24,35 +26,35 @@ pub const MAX_COORD: f64 = 1e30;
 /// A value as written: a property `key=value` or a child node `key v1 v2 ..`.
 #[derive(Clone, Copy)]
 pub enum Field<'a> {
-    Prop(&'a KdlEntry),
-    Child(&'a KdlNode),
+    Prop(&'a Entry<'a>),
+    Child(&'a Node<'a>),
 }
 
 impl<'a> Field<'a> {
     /// The key the value is written under.
     pub fn key(&self) -> &'a str {
         match self {
-            Field::Prop(e) => e.name().map_or("", |n| n.value()),
-            Field::Child(n) => n.name().value(),
+            Field::Prop(e) => e.name().unwrap_or(""),
+            Field::Child(n) => n.name(),
         }
     }
 
     pub fn offset(&self) -> usize {
         match self {
-            Field::Prop(e) => e.span().offset(),
-            Field::Child(n) => n.span().offset(),
+            Field::Prop(e) => e.span.start,
+            Field::Child(n) => n.span.start,
         }
     }
 
     /// The value as a node of its own (a member with a body, such as a CSG
     /// operand), which cannot be written as a property.
-    pub fn node(&self, src: &Source) -> Result<&'a KdlNode> {
+    pub fn node(&self, src: &Source) -> Result<&'a Node<'a>> {
         match self {
             Field::Child(n) => Ok(n),
             Field::Prop(e) => {
                 let key = self.key();
                 Err(src.error(
-                    e.span().offset(),
+                    e.span.start,
                     key,
                     format!("`{key}` is a node of its own (`{key} {{ ... }}`), not a property"),
                 ))
@@ -62,25 +64,25 @@ impl<'a> Field<'a> {
 
     /// The value's entries. A child node used as a value must be plain
     /// arguments: no properties, no children.
-    pub fn entries(&self, src: &Source, key: &str) -> Result<Vec<&'a KdlEntry>> {
+    pub fn entries(&self, src: &Source, key: &str) -> Result<&'a [Entry<'a>]> {
         match self {
-            Field::Prop(e) => Ok(vec![*e]),
+            Field::Prop(e) => Ok(std::slice::from_ref(*e)),
             Field::Child(n) => {
-                if let Some(p) = n.entries().iter().find(|e| e.name().is_some()) {
+                if let Some(p) = n.entries.iter().find(|e| e.name().is_some()) {
                     return Err(src.error(
-                        p.span().offset(),
+                        p.span.start,
                         key,
                         format!("`{key}` takes plain arguments, not properties"),
                     ));
                 }
-                if n.children().is_some() {
+                if n.children.is_some() {
                     return Err(src.error(
-                        n.span().offset(),
+                        n.span.start,
                         key,
                         format!("`{key}` takes arguments, not a `{{ }}` block"),
                     ));
                 }
-                Ok(n.entries().iter().collect())
+                Ok(&n.entries)
             }
         }
     }
@@ -88,27 +90,36 @@ impl<'a> Field<'a> {
     /// Any count of numbers, each finite and within [`MAX_COORD`].
     pub fn numbers(&self, src: &Source, key: &str) -> Result<Vec<f64>> {
         self.entries(src, key)?
-            .into_iter()
+            .iter()
             .map(|e| number(src, e, key))
             .collect()
     }
 
-    /// Exactly `N` numbers.
+    /// Exactly `N` numbers (each checked as by [`Field::numbers`] before the
+    /// count).
     pub fn array<const N: usize>(&self, src: &Source, key: &str) -> Result<[f64; N]> {
-        let v = self.numbers(src, key)?;
-        v.as_slice().try_into().map_err(|_| {
+        let entries = self.entries(src, key)?;
+        let mut out = [0.0; N];
+        for (i, e) in entries.iter().enumerate() {
+            let v = number(src, e, key)?;
+            if let Some(slot) = out.get_mut(i) {
+                *slot = v;
+            }
+        }
+        if entries.len() != N {
             let noun = if N == 1 { "number" } else { "numbers" };
-            src.error(
+            return Err(src.error(
                 self.offset(),
                 key,
-                format!("`{key}` takes {N} {noun}, found {}", v.len()),
-            )
-        })
+                format!("`{key}` takes {N} {noun}, found {}", entries.len()),
+            ));
+        }
+        Ok(out)
     }
 
-    fn single(&self, src: &Source, key: &str) -> Result<&'a KdlEntry> {
+    fn single(&self, src: &Source, key: &str) -> Result<&'a Entry<'a>> {
         let entries = self.entries(src, key)?;
-        match entries.as_slice() {
+        match entries {
             [e] => Ok(e),
             _ => Err(src.error(
                 self.offset(),
@@ -120,14 +131,14 @@ impl<'a> Field<'a> {
 
     pub fn string(&self, src: &Source, key: &str) -> Result<&'a str> {
         let e = self.single(src, key)?;
-        e.value()
+        e.value
             .as_string()
             .ok_or_else(|| type_error(src, e, key, "a string"))
     }
 
     pub fn boolean(&self, src: &Source, key: &str) -> Result<bool> {
         let e = self.single(src, key)?;
-        e.value()
+        e.value
             .as_bool()
             .ok_or_else(|| type_error(src, e, key, "#true or #false"))
     }
@@ -136,12 +147,12 @@ impl<'a> Field<'a> {
     pub fn integer(&self, src: &Source, key: &str, lo: u32, hi: u32) -> Result<u32> {
         let e = self.single(src, key)?;
         let v = e
-            .value()
+            .value
             .as_integer()
             .ok_or_else(|| type_error(src, e, key, "an integer"))?;
         if v < lo as i128 || v > hi as i128 {
             return Err(src.error(
-                e.span().offset(),
+                e.span.start,
                 key,
                 format!("`{key}` must be in {lo}..={hi}, found {v}"),
             ));
@@ -150,40 +161,40 @@ impl<'a> Field<'a> {
     }
 }
 
-fn kind_of(v: &KdlValue) -> &'static str {
+fn kind_of(v: &Value) -> &'static str {
     match v {
-        KdlValue::String(_) => "a string",
-        KdlValue::Integer(_) | KdlValue::Float(_) => "a number",
-        KdlValue::Bool(_) => "a boolean",
-        KdlValue::Null => "#null",
+        Value::String(_) => "a string",
+        Value::Integer(_) | Value::Float(_) => "a number",
+        Value::Bool(_) => "a boolean",
+        Value::Null => "#null",
     }
 }
 
-fn type_error(src: &Source, e: &KdlEntry, key: &str, expected: &str) -> crate::scene::SceneError {
+fn type_error(src: &Source, e: &Entry, key: &str, expected: &str) -> crate::scene::SceneError {
     src.error(
-        e.span().offset(),
+        e.span.start,
         key,
-        format!("`{key}` must be {expected}, found {}", kind_of(e.value())),
+        format!("`{key}` must be {expected}, found {}", kind_of(&e.value)),
     )
 }
 
 /// A finite number of magnitude at most [`MAX_COORD`].
-fn number(src: &Source, e: &KdlEntry, key: &str) -> Result<f64> {
-    let v = match e.value() {
-        KdlValue::Integer(i) => *i as f64,
-        KdlValue::Float(f) => *f,
+fn number(src: &Source, e: &Entry, key: &str) -> Result<f64> {
+    let v = match &e.value {
+        Value::Integer(i) => *i as f64,
+        Value::Float(f) => *f,
         _ => return Err(type_error(src, e, key, "a number")),
     };
     if !v.is_finite() {
         return Err(src.error(
-            e.span().offset(),
+            e.span.start,
             key,
             format!("`{key}` must be finite, found {v}"),
         ));
     }
     if v.abs() > MAX_COORD {
         return Err(src.error(
-            e.span().offset(),
+            e.span.start,
             key,
             format!("`{key}` is too large: |{v:e}| > {MAX_COORD:e}"),
         ));
@@ -211,12 +222,10 @@ fn arguments(n: usize) -> String {
 /// read keys that may repeat.
 pub struct Fields<'a> {
     pub src: &'a Source<'a>,
-    pub node: &'a KdlNode,
-    /// The node's keyed values as written: properties, then children.
-    written: Vec<Field<'a>>,
+    pub node: &'a Node<'a>,
     /// The keys the decoder asked for, in the order first asked: the keys
     /// this node accepts, as listed in the "unknown key" error.
-    asked: RefCell<Vec<&'static str>>,
+    asked: RefCell<SmallVec<[&'static str; 8]>>,
     /// How many leading positional arguments the decoder read.
     arguments_read: Cell<usize>,
 }
@@ -226,7 +235,7 @@ impl<'a> Fields<'a> {
     /// unread: keys it never asked for and surplus positional arguments.
     pub fn decode<T>(
         src: &'a Source<'a>,
-        node: &'a KdlNode,
+        node: &'a Node<'a>,
         decoder: impl FnOnce(&Fields<'a>) -> Result<T>,
     ) -> Result<T> {
         let fields = Self::new(src, node);
@@ -236,28 +245,26 @@ impl<'a> Fields<'a> {
         Ok(value)
     }
 
-    fn new(src: &'a Source<'a>, node: &'a KdlNode) -> Self {
-        let props = node
-            .entries()
-            .iter()
-            .filter(|e| e.name().is_some())
-            .map(Field::Prop);
-        let children = node
-            .children()
-            .into_iter()
-            .flat_map(|d| d.nodes())
-            .map(Field::Child);
+    fn new(src: &'a Source<'a>, node: &'a Node<'a>) -> Self {
         Self {
             src,
             node,
-            written: props.chain(children).collect(),
-            asked: RefCell::new(Vec::new()),
+            asked: RefCell::new(SmallVec::new()),
             arguments_read: Cell::new(0),
         }
     }
 
+    /// The node's keyed values as written: properties, then children.
+    fn written(&self) -> impl Iterator<Item = Field<'a>> {
+        let node = self.node;
+        let props = node.entries.iter().filter(|e| e.name().is_some());
+        props
+            .map(Field::Prop)
+            .chain(node.children().iter().map(Field::Child))
+    }
+
     pub fn kind(&self) -> &'a str {
-        self.node.name().value()
+        self.node.name()
     }
 
     fn ask(&self, key: &'static str) {
@@ -270,14 +277,14 @@ impl<'a> Fields<'a> {
     /// The first value written under `key`, without asking for it (for
     /// positions in errors).
     fn first(&self, key: &str) -> Option<Field<'a>> {
-        self.written.iter().find(|f| f.key() == key).copied()
+        self.written().find(|f| f.key() == key)
     }
 
     /// The value of a key that may be written once; a second one is an error.
     pub fn field(&self, key: &'static str) -> Result<Option<Field<'a>>> {
         self.ask(key);
-        let mut written = self.written.iter().filter(|f| f.key() == key);
-        let first = written.next().copied();
+        let mut written = self.written().filter(|f| f.key() == key);
+        let first = written.next();
         if let Some(second) = written.next() {
             return Err(self.src.error(
                 second.offset(),
@@ -295,21 +302,17 @@ impl<'a> Fields<'a> {
 
     /// Every value written under any of `keys`, which may repeat, in the
     /// order written (transform lines, whose order is their meaning).
-    pub fn all(&self, keys: impl IntoIterator<Item = &'static str>) -> Vec<Field<'a>> {
-        let keys: Vec<&'static str> = keys.into_iter().collect();
+    pub fn all(&self, keys: impl IntoIterator<Item = &'static str>) -> SmallVec<[Field<'a>; 8]> {
+        let keys: SmallVec<[&'static str; 32]> = keys.into_iter().collect();
         for &key in &keys {
             self.ask(key);
         }
-        self.written
-            .iter()
-            .filter(|f| keys.contains(&f.key()))
-            .copied()
-            .collect()
+        self.written().filter(|f| keys.contains(&f.key())).collect()
     }
 
     /// As [`Fields::all`], for members that are nodes of their own (the
     /// operands of a composite, the contents of an object).
-    pub fn nodes(&self, keys: impl IntoIterator<Item = &'static str>) -> Result<Vec<&'a KdlNode>> {
+    pub fn nodes(&self, keys: impl IntoIterator<Item = &'static str>) -> Result<Vec<&'a Node<'a>>> {
         self.all(keys)
             .into_iter()
             .map(|field| field.node(self.src))
@@ -328,12 +331,8 @@ impl<'a> Fields<'a> {
             .collect()
     }
 
-    fn positional(&self) -> Vec<&'a KdlEntry> {
-        self.node
-            .entries()
-            .iter()
-            .filter(|e| e.name().is_none())
-            .collect()
+    fn positional(&self) -> impl Iterator<Item = &'a Entry<'a>> {
+        self.node.entries.iter().filter(|e| e.name().is_none())
     }
 
     /// The node's `i`-th positional argument as a string (names and paths).
@@ -341,24 +340,23 @@ impl<'a> Fields<'a> {
         let kind = self.kind();
         self.arguments_read
             .set(self.arguments_read.get().max(i + 1));
-        let positional = self.positional();
-        let e = positional.get(i).ok_or_else(|| {
+        let e = self.positional().nth(i).ok_or_else(|| {
             self.src.error(
-                self.node.span().offset(),
+                self.node.span.start,
                 kind,
                 format!(
                     "`{kind}` takes {}, found {} (the {what})",
                     arguments(i + 1),
-                    positional.len()
+                    self.positional().count()
                 ),
             )
         })?;
-        let s = e.value().as_string().ok_or_else(|| {
+        let s = e.value.as_string().ok_or_else(|| {
             type_error(self.src, e, kind, &format!("followed by a {what} string"))
         })?;
         if s.is_empty() {
             return Err(self.src.error(
-                e.span().offset(),
+                e.span.start,
                 kind,
                 format!("the {what} of `{kind}` is empty"),
             ));
@@ -367,25 +365,25 @@ impl<'a> Fields<'a> {
     }
 
     fn refuse_unread_arguments(&self) -> Result<()> {
-        let (read, positional) = (self.arguments_read.get(), self.positional());
-        let Some(surplus) = positional.get(read) else {
+        let read = self.arguments_read.get();
+        let Some(surplus) = self.positional().nth(read) else {
             return Ok(());
         };
         let kind = self.kind();
         Err(self.src.error(
-            surplus.span().offset(),
+            surplus.span.start,
             kind,
             format!(
                 "`{kind}` takes {}, found {}",
                 arguments(read),
-                positional.len()
+                self.positional().count()
             ),
         ))
     }
 
     fn refuse_unasked_keys(&self) -> Result<()> {
         let asked = self.asked.borrow();
-        let Some(unknown) = self.written.iter().find(|f| !asked.contains(&f.key())) else {
+        let Some(unknown) = self.written().find(|f| !asked.contains(&f.key())) else {
             return Ok(());
         };
         let (key, kind) = (unknown.key(), self.kind());
@@ -403,9 +401,7 @@ impl<'a> Fields<'a> {
 
     /// An error about `key`, at its value if present, else at the node.
     pub fn error(&self, key: &str, message: impl Into<String>) -> crate::scene::SceneError {
-        let at = self
-            .first(key)
-            .map_or(self.node.span().offset(), |f| f.offset());
+        let at = self.first(key).map_or(self.node.span.start, |f| f.offset());
         self.src.error(at, key, message)
     }
 
@@ -413,7 +409,7 @@ impl<'a> Fields<'a> {
     pub fn required<T>(&self, key: &str, v: Option<T>) -> Result<T> {
         v.ok_or_else(|| {
             self.src.error(
-                self.node.span().offset(),
+                self.node.span.start,
                 key,
                 format!("`{}` needs `{key}`", self.kind()),
             )
@@ -500,8 +496,8 @@ impl<'a> Fields<'a> {
         let Field::Child(node) = field else {
             return Err(f.error("params", "write `params a=1 b=2` as a child node"));
         };
-        for e in node.entries() {
-            let at = e.span().offset();
+        for e in &node.entries {
+            let at = e.span.start;
             let Some(name) = e.name() else {
                 return Err(f.src.error(
                     at,
@@ -509,7 +505,6 @@ impl<'a> Fields<'a> {
                     "`params` takes named numbers, e.g. `params a=1 k=0.5`",
                 ));
             };
-            let name = name.value();
             let valid = name.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_')
                 && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
             if !valid {
@@ -519,9 +514,9 @@ impl<'a> Fields<'a> {
                     format!("`{name}` cannot be a parameter name"),
                 ));
             }
-            let v = match e.value() {
-                KdlValue::Integer(i) => *i as f64,
-                KdlValue::Float(v) => *v,
+            let v = match &e.value {
+                Value::Integer(i) => *i as f64,
+                Value::Float(v) => *v,
                 _ => {
                     return Err(f.src.error(
                         at,
@@ -554,17 +549,17 @@ impl<'a> Fields<'a> {
     pub fn string_start(&self, key: &str, value: &str) -> usize {
         let f = self;
         let Some(field) = f.first(key) else {
-            return f.node.span().offset();
+            return f.node.span.start;
         };
         let entry = match field {
             Field::Prop(e) => Some(e),
-            Field::Child(n) => n.entries().first(),
+            Field::Child(n) => n.entries.first(),
         };
         let Some(e) = entry else {
             return field.offset();
         };
-        let (start, len) = (e.span().offset(), e.span().len());
-        let text = f.src.text.get(start..start + len).unwrap_or("");
+        let start = e.span.start;
+        let text = f.src.text.get(start..e.span.end).unwrap_or("");
         match text.find(value) {
             Some(i) if !value.is_empty() => start + i,
             _ => start,

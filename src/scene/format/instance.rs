@@ -2,7 +2,7 @@
 //! the order written, each line applied after the ones above it, so
 //! `scale 2; translate 1 0 0` scales about the object's origin and then moves.
 
-use kdl::KdlNode;
+use crate::scene::kdl::Node;
 
 use super::fields::{Field, Fields};
 use super::materials::Materials;
@@ -81,7 +81,7 @@ pub fn compose(f: &Fields) -> Result<Transform> {
     }
     if Transform::from_affine(transform.m).is_none() {
         return Err(f.src.error(
-            f.node.span().offset(),
+            f.node.span.start,
             f.kind(),
             "the composed transform is singular or not finite",
         ));
@@ -111,7 +111,7 @@ fn placement<'a>(f: &Fields<'a>, materials: &Materials) -> Result<Placement<'a>>
 pub fn decode<'a>(
     src: &'a Source<'a>,
     materials: &Materials,
-    node: &'a KdlNode,
+    node: &'a Node<'a>,
 ) -> Result<Placement<'a>> {
     Fields::decode(src, node, |f| placement(f, materials))
 }
@@ -147,7 +147,7 @@ fn signed_unit(h: u64) -> f64 {
 pub fn decode_array<'a>(
     src: &'a Source<'a>,
     materials: &Materials,
-    node: &'a KdlNode,
+    node: &'a Node<'a>,
 ) -> Result<ArrayDesc<'a>> {
     Fields::decode(src, node, |f| {
         let base = placement(f, materials)?;

@@ -28,7 +28,7 @@ use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use kdl::{KdlDocument, KdlNode};
+use crate::scene::kdl::{Document, Node};
 
 use self::fields::Fields;
 use self::materials::Materials;
@@ -162,7 +162,7 @@ pub const MAX_GROUP_DEPTH: usize = 64;
 /// An object: its own geometry (if any) and the placements inside it.
 struct ObjectDef<'a> {
     proto: Option<u32>,
-    children: Vec<&'a KdlNode>,
+    children: Vec<&'a Node<'a>>,
     /// `nesting="forward"`: placed as one [`Group`] primitive whose inner
     /// BVH holds its contents once, instead of being flattened.
     forward: bool,
@@ -229,37 +229,36 @@ impl<'a> Loader<'a> {
 
     /// The three passes over the document, so the order of top-level nodes
     /// does not matter (module docs).
-    fn decode_document(&mut self, doc: &'a KdlDocument) -> Result<()> {
-        for node in doc.nodes() {
+    fn decode_document(&mut self, doc: &'a Document<'a>) -> Result<()> {
+        for node in &doc.nodes {
             self.scene_node(node)?;
         }
-        for node in doc.nodes() {
+        for node in &doc.nodes {
             self.geometry_node(node)?;
         }
-        for node in doc.nodes() {
-            if PLACEMENTS.contains(&node.name().value()) {
+        for node in &doc.nodes {
+            if PLACEMENTS.contains(&node.name()) {
                 self.placement(node)?;
             }
         }
         Ok(())
     }
 
-    fn error(&self, node: &KdlNode, message: impl Into<String>) -> SceneError {
-        self.src
-            .error(node.span().offset(), node.name().value(), message)
+    fn error(&self, node: &Node, message: impl Into<String>) -> SceneError {
+        self.src.error(node.span.start, node.name(), message)
     }
 
     /// Pass 1: scene-wide nodes and materials; refuses unknown top-level keys.
-    fn scene_node(&mut self, node: &'a KdlNode) -> Result<()> {
+    fn scene_node(&mut self, node: &'a Node<'a>) -> Result<()> {
         let src = self.src;
         let once = |set: bool| {
             if set {
-                Err(self.error(node, format!("`{}` is given twice", node.name().value())))
+                Err(self.error(node, format!("`{}` is given twice", node.name())))
             } else {
                 Ok(())
             }
         };
-        match node.name().value() {
+        match node.name() {
             "settings" => {
                 once(self.options.is_some())?;
                 self.options = Some(settings::settings(src, node)?);
@@ -303,8 +302,8 @@ impl<'a> Loader<'a> {
     }
 
     /// Pass 2: `object` definitions and top-level primitives.
-    fn geometry_node(&mut self, node: &'a KdlNode) -> Result<()> {
-        if node.name().value() == "object" {
+    fn geometry_node(&mut self, node: &'a Node<'a>) -> Result<()> {
+        if node.name() == "object" {
             return self.object(node);
         }
         let Some(desc) = self.decode_primitive(node) else {
@@ -326,7 +325,7 @@ impl<'a> Loader<'a> {
         }
     }
 
-    fn decode_primitive(&self, node: &KdlNode) -> Option<Result<PrimitiveDesc>> {
+    fn decode_primitive(&self, node: &Node) -> Option<Result<PrimitiveDesc>> {
         let cx = Context {
             src: self.src,
             materials: &self.materials,
@@ -335,7 +334,7 @@ impl<'a> Loader<'a> {
         primitives::decode(&cx, node)
     }
 
-    fn object(&mut self, node: &'a KdlNode) -> Result<()> {
+    fn object(&mut self, node: &'a Node<'a>) -> Result<()> {
         let (name, forward, contents) = Fields::decode(self.src, node, |f| {
             let name = f.argument(0, "name")?;
             let forward = nesting(f)?;
@@ -374,7 +373,7 @@ impl<'a> Loader<'a> {
     }
 
     /// Pass 3: a top-level `instance` or `instance-array`.
-    fn placement(&mut self, node: &'a KdlNode) -> Result<()> {
+    fn placement(&mut self, node: &'a Node<'a>) -> Result<()> {
         let mut stack = Vec::new();
         for (object, transform, material) in self.placements_of(node)? {
             self.flatten(node, object, transform, material, &mut stack)?;
@@ -384,8 +383,8 @@ impl<'a> Loader<'a> {
 
     /// The (object, transform, material override) triples a placement node
     /// stands for: one for `instance`, many for `instance-array`.
-    fn placements_of(&self, node: &'a KdlNode) -> Result<Vec<(&'a str, Transform, Option<u32>)>> {
-        if node.name().value() == "instance-array" {
+    fn placements_of(&self, node: &'a Node<'a>) -> Result<Vec<(&'a str, Transform, Option<u32>)>> {
+        if node.name() == "instance-array" {
             let a = instance::decode_array(self.src, &self.materials, node)?;
             if a.transforms.len() > MAX_INSTANCES {
                 return Err(self.error(node, format!("more than {MAX_INSTANCES} instances")));
@@ -406,7 +405,7 @@ impl<'a> Loader<'a> {
     /// fastest on one level too). Inner material overrides win over outer.
     fn flatten(
         &mut self,
-        at: &'a KdlNode,
+        at: &'a Node<'a>,
         object: &'a str,
         transform: Transform,
         material: Option<u32>,
@@ -445,7 +444,7 @@ impl<'a> Loader<'a> {
     /// The object's own geometry and its placements, flattened.
     fn flatten_contents(
         &mut self,
-        at: &'a KdlNode,
+        at: &'a Node<'a>,
         object: &'a str,
         transform: Transform,
         material: Option<u32>,
@@ -470,7 +469,7 @@ impl<'a> Loader<'a> {
     /// contents flattened into an inner world with its own BVH.
     fn group_prototype(
         &mut self,
-        at: &'a KdlNode,
+        at: &'a Node<'a>,
         object: &'a str,
         stack: &mut Vec<&'a str>,
     ) -> Result<u32> {
@@ -646,7 +645,7 @@ impl<'a> Loader<'a> {
 
     fn add_instance(
         &mut self,
-        node: &KdlNode,
+        node: &Node,
         prototype: u32,
         transform: Transform,
         material: Option<u32>,

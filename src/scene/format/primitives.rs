@@ -16,7 +16,7 @@
 use std::cell::Cell;
 use std::path::PathBuf;
 
-use kdl::KdlNode;
+use crate::scene::kdl::Node;
 
 use super::fields::Fields;
 use super::materials::Materials;
@@ -135,13 +135,13 @@ pub fn names() -> impl Iterator<Item = &'static str> {
 }
 
 /// Decodes a primitive node; `None` if the name is not a primitive.
-pub fn decode(cx: &Context, node: &KdlNode) -> Option<Result<PrimitiveDesc>> {
-    let &(_, decoder) = PRIMITIVES.iter().find(|(n, _)| *n == node.name().value())?;
+pub fn decode(cx: &Context, node: &Node) -> Option<Result<PrimitiveDesc>> {
+    let &(_, decoder) = PRIMITIVES.iter().find(|(n, _)| *n == node.name())?;
     Some(Fields::decode(cx.src, node, |f| {
         Ok(PrimitiveDesc {
             shape: decoder(f, cx)?,
             material: cx.materials.resolve(f, "material")?,
-            offset: node.span().offset(),
+            offset: node.span.start,
         })
     }))
 }

@@ -6,10 +6,10 @@ use super::source::Source;
 use super::Result;
 use crate::math::DVec3;
 use crate::scene::camera::{Camera, FovAxis};
+use crate::scene::kdl::Node;
 use crate::scene::light::Light;
 use crate::scene::material::Material;
 use crate::scene::RenderOptions;
-use kdl::KdlNode;
 
 /// At most 2^28 pixels (16k x 16k): beyond that the film alone would take
 /// gigabytes.
@@ -18,7 +18,7 @@ pub const MAX_SIDE: u32 = 1 << 16;
 pub const MAX_SPP: u32 = 1 << 16;
 pub const MAX_DEPTH: u32 = 1024;
 
-pub fn settings(src: &Source, node: &KdlNode) -> Result<RenderOptions> {
+pub fn settings(src: &Source, node: &Node) -> Result<RenderOptions> {
     let o = Fields::decode(src, node, |f| {
         let d = RenderOptions::default();
         let o = RenderOptions {
@@ -33,7 +33,7 @@ pub fn settings(src: &Source, node: &KdlNode) -> Result<RenderOptions> {
     })?;
     if o.width as u64 * o.height as u64 > MAX_PIXELS {
         return Err(src.error(
-            node.span().offset(),
+            node.span.start,
             "settings",
             format!("{}x{} is more than {MAX_PIXELS} pixels", o.width, o.height),
         ));
@@ -42,11 +42,11 @@ pub fn settings(src: &Source, node: &KdlNode) -> Result<RenderOptions> {
 }
 
 /// `background r g b`: the node itself is the value.
-pub fn background(src: &Source, node: &KdlNode) -> Result<DVec3> {
+pub fn background(src: &Source, node: &Node) -> Result<DVec3> {
     let c = DVec3::from_array(super::fields::Field::Child(node).array::<3>(src, "background")?);
     if c.min_element() < 0.0 {
         return Err(src.error(
-            node.span().offset(),
+            node.span.start,
             "background",
             "`background` must be a color with non-negative components",
         ));
@@ -54,7 +54,7 @@ pub fn background(src: &Source, node: &KdlNode) -> Result<DVec3> {
     Ok(c)
 }
 
-pub fn camera(src: &Source, node: &KdlNode) -> Result<Camera> {
+pub fn camera(src: &Source, node: &Node) -> Result<Camera> {
     let cam = Fields::decode(src, node, |f| {
         let d = Camera::default();
         Ok(Camera {
@@ -67,7 +67,7 @@ pub fn camera(src: &Source, node: &KdlNode) -> Result<Camera> {
     })?;
     if cam.frame(1, 1).is_none() {
         return Err(src.error(
-            node.span().offset(),
+            node.span.start,
             "camera",
             "`position` equals `look-at`, or `up` is parallel to the view direction",
         ));
@@ -103,7 +103,7 @@ fn light_color(f: &Fields) -> Result<DVec3> {
     Ok(color * f.non_negative("intensity", 1.0)?)
 }
 
-pub fn point_light(src: &Source, node: &KdlNode) -> Result<Light> {
+pub fn point_light(src: &Source, node: &Node) -> Result<Light> {
     Fields::decode(src, node, |f| {
         Ok(Light::Point {
             position: f.required("position", f.vec3("position")?)?,
@@ -113,7 +113,7 @@ pub fn point_light(src: &Source, node: &KdlNode) -> Result<Light> {
     })
 }
 
-pub fn directional_light(src: &Source, node: &KdlNode) -> Result<Light> {
+pub fn directional_light(src: &Source, node: &Node) -> Result<Light> {
     Fields::decode(src, node, |f| {
         Ok(Light::Directional {
             direction: f.required("direction", f.direction("direction")?)?,
@@ -123,7 +123,7 @@ pub fn directional_light(src: &Source, node: &KdlNode) -> Result<Light> {
 }
 
 /// `material "name" { ... }`: the name and the material.
-pub fn material<'a>(src: &'a Source, node: &'a KdlNode) -> Result<(&'a str, Material)> {
+pub fn material<'a>(src: &'a Source, node: &'a Node<'a>) -> Result<(&'a str, Material)> {
     Fields::decode(src, node, |f| {
         let d = Material::default();
         let m = Material {

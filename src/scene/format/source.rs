@@ -4,12 +4,12 @@
 
 use std::path::Path;
 
+use crate::scene::kdl::{self, Document, SyntaxError};
 use crate::scene::SceneError;
-use kdl::{KdlDocument, KdlError};
 
-/// Deepest `{` nesting accepted. The KDL parser (and any recursive decoder,
-/// e.g. CSG trees later) recurses per level; a stack overflow aborts the
-/// process and cannot be caught, so depth is refused before parsing.
+/// Deepest `{` nesting accepted: the decoder recurses per level (CSG and
+/// BlobTree trees), and a stack overflow aborts the process and cannot be
+/// caught, so the parser refuses deeper input.
 pub const MAX_NESTING: usize = 256;
 
 pub struct Source<'a> {
@@ -34,7 +34,7 @@ impl<'a> Source<'a> {
         (line, before[line_start..].chars().count() + 1)
     }
 
-    /// An error at byte `offset` (a KDL span's start) about `key`.
+    /// An error at byte `offset` (a span's start) about `key`.
     pub fn error(&self, offset: usize, key: &str, message: impl Into<String>) -> SceneError {
         let (line, col) = self.position(offset);
         SceneError {
@@ -46,62 +46,19 @@ impl<'a> Source<'a> {
         }
     }
 
-    /// Parses the text as KDL v2 after the nesting check.
-    pub fn parse(&self) -> Result<KdlDocument, SceneError> {
-        self.check_nesting()?;
-        KdlDocument::parse_v2(self.text).map_err(|e| self.syntax_error(&e))
+    /// Parses the text as KDL v2.
+    pub fn parse(&self) -> Result<Document<'a>, SceneError> {
+        kdl::parse(self.text, MAX_NESTING).map_err(|e| self.syntax_error(e))
     }
 
-    /// Counts braces without understanding strings or comments: that can only
-    /// over-count, and no real scene is 256 levels deep.
-    fn check_nesting(&self) -> Result<(), SceneError> {
-        let mut depth = 0usize;
-        for (i, b) in self.text.bytes().enumerate() {
-            match b {
-                b'{' => {
-                    depth += 1;
-                    if depth > MAX_NESTING {
-                        let (line, col) = self.position(i);
-                        return Err(SceneError {
-                            file: self.path.to_path_buf(),
-                            line,
-                            col,
-                            key: None,
-                            message: format!("nesting deeper than {MAX_NESTING} levels"),
-                        });
-                    }
-                }
-                b'}' => depth = depth.saturating_sub(1),
-                _ => {}
-            }
-        }
-        Ok(())
-    }
-
-    fn syntax_error(&self, e: &KdlError) -> SceneError {
-        let Some(d) = e.diagnostics.first() else {
-            return SceneError {
-                file: self.path.to_path_buf(),
-                line: 1,
-                col: 1,
-                key: None,
-                message: "KDL syntax error".into(),
-            };
-        };
-        let (line, col) = self.position(d.span.offset());
-        let mut message = format!(
-            "KDL syntax error: {}",
-            d.message.as_deref().unwrap_or("unexpected input")
-        );
-        if let Some(help) = &d.help {
-            message.push_str(&format!(" ({help})"));
-        }
+    fn syntax_error(&self, e: SyntaxError) -> SceneError {
+        let (line, col) = self.position(e.offset);
         SceneError {
             file: self.path.to_path_buf(),
             line,
             col,
             key: None,
-            message,
+            message: format!("KDL syntax error: {}", e.message),
         }
     }
 }
