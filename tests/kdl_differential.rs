@@ -12,9 +12,11 @@
 //! follow the grammar; those inputs are listed in [`KDL_CRATE_DEPARTS`] with
 //! what the grammar says.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use rootray::scene::kdl as ours;
+
+mod common;
 
 /// A value, comparable across the two parsers (NaN equal to NaN).
 #[derive(Debug, PartialEq)]
@@ -52,66 +54,75 @@ struct Tree {
 
 /// The tree the `kdl` crate reads, or `None` if it refuses the input.
 fn reference(text: &str) -> Option<Vec<Tree>> {
-    fn value(v: &kdl::KdlValue) -> Val {
-        match v {
-            kdl::KdlValue::String(s) => Val::Str(s.clone()),
-            kdl::KdlValue::Integer(i) => Val::Int(*i),
-            kdl::KdlValue::Float(f) => float(*f),
-            kdl::KdlValue::Bool(b) => Val::Bool(*b),
-            kdl::KdlValue::Null => Val::Null,
-        }
-    }
-    fn node(n: &kdl::KdlNode) -> Tree {
-        Tree {
-            name: n.name().value().to_string(),
-            start: n.span().offset(),
-            entries: n
-                .entries()
-                .iter()
-                .map(|e| Leaf {
-                    key: e.name().map(|k| k.value().to_string()),
-                    value: value(e.value()),
-                    start: e.span().offset(),
-                    end: e.span().offset() + e.span().len(),
-                })
-                .collect(),
-            children: n.children().map(|d| d.nodes().iter().map(node).collect()),
-        }
-    }
     let doc = kdl::KdlDocument::parse_v2(text).ok()?;
-    Some(doc.nodes().iter().map(node).collect())
+    Some(doc.nodes().iter().map(|n| tree(&as_ours(n))).collect())
 }
 
 /// The tree our reader reads, or `None` if it refuses the input.
 fn ours(text: &str) -> Option<Vec<Tree>> {
-    fn value(v: &ours::Value) -> Val {
-        match v {
-            ours::Value::String(s) => Val::Str(s.to_string()),
-            ours::Value::Integer(i) => Val::Int(*i),
-            ours::Value::Float(f) => float(*f),
-            ours::Value::Bool(b) => Val::Bool(*b),
-            ours::Value::Null => Val::Null,
-        }
-    }
-    fn node(n: &ours::Node) -> Tree {
-        Tree {
-            name: n.name().to_string(),
-            start: n.span.start,
-            entries: n
-                .entries
-                .iter()
-                .map(|e| Leaf {
-                    key: e.name().map(str::to_string),
-                    value: value(&e.value),
-                    start: e.span.start,
-                    end: e.span.end,
-                })
-                .collect(),
-            children: n.children.as_ref().map(|c| c.iter().map(node).collect()),
-        }
-    }
     let doc = ours::parse(text, usize::MAX).ok()?;
-    Some(doc.nodes.iter().map(node).collect())
+    Some(doc.nodes.iter().map(tree).collect())
+}
+
+fn span_of(offset: usize, len: usize) -> ours::Span {
+    ours::Span {
+        start: offset,
+        end: offset + len,
+    }
+}
+
+/// A node of the `kdl` crate as a node of ours.
+fn as_ours(n: &kdl::KdlNode) -> ours::Node<'static> {
+    let value = |v: &kdl::KdlValue| match v {
+        kdl::KdlValue::String(s) => ours::Value::String(s.clone().into()),
+        kdl::KdlValue::Integer(i) => ours::Value::Integer(*i),
+        kdl::KdlValue::Float(f) => ours::Value::Float(*f),
+        kdl::KdlValue::Bool(b) => ours::Value::Bool(*b),
+        kdl::KdlValue::Null => ours::Value::Null,
+    };
+    ours::Node {
+        name: n.name().value().to_string().into(),
+        span: span_of(n.span().offset(), n.span().len()),
+        entries: n
+            .entries()
+            .iter()
+            .map(|e| ours::Entry {
+                name: e.name().map(|k| k.value().to_string().into()),
+                value: value(e.value()),
+                span: span_of(e.span().offset(), e.span().len()),
+            })
+            .collect(),
+        children: n
+            .children()
+            .map(|d| d.nodes().iter().map(as_ours).collect()),
+    }
+}
+
+/// What the comparison looks at: names, entries (key, value, start, end),
+/// children, and where each node starts.
+fn tree(n: &ours::Node) -> Tree {
+    let value = |v: &ours::Value| match v {
+        ours::Value::String(s) => Val::Str(s.to_string()),
+        ours::Value::Integer(i) => Val::Int(*i),
+        ours::Value::Float(f) => float(*f),
+        ours::Value::Bool(b) => Val::Bool(*b),
+        ours::Value::Null => Val::Null,
+    };
+    Tree {
+        name: n.name().to_string(),
+        start: n.span.start,
+        entries: n
+            .entries
+            .iter()
+            .map(|e| Leaf {
+                key: e.name().map(str::to_string),
+                value: value(&e.value),
+                start: e.span.start,
+                end: e.span.end,
+            })
+            .collect(),
+        children: n.children.as_ref().map(|c| c.iter().map(tree).collect()),
+    }
 }
 
 /// Where the two parsers differ on `text`, if they do.
@@ -135,13 +146,21 @@ fn disagreement(text: &str) -> Option<String> {
     ))
 }
 
-fn assert_agree(inputs: impl IntoIterator<Item = String>) -> usize {
-    let mut count = 0;
+/// Fails on every input the parsers disagree on, unless `excused` (a
+/// known departure); returns how many inputs there were and how many were
+/// excused.
+fn assert_agree_unless(
+    inputs: impl IntoIterator<Item = String>,
+    excused: impl Fn(&str) -> bool,
+) -> (usize, usize) {
+    let (mut count, mut excuses) = (0, 0);
     let mut failures = Vec::new();
     for text in inputs {
         count += 1;
-        if let Some(d) = disagreement(&text) {
-            failures.push(d);
+        match disagreement(&text) {
+            None => {}
+            Some(_) if excused(&text) => excuses += 1,
+            Some(d) => failures.push(d),
         }
     }
     assert!(
@@ -150,30 +169,24 @@ fn assert_agree(inputs: impl IntoIterator<Item = String>) -> usize {
         failures.len(),
         failures[..failures.len().min(30)].join("\n")
     );
-    count
+    (count, excuses)
+}
+
+fn assert_agree(inputs: impl IntoIterator<Item = String>) {
+    assert_agree_unless(inputs, |_| false);
 }
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
-fn kdl_files(dir: &Path, out: &mut Vec<PathBuf>) {
-    for entry in std::fs::read_dir(dir).unwrap() {
-        let p = entry.unwrap().path();
-        if p.is_dir() {
-            kdl_files(&p, out);
-        } else if p.extension().is_some_and(|e| e == "kdl") {
-            out.push(p);
-        }
-    }
-}
-
 /// `scenes/**/*.kdl` and `benches/povray/scenes/*.kdl`, by path.
 fn shipped_scenes() -> Vec<(PathBuf, String)> {
-    let mut paths = Vec::new();
-    kdl_files(&root().join("scenes"), &mut paths);
-    kdl_files(&root().join("benches/povray/scenes"), &mut paths);
-    paths.sort();
+    let mut paths = common::files_with_extension(&root().join("scenes"), "kdl");
+    paths.extend(common::files_with_extension(
+        &root().join("benches/povray/scenes"),
+        "kdl",
+    ));
     assert!(paths.len() > 30, "scenes not found");
     paths
         .into_iter()
@@ -199,8 +212,7 @@ fn generated_scenes_agree() {
         .status()
         .expect("python3 runs benches/povray/generate.py");
     assert!(status.success());
-    let mut paths = Vec::new();
-    kdl_files(dir.path(), &mut paths);
+    let paths = common::files_with_extension(dir.path(), "kdl");
     assert!(paths.len() >= 4, "{paths:?}");
     assert_agree(paths.iter().map(|p| std::fs::read_to_string(p).unwrap()));
 }
@@ -811,24 +823,8 @@ fn mutated_scenes_agree() {
         }
         text
     });
-    let mut departures = 0;
-    let mut failures = Vec::new();
-    for text in mutants {
-        let Some(d) = disagreement(&text) else {
-            continue;
-        };
-        if is_departure(&text) {
-            departures += 1;
-        } else {
-            failures.push(d);
-        }
-    }
-    assert!(
-        failures.is_empty(),
-        "{} of {MUTANTS} mutants disagree:\n{}",
-        failures.len(),
-        failures[..failures.len().min(30)].join("\n")
-    );
+    let (count, departures) = assert_agree_unless(mutants, is_departure);
+    assert_eq!(count, MUTANTS);
     // A few mutants meet the departures; far more would mean the rewrite
     // hides real differences.
     assert!(departures < MUTANTS / 50, "{departures} departures");

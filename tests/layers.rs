@@ -8,7 +8,9 @@
 //! suites of a higher floor (`bench::suites`): they are not part of the
 //! library's dependency graph.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
+
+mod common;
 
 /// Floor of each top-level module of the library.
 const FLOORS: &[(&str, u32)] = &[
@@ -30,17 +32,6 @@ const CLI_CRATES: &[&str] = &["clap", "indicatif", "plotters"];
 
 fn floor(module: &str) -> Option<u32> {
     FLOORS.iter().find(|(m, _)| *m == module).map(|&(_, f)| f)
-}
-
-fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
-    for entry in std::fs::read_dir(dir).unwrap() {
-        let p = entry.unwrap().path();
-        if p.is_dir() {
-            rust_files(&p, out);
-        } else if p.extension().is_some_and(|e| e == "rs") {
-            out.push(p);
-        }
-    }
 }
 
 /// The code lines of a file: comments dropped, test modules cut off.
@@ -112,9 +103,7 @@ fn crate_modules(code: &str) -> Vec<String> {
 #[test]
 fn no_module_imports_from_a_higher_floor() {
     let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
-    let mut files = Vec::new();
-    rust_files(&src, &mut files);
-    files.sort();
+    let files = common::files_with_extension(&src, "rs");
     let mut uphill = Vec::new();
     let mut checked = 0;
     for file in &files {
@@ -215,8 +204,7 @@ fn reads_like_history(comment: &str) -> bool {
 #[test]
 fn no_comment_carries_history() {
     let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
-    let mut files = Vec::new();
-    rust_files(&src, &mut files);
+    let files = common::files_with_extension(&src, "rs");
     let mut found = Vec::new();
     for file in &files {
         let text = std::fs::read_to_string(file).unwrap();

@@ -322,8 +322,10 @@ impl<'a> Fields<'a> {
     /// As [`Fields::all`] for the keys of `table`, each value with its
     /// key's row: lines whose meaning is looked up by key.
     pub fn lines<T: Copy>(&self, table: &[(&'static str, T)]) -> Vec<(Field<'a>, T)> {
-        self.all(table.iter().map(|&(key, _)| key))
-            .into_iter()
+        for &(key, _) in table {
+            self.ask(key);
+        }
+        self.written()
             .filter_map(|field| {
                 let &(_, row) = table.iter().find(|(key, _)| *key == field.key())?;
                 Some((field, row))

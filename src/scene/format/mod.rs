@@ -1,8 +1,9 @@
 //! The KDL scene format (reference: `docs/scene-format.md`).
 //!
 //! KDL because scenes are written by hand: it has comments, nests as deep as
-//! CSG trees will need, and every node and value carries its source span, so
-//! every error names `file:line:col` and the key.
+//! CSG trees will need, and our reader ([`crate::scene::kdl`]) gives every
+//! node and value its source span, so every error names `file:line:col` and
+//! the key.
 //!
 //! The decoder is typed and strict: unknown, repeated and missing keys are
 //! errors, numbers must be finite and sane, and nothing on any input panics.

@@ -60,12 +60,14 @@ impl<'a> Cursor<'a> {
             "inf" => Value::Float(f64::INFINITY),
             "-inf" => Value::Float(f64::NEG_INFINITY),
             "nan" => Value::Float(f64::NAN),
-            word => return Err(self.error_at(
-                start,
-                format!(
+            word => {
+                return Err(self.error_at(
+                    start,
+                    format!(
                     "unknown keyword `#{word}`: expected #true, #false, #null, #inf, #-inf or #nan"
                 ),
-            )),
+                ))
+            }
         };
         Ok(value)
     }
