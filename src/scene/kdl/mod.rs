@@ -5,6 +5,11 @@
 //! annotations are read and dropped; names and strings borrow the text
 //! unless escapes or dedenting changed them.
 //!
+//! `tests/kdl_differential.rs` holds it against the `kdl` crate, the
+//! reference implementation, on every shipped scene, a corpus of tricky
+//! snippets and thousands of mutants, and lists where that crate departs
+//! from the grammar (we follow the grammar).
+//!
 //! Layout: [`ast`] (the document), [`parser`] (nodes, entries, children
 //! blocks, slashdash), [`values`] (strings, numbers and keywords by their
 //! first character), [`strings`], [`numbers`], [`space`] (whitespace and
