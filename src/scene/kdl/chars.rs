@@ -34,6 +34,31 @@ pub fn is_disallowed(c: char) -> bool {
     )
 }
 
+/// Byte offset of the first code point the document may not contain (a
+/// byte order mark is allowed as the first one).
+pub fn first_disallowed(text: &str) -> Option<usize> {
+    let bytes = text.as_bytes();
+    let mut i = 0;
+    while let Some(&b) = bytes.get(i) {
+        if b.is_ascii() {
+            // Most of a document: control characters but the whitespace
+            // and newline ones, and DEL.
+            let control = b < 0x20 && !matches!(b, b'\t' | b'\n' | 0x0B | 0x0C | b'\r');
+            if control || b == 0x7F {
+                return Some(i);
+            }
+            i += 1;
+            continue;
+        }
+        let c = text[i..].chars().next().unwrap_or_default();
+        if is_disallowed(c) && !(i == 0 && c == '\u{FEFF}') {
+            return Some(i);
+        }
+        i += c.len_utf8();
+    }
+    None
+}
+
 /// `identifier-char`: anything but whitespace, newlines, the punctuation of
 /// the syntax and the disallowed code points.
 pub fn is_identifier_char(c: char) -> bool {

@@ -7,7 +7,8 @@
 use std::borrow::Cow;
 
 use super::ast::{Document, Entry, Node, Span, Value};
-use super::cursor::{Cursor, Result};
+use super::chars;
+use super::cursor::{Cursor, Result, SyntaxError};
 
 /// What may still follow in a node after its name (the grammar allows
 /// entries, then slashdashed children blocks, one children block, and more
@@ -62,7 +63,9 @@ pub fn parse(text: &str, max_nesting: usize) -> Result<Document<'_>> {
         entries: Vec::new(),
         max_nesting,
     };
-    p.check_code_points()?;
+    if let Some(at) = chars::first_disallowed(text) {
+        return Err(disallowed(text, at));
+    }
     p.cur.eat("\u{FEFF}");
     p.nodes()?;
     Ok(Document { nodes: p.finished })
@@ -294,44 +297,19 @@ impl<'a> Parser<'a> {
         }
         Ok(())
     }
-
-    /// Refuses the code points a document may not contain anywhere (a byte
-    /// order mark only as the first character).
-    fn check_code_points(&self) -> Result<()> {
-        let text = self.cur.text;
-        let bytes = text.as_bytes();
-        let mut i = 0;
-        while i < bytes.len() {
-            let b = bytes[i];
-            if b.is_ascii() {
-                if (b < 0x20 && !matches!(b, b'\t' | b'\n' | 0x0B | 0x0C | b'\r')) || b == 0x7F {
-                    return Err(self.disallowed(i));
-                }
-                i += 1;
-                continue;
-            }
-            let c = text[i..].chars().next().unwrap_or_default();
-            if super::chars::is_disallowed(c) && !(i == 0 && c == '\u{FEFF}') {
-                return Err(self.disallowed(i));
-            }
-            i += c.len_utf8();
-        }
-        Ok(())
-    }
-
-    fn disallowed(&self, at: usize) -> super::cursor::SyntaxError {
-        let c = self.cur.text[at..].chars().next().unwrap_or_default();
-        self.cur.error_at(
-            at,
-            format!(
-                "U+{:04X} may not appear in a KDL document (write it as `\\u{{{:x}}}` in a quoted string)",
-                c as u32, c as u32
-            ),
-        )
-    }
 }
 
 const AFTER_BLOCK: &str = "expected `;`, a newline or `}` to end the node after its children block";
 
 const SLASHDASH_AFTER_BLOCK: &str = "after a children block, `/-` may only comment out another \
     children block; end the node with `;` or a newline first";
+
+fn disallowed(text: &str, at: usize) -> SyntaxError {
+    let c = text[at..].chars().next().unwrap_or_default() as u32;
+    SyntaxError {
+        offset: at,
+        message: format!(
+            "U+{c:04X} may not appear in a KDL document (write it as `\\u{{{c:x}}}` in a quoted string)"
+        ),
+    }
+}
