@@ -207,3 +207,52 @@ impl TriangleMesh {
         })
     }
 }
+
+/// For each vertex of a mesh, the triangles that use it (compressed rows):
+/// the candidates a ray may really hit when an f32 test offered a
+/// neighbouring triangle of that vertex's fan that the f64 test rejects.
+#[derive(Clone, Debug, Default)]
+pub struct VertexRing {
+    /// Row `v` is `triangles[start[v]..start[v + 1]]`.
+    start: Vec<u32>,
+    triangles: Vec<u32>,
+}
+
+impl VertexRing {
+    pub fn new(mesh: &TriangleMesh) -> Self {
+        let mut start = vec![0u32; mesh.positions.len() + 1];
+        for t in &mesh.indices {
+            for &v in t {
+                start[v as usize + 1] += 1;
+            }
+        }
+        for v in 1..start.len() {
+            start[v] += start[v - 1];
+        }
+        let mut fill = start.clone();
+        let mut triangles = vec![0u32; mesh.indices.len() * 3];
+        for (ti, t) in mesh.indices.iter().enumerate() {
+            for &v in t {
+                triangles[fill[v as usize] as usize] = ti as u32;
+                fill[v as usize] += 1;
+            }
+        }
+        Self { start, triangles }
+    }
+
+    /// The triangles sharing a vertex with `tri` (itself included, and a
+    /// triangle once per shared vertex).
+    pub fn around(&self, mesh: &TriangleMesh, tri: usize) -> impl Iterator<Item = usize> + '_ {
+        let [a, b, c] = mesh.indices[tri];
+        [a, b, c].into_iter().flat_map(move |v| {
+            let (s, e) = (self.start[v as usize], self.start[v as usize + 1]);
+            self.triangles[s as usize..e as usize]
+                .iter()
+                .map(|&t| t as usize)
+        })
+    }
+
+    pub fn memory_bytes(&self) -> usize {
+        (self.start.len() + self.triangles.len()) * 4
+    }
+}

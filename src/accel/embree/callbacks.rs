@@ -11,7 +11,9 @@ use sys::{hitn, rayn};
 
 use super::{QueryContext, UserGeometry};
 use crate::math::float::next_up_f32;
-use crate::world::{Geometry, Hit, PrimRef};
+use crate::math::Ray;
+use crate::shapes::mesh::{TriangleMesh, VertexRing};
+use crate::world::{Geometry, GeometryKind, Hit, PrimRef};
 
 pub(super) unsafe extern "C" fn bounds(args: *const sys::RTCBoundsFunctionArguments) {
     let args = &*args;
@@ -132,9 +134,11 @@ pub(super) unsafe extern "C" fn triangle_intersect_filter(
         let prim = filter_prim(args, user, lane);
         let ray = user.object_ray(world, prim.instance, &ctx.world_ray);
         let limit = ctx.closest.cull_bound();
-        let kept = user_geometry(user)
-            .intersect(prim.prim as usize, &ray, ctx.t_min, limit)
-            .is_some_and(|surface| ctx.closest.offer(Hit { prim, surface }, ray.dir.length()));
+        let geometry = user_geometry(user);
+        let kept = match geometry.intersect(prim.prim as usize, &ray, ctx.t_min, limit) {
+            Some(surface) => ctx.closest.offer(Hit { prim, surface }, ray.dir.length()),
+            None => rescue_neighbours(user, geometry, prim, &ray, ctx),
+        };
         if kept {
             // While the filter runs, the ray's `tfar` is the candidate's f32
             // `t`, which Embree keeps on acceptance: it becomes the cull
@@ -148,7 +152,56 @@ pub(super) unsafe extern "C" fn triangle_intersect_filter(
     }
 }
 
-/// Triangle candidates of an occlusion query, confirmed by the f64 test.
+/// Embree's f32 test and the f64 test may disagree about which side of a
+/// shared edge or vertex a ray passes; Embree offers only its side, so when
+/// the f64 test rejects that triangle, the triangles around its vertices
+/// are tested in f64 here: the ray cannot escape between them, and the hit
+/// is the one the BVH backend, testing every triangle whose box it meets,
+/// finds. Returns whether one was kept.
+unsafe fn rescue_neighbours(
+    user: &UserGeometry,
+    geometry: &Geometry,
+    prim: PrimRef,
+    ray: &Ray,
+    ctx: &mut QueryContext,
+) -> bool {
+    let Some((mesh, ring)) = vertex_ring(user, geometry) else {
+        return false;
+    };
+    let mut kept = false;
+    for tri in ring.around(mesh, prim.prim as usize) {
+        if tri == prim.prim as usize {
+            continue;
+        }
+        let limit = ctx.closest.cull_bound();
+        if let Some(surface) = mesh.intersect_triangle(tri, ray, ctx.t_min, limit) {
+            let hit = Hit {
+                prim: PrimRef {
+                    prim: tri as u32,
+                    ..prim
+                },
+                surface,
+            };
+            kept |= ctx.closest.offer(hit, ray.dir.length());
+        }
+    }
+    kept
+}
+
+/// A mesh geometry's triangles around each vertex, built on first use.
+unsafe fn vertex_ring<'g>(
+    user: &'g UserGeometry,
+    geometry: &'g Geometry,
+) -> Option<(&'g TriangleMesh, &'g VertexRing)> {
+    let GeometryKind::Mesh(mesh) = &geometry.kind else {
+        return None;
+    };
+    Some((mesh, user.ring.get_or_init(|| VertexRing::new(mesh))))
+}
+
+/// Triangle candidates of an occlusion query, confirmed by the f64 test;
+/// where it rejects one, the triangles around its vertices decide (see
+/// [`rescue_neighbours`]).
 pub(super) unsafe extern "C" fn triangle_occluded_filter(
     args: *const sys::RTCFilterFunctionNArguments,
 ) {
@@ -156,16 +209,21 @@ pub(super) unsafe extern "C" fn triangle_occluded_filter(
     let user = &*(args.geometryUserPtr as *const UserGeometry);
     let world = &*user.world;
     let ctx = &*(args.context as *const QueryContext);
+    let geometry = user_geometry(user);
     for lane in 0..args.N as usize {
         let valid = args.valid.add(lane);
-        if *valid != 0
-            && !world.occluded_primitive(
-                filter_prim(args, user, lane),
-                &ctx.world_ray,
-                ctx.t_min,
-                ctx.t_max,
-            )
-        {
+        if *valid == 0 {
+            continue;
+        }
+        let prim = filter_prim(args, user, lane);
+        let ray = user.object_ray(world, prim.instance, &ctx.world_ray);
+        let (t_min, t_max) = (ctx.t_min, ctx.t_max);
+        let blocked = geometry.occluded(prim.prim as usize, &ray, t_min, t_max)
+            || vertex_ring(user, geometry).is_some_and(|(mesh, ring)| {
+                ring.around(mesh, prim.prim as usize)
+                    .any(|tri| mesh.intersect_triangle(tri, &ray, t_min, t_max).is_some())
+            });
+        if !blocked {
             *valid = 0;
         }
     }

@@ -29,7 +29,7 @@ use embree4_sys as sys;
 use crate::accel::{Accel, AccelError, Backend};
 use crate::math::float::{next_down_f32, next_up_f32};
 use crate::math::Ray;
-use crate::shapes::mesh::TriangleMesh;
+use crate::shapes::mesh::{TriangleMesh, VertexRing};
 use crate::world::{ClosestHit, Geometry, GeometryKind, Hit, World};
 
 pub use device::Device;
@@ -41,6 +41,9 @@ pub(crate) struct UserGeometry {
     pub shape: *const Geometry,
     pub prototype: u32,
     pub geometry: u32,
+    /// Triangles around each vertex of a mesh geometry, built when a triangle
+    /// filter first needs them.
+    pub ring: std::sync::OnceLock<VertexRing>,
     /// The instance, for a geometry attached directly to the top scene
     /// ([`INSTANCED`] for one inside an instanced prototype scene, whose
     /// instance Embree reports in the context).
@@ -136,6 +139,7 @@ impl EmbreeAccel {
                         shape: geom,
                         prototype: pi as u32,
                         geometry: gi as u32,
+                        ring: std::sync::OnceLock::new(),
                         instance,
                     });
                     let g = match &geom.kind {
