@@ -1,11 +1,6 @@
-//! For every shipped scene, both backends return the same object and t
-//! (relative 1e-6) for every pixel, primary and shadow rays, and every hit
-//! lies inside its primitive's own bounds.
-//!
-//! Triangle-edge ties: Embree's f32 triangle test and our f64 watertight test
-//! may pick different triangles of one mesh for a ray through a shared edge
-//! (measured: a handful per 100k rays). Such a pixel still has the same mesh
-//! and the same t within 1e-6; the test allows at most 0.1 % of them.
+//! For every shipped scene, both backends return the same hit, bit for bit
+//! (primitive, `t`, normals, error bound), for every pixel, agree on every
+//! shadow ray, and every hit lies inside its primitive's own bounds.
 #![cfg(feature = "embree")]
 
 use std::path::{Path, PathBuf};
@@ -53,13 +48,13 @@ fn assert_inside_bounds(scene: &Scene, ray: &Ray, hit: &Hit, what: &str) {
     );
 }
 
-fn compare(path: &Path) -> (usize, usize) {
+fn compare(path: &Path) -> usize {
     let scene = rootray::scene::load(path).unwrap_or_else(|e| panic!("{e}"));
     let embree = accel::build(scene.world.clone(), Backend::Embree).unwrap();
     let bvh = accel::build(scene.world.clone(), Backend::Bvh).unwrap();
     let (w, h) = (160u32, 120u32);
     let frame = scene.camera.frame(w, h).unwrap();
-    let (mut hits, mut ties) = (0, 0);
+    let mut hits = 0;
     for y in 0..h {
         for x in 0..w {
             let what = format!("{}: pixel {x},{y}", path.display());
@@ -71,16 +66,12 @@ fn compare(path: &Path) -> (usize, usize) {
                 (a, b) => panic!("{what}: embree {a:?} vs bvh {b:?}"),
             };
             hits += 1;
-            let rel = (a.t() - b.t()).abs() / a.t().abs().max(1e-300);
-            assert!(rel <= 1e-6, "{what}: t {} vs {}", a.t(), b.t());
-            if a.prim != b.prim {
-                assert_eq!(
-                    (a.prim.instance, a.prim.geometry),
-                    (b.prim.instance, b.prim.geometry),
-                    "{what}: different objects"
-                );
-                ties += 1;
-            }
+            // Bit for bit: the same primitive, `t` and surface hit.
+            assert_eq!(
+                (a.prim, a.t().to_bits(), a.surface),
+                (b.prim, b.t().to_bits(), b.surface),
+                "{what}"
+            );
             let ray = frame.ray(x as f64 + 0.5, y as f64 + 0.5);
             assert_inside_bounds(&scene, &ray, &a, &what);
             assert_inside_bounds(&scene, &ray, &b, &what);
@@ -103,7 +94,7 @@ fn compare(path: &Path) -> (usize, usize) {
             }
         }
     }
-    (hits, ties)
+    hits
 }
 
 #[test]
@@ -117,13 +108,8 @@ fn every_shipped_scene_gives_the_same_hits_on_both_backends() {
         "expected the shipped scenes, found {scenes:?}"
     );
     for path in scenes {
-        let (hits, ties) = compare(&path);
+        let hits = compare(&path);
         assert!(hits > 0, "{}: nothing visible", path.display());
-        assert!(
-            ties * 1000 <= hits,
-            "{}: {ties} edge ties in {hits} hits",
-            path.display()
-        );
-        eprintln!("{}: {hits} hits, {ties} triangle-edge ties", path.display());
+        eprintln!("{}: {hits} hits, identical", path.display());
     }
 }

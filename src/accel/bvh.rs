@@ -167,10 +167,11 @@ impl Accel for BvhAccel {
     fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<Hit> {
         let mut closest = ClosestHit::new(t_max);
         self.traverse(ray, t_min, t_max, |prim, object_ray| {
-            let surface = self.world.geometry(prim).intersect(
+            let surface = self.world.geometry(prim).intersect_before(
                 prim.prim as usize,
                 object_ray,
                 t_min,
+                closest.t_max(),
                 closest.cull_bound(),
             )?;
             closest

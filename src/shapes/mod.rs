@@ -97,6 +97,15 @@ pub trait Shape: Send + Sync + Debug {
     /// Nearest hit with `t_min <= t <= t_max`.
     fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<SurfaceHit>;
 
+    /// [`Shape::intersect`] searched up to `t_max`, with the hit built only
+    /// when `t <= keep` (a backend's cull bound: a hit beyond it cannot win).
+    /// The search itself must not depend on `keep`, so that every backend
+    /// computes the same bits for the same surface.
+    #[inline]
+    fn intersect_before(&self, ray: &Ray, t_min: f64, t_max: f64, keep: f64) -> Option<SurfaceHit> {
+        self.intersect(ray, t_min, t_max).filter(|h| h.t <= keep)
+    }
+
     /// Any hit in `[t_min, t_max]` (shadow rays); shapes override it when they
     /// can stop earlier than a closest-hit search.
     fn occluded(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
@@ -154,6 +163,14 @@ pub trait RootSurface: Send + Sync + Debug {
     /// `t_min <= t <= t_max`.
     fn nearest_root(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<f64>;
 
+    /// [`RootSurface::nearest_root`], or `None` early where no root can be
+    /// at or before `keep` (the search must not otherwise depend on `keep`;
+    /// see [`Shape::intersect_before`]).
+    #[inline]
+    fn nearest_root_before(&self, ray: &Ray, t_min: f64, t_max: f64, keep: f64) -> Option<f64> {
+        self.nearest_root(ray, t_min, t_max).filter(|&t| t <= keep)
+    }
+
     /// The hit at a root found by [`RootSurface::nearest_root`] (or among
     /// the crossings).
     fn hit_at(&self, ray: &Ray, t: f64) -> SurfaceHit;
@@ -182,6 +199,12 @@ impl<S: RootSurface> Shape for S {
     #[inline]
     fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<SurfaceHit> {
         let t = self.nearest_root(ray, t_min, t_max)?;
+        Some(self.hit_at(ray, t))
+    }
+
+    #[inline]
+    fn intersect_before(&self, ray: &Ray, t_min: f64, t_max: f64, keep: f64) -> Option<SurfaceHit> {
+        let t = self.nearest_root_before(ray, t_min, t_max, keep)?;
         Some(self.hit_at(ray, t))
     }
 

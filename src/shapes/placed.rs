@@ -45,6 +45,13 @@ impl Shape for Placed {
             .map(|h| h.to_outer_space(&self.transform, ray))
     }
 
+    fn intersect_before(&self, ray: &Ray, t_min: f64, t_max: f64, keep: f64) -> Option<SurfaceHit> {
+        let local = self.transform.ray_to_object(ray);
+        self.shape
+            .intersect_before(&local, t_min, t_max, keep)
+            .map(|h| h.to_outer_space(&self.transform, ray))
+    }
+
     fn occluded(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
         self.shape
             .occluded(&self.transform.ray_to_object(ray), t_min, t_max)

@@ -103,13 +103,10 @@ impl RootSurface for RatioEllipsoid {
         self.bounds
     }
 
-    /// Not cut at `t_max`, as `PolynomialSurface::nearest_root` and for
-    /// the same reason.
     fn nearest_root(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<f64> {
-        self.roots(ray, t_min, f64::INFINITY, SolveMode::First)
+        self.roots(ray, t_min, t_max, SolveMode::First)
             .first()
             .copied()
-            .filter(|&t| t <= t_max)
     }
 
     fn hit_at(&self, ray: &Ray, t: f64) -> SurfaceHit {

@@ -62,16 +62,23 @@ impl<P: PolynomialSurface> RootSurface for P {
         PolynomialSurface::bounds(self)
     }
 
-    /// The segment is not cut at `t_max`: the root's bits then do not
-    /// depend on how far a query still looks (a backend's culling bound
-    /// after earlier hits), so every backend and traversal order computes
-    /// the same `t` for the same surface; a first root beyond `t_max` is no
-    /// hit.
     #[inline(always)]
     fn nearest_root(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<f64> {
-        let seg = self.segment(ray, t_min, f64::INFINITY)?;
+        let seg = self.segment(ray, t_min, t_max)?;
         let roots = seg.solve(self.solver(), &self.segment_poly(&seg), SolveMode::First);
-        roots.first().copied().filter(|&t| t <= t_max)
+        roots.first().copied()
+    }
+
+    /// A segment entered beyond `keep` holds no root before it; otherwise
+    /// the root is sought as by [`RootSurface::nearest_root`].
+    #[inline(always)]
+    fn nearest_root_before(&self, ray: &Ray, t_min: f64, t_max: f64, keep: f64) -> Option<f64> {
+        let seg = self.segment(ray, t_min, t_max)?;
+        if seg.lo > keep {
+            return None;
+        }
+        let roots = seg.solve(self.solver(), &self.segment_poly(&seg), SolveMode::First);
+        roots.first().copied().filter(|&t| t <= keep)
     }
 
     #[inline]

@@ -54,8 +54,14 @@ impl Hit {
 /// shrinks as hits arrive, so culling at the current `B` never drops a hit
 /// that could still win: both backends, in any traversal order, give the
 /// same winner.
+///
+/// Backends ask each primitive for its nearest hit up to `t_max` of the
+/// query, never up to the current cull bound: a shape's root can depend in
+/// its last bits on the interval it is sought in (a conditioned segment, a
+/// span list), and the cull bound depends on what a backend met first.
 #[derive(Clone, Debug)]
 pub struct ClosestHit {
+    t_max: f64,
     bound: f64,
     /// The hits with `t <= bound`.
     kept: smallvec::SmallVec<[Hit; 4]>,
@@ -64,16 +70,23 @@ pub struct ClosestHit {
 impl ClosestHit {
     pub fn new(t_max: f64) -> Self {
         Self {
+            t_max,
             bound: t_max,
             kept: smallvec::SmallVec::new(),
         }
     }
 
     /// Hits beyond this `t` cannot change the result: traversal may cull
-    /// them, and shapes need not report them.
+    /// the boxes beyond it.
     #[inline]
     pub fn cull_bound(&self) -> f64 {
         self.bound
+    }
+
+    /// The query's own end, which primitives are searched up to.
+    #[inline]
+    pub fn t_max(&self) -> f64 {
+        self.t_max
     }
 
     /// Offers a candidate found for a ray whose direction has length

@@ -64,6 +64,25 @@ impl Geometry {
         }
     }
 
+    /// [`Shape::intersect_before`] of one primitive (triangles are cheap
+    /// to finish, so they are tested whole).
+    #[inline]
+    pub fn intersect_before(
+        &self,
+        prim: usize,
+        ray: &Ray,
+        t_min: f64,
+        t_max: f64,
+        keep: f64,
+    ) -> Option<SurfaceHit> {
+        match &self.kind {
+            GeometryKind::Mesh(m) => m
+                .intersect_triangle(prim, ray, t_min, t_max)
+                .filter(|h| h.t <= keep),
+            GeometryKind::Shape(s) => s.intersect_before(ray, t_min, t_max, keep),
+        }
+    }
+
     #[inline]
     pub fn occluded(&self, prim: usize, ray: &Ray, t_min: f64, t_max: f64) -> bool {
         match &self.kind {

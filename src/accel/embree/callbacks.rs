@@ -49,7 +49,13 @@ pub(super) unsafe extern "C" fn intersect(args: *const sys::RTCIntersectFunction
         if *args.valid.add(lane) != -1 {
             continue;
         }
-        let Some(surface) = geometry.intersect(0, &ray, ctx.t_min, ctx.closest.cull_bound()) else {
+        let Some(surface) = geometry.intersect_before(
+            0,
+            &ray,
+            ctx.t_min,
+            ctx.closest.t_max(),
+            ctx.closest.cull_bound(),
+        ) else {
             continue;
         };
         if !ctx.closest.offer(Hit { prim, surface }, ray.dir.length()) {
@@ -133,7 +139,7 @@ pub(super) unsafe extern "C" fn triangle_intersect_filter(
         }
         let prim = filter_prim(args, user, lane);
         let ray = user.object_ray(world, prim.instance, &ctx.world_ray);
-        let limit = ctx.closest.cull_bound();
+        let limit = ctx.closest.t_max();
         let geometry = user_geometry(user);
         let kept = match geometry.intersect(prim.prim as usize, &ray, ctx.t_min, limit) {
             Some(surface) => ctx.closest.offer(Hit { prim, surface }, ray.dir.length()),
@@ -173,7 +179,7 @@ unsafe fn rescue_neighbours(
         if tri == prim.prim as usize {
             continue;
         }
-        let limit = ctx.closest.cull_bound();
+        let limit = ctx.closest.t_max();
         if let Some(surface) = mesh.intersect_triangle(tri, ray, ctx.t_min, limit) {
             let hit = Hit {
                 prim: PrimRef {
