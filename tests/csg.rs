@@ -332,3 +332,27 @@ fn no_phantom_shadow_from_a_union_operand() {
         }
     }
 }
+
+/// Shadow rays through random trees (unions answered operand by operand)
+/// agree with the closest-hit search for segments that start outside the
+/// solid, ending anywhere along the ray.
+#[test]
+fn occlusion_agrees_with_the_closest_hit() {
+    let mut disagree = 0;
+    let mut g = Rng::new(77);
+    for seed in 0..300u64 {
+        let csg = csg_tree(&mut g, 1 + (seed % 10) as u32);
+        for _ in 0..8 {
+            let ray = random_ray(&mut g);
+            if csg.contains(ray.origin) == Some(true) {
+                continue;
+            }
+            for t_max in [0.5, 2.0, 3.5, 5.0, f64::INFINITY] {
+                let any = csg.occluded(&ray, 0.0, t_max);
+                let first = csg.intersect(&ray, 0.0, t_max).is_some();
+                disagree += (any != first) as u32;
+            }
+        }
+    }
+    assert_eq!(disagree, 0);
+}

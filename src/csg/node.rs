@@ -194,6 +194,20 @@ impl Shape for Csg {
         self.first_boundary(ray, t_min, t_max)
     }
 
+    /// A shadow ray starts and ends outside the solid, so it meets a union
+    /// exactly where it meets an operand: those are asked first, each able
+    /// to stop at its first boundary, without span lists. An intersection
+    /// or difference needs the spans (a boundary of one operand counts only
+    /// inside or outside the other).
+    fn occluded(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
+        match self.op {
+            Op::Union => {
+                self.left.occluded(ray, t_min, t_max) || self.right.occluded(ray, t_min, t_max)
+            }
+            _ => self.first_boundary(ray, t_min, t_max).is_some(),
+        }
+    }
+
     fn crossings(
         &self,
         ray: &Ray,
