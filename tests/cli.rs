@@ -264,3 +264,20 @@ fn embree_backend_is_refused_when_not_built() {
     assert_eq!(o.status.code(), Some(1));
     assert!(stderr(&o).contains("no Embree backend"), "{}", stderr(&o));
 }
+
+/// Negative interval ends in any float spelling are values, not options.
+#[test]
+fn roots_accepts_negative_exponent_interval_ends() {
+    use std::io::Write;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_rootray"))
+        .args(["roots", "--interval", "-1e+16", "1e+16", "--solver", "auto"])
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    child.stdin.take().unwrap().write_all(b"-1 0 1\n").unwrap();
+    let o = child.wait_with_output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(String::from_utf8_lossy(&o.stdout).trim(), "-1 1");
+}

@@ -16,7 +16,7 @@ pub struct RootsArgs {
     #[arg(long, default_value = "auto", value_parser = parse_solver)]
     pub solver: Solver,
     /// The search interval [T0, T1].
-    #[arg(long, num_args = 2, value_names = ["T0", "T1"], allow_negative_numbers = true, default_values_t = [f64::NEG_INFINITY, f64::INFINITY])]
+    #[arg(long, num_args = 2, value_names = ["T0", "T1"], allow_hyphen_values = true, default_values_t = [f64::NEG_INFINITY, f64::INFINITY])]
     pub interval: Vec<f64>,
     #[arg(long, default_value = "all", value_parser = parse_mode)]
     pub mode: SolveMode,
