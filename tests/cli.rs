@@ -281,3 +281,38 @@ fn roots_accepts_negative_exponent_interval_ends() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert_eq!(String::from_utf8_lossy(&o.stdout).trim(), "-1 1");
 }
+
+/// Rays on which the implicit solver gave up are reported, not hidden.
+#[test]
+fn render_reports_rays_the_implicit_solver_gave_up_on() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("budget.kdl");
+    std::fs::write(
+        &scene,
+        r#"camera { position 0 0 5; look-at 0 0 0; fov 30 }
+intersection {
+    implicit { equation "sin(100000*x) - y"; bounds -1 -1 -1 1 1 1 }
+    sphere { radius 0.9 }
+}
+"#,
+    )
+    .unwrap();
+    let out = dir.path().join("b.png");
+    let o = rootray(&[
+        "render",
+        scene.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--width",
+        "4",
+        "--height",
+        "3",
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("stopped at their evaluation budget"),
+        "{}",
+        stderr(&o)
+    );
+}

@@ -111,11 +111,13 @@ fn render_scene(
     };
     let bar = progress_bar(!args.quiet);
     let cpu_before = process_cpu_seconds();
+    let gave_up_before = rootray::implicit::solve::budget_exhausted();
     let result = render_with_progress(scene, accel.as_ref(), &req, &|done, all| {
         bar.set_length(all as u64);
         bar.set_position(done as u64);
     });
     let render_cpu = cpu_before.zip(process_cpu_seconds()).map(|(a, b)| b - a);
+    let gave_up = rootray::implicit::solve::budget_exhausted() - gave_up_before;
     bar.finish_and_clear();
     let (film, stats) = result?;
     film.write_png(output)?;
@@ -134,6 +136,13 @@ fn render_scene(
             stats.rays.shadow,
             stats.rays.reflection,
             stats.rays_per_second() / 1e6
+        );
+    }
+    // A search that gave up is a possible hole nobody sees: always say so.
+    if gave_up > 0 {
+        eprintln!(
+            "warning: {gave_up} implicit-surface searches stopped at their evaluation budget ({} per ray); those rays may miss a surface",
+            rootray::implicit::solve::MAX_EVALS
         );
     }
     Ok(())
