@@ -304,9 +304,9 @@ intersection {
         "-o",
         out.to_str().unwrap(),
         "--width",
-        "4",
+        "8",
         "--height",
-        "3",
+        "6",
         "--quiet",
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
