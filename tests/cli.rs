@@ -282,7 +282,8 @@ fn roots_accepts_negative_exponent_interval_ends() {
     assert_eq!(String::from_utf8_lossy(&o.stdout).trim(), "-1 1");
 }
 
-/// Rays on which the implicit solver gave up are reported, not hidden.
+/// Rays on which the implicit solver gave up are reported, not hidden (the
+/// shadow rays cross `sin(1e5 x)` thousands of times).
 #[test]
 fn render_reports_rays_the_implicit_solver_gave_up_on() {
     let dir = tempfile::tempdir().unwrap();
@@ -290,6 +291,7 @@ fn render_reports_rays_the_implicit_solver_gave_up_on() {
     std::fs::write(
         &scene,
         r#"camera { position 0 0 5; look-at 0 0 0; fov 30 }
+point-light { position 2 3 5 }
 intersection {
     implicit { equation "sin(100000*x) - y"; bounds -1 -1 -1 1 1 1 }
     sphere { radius 0.9 }
