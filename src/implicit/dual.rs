@@ -20,6 +20,16 @@ pub trait Num: Copy + std::fmt::Debug {
     fn sub(self, o: Self) -> Self;
     fn mul(self, o: Self) -> Self;
     fn div(self, o: Self) -> Self;
+    /// `self * c` for a constant `c`.
+    #[inline]
+    fn mul_c(self, c: f64) -> Self {
+        self.mul(Self::konst(c))
+    }
+    /// `self + c` for a constant `c`.
+    #[inline]
+    fn add_c(self, c: f64) -> Self {
+        self.add(Self::konst(c))
+    }
     fn neg(self) -> Self;
     fn sqr(self) -> Self;
     fn abs(self) -> Self;
@@ -31,6 +41,11 @@ pub trait Num: Copy + std::fmt::Debug {
     fn pow(self, y: Self) -> Self;
     fn sin(self) -> Self;
     fn cos(self) -> Self;
+    /// `(sin, cos)`, computed together where that is cheaper.
+    #[inline]
+    fn sin_cos(self) -> (Self, Self) {
+        (self.sin(), self.cos())
+    }
     fn tan(self) -> Self;
     fn atan2(self, x: Self) -> Self;
     fn min(self, o: Self) -> Self;
@@ -224,6 +239,14 @@ impl Num for Interval {
         Interval::div(self, o)
     }
     #[inline]
+    fn mul_c(self, c: f64) -> Self {
+        Interval::mul_c(self, c)
+    }
+    #[inline]
+    fn add_c(self, c: f64) -> Self {
+        Interval::add_c(self, c)
+    }
+    #[inline]
     fn neg(self) -> Self {
         Interval::neg(self)
     }
@@ -266,6 +289,10 @@ impl Num for Interval {
     #[inline]
     fn cos(self) -> Self {
         Interval::cos(self)
+    }
+    #[inline]
+    fn sin_cos(self) -> (Self, Self) {
+        Interval::sin_cos(self)
     }
     #[inline]
     fn tan(self) -> Self {
@@ -355,6 +382,17 @@ impl Num for Interval {
     }
 }
 
+/// `[f(0), .., f(N - 1)]`. `std::array::from_fn` leaves a closure call per
+/// element in the interval evaluation (about a tenth of its instructions).
+#[inline(always)]
+fn each<T: Num, const N: usize>(f: impl Fn(usize) -> T) -> [T; N] {
+    let mut d = [T::konst(0.0); N];
+    for (i, di) in d.iter_mut().enumerate() {
+        *di = f(i);
+    }
+    d
+}
+
 /// Forward-mode dual number: a value and its partial derivatives.
 #[derive(Clone, Copy, Debug)]
 pub struct Dual<T, const N: usize> {
@@ -371,7 +409,7 @@ impl<T: Num, const N: usize> Dual<T, N> {
     fn chain(v: T, d: &[T; N], k: T) -> Self {
         Self {
             v,
-            d: std::array::from_fn(|i| d[i].mul(k)),
+            d: each(|i| d[i].mul(k)),
         }
     }
 }
@@ -388,21 +426,21 @@ impl<T: Num, const N: usize> Num for Dual<T, N> {
     fn add(self, o: Self) -> Self {
         Self {
             v: self.v.add(o.v),
-            d: std::array::from_fn(|i| self.d[i].add(o.d[i])),
+            d: each(|i| self.d[i].add(o.d[i])),
         }
     }
     #[inline]
     fn sub(self, o: Self) -> Self {
         Self {
             v: self.v.sub(o.v),
-            d: std::array::from_fn(|i| self.d[i].sub(o.d[i])),
+            d: each(|i| self.d[i].sub(o.d[i])),
         }
     }
     #[inline]
     fn mul(self, o: Self) -> Self {
         Self {
             v: self.v.mul(o.v),
-            d: std::array::from_fn(|i| self.d[i].mul(o.v).add(self.v.mul(o.d[i]))),
+            d: each(|i| self.d[i].mul(o.v).add(self.v.mul(o.d[i]))),
         }
     }
     #[inline]
@@ -410,14 +448,28 @@ impl<T: Num, const N: usize> Num for Dual<T, N> {
         let q = self.v.div(o.v);
         Self {
             v: q,
-            d: std::array::from_fn(|i| self.d[i].sub(q.mul(o.d[i])).div(o.v)),
+            d: each(|i| self.d[i].sub(q.mul(o.d[i])).div(o.v)),
+        }
+    }
+    #[inline]
+    fn mul_c(self, c: f64) -> Self {
+        Self {
+            v: self.v.mul_c(c),
+            d: each(|i| self.d[i].mul_c(c)),
+        }
+    }
+    #[inline]
+    fn add_c(self, c: f64) -> Self {
+        Self {
+            v: self.v.add_c(c),
+            d: self.d,
         }
     }
     #[inline]
     fn neg(self) -> Self {
         Self {
             v: self.v.neg(),
-            d: std::array::from_fn(|i| self.d[i].neg()),
+            d: each(|i| self.d[i].neg()),
         }
     }
     #[inline]
@@ -466,16 +518,21 @@ impl<T: Num, const N: usize> Num for Dual<T, N> {
         let yx = y.v.div(self.v);
         Self {
             v: r,
-            d: std::array::from_fn(|i| r.mul(y.d[i].mul(l).add(yx.mul(self.d[i])))),
+            d: each(|i| r.mul(y.d[i].mul(l).add(yx.mul(self.d[i])))),
         }
     }
     #[inline]
     fn sin(self) -> Self {
-        Self::chain(self.v.sin(), &self.d, self.v.cos())
+        self.sin_cos().0
     }
     #[inline]
     fn cos(self) -> Self {
-        Self::chain(self.v.cos(), &self.d, self.v.sin().neg())
+        self.sin_cos().1
+    }
+    #[inline]
+    fn sin_cos(self) -> (Self, Self) {
+        let (s, c) = self.v.sin_cos();
+        (Self::chain(s, &self.d, c), Self::chain(c, &self.d, s.neg()))
     }
     #[inline]
     fn tan(self) -> Self {
@@ -488,7 +545,7 @@ impl<T: Num, const N: usize> Num for Dual<T, N> {
         let r2 = x.v.sqr().add(self.v.sqr());
         Self {
             v: self.v.atan2(x.v),
-            d: std::array::from_fn(|i| x.v.mul(self.d[i]).sub(self.v.mul(x.d[i])).div(r2)),
+            d: each(|i| x.v.mul(self.d[i]).sub(self.v.mul(x.d[i])).div(r2)),
         }
     }
     #[inline]
@@ -499,7 +556,7 @@ impl<T: Num, const N: usize> Num for Dual<T, N> {
             1 => Self { v, d: o.d },
             _ => Self {
                 v,
-                d: std::array::from_fn(|i| self.d[i].hull(o.d[i])),
+                d: each(|i| self.d[i].hull(o.d[i])),
             },
         }
     }
@@ -511,7 +568,7 @@ impl<T: Num, const N: usize> Num for Dual<T, N> {
             1 => Self { v, d: self.d },
             _ => Self {
                 v,
-                d: std::array::from_fn(|i| self.d[i].hull(o.d[i])),
+                d: each(|i| self.d[i].hull(o.d[i])),
             },
         }
     }
@@ -549,7 +606,7 @@ impl<T: Num, const N: usize> Num for Dual<T, N> {
     fn hull(self, o: Self) -> Self {
         Self {
             v: self.v.hull(o.v),
-            d: std::array::from_fn(|i| self.d[i].hull(o.d[i])),
+            d: each(|i| self.d[i].hull(o.d[i])),
         }
     }
 }

@@ -4,9 +4,11 @@
 //! Soundness: for every operator, the interval result contains every value
 //! the f64 point operator can produce for arguments in the input intervals
 //! (tested by proptest in `tests/implicit.rs`). Basic operations are correctly
-//! rounded in IEEE 754, so widening each end by one ulp suffices; libm's
-//! transcendental functions are not correctly rounded (glibc: < 1-2 ulp), so
-//! they are widened by [`LIBM_ULPS`] ulps.
+//! rounded in IEEE 754, so widening each end by one ulp suffices (the code
+//! widens by `|x| 2^-52` plus the least subnormal, at least an ulp and
+//! branch-free); libm's transcendental functions are not correctly rounded
+//! (glibc: < 1-2 ulp), so they are widened by [`LIBM_ULPS`] times that.
+//! Sine and cosine have their own enclosure, in `trig.rs`.
 //!
 //! Domains: an interval is the set of *defined* values. `sqrt([-1, 4])` is
 //! `[0, 2]`, `ln([-1, 0])` is `[-inf, -inf]` clipped to nothing, an argument
@@ -24,27 +26,52 @@ pub struct Interval {
     pub hi: f64,
 }
 
+/// The least subnormal: the ulp of 0 and of every subnormal.
+const TINY: f64 = f64::from_bits(1);
+
+/// At or below the float under `x`: `x` minus at least one ulp (`|x| 2^-52`
+/// is at least an ulp of a normal `x`, [`TINY`] one of 0 and the
+/// subnormals), rounded to nearest, which keeps a value at or below a float
+/// at or below it. Three flops and no branch (`next_down` tests for NaN,
+/// infinities and zero first); NaN for `x = +inf`, which `out` turns into
+/// `-inf`.
 #[inline]
-fn down(x: f64) -> f64 {
-    x.next_down()
+pub(super) fn down(x: f64) -> f64 {
+    x - (x.abs() * f64::EPSILON + TINY)
 }
+/// At or above the float over `x` (see [`down`]); NaN for `x = -inf`.
 #[inline]
-fn up(x: f64) -> f64 {
-    x.next_up()
+pub(super) fn up(x: f64) -> f64 {
+    x + (x.abs() * f64::EPSILON + TINY)
 }
+/// At least `n` ulps below `x`.
 #[inline]
-fn down_n(mut x: f64, n: u32) -> f64 {
-    for _ in 0..n {
-        x = x.next_down();
+fn down_n(x: f64, n: u32) -> f64 {
+    x - n as f64 * (x.abs() * f64::EPSILON + TINY)
+}
+/// At least `n` ulps above `x`.
+#[inline]
+fn up_n(x: f64, n: u32) -> f64 {
+    x + n as f64 * (x.abs() * f64::EPSILON + TINY)
+}
+
+/// `min` and `max` as one instruction each: when an argument is NaN they
+/// may return it, and `out` makes a NaN end infinite.
+#[inline]
+pub(super) fn min2(a: f64, b: f64) -> f64 {
+    if a < b {
+        a
+    } else {
+        b
     }
-    x
 }
 #[inline]
-fn up_n(mut x: f64, n: u32) -> f64 {
-    for _ in 0..n {
-        x = x.next_up();
+pub(super) fn max2(a: f64, b: f64) -> f64 {
+    if a > b {
+        a
+    } else {
+        b
     }
-    x
 }
 
 /// Product with `0 * inf = 0` (the limit that bounds a finite product).
@@ -82,32 +109,25 @@ impl Interval {
         }
     }
 
-    /// Rounded outward by one ulp; NaN ends (inf - inf) become infinite.
+    /// Rounded outward by at least one ulp; NaN ends (inf - inf) become
+    /// infinite.
     #[inline]
     fn out(lo: f64, hi: f64) -> Self {
-        let lo = if lo.is_nan() {
-            f64::NEG_INFINITY
-        } else {
-            down(lo)
-        };
-        let hi = if hi.is_nan() { f64::INFINITY } else { up(hi) };
-        Self { lo, hi }
+        Self::nan_to_inf(down(lo), up(hi))
     }
 
     /// For libm results.
     #[inline]
-    fn out_libm(lo: f64, hi: f64) -> Self {
-        let lo = if lo.is_nan() {
-            f64::NEG_INFINITY
-        } else {
-            down_n(lo, LIBM_ULPS)
-        };
-        let hi = if hi.is_nan() {
-            f64::INFINITY
-        } else {
-            up_n(hi, LIBM_ULPS)
-        };
-        Self { lo, hi }
+    pub(super) fn out_libm(lo: f64, hi: f64) -> Self {
+        Self::nan_to_inf(down_n(lo, LIBM_ULPS), up_n(hi, LIBM_ULPS))
+    }
+
+    #[inline]
+    fn nan_to_inf(lo: f64, hi: f64) -> Self {
+        Self {
+            lo: if lo.is_nan() { f64::NEG_INFINITY } else { lo },
+            hi: if hi.is_nan() { f64::INFINITY } else { hi },
+        }
     }
 
     #[inline]
@@ -184,7 +204,32 @@ impl Interval {
             mul0(self.hi, o.lo),
             mul0(self.hi, o.hi),
         );
-        Self::out(a.min(b).min(c.min(d)), a.max(b).max(c.max(d)))
+        Self::out(min2(min2(a, b), min2(c, d)), max2(max2(a, b), max2(c, d)))
+    }
+
+    /// `self * c` for a constant: two products instead of four.
+    #[inline]
+    pub fn mul_c(self, c: f64) -> Self {
+        if self.is_empty() {
+            return Self::EMPTY;
+        }
+        if c > 0.0 {
+            Self::out(self.lo * c, self.hi * c)
+        } else if c < 0.0 {
+            Self::out(self.hi * c, self.lo * c)
+        } else {
+            // 0 * inf is the limit 0 of the finite products, as in `mul`.
+            self.mul(Self::point(c))
+        }
+    }
+
+    /// `self + c` for a constant.
+    #[inline]
+    pub fn add_c(self, c: f64) -> Self {
+        if self.is_empty() {
+            return Self::EMPTY;
+        }
+        Self::out(self.lo + c, self.hi + c)
     }
 
     /// `1 / x`; the whole line if `x` contains 0 inside, a ray if 0 is an end.
@@ -353,43 +398,16 @@ impl Interval {
         r
     }
 
+    /// [`Interval::sin_cos`] (`trig.rs`) computes both; a lone `sin` or
+    /// `cos` costs the same.
+    #[inline]
     pub fn sin(self) -> Self {
-        // sin(x) = cos(x - pi/2); the shift is rounded outward.
-        if self.is_empty() {
-            return self;
-        }
-        let h = std::f64::consts::FRAC_PI_2;
-        Self::out(self.lo - h, self.hi - h).cos()
+        self.sin_cos().0
     }
 
+    #[inline]
     pub fn cos(self) -> Self {
-        if self.is_empty() {
-            return self;
-        }
-        if !(self.width() < std::f64::consts::TAU) || !self.lo.is_finite() || !self.hi.is_finite() {
-            return Self::new(-1.0, 1.0);
-        }
-        let pi = std::f64::consts::PI;
-        let (a, b) = (self.lo.cos(), self.hi.cos());
-        let mut r = Self::out_libm(a.min(b), a.max(b));
-        // Extrema at k pi: k even -> 1, odd -> -1. pi is not exact in f64, so
-        // an extremum is assumed present if it is within rounding of the range.
-        let slack = 4.0 * f64::EPSILON * self.mag().max(1.0);
-        let k0 = ((self.lo - slack) / pi).ceil();
-        let k1 = ((self.hi + slack) / pi).floor();
-        let mut k = k0;
-        while k <= k1 {
-            if (k / 2.0).fract() == 0.0 {
-                r.hi = 1.0;
-            } else {
-                r.lo = -1.0;
-            }
-            k += 1.0;
-            if k - k0 > 2.0 {
-                break;
-            }
-        }
-        Self::new(r.lo.max(-1.0), r.hi.min(1.0))
+        self.sin_cos().1
     }
 
     pub fn tan(self) -> Self {

@@ -2,8 +2,10 @@
 //!
 //! - [`parse`]: text to an expression tree (errors name the position);
 //! - [`tape`]: the tree compiled once to a flat SSA instruction list,
-//!   evaluated over any [`dual::Num`];
+//!   evaluated over any [`dual::Num`] (`lower` turns the builder's ops into
+//!   it: constant operands inside the instruction, sin/cos pairs fused);
 //! - [`interval`]: outward-rounded interval arithmetic, domain-aware;
+//!   `trig` its sine and cosine (both from one evaluation at the midpoint);
 //! - [`dual`]: forward-mode AD over f64 and over intervals;
 //! - [`solve`]: root isolation along a ray (interval bisection + safeguarded
 //!   Newton; optional Lipschitz sphere tracing with derived bounds);
@@ -19,11 +21,13 @@
 pub mod dual;
 pub mod extrude;
 pub mod interval;
+mod lower;
 pub mod parse;
 pub mod solve;
 pub mod superquadric;
 pub mod surface;
 pub mod tape;
+mod trig;
 
 pub use interval::Interval;
 pub use parse::{compile, ParseError};

@@ -90,19 +90,32 @@ fn inside(v: f64) -> bool {
     v < 0.0
 }
 
-/// Newton in a bracket `[a, b]` with `inside(ga) != inside(gb)`.
+/// Newton steps per refinement before giving up on a bracket (bisection
+/// alone halves a bracket of any f64 width to `dt_min` in fewer).
+const MAX_REFINE_STEPS: u32 = 200;
+
+/// Newton in a bracket `[a, b]` with `inside(ga) != inside(gb)`, safeguarded
+/// by bisection (Numerical Recipes' `rtsafe`: bisect when the Newton point
+/// leaves the bracket or the step is not half the one before last). Returns
+/// a point of the final bracket and the bracket's width (at most `dt_min`).
+///
+/// Newton converging from one side moves only that end of the bracket, so
+/// once its step is below `dt_min / 2` the next evaluation is a probe a
+/// quarter of `dt_min` beyond the Newton point: it lands past the root and
+/// closes the bracket from the other side in one evaluation.
 fn refine(g: &mut impl RayFunction, mut a: f64, mut b: f64, ga: f64, dt_min: f64) -> (f64, f64) {
     let a_in = inside(ga);
     let mut x = 0.5 * (a + b);
-    for _ in 0..200 {
+    // The best estimate: the last Newton point.
+    let mut best = x;
+    let (mut step, mut step_old) = (b - a, b - a);
+    for _ in 0..MAX_REFINE_STEPS {
         let (v, dv) = g.value_deriv(x);
         if v == 0.0 {
             return (x, 0.0);
         }
-        if v.is_nan() {
-            // Undefined inside the bracket: bisect toward the defined end.
-            b = x;
-        } else if inside(v) == a_in {
+        // Undefined (NaN) is not inside: the bracket keeps its defined end.
+        if !v.is_nan() && inside(v) == a_in {
             a = x;
         } else {
             b = x;
@@ -110,18 +123,36 @@ fn refine(g: &mut impl RayFunction, mut a: f64, mut b: f64, ga: f64, dt_min: f64
         if b - a <= dt_min {
             break;
         }
-        let n = x - v / dv;
-        x = if n > a && n < b && n.is_finite() {
-            n
+        let dx = v / dv;
+        let newton = x - dx;
+        let last = step;
+        if dx.abs() < 0.5 * dt_min {
+            // Converged (the Newton point may even round to x): probe past it.
+            best = newton;
+            let q = dx.abs() + 0.25 * dt_min;
+            let probe = if dx > 0.0 { x - q } else { x + q };
+            step = q;
+            x = if probe > a && probe < b {
+                probe
+            } else {
+                0.5 * (a + b)
+            };
+        } else if newton > a && newton < b && dx.abs() <= 0.5 * step_old {
+            best = newton;
+            step = dx.abs();
+            x = newton;
         } else {
-            0.5 * (a + b)
-        };
-        // A Newton step that stays within dt_min of an end would creep: bisect.
-        if (x - a).min(b - x) < 0.25 * dt_min {
+            step = 0.5 * (b - a);
             x = 0.5 * (a + b);
         }
+        step_old = last;
     }
-    (0.5 * (a + b), b - a)
+    let t = if best >= a && best <= b {
+        best
+    } else {
+        0.5 * (a + b)
+    };
+    (t, b - a)
 }
 
 /// All roots (or the first) of `g` in `[t0, t1]`, in increasing `t`.

@@ -43,6 +43,13 @@ pub enum Op {
     /// `sqrt(|u| / u)`: 1 where `u > 0`, undefined elsewhere — the "mask"
     /// idiom of plotted equations (the Batman equation).
     Mask(u32),
+    /// `u * c` for a constant `c` (only in a finished tape; see `lower.rs`).
+    MulC(u32, f64),
+    /// `u + c` for a constant `c` (only in a finished tape).
+    AddC(u32, f64),
+    /// `sin u` and `cos u` into two consecutive slots (only in a finished
+    /// tape).
+    SinCos(u32),
 }
 
 /// Hashable key of an op (f64 by bits) for hash-consing.
@@ -79,6 +86,9 @@ fn key(op: &Op) -> Key {
         Max(a, b) => Key(24, a.min(b), a.max(b), 0),
         Unit(a) => Key(25, a, 0, 0),
         Mask(a) => Key(26, a, 0, 0),
+        MulC(a, c) => Key(27, a, 0, c.to_bits()),
+        AddC(a, c) => Key(28, a, 0, c.to_bits()),
+        SinCos(a) => Key(29, a, 0, 0),
     }
 }
 
@@ -259,61 +269,13 @@ impl TapeBuilder {
         }
     }
 
-    /// Finishes the tape with `out` as its result; drops dead ops.
+    /// Finishes the tape with `out` as its result (see [`super::lower`]).
     pub fn finish(self, out: Node) -> Tape {
-        let mut live = vec![false; self.ops.len()];
-        live[out.0 as usize] = true;
-        for i in (0..self.ops.len()).rev() {
-            if live[i] {
-                let mut args = [0u32; 2];
-                let n = operands(&self.ops[i], &mut args);
-                for &a in &args[..n] {
-                    live[a as usize] = true;
-                }
-            }
-        }
-        let mut remap = vec![u32::MAX; self.ops.len()];
-        let mut ops = Vec::new();
-        for (i, op) in self.ops.iter().enumerate() {
-            if !live[i] {
-                continue;
-            }
-            let r = |a: u32| remap[a as usize];
-            use Op::*;
-            let new = match *op {
-                Add(a, b) => Add(r(a), r(b)),
-                Sub(a, b) => Sub(r(a), r(b)),
-                Mul(a, b) => Mul(r(a), r(b)),
-                Div(a, b) => Div(r(a), r(b)),
-                Pow(a, b) => Pow(r(a), r(b)),
-                Atan2(a, b) => Atan2(r(a), r(b)),
-                Min(a, b) => Min(r(a), r(b)),
-                Max(a, b) => Max(r(a), r(b)),
-                Neg(a) => Neg(r(a)),
-                Sqr(a) => Sqr(r(a)),
-                Abs(a) => Abs(r(a)),
-                Sqrt(a) => Sqrt(r(a)),
-                Cbrt(a) => Cbrt(r(a)),
-                Exp(a) => Exp(r(a)),
-                Ln(a) => Ln(r(a)),
-                Sin(a) => Sin(r(a)),
-                Cos(a) => Cos(r(a)),
-                Tan(a) => Tan(r(a)),
-                Floor(a) => Floor(r(a)),
-                Sign(a) => Sign(r(a)),
-                PowC(a, p) => PowC(r(a), p),
-                Unit(a) => Unit(r(a)),
-                Mask(a) => Mask(r(a)),
-                o @ (Const(_) | X | Y | Z) => o,
-            };
-            remap[i] = ops.len() as u32;
-            ops.push(new);
-        }
-        Tape { ops }
+        super::lower::lower(&self.ops, out.0)
     }
 }
 
-fn operands(op: &Op, out: &mut [u32; 2]) -> usize {
+pub(super) fn operands(op: &Op, out: &mut [u32; 2]) -> usize {
     use Op::*;
     match *op {
         Const(_) | X | Y | Z => 0,
@@ -342,7 +304,10 @@ fn operands(op: &Op, out: &mut [u32; 2]) -> usize {
         | Sign(a)
         | PowC(a, _)
         | Unit(a)
-        | Mask(a) => {
+        | Mask(a)
+        | MulC(a, _)
+        | AddC(a, _)
+        | SinCos(a) => {
             out[0] = a;
             1
         }
@@ -381,16 +346,28 @@ fn eval_op<T: Num>(op: &Op, s: &[T], xyz: [T; 3]) -> T {
         Max(a, b) => g(a).max(g(b)),
         Unit(a) => g(a).unit(),
         Mask(a) => g(a).mask(),
+        MulC(a, c) => g(a).mul_c(c),
+        AddC(a, c) => g(a).add_c(c),
+        // Two results: `Tape::eval` handles it.
+        SinCos(a) => g(a).sin(),
     }
 }
 
-/// A compiled function `F(x, y, z)`; the result is the last slot.
+/// A compiled function `F(x, y, z)`: instructions in SSA order, each
+/// writing one slot (`SinCos` two).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Tape {
     ops: Vec<Op>,
+    slots: usize,
+    out: u32,
 }
 
 impl Tape {
+    /// `ops` must name only earlier slots, and `out` a slot they write.
+    pub(super) fn from_parts(ops: Vec<Op>, slots: usize, out: u32) -> Self {
+        Self { ops, slots, out }
+    }
+
     pub fn ops(&self) -> &[Op] {
         &self.ops
     }
@@ -403,17 +380,29 @@ impl Tape {
         self.ops.is_empty()
     }
 
-    /// Evaluates over any [`Num`]; `slots` is reused scratch space.
+    /// Evaluates over any [`Num`]; `slots` is reused scratch space, sized
+    /// once (its old values are never read: every operand names a slot
+    /// written earlier in the same pass).
     #[inline]
     pub fn eval<T: Num>(&self, x: T, y: T, z: T, slots: &mut Vec<T>) -> T {
-        slots.clear();
-        slots.reserve(self.ops.len());
-        let xyz = [x, y, z];
-        for op in &self.ops {
-            let v = eval_op(op, slots, xyz);
-            slots.push(v);
+        if slots.len() < self.slots {
+            slots.resize(self.slots, T::konst(0.0));
         }
-        *slots.last().expect("a tape has at least one op")
+        let s = &mut slots[..self.slots];
+        let xyz = [x, y, z];
+        let mut k = 0;
+        for op in &self.ops {
+            if let Op::SinCos(a) = *op {
+                let (sin, cos) = s[a as usize].sin_cos();
+                s[k] = sin;
+                s[k + 1] = cos;
+                k += 2;
+            } else {
+                s[k] = eval_op(op, s, xyz);
+                k += 1;
+            }
+        }
+        s[self.out as usize]
     }
 
     /// Point evaluation with a throwaway buffer (tests, tools).
