@@ -405,6 +405,11 @@ impl<T: Num, const N: usize> Dual<T, N> {
     pub fn var(v: T, d: [T; N]) -> Self {
         Self { v, d }
     }
+    /// `(sin, cos)` of `self` given the sine `s` and cosine `c` of its value.
+    #[inline]
+    pub fn sin_cos_from(self, s: T, c: T) -> (Self, Self) {
+        (Self::chain(s, &self.d, c), Self::chain(c, &self.d, s.neg()))
+    }
     #[inline]
     fn chain(v: T, d: &[T; N], k: T) -> Self {
         Self {
@@ -532,7 +537,7 @@ impl<T: Num, const N: usize> Num for Dual<T, N> {
     #[inline]
     fn sin_cos(self) -> (Self, Self) {
         let (s, c) = self.v.sin_cos();
-        (Self::chain(s, &self.d, c), Self::chain(c, &self.d, s.neg()))
+        self.sin_cos_from(s, c)
     }
     #[inline]
     fn tan(self) -> Self {

@@ -16,7 +16,7 @@
 use super::dual::Dual;
 use super::interval::Interval;
 use super::parse::{emit, factors, Expr};
-use super::solve::{self, Root, RootKind};
+use super::solve::{self, Root, RootKind, Want};
 use super::surface::{slabs, Buffers, TapeRay};
 use super::tape::{Tape, TapeBuilder};
 use crate::math::float::gamma;
@@ -100,7 +100,7 @@ impl Extruded2d {
             };
             let dt = solve::min_width(x.abs() + y.abs(), 1.0, b.abs(), self.scale());
             roots.clear();
-            solve::find_roots(&mut g, a, b, dt, false, &mut roots);
+            solve::find_roots(&mut g, a, b, dt, Want::All, &mut roots);
             count += roots
                 .iter()
                 .filter(|r| matches!(r.kind, RootKind::Crossing { .. }))
@@ -180,7 +180,8 @@ impl Extruded2d {
                 scale,
             );
             roots.clear();
-            solve::find_roots(&mut g, a, b, dt, first_only, &mut roots);
+            let want = if first_only { Want::First } else { Want::All };
+            solve::find_roots(&mut g, a, b, dt, want, &mut roots);
             for r in &roots {
                 if let RootKind::Crossing { .. } = r.kind {
                     let hit = self.wall_hit(piece, ray, r);

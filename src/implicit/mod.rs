@@ -6,7 +6,8 @@
 //!   it: constant operands inside the instruction, sin/cos pairs fused);
 //! - [`interval`]: outward-rounded interval arithmetic, domain-aware;
 //!   `trig` its sine and cosine (both from one evaluation at the midpoint);
-//! - [`dual`]: forward-mode AD over f64 and over intervals;
+//! - [`dual`]: forward-mode AD over f64 and over intervals (`centred` both
+//!   at once: a ray segment's enclosure and its midpoint's values);
 //! - [`solve`]: root isolation along a ray (interval bisection + safeguarded
 //!   Newton; optional Lipschitz sphere tracing with derived bounds);
 //! - [`surface`]: the [`surface::ImplicitSurface`] shape (`F < 0` inside);
@@ -18,6 +19,7 @@
 // like the operators on purpose (the `Num` trait mirrors them).
 #![allow(clippy::neg_cmp_op_on_partial_ord, clippy::should_implement_trait)]
 
+mod centred;
 pub mod dual;
 pub mod extrude;
 pub mod interval;

@@ -47,11 +47,41 @@ pub trait RayFunction {
     fn value(&mut self, t: f64) -> f64;
     /// `(g(t), g'(t))`.
     fn value_deriv(&mut self, t: f64) -> (f64, f64);
-    /// Enclosures of `g` and `g'` over `[t.lo, t.hi]`.
-    fn enclose(&mut self, t: Interval) -> (Interval, Interval);
+    /// Enclosures of `g` and `g'` over `[t.lo, t.hi]`, and their values at
+    /// the point `m` of it (the same as `value_deriv(m)`).
+    fn enclose(&mut self, t: Interval, m: f64) -> Enclosure;
     /// Enclosure of the computed `g(t)` including rounding: the tape over the
     /// point `o + t d` as a degenerate interval.
     fn rounding(&mut self, t: f64) -> Interval;
+    /// Whether `g` is defined and continuous everywhere, so that values of
+    /// opposite sign at two points prove a root between them.
+    fn continuous(&self) -> bool {
+        false
+    }
+}
+
+/// [`RayFunction::enclose`]: `g` and `g'` over a segment and at one point.
+#[derive(Clone, Copy, Debug)]
+pub struct Enclosure {
+    pub v: Interval,
+    pub d: Interval,
+    /// `g(m)` and `g'(m)`.
+    pub gm: f64,
+    pub dgm: f64,
+}
+
+/// What a search is for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Want {
+    /// Every root, in increasing `t` (CSG crossings).
+    All,
+    /// The nearest root, refined (closest hit).
+    First,
+    /// Whether there is a root at all (shadow rays): the first crossing is
+    /// reported unrefined (`t` within its bracket `width`), and for a
+    /// [`RayFunction::continuous`] `g` a sign change between two evaluated
+    /// points is enough.
+    Any,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -94,7 +124,8 @@ fn inside(v: f64) -> bool {
 /// alone halves a bracket of any f64 width to `dt_min` in fewer).
 const MAX_REFINE_STEPS: u32 = 200;
 
-/// Newton in a bracket `[a, b]` with `inside(ga) != inside(gb)`, safeguarded
+/// Newton in a bracket `[a, b]` with `inside(ga) != inside(gb)`, from
+/// `start = (x, g(x), g'(x))` inside it, safeguarded
 /// by bisection (Numerical Recipes' `rtsafe`: bisect when the Newton point
 /// leaves the bracket or the step is not half the one before last). Returns
 /// a point of the final bracket and the bracket's width (at most `dt_min`).
@@ -103,14 +134,22 @@ const MAX_REFINE_STEPS: u32 = 200;
 /// once its step is below `dt_min / 2` the next evaluation is a probe a
 /// quarter of `dt_min` beyond the Newton point: it lands past the root and
 /// closes the bracket from the other side in one evaluation.
-fn refine(g: &mut impl RayFunction, mut a: f64, mut b: f64, ga: f64, dt_min: f64) -> (f64, f64) {
+fn refine(
+    g: &mut impl RayFunction,
+    (mut a, mut b): (f64, f64),
+    ga: f64,
+    start: (f64, f64, f64),
+    dt_min: f64,
+) -> (f64, f64) {
     let a_in = inside(ga);
-    let mut x = 0.5 * (a + b);
+    let (mut x, mut v, mut dv) = start;
     // The best estimate: the last Newton point.
     let mut best = x;
     let (mut step, mut step_old) = (b - a, b - a);
-    for _ in 0..MAX_REFINE_STEPS {
-        let (v, dv) = g.value_deriv(x);
+    for i in 0..MAX_REFINE_STEPS {
+        if i > 0 {
+            (v, dv) = g.value_deriv(x);
+        }
         if v == 0.0 {
             return (x, 0.0);
         }
@@ -155,44 +194,104 @@ fn refine(g: &mut impl RayFunction, mut a: f64, mut b: f64, ga: f64, dt_min: f64
     (t, b - a)
 }
 
-/// All roots (or the first) of `g` in `[t0, t1]`, in increasing `t`.
+/// The roots `want` asks for of `g` in `[t0, t1]`, in increasing `t`.
 pub fn find_roots(
     g: &mut impl RayFunction,
     t0: f64,
     t1: f64,
     dt_min: f64,
-    first_only: bool,
+    want: Want,
     out: &mut Vec<Root>,
+) {
+    if t0 <= t1 {
+        let ends = ((t0, g.value(t0)), (t1, g.value(t1)));
+        find_roots_from(g, ends, dt_min, want, out);
+    }
+}
+
+/// A segment of the search with the values of `g` at its ends.
+#[derive(Clone, Copy, Debug, Default)]
+struct Segment {
+    a: f64,
+    b: f64,
+    ga: f64,
+    gb: f64,
+}
+
+thread_local! {
+    /// The search stack, kept per thread so a ray allocates nothing (a
+    /// nested search, if any, gets a fresh one).
+    static STACK: std::cell::RefCell<Vec<Segment>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
+/// [`find_roots`] with `g` already evaluated at the ends: `((t0, g(t0)),
+/// (t1, g(t1)))` (the box faces of a shape test those values anyway).
+pub fn find_roots_from(
+    g: &mut impl RayFunction,
+    ends: ((f64, f64), (f64, f64)),
+    dt_min: f64,
+    want: Want,
+    out: &mut Vec<Root>,
+) {
+    let mut stack = STACK.with(|s| std::mem::take(&mut *s.borrow_mut()));
+    stack.clear();
+    search(g, ends, dt_min, want, out, &mut stack);
+    STACK.with(|s| *s.borrow_mut() = stack);
+}
+
+fn search(
+    g: &mut impl RayFunction,
+    ((t0, g0), (t1, g1)): ((f64, f64), (f64, f64)),
+    dt_min: f64,
+    want: Want,
+    out: &mut Vec<Root>,
+    stack: &mut Vec<Segment>,
 ) {
     if !(t0 <= t1) {
         return;
     }
-    let mut stack: Vec<(f64, f64, f64, f64)> = Vec::with_capacity(64);
-    stack.push((t0, t1, g.value(t0), g.value(t1)));
+    let sign_change_proves_root = want == Want::Any && g.continuous();
+    let crossing = |a: f64, b: f64, ga: f64, width: f64, t: f64| Root {
+        t,
+        kind: RootKind::Crossing {
+            entering: !inside(ga),
+        },
+        width: width.min(b - a),
+    };
+    stack.push(Segment {
+        a: t0,
+        b: t1,
+        ga: g0,
+        gb: g1,
+    });
     let mut evals = 0u32;
-    while let Some((a, b, ga, gb)) = stack.pop() {
+    while let Some(Segment { a, b, ga, gb }) = stack.pop() {
+        let defined = !ga.is_nan() && !gb.is_nan();
+        if sign_change_proves_root && defined && inside(ga) != inside(gb) {
+            out.push(crossing(a, b, ga, b - a, 0.5 * (a + b)));
+            return;
+        }
         evals += 1;
         if evals > MAX_EVALS {
             EXHAUSTED.fetch_add(1, Ordering::Relaxed);
             return;
         }
-        let (v, dv) = g.enclose(Interval::new(a, b));
+        let m = 0.5 * (a + b);
+        let e = g.enclose(Interval::new(a, b), m);
+        let (v, dv, gm) = (e.v, e.d, e.gm);
         if v.is_empty() || !v.contains_zero() {
             continue;
         }
-        let defined = !ga.is_nan() && !gb.is_nan();
         let narrow = b - a <= dt_min;
         if defined && (!dv.contains_zero() || narrow) {
             if inside(ga) != inside(gb) {
-                let (t, width) = refine(g, a, b, ga, dt_min);
-                out.push(Root {
-                    t,
-                    kind: RootKind::Crossing {
-                        entering: !inside(ga),
-                    },
-                    width,
-                });
-                if first_only {
+                if want == Want::Any {
+                    out.push(crossing(a, b, ga, b - a, m));
+                    return;
+                }
+                let (t, width) = refine(g, (a, b), ga, (m, gm, e.dgm), dt_min);
+                out.push(crossing(a, b, ga, width, t));
+                if want != Want::All {
                     return;
                 }
                 continue;
@@ -204,8 +303,6 @@ pub fn find_roots(
         if narrow {
             // A tangential touch: the best of the three points is
             // indistinguishable from 0 up to rounding.
-            let m = 0.5 * (a + b);
-            let gm = g.value(m);
             let best = [(a, ga), (m, gm), (b, gb)]
                 .into_iter()
                 .filter(|(_, v)| !v.is_nan())
@@ -217,17 +314,25 @@ pub fn find_roots(
                         kind: RootKind::Touch,
                         width: b - a,
                     });
-                    if first_only {
+                    if want != Want::All {
                         return;
                     }
                 }
             }
             continue;
         }
-        let m = 0.5 * (a + b);
-        let gm = g.value(m);
-        stack.push((m, b, gm, gb));
-        stack.push((a, m, ga, gm));
+        stack.push(Segment {
+            a: m,
+            b,
+            ga: gm,
+            gb,
+        });
+        stack.push(Segment {
+            a,
+            b: m,
+            ga,
+            gb: gm,
+        });
     }
 }
 
@@ -237,9 +342,10 @@ pub fn find_roots_lipschitz(
     t0: f64,
     t1: f64,
     dt_min: f64,
-    first_only: bool,
+    want: Want,
     out: &mut Vec<Root>,
 ) {
+    let first_only = want != Want::All;
     if !(t0 <= t1) {
         return;
     }
@@ -257,7 +363,8 @@ pub fn find_roots_lipschitz(
         // A step that rounding carried just past a crossing: refine it in
         // the bracket behind.
         if t > tp && !gt.is_nan() && !gp.is_nan() && inside(gt) != inside(gp) {
-            let (rt, width) = refine(g, tp, t, gp, dt_min);
+            let (v, dv) = g.value_deriv(0.5 * (tp + t));
+            let (rt, width) = refine(g, (tp, t), gp, (0.5 * (tp + t), v, dv), dt_min);
             out.push(Root {
                 t: rt,
                 kind: RootKind::Crossing {
@@ -271,7 +378,8 @@ pub fn find_roots_lipschitz(
         }
         (tp, gp) = (t, gt);
         let w = window.min(t1 - t).max(dt_min);
-        let (v, dv) = g.enclose(Interval::new(t, (t + w).min(t1)));
+        let span = Interval::new(t, (t + w).min(t1));
+        let Enclosure { v, d: dv, .. } = g.enclose(span, span.mid());
         if !v.is_empty() && !v.contains_zero() {
             // No root in the window at all.
             t += w;
@@ -283,7 +391,7 @@ pub fn find_roots_lipschitz(
         let step = if gt.is_nan() {
             // Undefined here: fall back to the interval method on the window.
             let mut sub = Vec::new();
-            find_roots(g, t, (t + w).min(t1), dt_min, first_only, &mut sub);
+            find_roots(g, t, (t + w).min(t1), dt_min, want, &mut sub);
             let stop = first_only && !sub.is_empty();
             out.extend(sub);
             if stop {
@@ -314,7 +422,8 @@ pub fn find_roots_lipschitz(
             let b = (t + w).min(t1);
             let gb = g.value(b);
             let root = if !gb.is_nan() && inside(gt) != inside(gb) {
-                let (rt, width) = refine(g, t, b, gt, dt_min);
+                let (v, dv) = g.value_deriv(0.5 * (t + b));
+                let (rt, width) = refine(g, (t, b), gt, (0.5 * (t + b), v, dv), dt_min);
                 Some(Root {
                     t: rt,
                     kind: RootKind::Crossing {

@@ -14,9 +14,10 @@
 
 use std::sync::Arc;
 
+use super::centred::Centred;
 use super::dual::Dual;
 use super::interval::Interval;
-use super::solve::{self, Method, RayFunction, Root, RootKind};
+use super::solve::{self, Enclosure, Method, RayFunction, Root, RootKind, Want};
 use super::tape::Tape;
 use crate::math::float::{gamma, UNIT_ROUNDOFF};
 use crate::math::{Aabb, DVec3, Ray};
@@ -28,13 +29,25 @@ pub enum NormalMode {
     Central,
 }
 
-/// Scratch buffers of one tape evaluation per number type.
+/// Scratch buffers of one tape evaluation per number type, and the roots
+/// and events of one ray.
 #[derive(Default)]
 pub struct Buffers {
     f: Vec<f64>,
     d1: Vec<Dual<f64, 1>>,
+    d3: Vec<Dual<f64, 3>>,
     i: Vec<Interval>,
-    id1: Vec<Dual<Interval, 1>>,
+    centred: Vec<Centred>,
+    roots: Vec<Root>,
+    events: Vec<Event>,
+}
+
+/// A boundary event on a ray: a box face where it caps the solid, or a root
+/// of `F`.
+#[derive(Clone, Copy, Debug)]
+enum Event {
+    Cap { t: f64, axis: usize, entering: bool },
+    Root(Root),
 }
 
 /// `g(t) = F(o + t d)` over a tape.
@@ -66,18 +79,30 @@ impl RayFunction for TapeRay<'_> {
     }
 
     #[inline]
-    fn enclose(&mut self, t: Interval) -> (Interval, Interval) {
+    fn enclose(&mut self, t: Interval, m: f64) -> Enclosure {
         let c = |o: f64, d: f64| {
             let dd = Interval::point(d);
-            Dual::var(Interval::point(o).add(t.mul(dd)), [dd])
+            Centred {
+                mid: Dual::var(o + m * d, [d]),
+                seg: Dual::var(Interval::point(o).add(t.mul(dd)), [dd]),
+            }
         };
         let r = self.tape.eval(
             c(self.o.x, self.d.x),
             c(self.o.y, self.d.y),
             c(self.o.z, self.d.z),
-            &mut self.buf.id1,
+            &mut self.buf.centred,
         );
-        (r.v, r.d[0])
+        Enclosure {
+            v: r.seg.v,
+            d: r.seg.d[0],
+            gm: r.mid.v,
+            dgm: r.mid.d[0],
+        }
+    }
+
+    fn continuous(&self) -> bool {
+        self.tape.is_continuous()
     }
 
     #[inline]
@@ -160,14 +185,16 @@ impl ImplicitSurface {
 
     /// Gradient by forward-mode AD.
     pub fn gradient(&self, p: DVec3) -> DVec3 {
+        self.gradient_in(p, &mut Vec::new())
+    }
+
+    fn gradient_in(&self, p: DVec3, buf: &mut Vec<Dual<f64, 3>>) -> DVec3 {
         let v = |a: f64, i: usize| {
             let mut d = [0.0; 3];
             d[i] = 1.0;
             Dual::var(a, d)
         };
-        let r = self
-            .tape
-            .eval(v(p.x, 0), v(p.y, 1), v(p.z, 2), &mut Vec::new());
+        let r = self.tape.eval(v(p.x, 0), v(p.y, 1), v(p.z, 2), buf);
         DVec3::from_array(r.d)
     }
 
@@ -183,9 +210,9 @@ impl ImplicitSurface {
         ) / (2.0 * h)
     }
 
-    fn normal_at(&self, p: DVec3) -> DVec3 {
+    fn normal_at(&self, p: DVec3, buf: &mut Buffers) -> DVec3 {
         let g = match self.normals {
-            NormalMode::AutoDiff => self.gradient(p),
+            NormalMode::AutoDiff => self.gradient_in(p, &mut buf.d3),
             NormalMode::Central => self.gradient_central(p),
         };
         if g.is_finite() && g != DVec3::ZERO {
@@ -204,7 +231,7 @@ impl ImplicitSurface {
 
     fn hit(&self, ray: &Ray, root: &Root, buf: &mut Buffers) -> SurfaceHit {
         let p = ray.at(root.t);
-        let n = self.normal_at(p);
+        let n = self.normal_at(p, buf);
         let mut g = TapeRay {
             tape: &self.tape,
             o: ray.origin,
@@ -233,32 +260,28 @@ impl ImplicitSurface {
         SurfaceHit::new(t, n, gamma(8) * (p.abs().max_element() + self.scale()))
     }
 
-    /// Every boundary event in `[t_min, t_max]`: caps and roots. The tape's
-    /// evaluation buffers are reused per thread, so a ray allocates nothing
-    /// once they have grown to the tape's size (a nested call, if any, gets
-    /// fresh ones).
-    fn events(
+    /// The boundary events `want` asks for in `[t_min, t_max]`, caps and
+    /// roots in increasing `t`, as `SurfaceHit`s made by `f` from the ray's
+    /// buffers (in which `buf.events` holds them). The buffers are reused per
+    /// thread, so a ray allocates nothing once they have grown to the tape's
+    /// size (a nested call, if any, gets fresh ones).
+    fn events<R>(
         &self,
         ray: &Ray,
         t_min: f64,
         t_max: f64,
-        first_only: bool,
-        out: &mut Vec<(SurfaceHit, RootKind)>,
-    ) {
+        want: Want,
+        f: impl FnOnce(&Self, &mut Buffers) -> R,
+    ) -> R {
         let mut buf = BUFFERS.with(|b| std::mem::take(&mut *b.borrow_mut()));
-        self.events_with(ray, t_min, t_max, first_only, out, &mut buf);
+        self.events_with(ray, t_min, t_max, want, &mut buf);
+        let r = f(self, &mut buf);
         BUFFERS.with(|b| *b.borrow_mut() = buf);
+        r
     }
 
-    fn events_with(
-        &self,
-        ray: &Ray,
-        t_min: f64,
-        t_max: f64,
-        first_only: bool,
-        out: &mut Vec<(SurfaceHit, RootKind)>,
-        buf: &mut Buffers,
-    ) {
+    fn events_with(&self, ray: &Ray, t_min: f64, t_max: f64, want: Want, buf: &mut Buffers) {
+        buf.events.clear();
         let Some((t_in, ax_in, t_out, ax_out)) = slabs(&self.bounds, ray) else {
             return;
         };
@@ -272,14 +295,28 @@ impl ImplicitSurface {
             d: ray.dir,
             buf: &mut *buf,
         };
-        if t_in >= t_min && inside_value(g.value(t_in)) {
-            out.push((
-                self.cap(ray, t_in, ax_in, true),
-                RootKind::Crossing { entering: true },
-            ));
-            if first_only {
-                return;
+        // A face is a cap where the solid reaches it; `a` is the entry face
+        // when the ray starts before it, `b` the exit face when it ends after.
+        let ga = g.value(a);
+        let entry = t_in >= t_min && inside_value(ga);
+        let gb = g.value(b);
+        let exit = t_out <= t_max && inside_value(gb);
+        if entry {
+            buf.events.push(Event::Cap {
+                t: t_in,
+                axis: ax_in,
+                entering: true,
+            });
+        }
+        if entry && want != Want::All || exit && want == Want::Any {
+            if exit && !entry {
+                buf.events.push(Event::Cap {
+                    t: t_out,
+                    axis: ax_out,
+                    entering: false,
+                });
             }
+            return;
         }
         let dir_mag = ray.dir.abs().max_element();
         let dt_min = solve::min_width(
@@ -288,31 +325,46 @@ impl ImplicitSurface {
             a.abs().max(b.abs()),
             self.scale(),
         );
-        let mut roots = Vec::new();
-        match self.method {
-            Method::Interval => solve::find_roots(&mut g, a, b, dt_min, first_only, &mut roots),
-            Method::Lipschitz => {
-                solve::find_roots_lipschitz(&mut g, a, b, dt_min, first_only, &mut roots)
-            }
-        }
-        let found = !roots.is_empty();
-        for r in &roots {
-            out.push((self.hit(ray, r, buf), r.kind));
-        }
-        if first_only && found {
-            return;
-        }
+        let mut roots = std::mem::take(&mut buf.roots);
+        roots.clear();
         let mut g = TapeRay {
             tape: &self.tape,
             o: ray.origin,
             d: ray.dir,
             buf: &mut *buf,
         };
-        if t_out <= t_max && inside_value(g.value(t_out)) {
-            out.push((
-                self.cap(ray, t_out, ax_out, false),
-                RootKind::Crossing { entering: false },
-            ));
+        match self.method {
+            Method::Interval => {
+                solve::find_roots_from(&mut g, ((a, ga), (b, gb)), dt_min, want, &mut roots)
+            }
+            Method::Lipschitz => {
+                solve::find_roots_lipschitz(&mut g, a, b, dt_min, want, &mut roots)
+            }
+        }
+        buf.events.extend(roots.iter().map(|&r| Event::Root(r)));
+        let found = !roots.is_empty();
+        buf.roots = roots;
+        if exit && !(found && want != Want::All) {
+            buf.events.push(Event::Cap {
+                t: t_out,
+                axis: ax_out,
+                entering: false,
+            });
+        }
+    }
+
+    /// The hit of an event and whether it enters the solid (`None` for a
+    /// touch).
+    fn event_hit(&self, ray: &Ray, e: Event, buf: &mut Buffers) -> (SurfaceHit, Option<bool>) {
+        match e {
+            Event::Cap { t, axis, entering } => (self.cap(ray, t, axis, entering), Some(entering)),
+            Event::Root(r) => {
+                let entering = match r.kind {
+                    RootKind::Crossing { entering } => Some(entering),
+                    RootKind::Touch => None,
+                };
+                (self.hit(ray, &r, buf), entering)
+            }
         }
     }
 }
@@ -336,9 +388,16 @@ impl Shape for ImplicitSurface {
     }
 
     fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<SurfaceHit> {
-        let mut ev = Vec::new();
-        self.events(ray, t_min, t_max, true, &mut ev);
-        ev.first().map(|e| e.0)
+        self.events(ray, t_min, t_max, Want::First, |s, buf| {
+            let e = *buf.events.first()?;
+            Some(s.event_hit(ray, e, buf).0)
+        })
+    }
+
+    fn occluded(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
+        self.events(ray, t_min, t_max, Want::Any, |_, buf| {
+            !buf.events.is_empty()
+        })
     }
 
     fn crossings(
@@ -348,14 +407,15 @@ impl Shape for ImplicitSurface {
         t_max: f64,
         out: &mut Vec<Crossing>,
     ) -> Result<(), NotSolid> {
-        let mut ev = Vec::new();
-        self.events(ray, t_min, t_max, false, &mut ev);
-        for (hit, kind) in ev {
-            // A touch does not change inside-ness: not a crossing.
-            if let RootKind::Crossing { entering } = kind {
-                out.push(Crossing { hit, entering });
+        self.events(ray, t_min, t_max, Want::All, |s, buf| {
+            for i in 0..buf.events.len() {
+                let e = buf.events[i];
+                // A touch does not change inside-ness: not a crossing.
+                if let (hit, Some(entering)) = s.event_hit(ray, e, buf) {
+                    out.push(Crossing { hit, entering });
+                }
             }
-        }
+        });
         Ok(())
     }
 

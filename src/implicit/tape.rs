@@ -353,6 +353,20 @@ fn eval_op<T: Num>(op: &Op, s: &[T], xyz: [T; 3]) -> T {
     }
 }
 
+/// Whether `op` maps every real input to a real output continuously: no
+/// domain edge (sqrt, ln, real powers, division), pole (tan) or jump
+/// (floor, sign, atan2's branch cut, the masks).
+fn continuous_everywhere(op: &Op) -> bool {
+    use Op::*;
+    match *op {
+        Const(_) | X | Y | Z | Add(..) | Sub(..) | Mul(..) | Neg(_) | Sqr(_) | Abs(_) | Cbrt(_)
+        | Exp(_) | Sin(_) | Cos(_) | SinCos(_) | Min(..) | Max(..) | MulC(..) | AddC(..) => true,
+        PowC(_, p) => p >= 0.0 && p.fract() == 0.0,
+        Div(..) | Sqrt(_) | Ln(_) | Tan(_) | Floor(_) | Sign(_) | Pow(..) | Atan2(..) | Unit(_)
+        | Mask(_) => false,
+    }
+}
+
 /// A compiled function `F(x, y, z)`: instructions in SSA order, each
 /// writing one slot (`SinCos` two).
 #[derive(Clone, Debug, PartialEq)]
@@ -360,12 +374,26 @@ pub struct Tape {
     ops: Vec<Op>,
     slots: usize,
     out: u32,
+    continuous: bool,
 }
 
 impl Tape {
     /// `ops` must name only earlier slots, and `out` a slot they write.
     pub(super) fn from_parts(ops: Vec<Op>, slots: usize, out: u32) -> Self {
-        Self { ops, slots, out }
+        let continuous = ops.iter().all(continuous_everywhere);
+        Self {
+            ops,
+            slots,
+            out,
+            continuous,
+        }
+    }
+
+    /// Whether the function is defined and continuous on all of R³ (in exact
+    /// arithmetic), so that opposite signs at two points prove a zero
+    /// between them.
+    pub fn is_continuous(&self) -> bool {
+        self.continuous
     }
 
     pub fn ops(&self) -> &[Op] {

@@ -102,7 +102,27 @@ fn range(v: [f64; 3], dv: [f64; 3], ea: f64, em: f64) -> Interval {
 
 impl Interval {
     /// Enclosures of `sin` and `cos` over the interval (module docs).
+    #[inline]
     pub fn sin_cos(self) -> (Self, Self) {
+        // In the interval even where rounding puts the midpoint outside (an
+        // empty or infinite one is caught before the values are used).
+        let m = max2(min2(self.mid(), self.hi), self.lo);
+        self.sin_cos_around(m, m.sin(), m.cos())
+    }
+
+    /// [`Interval::sin_cos`] around the midpoint, for a centre outside the
+    /// interval. Out of line, so that the compiler does not compute its libm
+    /// call ahead of the test on every call (it is free of side effects).
+    #[cold]
+    #[inline(never)]
+    fn sin_cos_off_centre(self) -> (Self, Self) {
+        self.sin_cos()
+    }
+
+    /// [`Interval::sin_cos`] around a given point `m` of the interval whose
+    /// libm `sin` and `cos` are `sm`, `cm` (a point evaluation done anyway);
+    /// the interval's midpoint if `m` is not in it.
+    pub fn sin_cos_around(self, m: f64, sm: f64, cm: f64) -> (Self, Self) {
         if self.is_empty() {
             return (Self::EMPTY, Self::EMPTY);
         }
@@ -110,22 +130,20 @@ impl Interval {
         if !(self.width() < std::f64::consts::TAU) || !self.lo.is_finite() || !self.hi.is_finite() {
             return (full, full);
         }
-        if self.lo == self.hi {
-            let x = self.lo;
-            let clamp = |v: Self| Self::new(v.lo.max(-1.0), v.hi.min(1.0));
-            return (
-                clamp(Self::out_libm(x.sin(), x.sin())),
-                clamp(Self::out_libm(x.cos(), x.cos())),
-            );
+        if !(m >= self.lo && m <= self.hi) {
+            return self.sin_cos_off_centre();
         }
-        let m = self.mid().clamp(self.lo, self.hi);
-        let r = (m - self.lo).max(self.hi - m).next_up();
+        if self.lo == self.hi {
+            let clamp = |v: Self| Self::new(v.lo.max(-1.0), v.hi.min(1.0));
+            return (clamp(Self::out_libm(sm, sm)), clamp(Self::out_libm(cm, cm)));
+        }
+        let r = up(max2(m - self.lo, self.hi - m));
         if !(r < std::f64::consts::PI) {
             // Only an interval within rounding of 2 pi wide: each half must
             // be narrower than pi (the f64 PI is below the true pi).
             return (full, full);
         }
-        let (s, c) = (m.sin(), m.cos());
+        let (s, c) = (sm, cm);
         let (sr, cr) = sin_cos_radius(r);
         let (s_cr, c_cr, s_sr, c_sr) = (s * cr, c * cr, s * sr, c * sr);
         let sin = [s_cr - c_sr, s, s_cr + c_sr];
