@@ -8,27 +8,10 @@
 use std::collections::HashMap;
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
+use rootray::bench::suites::Rng;
 use rootray::implicit::dual::{Dual, Num};
 use rootray::implicit::tape::Op;
 use rootray::implicit::{compile, Interval};
-
-/// xorshift64*: deterministic, no dependency.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
-    }
-    fn unit(&mut self) -> f64 {
-        (self.next() >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.unit()
-    }
-}
 
 /// Checks the enclosures of `[lo, hi]` against libm at its ends, at the
 /// floats next to the ends inside it, and at `n` random points.
@@ -54,7 +37,7 @@ fn check(lo: f64, hi: f64, rng: &mut Rng, n: usize) {
 
 #[test]
 fn random_intervals_enclose_every_sampled_value() {
-    let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+    let mut rng = Rng::new(1);
     for i in 0..200_000 {
         // Centres up to 1e6 (where the reduction modulo pi is hard), widths
         // from a few ulps to past 2 pi, log-uniform.
@@ -67,7 +50,7 @@ fn random_intervals_enclose_every_sampled_value() {
 
 #[test]
 fn intervals_near_the_extrema_enclose_every_sampled_value() {
-    let mut rng = Rng(42);
+    let mut rng = Rng::new(42);
     for k in -2000i32..2000 {
         // k pi / 2: extrema of sin (k odd) and cos (k even); the f64 nearest
         // is within an ulp of it.
@@ -93,7 +76,7 @@ fn intervals_near_the_extrema_enclose_every_sampled_value() {
 
 #[test]
 fn wide_intervals_enclose_every_sampled_value() {
-    let mut rng = Rng(7);
+    let mut rng = Rng::new(7);
     for _ in 0..20_000 {
         let lo = rng.range(-100.0, 100.0);
         let w = rng.range(PI - 0.1, TAU + 0.1);
@@ -121,7 +104,7 @@ fn a_true_extremum_between_two_floats_reaches_one() {
 
 #[test]
 fn a_point_keeps_the_libm_value_within_a_few_ulps() {
-    let mut rng = Rng(3);
+    let mut rng = Rng::new(3);
     for _ in 0..10_000 {
         let x = rng.range(-1e3, 1e3);
         let (s, c) = Interval::point(x).sin_cos();
@@ -137,7 +120,7 @@ fn fused_sin_cos_gives_the_same_values_and_derivative_enclosures() {
     let fused = compile("sin(3*x)*cos(3*x) + cos(x - 1)*sin(x - 1)", &p).unwrap();
     let pairs = fused.ops().iter().filter(|op| matches!(op, Op::SinCos(_)));
     assert_eq!(pairs.count(), 2, "{:?}", fused.ops());
-    let mut rng = Rng(11);
+    let mut rng = Rng::new(11);
     for _ in 0..10_000 {
         let x = rng.range(-20.0, 20.0);
         let direct = (3.0 * x).sin() * (3.0 * x).cos() + (x - 1.0).cos() * (x - 1.0).sin();
