@@ -2,9 +2,12 @@
 //!
 //! - [`parse`]: text to an expression tree (errors name the position);
 //! - [`tape`]: the tree compiled once to a flat SSA instruction list,
-//!   evaluated over any [`dual::Num`];
+//!   evaluated over any [`dual::Num`] (`lower` turns the builder's ops into
+//!   it: constant operands inside the instruction, sin/cos pairs fused);
 //! - [`interval`]: outward-rounded interval arithmetic, domain-aware;
-//! - [`dual`]: forward-mode AD over f64 and over intervals;
+//!   `trig` its sine and cosine (both from one evaluation at the midpoint);
+//! - [`dual`]: forward-mode AD over f64 and over intervals (`centred` both
+//!   at once: a ray segment's enclosure and its midpoint's values);
 //! - [`solve`]: root isolation along a ray (interval bisection + safeguarded
 //!   Newton; optional Lipschitz sphere tracing with derived bounds);
 //! - [`surface`]: the [`surface::ImplicitSurface`] shape (`F < 0` inside);
@@ -18,9 +21,11 @@
 // like the operators on purpose (the `Num` trait mirrors them).
 #![allow(clippy::neg_cmp_op_on_partial_ord, clippy::should_implement_trait)]
 
+mod centred;
 pub mod dual;
 pub mod extrude;
 pub mod interval;
+mod lower;
 pub mod parse;
 pub mod power;
 pub mod solve;
@@ -28,6 +33,7 @@ pub mod superellipsoid;
 pub mod superquadric;
 pub mod surface;
 pub mod tape;
+mod trig;
 
 pub use interval::Interval;
 pub use parse::{compile, ParseError};
