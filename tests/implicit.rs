@@ -361,3 +361,63 @@ fn batman_extrusion_is_a_solid_with_the_right_outline() {
     assert!((h.t - 13.0).abs() < 1e-9, "{h:?}");
     assert!(h.normal.x > 0.0);
 }
+
+/// A surface where `F` reaches 0 without changing sign (`|G|`, `G²`, and a
+/// touching zero set inside a solid) is hit exactly where `G = 0` is: every
+/// ray that crosses the unit sphere hits it, at the sphere's `t`, in both
+/// methods, and occlusion agrees; rays that pass it do not.
+#[test]
+fn zeros_without_a_sign_change_are_hit() {
+    let exprs = [
+        "abs(x^2+y^2+z^2-1)",
+        "(x^2+y^2+z^2-1)^2",
+        "max(x^2+y^2+z^2-1, 1-x^2-y^2-z^2)",
+        "(x^2+y^2+z^2-1)*(x^2+y^2+z^2-1)",
+        "abs(sqrt(x^2+y^2+z^2) - 1)",
+    ];
+    for expr in exprs {
+        for method in [Method::Interval, Method::Lipschitz] {
+            let s = shape(expr, 1.3).with_method(method);
+            let (mut truth, mut hits, mut worst) = (0, 0, 0.0f64);
+            for j in 0..48 {
+                for i in 0..48 {
+                    let (x, y) = (
+                        -1.2 + 2.4 * (i as f64 + 0.5) / 48.0,
+                        -1.2 + 2.4 * (j as f64 + 0.5) / 48.0,
+                    );
+                    let ray = Ray::new(DVec3::new(x, y, 5.0), DVec3::new(0.1, -0.05, -1.0));
+                    // The analytic sphere along this ray.
+                    let (b, c) = (ray.origin.dot(ray.dir), ray.origin.length_squared() - 1.0);
+                    let a = ray.dir.length_squared();
+                    let disc = b * b - a * c;
+                    let exact = (disc >= 0.0).then(|| (-b - disc.sqrt()) / a);
+                    // Rays within 1e-6 of grazing are ambiguous at any resolution.
+                    if disc.abs() < 1e-6 {
+                        continue;
+                    }
+                    let h = s.intersect(&ray, 0.0, f64::INFINITY);
+                    assert_eq!(
+                        h.is_some(),
+                        exact.is_some(),
+                        "{expr} ({method:?}): ray at {x}, {y}: {h:?}, sphere at {exact:?}"
+                    );
+                    assert_eq!(
+                        s.occluded(&ray, 0.0, f64::INFINITY),
+                        exact.is_some(),
+                        "{expr} ({method:?}): occlusion of the ray at {x}, {y}"
+                    );
+                    if let (Some(h), Some(t)) = (h, exact) {
+                        truth += 1;
+                        hits += 1;
+                        worst = worst.max((h.t - t).abs() / t);
+                    }
+                }
+            }
+            eprintln!(
+                "{expr} ({method:?}): {hits} of {truth} hits, max relative t error {worst:e}"
+            );
+            assert!(truth > 1000);
+            assert!(worst < 1e-7, "{expr}: t off by {worst:e} relative");
+        }
+    }
+}

@@ -1,5 +1,7 @@
 //! The root isolation of `src/implicit/solve.rs` against the solver it
-//! replaced (kept below, as it was, on the same tape evaluation) over random
+//! replaced (kept below as it was, on the same tape evaluation, but with the
+//! touch rule both share: a narrow segment whose enclosure holds 0 holds a
+//! touch) over random
 //! rays through several functions: a gyroid sheet, a sphere, a torus, a
 //! `sin(1/r)`-like oscillation, a function that only touches 0 (a squared
 //! sphere), a thin shell and a function undefined on half of space; plus
@@ -118,13 +120,11 @@ mod old {
                     .filter(|(_, v)| !v.is_nan())
                     .min_by(|x, y| x.1.abs().total_cmp(&y.1.abs()));
                 if let Some((t, _)) = best {
-                    if g.rounding(t).contains_zero() {
-                        out.push(Root {
-                            t,
-                            kind: RootKind::Touch,
-                            width: b - a,
-                        });
-                    }
+                    out.push(Root {
+                        t,
+                        kind: RootKind::Touch,
+                        width: b - a,
+                    });
                 }
                 continue;
             }

@@ -12,8 +12,8 @@
 //! - otherwise split, down to the width `dt_min` (the t-step that moves the
 //!   point by a few ulps of the scene scale — see [`min_width`]). A segment
 //!   that narrow with a sign change holds a root; without one, it holds a
-//!   tangential touch iff `g` at its best point cannot be told apart from 0
-//!   (its rounding enclosure, the tape over a point interval, contains 0).
+//!   zero without a sign change (a touch: `|G|`, `G²`, a tangent ray) iff the
+//!   enclosure of `g` over it, rounding included, still contains 0.
 //!
 //! Nothing is tuned per function: no step length, no gradient bound. The
 //! cost adapts: most segments are dropped after one or two evaluations.
@@ -301,22 +301,25 @@ fn search(
             }
         }
         if narrow {
-            // A tangential touch: the best of the three points is
-            // indistinguishable from 0 up to rounding.
+            // A zero without a sign change (`|G|`, `G²`, a tangent ray): the
+            // segment is as narrow as the point's coordinates resolve and the
+            // enclosure of `g` over it, which includes every rounding error,
+            // holds 0, so `g`'s minimum on it is 0 within its error bound. The
+            // touch is reported at the end or midpoint nearest to 0. (A
+            // minimum that is positive by more than the bound is dropped
+            // above, where the enclosure excludes 0.)
             let best = [(a, ga), (m, gm), (b, gb)]
                 .into_iter()
                 .filter(|(_, v)| !v.is_nan())
                 .min_by(|x, y| x.1.abs().total_cmp(&y.1.abs()));
             if let Some((t, _)) = best {
-                if g.rounding(t).contains_zero() {
-                    out.push(Root {
-                        t,
-                        kind: RootKind::Touch,
-                        width: b - a,
-                    });
-                    if want != Want::All {
-                        return;
-                    }
+                out.push(Root {
+                    t,
+                    kind: RootKind::Touch,
+                    width: b - a,
+                });
+                if want != Want::All {
+                    return;
                 }
             }
             continue;
@@ -431,7 +434,14 @@ pub fn find_roots_lipschitz(
                     },
                     width,
                 })
-            } else if g.rounding(t).contains_zero() {
+            } else if g
+                .enclose(Interval::new(t, b), 0.5 * (t + b))
+                .v
+                .contains_zero()
+            {
+                // No sign change, but `g`'s minimum over the last narrow
+                // window is 0 within its error bound (the interval method's
+                // touch rule).
                 Some(Root {
                     t,
                     kind: RootKind::Touch,
