@@ -23,6 +23,8 @@ use std::sync::Arc;
 use crate::math::Ray;
 use crate::world::{Hit, World};
 
+/// A ray that is not [`Ray::is_defined`] (NaN or infinite parts, a zero
+/// direction) misses everything.
 pub trait Accel: Send + Sync {
     fn backend(&self) -> Backend;
     /// Closest hit with `t_min <= t <= t_max`.

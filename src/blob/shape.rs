@@ -495,12 +495,11 @@ impl Blob {
     /// Walks the ray's spans from `t_min`, calling `emit` for every crossing
     /// in `[t_min, t_max]` in order until it returns false.
     pub fn sweep(&self, ray: &Ray, t_min: f64, t_max: f64, mut emit: impl FnMut(Crossing) -> bool) {
-        let dir_len = ray.dir.length();
-        let degenerate =
-            dir_len.is_nan() || dir_len <= 0.0 || t_min.is_nan() || t_max.is_nan() || t_min > t_max;
-        if degenerate {
+        // NaN or infinite parts would keep the span walk from ending.
+        if !ray.is_defined() || t_min.is_nan() || t_max.is_nan() || t_min > t_max {
             return;
         }
+        let dir_len = ray.dir.length();
         if let March::Sample(n) = self.march {
             return self.sweep_sampled(ray, t_min, t_max, n, emit);
         }

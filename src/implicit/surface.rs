@@ -210,28 +210,46 @@ impl ImplicitSurface {
         ) / (2.0 * h)
     }
 
-    fn normal_at(&self, p: DVec3, buf: &mut Buffers) -> DVec3 {
-        let g = match self.normals {
+    fn gradient_by_mode(&self, p: DVec3, buf: &mut Buffers) -> DVec3 {
+        match self.normals {
             NormalMode::AutoDiff => self.gradient_in(p, &mut buf.d3),
             NormalMode::Central => self.gradient_central(p),
-        };
-        if g.is_finite() && g != DVec3::ZERO {
-            g
-        } else {
-            // A cusp or crease point: the one-sided gradient is infinite or
-            // undefined; the central difference still has a direction.
-            let c = self.gradient_central(p);
-            if c.is_finite() && c != DVec3::ZERO {
-                c
-            } else {
-                DVec3::Z
+        }
+    }
+
+    /// The normal at the root `t` of `ray` (found to within `width`).
+    fn normal_at(&self, ray: &Ray, t: f64, width: f64, buf: &mut Buffers) -> DVec3 {
+        let usable = |g: DVec3| g.is_finite() && g != DVec3::ZERO;
+        let p = ray.at(t);
+        let g = self.gradient_by_mode(p, buf);
+        if usable(g) {
+            return g;
+        }
+        // A zero of higher order (`G²`, `|G|` at G = 0 exactly) has no
+        // gradient on the surface, but the gradient's direction next to it
+        // is `±grad G`: step back along the ray, where the ray came from,
+        // until it shows (the shading side is chosen from the ray anyway).
+        let mut h = width.max(8.0 * UNIT_ROUNDOFF * (t.abs() + 1.0));
+        for _ in 0..8 {
+            let g = self.gradient_by_mode(ray.at(t - h), buf);
+            if usable(g) {
+                return g;
             }
+            h *= 16.0;
+        }
+        // A cusp or crease point: the one-sided gradient is infinite or
+        // undefined; the central difference still has a direction.
+        let c = self.gradient_central(p);
+        if usable(c) {
+            c
+        } else {
+            DVec3::Z
         }
     }
 
     fn hit(&self, ray: &Ray, root: &Root, buf: &mut Buffers) -> SurfaceHit {
         let p = ray.at(root.t);
-        let n = self.normal_at(p, buf);
+        let n = self.normal_at(ray, root.t, root.width, buf);
         let mut g = TapeRay {
             tape: &self.tape,
             o: ray.origin,

@@ -14,6 +14,15 @@ impl Ray {
         Self { origin, dir }
     }
 
+    /// Whether the ray is a ray: finite origin and a finite, non-zero
+    /// direction. A backend answers any other (a NaN from upstream, an
+    /// overflow) with a miss before it reaches shape code, whose searches
+    /// assume finite arithmetic and need not terminate on NaN.
+    #[inline]
+    pub fn is_defined(&self) -> bool {
+        self.origin.is_finite() && self.dir.is_finite() && self.dir != DVec3::ZERO
+    }
+
     #[inline]
     pub fn at(&self, t: f64) -> DVec3 {
         self.origin + t * self.dir
