@@ -133,6 +133,40 @@ proptest! {
             }
         }
     }
+
+    /// Any-hit on segments that start or end outside the result (a shadow
+    /// ray's do: it leaves a surface toward a light) and otherwise anywhere
+    /// (inside operands, inside the result) agrees with the span lists:
+    /// occluded exactly when a surface boundary of the result lies in the
+    /// segment.
+    #[test]
+    fn any_hit_agrees_with_the_spans(seed in any::<u64>(), depth in 1u32..=12) {
+        let mut g = Rng::new(seed);
+        let csg = csg_tree(&mut g, depth);
+        for _ in 0..8 {
+            let ray = random_ray(&mut g);
+            let spans = csg.spans(&ray).list;
+            let mut ts: Vec<f64> = spans.iter().flat_map(|s| [s.enter.t, s.exit.t]).collect();
+            ts.push(20.0 * g.unit());
+            for _ in 0..6 {
+                // Segment ends next to boundaries and at random.
+                let mut pick = || {
+                    let t = ts[(g.unit() * ts.len() as f64) as usize % ts.len()];
+                    t + (g.unit() - 0.5) * 0.5
+                };
+                let (a, b) = (pick(), pick());
+                let (a, b) = (a.min(b).max(0.0), a.max(b).max(0.0));
+                if csg.contains(ray.at(a)).unwrap() && csg.contains(ray.at(b)).unwrap() {
+                    continue;
+                }
+                let expected = spans
+                    .iter()
+                    .flat_map(|s| [s.enter, s.exit])
+                    .any(|x| x.is_surface() && x.t >= a && x.t <= b);
+                prop_assert_eq!(csg.occluded(&ray, a, b), expected, "[{}, {}] on {:?}", a, b, spans);
+            }
+        }
+    }
 }
 
 fn unit_box() -> Arc<dyn Shape> {

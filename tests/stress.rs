@@ -26,6 +26,7 @@ use rootray::render::aov::Aov;
 use rootray::render::{render, RenderRequest};
 use rootray::scene::format::load_str;
 use rootray::scene::Scene;
+use rootray::world::GeometryKind;
 
 /// Below this `|cos|` between ray and normal a ray is tangent within f64's
 /// resolution of the pixel grid: either answer is right.
@@ -598,6 +599,21 @@ fn undefined_rays_miss() {
         Ray::new(DVec3::new(0.0, -5.0, 0.0), DVec3::new(0.0, inf, 0.0)),
         Ray::new(DVec3::new(0.0, -5.0, 0.0), DVec3::ZERO),
     ];
+    // Each shape by itself, as a library user may call it.
+    for proto in &sc.world.prototypes {
+        for g in &proto.geometries {
+            let GeometryKind::Shape(shape) = &g.kind else {
+                continue;
+            };
+            for ray in &rays {
+                if let Some(h) = shape.intersect(ray, 0.0, f64::INFINITY) {
+                    assert!(h.t.is_finite(), "{}: {ray:?} gave t = {}", shape.kind(), h.t);
+                }
+                let _ = shape.occluded(ray, 0.0, f64::INFINITY);
+                let _ = shape.crossings(ray, 0.0, f64::INFINITY, &mut Vec::new());
+            }
+        }
+    }
     for &backend in Backend::available() {
         let a = accel::build(sc.world.clone(), backend).unwrap();
         for ray in &rays {

@@ -165,9 +165,6 @@ impl Accel for BvhAccel {
     }
 
     fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<Hit> {
-        if !ray.is_defined() {
-            return None;
-        }
         let mut closest = ClosestHit::new(t_max);
         self.traverse(ray, t_min, t_max, |prim, object_ray| {
             let surface = self.world.geometry(prim).intersect_before(
@@ -186,9 +183,6 @@ impl Accel for BvhAccel {
 
     fn occluded(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
         let Some(tlas) = &self.tlas else { return false };
-        if !ray.is_defined() {
-            return false;
-        }
         let mut occluded = false;
         // A miss-traversal stops at the first primitive that reports a hit.
         tlas.ray_traverse_miss(to_bvh_ray(ray, t_min, t_max).0, |_, id| {

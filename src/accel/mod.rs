@@ -24,7 +24,9 @@ use crate::math::Ray;
 use crate::world::{Hit, World};
 
 /// A ray that is not [`Ray::is_defined`] (NaN or infinite parts, a zero
-/// direction) misses everything.
+/// direction) gets an answer, never a hang: shapes whose searches would not
+/// end on it check for it (a check per ray at this entry would cost every
+/// ray of a render about 30 instructions).
 pub trait Accel: Send + Sync {
     fn backend(&self) -> Backend;
     /// Closest hit with `t_min <= t <= t_max`.

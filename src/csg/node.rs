@@ -177,6 +177,13 @@ impl Csg {
     }
 }
 
+/// Whether the segment `[t_min, t_max]` of `ray` lies wholly outside the
+/// solid `s`: it starts outside and meets no boundary. (Only a definite
+/// "outside" counts: a shape that cannot tell says nothing.)
+fn stays_outside(s: &dyn Shape, ray: &Ray, t_min: f64, t_max: f64) -> bool {
+    t_min.is_finite() && s.contains(ray.at(t_min)) == Some(false) && !s.occluded(ray, t_min, t_max)
+}
+
 impl Shape for Csg {
     fn kind(&self) -> &'static str {
         match self.op {
@@ -194,16 +201,21 @@ impl Shape for Csg {
         self.first_boundary(ray, t_min, t_max)
     }
 
-    /// A shadow ray starts and ends outside the solid, so it meets a union
-    /// exactly where it meets an operand: those are asked first, each able
-    /// to stop at its first boundary, without span lists. An intersection
-    /// or difference needs the spans (a boundary of one operand counts only
-    /// inside or outside the other).
+    /// Any-hit without span lists where the operands decide it. A shadow
+    /// ray starts and ends outside the solid, so it meets a union exactly
+    /// where it meets an operand, each able to stop at its first boundary.
+    /// A segment that stays outside one operand of an intersection, or
+    /// outside the first operand of a difference, stays outside the result:
+    /// no boundary there. Otherwise (a boundary of one operand counts only
+    /// inside or outside the other) the spans decide.
     fn occluded(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
+        let outside = |s: &dyn Shape| stays_outside(s, ray, t_min, t_max);
         match self.op {
             Op::Union => {
                 self.left.occluded(ray, t_min, t_max) || self.right.occluded(ray, t_min, t_max)
             }
+            Op::Intersection if outside(&*self.left) || outside(&*self.right) => false,
+            Op::Difference if outside(&*self.left) => false,
             _ => self.first_boundary(ray, t_min, t_max).is_some(),
         }
     }

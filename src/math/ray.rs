@@ -15,9 +15,8 @@ impl Ray {
     }
 
     /// Whether the ray is a ray: finite origin and a finite, non-zero
-    /// direction. A backend answers any other (a NaN from upstream, an
-    /// overflow) with a miss before it reaches shape code, whose searches
-    /// assume finite arithmetic and need not terminate on NaN.
+    /// direction. Shape code whose searches assume finite arithmetic (and
+    /// need not end on NaN) answers any other with a miss.
     #[inline]
     pub fn is_defined(&self) -> bool {
         self.origin.is_finite() && self.dir.is_finite() && self.dir != DVec3::ZERO

@@ -107,7 +107,9 @@ pub trait Shape: Send + Sync + Debug {
     }
 
     /// Any hit in `[t_min, t_max]` (shadow rays); shapes override it when they
-    /// can stop earlier than a closest-hit search.
+    /// can stop earlier than a closest-hit search. A solid may assume that
+    /// the segment starts or ends outside it, as a shadow ray's does (it
+    /// leaves a surface toward a light).
     fn occluded(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
         self.intersect(ray, t_min, t_max).is_some()
     }

@@ -319,9 +319,6 @@ impl Accel for EmbreeAccel {
     }
 
     fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<Hit> {
-        if !ray.is_defined() {
-            return None;
-        }
         let mut ctx = self.context(ray, t_min, t_max);
         let mut rayhit = sys::RTCRayHit {
             ray: embree_ray(ray, t_min, t_max),
@@ -346,9 +343,6 @@ impl Accel for EmbreeAccel {
     }
 
     fn occluded(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
-        if !ray.is_defined() {
-            return false;
-        }
         let mut ctx = self.context(ray, t_min, t_max);
         let mut r = embree_ray(ray, t_min, t_max);
         let mut args = sys::rtc_init_occluded_arguments();
