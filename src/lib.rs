@@ -10,7 +10,7 @@
 //! | 0 | [`math`] | rays, boxes, transforms, floating-point error bounds |
 //! | 1 | [`poly`] | polynomials and the root finders |
 //! | 2 | [`shapes`] | the [`shapes::Shape`] interface and the primitives |
-//! | 3 | [`implicit`], [`csg`], [`world`] | implicit surfaces, CSG, prototypes and instances |
+//! | 3 | [`implicit`], [`csg`], [`fractal`], [`world`] | implicit surfaces, CSG, recursive fractals, prototypes and instances |
 //! | 4 | [`blob`], [`accel`] | metaballs and BlobTrees; the Embree and obvhs backends |
 //! | 5 | [`scene`], [`bench`] | the scene model and its KDL format; run time against error |
 //! | 6 | [`render`] | shading, AOVs, film, the parallel driver |
@@ -26,6 +26,7 @@ pub mod accel;
 pub mod bench;
 pub mod blob;
 pub mod csg;
+pub mod fractal;
 pub mod implicit;
 pub mod math;
 pub mod poly;

@@ -69,3 +69,47 @@ fn long_direction_from_inside_a_leaf_box_is_not_culled() {
         assert!(accel.occluded(&ray, 0.0, 1.0), "{backend}");
     }
 }
+
+/// obvhs 0.4's CWBVH node test floors a box's entry t at 1e-4, so a ray
+/// that leaves a box within 1e-4 of its origin never visits it: a shadow
+/// ray starting just inside a box face must still find the exit, on both
+/// backends, at every distance from the face down to one ulp, and in an
+/// instance scaled by 1e-3 (the floor is in the BVH's own units).
+#[test]
+fn a_box_left_within_1e_4_of_the_origin_is_visited() {
+    for scale in [1.0, 1e-3] {
+        let cube: Arc<dyn Shape> = Arc::new(Cuboid::new(DVec3::splat(-1.0), DVec3::splat(1.0)));
+        let world = Arc::new(World {
+            prototypes: vec![Prototype {
+                name: "cube".into(),
+                geometries: vec![Geometry {
+                    kind: GeometryKind::Shape(cube),
+                    material: 0,
+                }],
+            }],
+            instances: vec![Instance {
+                prototype: 0,
+                transform: Transform::scale(DVec3::splat(scale)).unwrap(),
+                material: None,
+            }],
+        });
+        for &backend in Backend::available() {
+            let a = accel::build(world.clone(), backend).unwrap();
+            for depth in [1e-3, 3e-5, 1e-7, 1e-12] {
+                let ray = Ray::new(
+                    DVec3::new(-0.8, -1.0 + depth, 0.9) * scale,
+                    DVec3::new(-0.5, -0.7, 0.6),
+                );
+                let h = a.intersect(&ray, 0.0, f64::INFINITY);
+                assert!(
+                    h.is_some(),
+                    "{backend}, scale {scale}, {depth} inside the face: no exit found"
+                );
+                assert!(
+                    a.occluded(&ray, 0.0, f64::INFINITY),
+                    "{backend}, scale {scale}, {depth}"
+                );
+            }
+        }
+    }
+}

@@ -19,6 +19,7 @@ const FLOORS: &[(&str, u32)] = &[
     ("shapes", 2),
     ("implicit", 3),
     ("csg", 3),
+    ("fractal", 3),
     ("world", 3),
     ("blob", 4),
     ("accel", 4),

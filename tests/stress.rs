@@ -607,7 +607,12 @@ fn undefined_rays_miss() {
             };
             for ray in &rays {
                 if let Some(h) = shape.intersect(ray, 0.0, f64::INFINITY) {
-                    assert!(h.t.is_finite(), "{}: {ray:?} gave t = {}", shape.kind(), h.t);
+                    assert!(
+                        h.t.is_finite(),
+                        "{}: {ray:?} gave t = {}",
+                        shape.kind(),
+                        h.t
+                    );
                 }
                 let _ = shape.occluded(ray, 0.0, f64::INFINITY);
                 let _ = shape.crossings(ray, 0.0, f64::INFINITY, &mut Vec::new());

@@ -49,28 +49,47 @@ fn build_cwbvh(leaves: &[Leaf]) -> CwBvh {
     obvhs::cwbvh::builder::build_cwbvh(leaves, BvhBuildParams::medium_build(), &mut time)
 }
 
-/// The f32 ray obvhs traverses with, and the factor from our t to its t.
+/// How our t maps to the t of the f32 ray obvhs traverses with:
+/// `t_bvh = t |dir| + shift`.
 ///
 /// The direction is normalised: obvhs 0.4's CWBVH node test was measured to
 /// miss a box containing the origin for a direction of length ~50 that it
-/// finds once normalised (tests/bvh_traversal.rs keeps the case), so t is
-/// rescaled by |dir| on the way in and culling bounds on the way back.
-fn to_bvh_ray(ray: &Ray, t_min: f64, t_max: f64) -> (BvhRay, f64) {
+/// finds once normalised (tests/bvh_traversal.rs keeps the case). The cause
+/// is that its node test clamps a box's entry to `EPSILON` = 1e-4 (not to
+/// the ray's `tmin`), so a box the ray leaves within 1e-4 of its origin is
+/// never visited: a shadow ray starting 3e-5 inside a box missed its exit.
+/// The origin is therefore moved back along the ray by `shift` (at least
+/// 2e-4, and 8 f32 ulps of the origin so the move survives rounding); every
+/// box the real segment meets is then left beyond `EPSILON`. Boxes in the
+/// `shift` behind the origin may be visited too; the shapes' own t range
+/// keeps their hits out.
+#[derive(Clone, Copy, Debug)]
+struct BvhParam {
+    len: f64,
+    shift: f64,
+}
+
+/// obvhs's node-test floor on t (`cwbvh::node::EPSILON`).
+const OBVHS_T_FLOOR: f64 = 1e-4;
+
+fn to_bvh_ray(ray: &Ray, t_min: f64, t_max: f64) -> (BvhRay, BvhParam) {
     let len = ray.dir.length();
-    let d = (ray.dir / len).as_vec3();
+    let unit = ray.dir / len;
+    let shift = 2.0 * OBVHS_T_FLOOR + 8.0 * f32::EPSILON as f64 * ray.origin.abs().max_element();
+    let p = BvhParam { len, shift };
     let bvh_ray = BvhRay::new(
-        Vec3A::from(ray.origin.as_vec3()),
-        Vec3A::from(d),
-        crate::math::float::next_down_f32(t_min * len).max(0.0),
-        cull_bound(t_max, len),
+        Vec3A::from((ray.origin - shift * unit).as_vec3()),
+        Vec3A::from(unit.as_vec3()),
+        crate::math::float::next_down_f32(t_min * len + shift).max(0.0),
+        cull_bound(t_max, p),
     );
-    (bvh_ray, len)
+    (bvh_ray, p)
 }
 
 /// obvhs's culling bound for our t: rounded up, plus one f32 ulp for the
 /// rounding of the product.
-fn cull_bound(t: f64, len: f64) -> f32 {
-    next_up_f32(t * len).next_up()
+fn cull_bound(t: f64, p: BvhParam) -> f32 {
+    next_up_f32(t * p.len + p.shift).next_up()
 }
 
 impl BvhAccel {
@@ -121,7 +140,7 @@ impl BvhAccel {
         let Some(tlas) = &self.tlas else { return };
         let mut best = t_max;
         let mut top_hit = RayHit::none();
-        let (world_bvh_ray, world_len) = to_bvh_ray(ray, t_min, t_max);
+        let (world_bvh_ray, world_param) = to_bvh_ray(ray, t_min, t_max);
         tlas.ray_traverse(world_bvh_ray, &mut top_hit, |_, id| {
             let instance = tlas.primitive_indices[id];
             let inst = &self.world.instances[instance as usize];
@@ -131,7 +150,7 @@ impl BvhAccel {
             let object_ray = self.world.object_ray(instance, ray);
             let mut hit = RayHit::none();
             let mut found = false;
-            let (object_bvh_ray, object_len) = to_bvh_ray(&object_ray, t_min, best);
+            let (object_bvh_ray, object_param) = to_bvh_ray(&object_ray, t_min, best);
             blas.bvh.ray_traverse(object_bvh_ray, &mut hit, |_, leaf| {
                 let (geometry, prim) = blas.prims[blas.bvh.primitive_indices[leaf] as usize];
                 match visit(
@@ -145,13 +164,13 @@ impl BvhAccel {
                     Some(t) if t <= best => {
                         best = t;
                         found = true;
-                        cull_bound(t, object_len)
+                        cull_bound(t, object_param)
                     }
                     _ => f32::INFINITY,
                 }
             });
             if found {
-                cull_bound(best, world_len)
+                cull_bound(best, world_param)
             } else {
                 f32::INFINITY
             }

@@ -12,6 +12,6 @@ pub mod ray;
 pub mod transform;
 
 pub use bounds::Aabb;
-pub use glam::{DMat3, DMat4, DVec2, DVec3};
+pub use glam::{DMat3, DMat4, DQuat, DVec2, DVec3};
 pub use ray::Ray;
 pub use transform::Transform;

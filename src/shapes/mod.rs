@@ -16,6 +16,7 @@ pub mod quadric;
 pub mod ratioquadric;
 pub mod raypoly;
 pub mod sphere;
+pub mod tetrahedron;
 pub mod torus;
 
 use std::fmt::Debug;

@@ -447,6 +447,27 @@ impl<'a> Fields<'a> {
             .transpose()
     }
 
+    /// One or more strings (`key "a" "b" "c"`).
+    pub fn strings(&self, key: &'static str) -> Result<Option<Vec<&'a str>>> {
+        let Some(f) = self.field(key)? else {
+            return Ok(None);
+        };
+        let entries = f.entries(self.src, key)?;
+        if entries.is_empty() {
+            return Err(self.error(key, format!("`{key}` needs at least one string")));
+        }
+        entries
+            .iter()
+            .map(|e| {
+                e.value.as_string().ok_or_else(|| {
+                    self.src
+                        .error(e.span.start, key, format!("`{key}` takes strings"))
+                })
+            })
+            .collect::<Result<Vec<_>>>()
+            .map(Some)
+    }
+
     pub fn boolean(&self, key: &'static str) -> Result<Option<bool>> {
         self.field(key)?
             .map(|f| f.boolean(self.src, key))

@@ -17,6 +17,7 @@
 
 mod blobs;
 mod fields;
+mod fractals;
 mod implicits;
 mod instance;
 mod materials;
@@ -38,7 +39,7 @@ use self::source::Source;
 use crate::accel::group::Group;
 use crate::csg::Csg;
 use crate::math::{DVec3, Transform};
-use crate::scene::camera::Camera;
+use crate::scene::camera::{Camera, FovAxis};
 use crate::scene::light::Light;
 use crate::scene::{import, RenderOptions, Scene, SceneError};
 use crate::shapes::mesh::TriangleMesh;
@@ -245,6 +246,18 @@ impl<'a> Loader<'a> {
         Ok(())
     }
 
+    /// Radians per pixel along the camera's field-of-view axis, at the
+    /// `settings` size (both known after pass 1).
+    fn pixel_angle(&self) -> f64 {
+        let camera = self.camera.clone().unwrap_or_default();
+        let options = self.options.clone().unwrap_or_default();
+        let pixels = match camera.fov_axis {
+            FovAxis::Horizontal => options.width,
+            FovAxis::Vertical => options.height,
+        };
+        camera.fov.to_radians() / pixels.max(1) as f64
+    }
+
     fn error(&self, node: &Node, message: impl Into<String>) -> SceneError {
         self.src.error(node.span.start, node.name(), message)
     }
@@ -331,6 +344,7 @@ impl<'a> Loader<'a> {
             src: self.src,
             materials: &self.materials,
             clock: self.clock,
+            pixel_angle: self.pixel_angle(),
         };
         primitives::decode(&cx, node)
     }

@@ -73,6 +73,9 @@ pub struct Context<'a> {
     pub src: &'a Source<'a>,
     pub materials: &'a Materials,
     pub clock: &'a SceneClock,
+    /// Radians per pixel of the scene's camera at its `settings` size (the
+    /// fractals' level of detail).
+    pub pixel_angle: f64,
 }
 
 /// The scene time (seconds, `frame / fps`) at which keyframed values are
@@ -123,6 +126,9 @@ const PRIMITIVES: &[(&str, Decoder)] = &[
     ("intersection", csg_intersection),
     ("difference", csg_difference),
     ("blob", super::blobs::blob),
+    ("sphereflake", super::fractals::sphereflake),
+    ("menger-sponge", super::fractals::menger_sponge),
+    ("sierpinski", super::fractals::sierpinski),
     ("transform", transformed),
 ];
 
