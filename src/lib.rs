@@ -12,8 +12,9 @@
 //! | 2 | [`shapes`] | the [`shapes::Shape`] interface and the primitives |
 //! | 3 | [`implicit`], [`csg`], [`world`] | implicit surfaces, CSG, prototypes and instances |
 //! | 4 | [`blob`], [`accel`] | metaballs and BlobTrees; the Embree and obvhs backends |
-//! | 5 | [`scene`], [`bench`] | the scene model and its KDL format; run time against error |
+//! | 5 | [`scene`] | the scene model and its KDL format |
 //! | 6 | [`render`] | shading, AOVs, film, the parallel driver |
+//! | 7 | [`bench`] | run time against error: root finders, whole renders |
 //!
 //! The `rootray` command (`src/main.rs`, `src/cli/`, cargo feature `cli`) is a
 //! thin layer on top; the library knows nothing of it.

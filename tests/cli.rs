@@ -318,3 +318,89 @@ intersection {
         stderr(&o)
     );
 }
+
+/// `bench accuracy` on one shipped scene at a tiny size: the report, CSVs
+/// and plot exist, the torus solvers were measured and the implicit keys
+/// (no implicit in the scene) were not, and the reference compared with
+/// itself has no error.
+#[test]
+fn bench_accuracy_writes_its_tables_and_the_reference_is_exact() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("acc");
+    let o = rootray(&[
+        "bench",
+        "accuracy",
+        &scene("torus.kdl"),
+        "-o",
+        out.to_str().unwrap(),
+        "--width",
+        "16",
+        "--height",
+        "12",
+        "--repeats",
+        "1",
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for f in [
+        "accuracy.md",
+        "accuracy.csv",
+        "accuracy-summary.csv",
+        "accuracy.svg",
+    ] {
+        let len = std::fs::metadata(out.join(f)).map(|m| m.len()).unwrap_or(0);
+        assert!(len > 0, "{f} missing or empty");
+    }
+    assert!(std::fs::read_to_string(out.join("accuracy.svg"))
+        .unwrap()
+        .contains("<svg"));
+    let csv = std::fs::read_to_string(out.join("accuracy.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    let reference: Vec<&Vec<&str>> = rows
+        .iter()
+        .filter(|r| r[col("setting")].starts_with("reference"))
+        .collect();
+    assert_eq!(reference.len(), 2, "{csv}");
+    for r in reference {
+        for c in ["holes", "speckles", "other object"] {
+            assert_eq!(r[col(c)], "0", "{c}: {csv}");
+        }
+        for c in ["depth max rel", "normal max °"] {
+            assert_eq!(r[col(c)], "0", "{c}: {csv}");
+        }
+        assert_eq!(r[col("PSNR dB")], "inf", "{csv}");
+        assert!(r[col("CPU ms")].parse::<f64>().unwrap() > 0.0, "{csv}");
+    }
+    let settings: Vec<&str> = rows.iter().map(|r| r[col("setting")]).collect();
+    assert_eq!(
+        settings
+            .iter()
+            .filter(|s| s.starts_with("torus solver="))
+            .count(),
+        5
+    );
+    assert!(!settings.iter().any(|s| s.starts_with("implicit")), "{csv}");
+}
+
+#[test]
+fn bench_accuracy_refuses_an_unknown_scene_with_exit_2() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = rootray(&[
+        "bench",
+        "accuracy",
+        "no-such-scene.kdl",
+        "-o",
+        dir.path().to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("no-such-scene.kdl") && stderr(&o).contains("cannot read the scene"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!stderr(&o).contains("panicked"));
+}

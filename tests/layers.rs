@@ -23,8 +23,8 @@ const FLOORS: &[(&str, u32)] = &[
     ("blob", 4),
     ("accel", 4),
     ("scene", 5),
-    ("bench", 5),
     ("render", 6),
+    ("bench", 7),
 ];
 
 /// Crates only the command line may use.

@@ -1,7 +1,12 @@
 //! Benchmarks that measure run time against accuracy, as library code so the
 //! command line (`rootray bench ...`), `benches/` and the tests share them:
 //! [`roots`] times every root finder against the third-party baselines on
-//! [`suites`], polynomials with honestly known roots.
+//! [`suites`], polynomials with honestly known roots; [`accuracy`] renders
+//! scenes under a matrix of settings against a reference render. Both mark
+//! their [`pareto`] front and write [`table`]s.
 
+pub mod accuracy;
+pub mod pareto;
 pub mod roots;
 pub mod suites;
+pub mod table;

@@ -10,7 +10,9 @@
 //! is that time over the number of solves.
 //! Errors: relative, per matched reference root ([`Case::score`]).
 
+use super::pareto;
 use super::suites::{generate, Case, SuiteKind};
+use super::table::fmt_e;
 use crate::poly::{Roots, SolveMode, Solver};
 use std::hint::black_box;
 use std::time::Instant;
@@ -399,16 +401,6 @@ pub fn run_roots_bench(quick: bool) -> BenchReport {
     BenchReport { quick, rows }
 }
 
-fn fmt_e(x: f64) -> String {
-    if x.is_nan() {
-        "–".into()
-    } else if x == 0.0 {
-        "0".into()
-    } else {
-        format!("{x:.1e}")
-    }
-}
-
 impl BenchReport {
     /// Rows for one method/degree/suite/mode, if measured.
     pub fn row(
@@ -470,17 +462,12 @@ impl BenchReport {
                     pareto: true,
                 });
             }
-            let group: Vec<ParetoPoint> = pts[start..].to_vec();
-            for p in &mut pts[start..] {
-                p.pareto = !group.iter().any(|q| {
-                    q.method != p.method
-                        && q.mean_ns <= p.mean_ns
-                        && q.p99_err <= p.p99_err
-                        && q.missed_per_million <= p.missed_per_million
-                        && (q.mean_ns < p.mean_ns
-                            || q.p99_err < p.p99_err
-                            || q.missed_per_million < p.missed_per_million)
-                });
+            let objectives: Vec<Vec<f64>> = pts[start..]
+                .iter()
+                .map(|p| vec![p.mean_ns, p.p99_err, p.missed_per_million])
+                .collect();
+            for (p, on) in pts[start..].iter_mut().zip(pareto::front(&objectives)) {
+                p.pareto = on;
             }
         }
         pts

@@ -2,8 +2,11 @@
 //! [`CliError`]; bad input (scene, arguments, polynomial lines) exits with 2,
 //! other failures (I/O, backend) with 1. Never a panic or a backtrace.
 
+mod accuracy;
 mod check;
+mod cpu;
 mod info;
+mod plot;
 mod render;
 mod roots;
 mod roots_input;
@@ -15,6 +18,7 @@ use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 use clap::{Parser, Subcommand};
 
 use rootray::accel::{AccelError, Backend};
+use rootray::bench::accuracy::AccuracyError;
 use rootray::render::aov::Aov;
 use rootray::render::driver::RenderError;
 use rootray::render::film::FilmError;
@@ -51,6 +55,10 @@ pub enum BenchCommand {
     /// Every root finder on every suite and degree: ns per solve, errors,
     /// missed and spurious roots, a Pareto table and plot.
     Roots(roots::BenchRootsArgs),
+    /// Whole renders under a matrix of settings (solvers, normals, implicit
+    /// method and budget, blob march, samples) against a robust reference:
+    /// wrong pixels, depth, normal and image error against CPU time.
+    Accuracy(accuracy::BenchAccuracyArgs),
 }
 
 #[derive(clap::Args, Debug, Clone)]
@@ -111,6 +119,8 @@ pub enum CliError {
     #[error("{0}")]
     Film(#[from] FilmError),
     #[error("{0}")]
+    Accuracy(#[from] AccuracyError),
+    #[error("{0}")]
     BadInput(String),
     #[error("{0}")]
     Io(String),
@@ -121,6 +131,9 @@ impl CliError {
     pub fn exit_code(&self) -> u8 {
         match self {
             CliError::Scene(_)
+            | CliError::Accuracy(
+                AccuracyError::Scene(_) | AccuracyError::NoScenes | AccuracyError::Size(..),
+            )
             | CliError::BadInput(_)
             | CliError::Render(RenderError::DegenerateCamera) => 2,
             _ => 1,
@@ -135,6 +148,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Check { scene } => check::run(&scene),
         Command::Roots(args) => roots::run(&args),
         Command::Bench(BenchCommand::Roots(args)) => roots::bench(&args),
+        Command::Bench(BenchCommand::Accuracy(args)) => accuracy::run_bench(&args),
     }
 }
 

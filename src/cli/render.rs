@@ -5,6 +5,7 @@ use std::time::{Duration, Instant};
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
+use super::cpu::process_cpu_seconds;
 use super::{CliError, RenderArgs};
 use rootray::render::{render_with_progress, RenderRequest};
 use rootray::scene::format::{SceneFile, MAX_PIXELS, MAX_SPP};
@@ -26,27 +27,6 @@ pub fn run(args: &RenderArgs) -> Result<(), CliError> {
         render_scene(args, &scene, &frame_path(&args.output, n), start.elapsed())?;
     }
     Ok(())
-}
-
-/// CPU seconds this process has used so far, in all its threads (user and
-/// system), or `None` where the platform does not say.
-fn process_cpu_seconds() -> Option<f64> {
-    #[cfg(unix)]
-    {
-        let mut usage = std::mem::MaybeUninit::<libc::rusage>::zeroed();
-        // SAFETY: getrusage writes the struct it is given and nothing else.
-        if unsafe { libc::getrusage(libc::RUSAGE_SELF, usage.as_mut_ptr()) } != 0 {
-            return None;
-        }
-        // SAFETY: initialised by the successful call above.
-        let u = unsafe { usage.assume_init() };
-        let secs = |t: libc::timeval| t.tv_sec as f64 + t.tv_usec as f64 * 1e-6;
-        Some(secs(u.ru_utime) + secs(u.ru_stime))
-    }
-    #[cfg(not(unix))]
-    {
-        None
-    }
 }
 
 /// `A..B` (inclusive, A <= B, at most 100,000 frames).
@@ -141,7 +121,7 @@ fn render_scene(
     // A search that gave up is a possible hole nobody sees: always say so.
     if gave_up > 0 {
         eprintln!(
-            "warning: {gave_up} implicit-surface searches stopped at their evaluation budget ({} per ray); those rays may miss a surface",
+            "warning: {gave_up} implicit-surface searches stopped at their evaluation budget (`budget`, default {} per ray); those rays may miss a surface",
             rootray::implicit::solve::MAX_EVALS
         );
     }

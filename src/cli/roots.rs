@@ -4,6 +4,7 @@
 use std::io::{BufReader, Write};
 use std::path::{Path, PathBuf};
 
+use super::plot::{scatter, Axes, Point, Series};
 use super::roots_input::{run_roots_cli, RootsInputError};
 use super::CliError;
 use rootray::bench::roots::{BenchReport, Method, ParetoPoint};
@@ -91,73 +92,31 @@ pub fn bench(args: &BenchRootsArgs) -> Result<(), CliError> {
 /// Scatter plot (SVG) of mean time against p99 error, one colour per
 /// method, each point labelled with its degree.
 fn write_svg(report: &BenchReport, path: &Path) -> Result<(), Box<dyn std::error::Error>> {
-    use plotters::prelude::*;
     let pts = report.pareto();
-    let finite = |v: f64| v.is_finite() && v > 0.0;
-    let (mut xmin, mut xmax, mut ymin, mut ymax) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
-    for p in pts.iter().filter(|p| finite(p.p99_err)) {
-        xmin = xmin.min(p.mean_ns);
-        xmax = xmax.max(p.mean_ns);
-        ymin = ymin.min(p.p99_err);
-        ymax = ymax.max(p.p99_err);
-    }
-    if xmin > xmax {
-        (xmin, xmax, ymin, ymax) = (1.0, 10.0, 1e-16, 1.0);
-    }
-    let root = SVGBackend::new(path, (960, 640)).into_drawing_area();
-    root.fill(&WHITE)?;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(
-            "Root finders: time vs. p99 relative error (label = degree)",
-            ("sans-serif", 20),
-        )
-        .margin(15)
-        .x_label_area_size(45)
-        .y_label_area_size(70)
-        .build_cartesian_2d(
-            ((xmin * 0.7)..(xmax * 1.4)).log_scale(),
-            ((ymin * 0.3).max(1e-18)..(ymax * 3.0)).log_scale(),
-        )?;
-    chart
-        .configure_mesh()
-        .x_desc("mean ns per solve")
-        .y_desc("p99 relative error, well-conditioned suites")
-        .y_label_formatter(&|v| format!("{v:.0e}"))
-        .draw()?;
     // Auto last and as a ring, so it stays visible on top of the solver
     // it delegates to.
     let mut methods: Vec<String> = Method::all().iter().map(Method::name).collect();
     methods.rotate_left(1);
-    for (i, m) in methods.iter().enumerate() {
-        let color = Palette99::pick(i).to_rgba();
-        let ring = m == "auto";
-        let mine: Vec<&ParetoPoint> = pts
-            .iter()
-            .filter(|p| &p.method == m && finite(p.p99_err))
-            .collect();
-        let style = if ring {
-            BLACK.stroke_width(2)
-        } else {
-            color.filled()
-        };
-        chart
-            .draw_series(mine.iter().map(|p| {
-                EmptyElement::at((p.mean_ns, p.p99_err))
-                    + Circle::new((0, 0), if ring { 7 } else { 4 }, style)
-                    + Text::new(
-                        format!("{}", p.degree),
-                        (6, -6),
-                        ("sans-serif", 11).into_font(),
-                    )
-            }))?
-            .label(m.as_str())
-            .legend(move |(x, y)| Circle::new((x, y), 4, style));
-    }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .draw()?;
-    root.present()?;
-    Ok(())
+    let series: Vec<Series> = methods
+        .iter()
+        .map(|m| Series {
+            name: m.clone(),
+            ring: m == "auto",
+            points: pts
+                .iter()
+                .filter(|p: &&ParetoPoint| &p.method == m)
+                .map(|p| Point {
+                    x: p.mean_ns,
+                    y: p.p99_err,
+                    label: p.degree.to_string(),
+                })
+                .collect(),
+        })
+        .collect();
+    let axes = Axes {
+        title: "Root finders: time vs. p99 relative error (label = degree)",
+        x: "mean ns per solve",
+        y: "p99 relative error, well-conditioned suites",
+    };
+    scatter(path, &axes, &series)
 }

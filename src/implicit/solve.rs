@@ -23,21 +23,22 @@
 //! computed by the same interval AD (so it is sound, and shrinks as the
 //! window does), not typed by the user.
 //!
-//! Both honour a budget of tape evaluations per ray ([`MAX_EVALS`]) so a
-//! pathological function (sin(1/x)) cannot hang a render; hitting it is
-//! counted in [`budget_exhausted`].
+//! Both honour a budget of tape evaluations per ray (the surface's, by
+//! default [`MAX_EVALS`]) so a pathological function (sin(1/x)) cannot hang
+//! a render; hitting it is counted in [`budget_exhausted`].
 
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use super::interval::Interval;
 use crate::math::float::UNIT_ROUNDOFF;
 
-/// Per-ray cap on segment evaluations.
+/// Per-ray cap on segment evaluations unless a surface sets its own
+/// (`implicit` key `budget`).
 pub const MAX_EVALS: u32 = 1 << 16;
 
 static EXHAUSTED: AtomicU64 = AtomicU64::new(0);
 
-/// How many ray searches stopped at [`MAX_EVALS`] since start-up.
+/// How many ray searches stopped at their evaluation budget since start-up.
 pub fn budget_exhausted() -> u64 {
     EXHAUSTED.load(Ordering::Relaxed)
 }
@@ -194,7 +195,8 @@ fn refine(
     (t, b - a)
 }
 
-/// The roots `want` asks for of `g` in `[t0, t1]`, in increasing `t`.
+/// The roots `want` asks for of `g` in `[t0, t1]`, in increasing `t`,
+/// within the default budget [`MAX_EVALS`].
 pub fn find_roots(
     g: &mut impl RayFunction,
     t0: f64,
@@ -205,7 +207,7 @@ pub fn find_roots(
 ) {
     if t0 <= t1 {
         let ends = ((t0, g.value(t0)), (t1, g.value(t1)));
-        find_roots_from(g, ends, dt_min, want, out);
+        find_roots_from(g, ends, dt_min, want, MAX_EVALS, out);
     }
 }
 
@@ -225,17 +227,19 @@ thread_local! {
 }
 
 /// [`find_roots`] with `g` already evaluated at the ends: `((t0, g(t0)),
-/// (t1, g(t1)))` (the box faces of a shape test those values anyway).
+/// (t1, g(t1)))` (the box faces of a shape test those values anyway), and
+/// at most `budget` segment evaluations.
 pub fn find_roots_from(
     g: &mut impl RayFunction,
     ends: ((f64, f64), (f64, f64)),
     dt_min: f64,
     want: Want,
+    budget: u32,
     out: &mut Vec<Root>,
 ) {
     let mut stack = STACK.with(|s| std::mem::take(&mut *s.borrow_mut()));
     stack.clear();
-    search(g, ends, dt_min, want, out, &mut stack);
+    search(g, ends, dt_min, want, budget, out, &mut stack);
     STACK.with(|s| *s.borrow_mut() = stack);
 }
 
@@ -244,6 +248,7 @@ fn search(
     ((t0, g0), (t1, g1)): ((f64, f64), (f64, f64)),
     dt_min: f64,
     want: Want,
+    budget: u32,
     out: &mut Vec<Root>,
     stack: &mut Vec<Segment>,
 ) {
@@ -272,7 +277,7 @@ fn search(
             return;
         }
         evals += 1;
-        if evals > MAX_EVALS {
+        if evals > budget {
             EXHAUSTED.fetch_add(1, Ordering::Relaxed);
             return;
         }
@@ -339,13 +344,15 @@ fn search(
     }
 }
 
-/// Sphere tracing with interval-derived Lipschitz bounds.
+/// Sphere tracing with interval-derived Lipschitz bounds, at most `budget`
+/// steps (a window handed to the interval method gets a budget of its own).
 pub fn find_roots_lipschitz(
     g: &mut impl RayFunction,
     t0: f64,
     t1: f64,
     dt_min: f64,
     want: Want,
+    budget: u32,
     out: &mut Vec<Root>,
 ) {
     let first_only = want != Want::All;
@@ -359,7 +366,7 @@ pub fn find_roots_lipschitz(
     let (mut tp, mut gp) = (t, gt);
     while t < t1 {
         evals += 1;
-        if evals > MAX_EVALS {
+        if evals > budget {
             EXHAUSTED.fetch_add(1, Ordering::Relaxed);
             return;
         }
@@ -394,7 +401,9 @@ pub fn find_roots_lipschitz(
         let step = if gt.is_nan() {
             // Undefined here: fall back to the interval method on the window.
             let mut sub = Vec::new();
-            find_roots(g, t, (t + w).min(t1), dt_min, want, &mut sub);
+            let end = (t + w).min(t1);
+            let ends = ((t, gt), (end, g.value(end)));
+            find_roots_from(g, ends, dt_min, want, budget, &mut sub);
             let stop = first_only && !sub.is_empty();
             out.extend(sub);
             if stop {

@@ -148,6 +148,9 @@ pub struct ImplicitSurface {
     pub bounds: Aabb,
     pub method: Method,
     pub normals: NormalMode,
+    /// Tape evaluations per ray before the search gives up (counted in
+    /// [`solve::budget_exhausted`]).
+    pub budget: u32,
 }
 
 impl ImplicitSurface {
@@ -158,6 +161,7 @@ impl ImplicitSurface {
             bounds,
             method: Method::Interval,
             normals: NormalMode::AutoDiff,
+            budget: solve::MAX_EVALS,
         }
     }
 
@@ -168,6 +172,11 @@ impl ImplicitSurface {
 
     pub fn with_normals(mut self, n: NormalMode) -> Self {
         self.normals = n;
+        self
+    }
+
+    pub fn with_budget(mut self, evals: u32) -> Self {
+        self.budget = evals;
         self
     }
 
@@ -334,11 +343,16 @@ impl ImplicitSurface {
             buf: &mut *buf,
         };
         match self.method {
-            Method::Interval => {
-                solve::find_roots_from(&mut g, ((a, ga), (b, gb)), dt_min, want, &mut roots)
-            }
+            Method::Interval => solve::find_roots_from(
+                &mut g,
+                ((a, ga), (b, gb)),
+                dt_min,
+                want,
+                self.budget,
+                &mut roots,
+            ),
             Method::Lipschitz => {
-                solve::find_roots_lipschitz(&mut g, a, b, dt_min, want, &mut roots)
+                solve::find_roots_lipschitz(&mut g, a, b, dt_min, want, self.budget, &mut roots)
             }
         }
         buf.events.extend(roots.iter().map(|&r| Event::Root(r)));

@@ -1,10 +1,12 @@
 //! The renderer: Whitted-style shading with hard shadows and mirror
-//! reflection, AOVs, film and the tiled parallel driver. What it renders
+//! reflection, AOVs (and their raw numbers, [`gbuffer`]), film and the tiled
+//! parallel driver. What it renders
 //! (camera, lights, materials, geometry) is the scene model, [`crate::scene`].
 
 pub mod aov;
 pub mod driver;
 pub mod film;
+pub mod gbuffer;
 pub mod integrator;
 pub mod sampler;
 

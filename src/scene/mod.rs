@@ -1,7 +1,8 @@
 //! Scenes: the KDL text format ([`format`](mod@format), documented in
 //! `docs/scene-format.md`), mesh importers ([`import`]) and the loaded form,
 //! [`Scene`]: camera, lights and materials ([`camera`], [`light`], [`material`])
-//! and the geometry, a [`World`] of prototypes and instances.
+//! and the geometry, a [`World`] of prototypes and instances; [`overrides`]
+//! replaces key values on every primitive of a kind while a scene loads.
 
 pub mod camera;
 pub mod error;
@@ -10,6 +11,7 @@ pub mod import;
 pub mod kdl;
 pub mod light;
 pub mod material;
+pub mod overrides;
 
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -23,6 +25,7 @@ pub use material::Material;
 
 pub use error::SceneError;
 pub use format::load;
+pub use overrides::Overrides;
 
 /// Render settings a scene may set and the command line may override.
 #[derive(Clone, Debug, PartialEq)]

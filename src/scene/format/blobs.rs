@@ -454,6 +454,7 @@ pub fn blob(f: &Fields, cx: &Context) -> Result<ShapeDesc> {
         "robust" => March::Robust,
         other => return Err(f.error("march", format!("unknown march `{other}` (auto|robust)"))),
     };
+    let march = cx.overrides.blob_march.unwrap_or(march);
     let root = c.group(
         f,
         BlendOp::Sum,

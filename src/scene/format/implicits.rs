@@ -9,7 +9,7 @@ use super::fields::Fields;
 use super::primitives::{Context, ShapeDesc};
 use super::Result;
 use crate::implicit::extrude::Extruded2d;
-use crate::implicit::solve::Method;
+use crate::implicit::solve::{Method, MAX_EVALS};
 use crate::implicit::superellipsoid::Superellipsoid;
 use crate::implicit::superquadric::{self, Supertoroid, MAX_EXPONENT, MIN_EXPONENT};
 use crate::implicit::{parse, NormalMode};
@@ -105,7 +105,11 @@ pub(super) fn equation(f: &Fields) -> Result<parse::Expr> {
     })
 }
 
-pub fn implicit(f: &Fields, _: &Context) -> Result<ShapeDesc> {
+/// Most tape evaluations a ray may be given (`budget`): 2^24 evaluations
+/// of a long tape are already seconds for one ray.
+pub const MAX_BUDGET: u32 = 1 << 24;
+
+pub fn implicit(f: &Fields, cx: &Context) -> Result<ShapeDesc> {
     let expr = equation(f)?;
     let bounds = f.aabb("bounds")?;
     let bounds = f.required("bounds", bounds).map_err(|mut e| {
@@ -133,11 +137,14 @@ pub fn implicit(f: &Fields, _: &Context) -> Result<ShapeDesc> {
             ))
         }
     };
+    let budget = f.integer("budget", 1, MAX_BUDGET)?.unwrap_or(MAX_EVALS);
+    let o = cx.overrides;
     let mut b = crate::implicit::TapeBuilder::new();
     let out = parse::emit(&mut b, &expr);
     let s = crate::implicit::ImplicitSurface::new("implicit", b.finish(out), bounds)
-        .with_method(method)
-        .with_normals(normals);
+        .with_method(o.implicit_method.unwrap_or(method))
+        .with_normals(o.implicit_normal.unwrap_or(normals))
+        .with_budget(o.implicit_budget.unwrap_or(budget));
     Ok(ShapeDesc::Shape(Arc::new(s)))
 }
 

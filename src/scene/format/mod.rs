@@ -25,7 +25,8 @@ mod settings;
 mod source;
 mod surfaces;
 
-use std::collections::{HashMap, HashSet};
+use std::cell::RefCell;
+use std::collections::{BTreeSet, HashMap, HashSet};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -40,6 +41,7 @@ use crate::csg::Csg;
 use crate::math::{DVec3, Transform};
 use crate::scene::camera::Camera;
 use crate::scene::light::Light;
+use crate::scene::overrides::Overrides;
 use crate::scene::{import, RenderOptions, Scene, SceneError};
 use crate::shapes::mesh::TriangleMesh;
 use crate::shapes::mesh_solid::MeshSolid;
@@ -64,9 +66,12 @@ pub const MAX_INSTANCES: usize = 1 << 31;
 pub struct SceneFile {
     path: PathBuf,
     text: String,
-    meshes: HashMap<PathBuf, MeshFile>,
+    meshes: MeshCache,
     /// The last decode and its time, while the scene has no keyframes.
     still: Option<Scene>,
+    overrides: Overrides,
+    /// The primitive kinds (node names) of the last decode.
+    kinds: BTreeSet<&'static str>,
 }
 
 impl SceneFile {
@@ -90,7 +95,32 @@ impl SceneFile {
             text,
             meshes: HashMap::new(),
             still: None,
+            overrides: Overrides::default(),
+            kinds: BTreeSet::new(),
         }
+    }
+
+    /// Decodes with `overrides` replacing the file's key values from the
+    /// next [`SceneFile::at`] on (a decoded still scene is dropped; mesh
+    /// files stay imported).
+    pub fn with_overrides(mut self, overrides: Overrides) -> Self {
+        self.set_overrides(overrides);
+        self
+    }
+
+    /// [`SceneFile::with_overrides`] in place.
+    pub fn set_overrides(&mut self, overrides: Overrides) {
+        if overrides != self.overrides {
+            self.still = None;
+        }
+        self.overrides = overrides;
+    }
+
+    /// The primitive kinds (node names such as `torus`, `implicit`) the
+    /// last decode met, nested ones (CSG operands, `transform`, objects)
+    /// included; empty before the first.
+    pub fn primitive_kinds(&self) -> &BTreeSet<&'static str> {
+        &self.kinds
     }
 
     /// The scene at scene time `time` seconds (an animation frame is at
@@ -102,9 +132,15 @@ impl SceneFile {
         let clock = SceneClock::at(time);
         let src = Source::new(&self.path, &self.text);
         let doc = src.parse()?;
-        let mut l = Loader::new(&src, &clock, std::mem::take(&mut self.meshes));
+        let mut l = Loader::new(
+            &src,
+            &clock,
+            &self.overrides,
+            std::mem::take(&mut self.meshes),
+        );
         let decoded = l.decode_document(&doc);
         self.meshes = std::mem::take(&mut l.meshes);
+        self.kinds = l.kinds.take();
         decoded?;
         let scene = l.finish();
         if !clock.sampled() {
@@ -181,8 +217,20 @@ fn nesting(f: &Fields) -> Result<bool> {
     }
 }
 
-/// A mesh file's geometries, shared by every `mesh` node naming it.
+/// A mesh file's geometries with this decode's material ids, shared by
+/// every `mesh` node naming it.
 type MeshFile = Arc<Vec<(Arc<TriangleMesh>, Option<u32>)>>;
+
+/// A mesh file as imported, kept across decodes: its meshes with indices
+/// into its own materials, which each decode adds to its material list
+/// afresh (a decode starts from an empty list, so ids from another decode
+/// would point past it).
+struct MeshImport {
+    meshes: Vec<(Arc<TriangleMesh>, Option<usize>)>,
+    materials: Vec<import::ImportedMaterial>,
+}
+
+type MeshCache = HashMap<PathBuf, Arc<MeshImport>>;
 
 struct Loader<'a> {
     src: &'a Source<'a>,
@@ -204,12 +252,21 @@ struct Loader<'a> {
     /// without an instance transform per primitive. Their order, and so the
     /// order of hit addresses, is the order in the file.
     top_level: Option<u32>,
-    meshes: HashMap<PathBuf, MeshFile>,
+    meshes: MeshCache,
+    /// The mesh files of this decode, their materials added.
+    mesh_files: HashMap<PathBuf, MeshFile>,
     clock: &'a SceneClock,
+    overrides: &'a Overrides,
+    kinds: RefCell<BTreeSet<&'static str>>,
 }
 
 impl<'a> Loader<'a> {
-    fn new(src: &'a Source<'a>, clock: &'a SceneClock, meshes: HashMap<PathBuf, MeshFile>) -> Self {
+    fn new(
+        src: &'a Source<'a>,
+        clock: &'a SceneClock,
+        overrides: &'a Overrides,
+        meshes: MeshCache,
+    ) -> Self {
         Self {
             src,
             options: None,
@@ -224,7 +281,10 @@ impl<'a> Loader<'a> {
             instances: Vec::new(),
             top_level: None,
             meshes,
+            mesh_files: HashMap::new(),
             clock,
+            overrides,
+            kinds: RefCell::new(BTreeSet::new()),
         }
     }
 
@@ -331,6 +391,8 @@ impl<'a> Loader<'a> {
             src: self.src,
             materials: &self.materials,
             clock: self.clock,
+            overrides: self.overrides,
+            kinds: &self.kinds,
         };
         primitives::decode(&cx, node)
     }
@@ -606,39 +668,54 @@ impl<'a> Loader<'a> {
     /// Imports a mesh file once and registers its materials as
     /// `"<path from the scene's directory>:<material name>"`.
     fn mesh_file(&mut self, path: &Path, offset: usize) -> Result<MeshFile> {
-        if let Some(m) = self.meshes.get(path) {
+        if let Some(m) = self.mesh_files.get(path) {
             return Ok(m.clone());
         }
+        let imported = match self.meshes.get(path) {
+            Some(m) => m.clone(),
+            None => {
+                let m = Arc::new(self.import_mesh(path, offset)?);
+                self.meshes.insert(path.to_path_buf(), m.clone());
+                m
+            }
+        };
+        let dir = self.src.path.parent().unwrap_or(Path::new(""));
+        let shown = path.strip_prefix(dir).unwrap_or(path).display().to_string();
+        let ids: Vec<u32> = imported
+            .materials
+            .iter()
+            .map(|m| {
+                self.materials
+                    .add_unique(format!("{shown}:{}", m.name), m.material.clone())
+            })
+            .collect();
+        let file: MeshFile = Arc::new(
+            imported
+                .meshes
+                .iter()
+                .map(|(mesh, own)| (mesh.clone(), own.and_then(|i| ids.get(i).copied())))
+                .collect(),
+        );
+        self.mesh_files.insert(path.to_path_buf(), file.clone());
+        Ok(file)
+    }
+
+    /// Reads a mesh file (once per [`SceneFile`]).
+    fn import_mesh(&self, path: &Path, offset: usize) -> Result<MeshImport> {
         let fail = |msg: String| self.src.error(offset, "mesh", msg);
         if !path.is_file() {
             return Err(fail(format!("mesh file `{}` not found", path.display())));
         }
         let imported = import::import(path)
             .map_err(|e| fail(format!("cannot import `{}`: {e}", path.display())))?;
-        let dir = self.src.path.parent().unwrap_or(Path::new(""));
-        let shown = path.strip_prefix(dir).unwrap_or(path).display().to_string();
-        let ids: Vec<u32> = imported
-            .materials
-            .into_iter()
-            .map(|m| {
-                self.materials
-                    .add_unique(format!("{shown}:{}", m.name), m.material)
-            })
-            .collect();
-        let file: MeshFile = Arc::new(
-            imported
+        Ok(MeshImport {
+            meshes: imported
                 .meshes
                 .into_iter()
-                .map(|m| {
-                    (
-                        Arc::new(m.mesh),
-                        m.material.and_then(|i| ids.get(i).copied()),
-                    )
-                })
+                .map(|m| (Arc::new(m.mesh), m.material))
                 .collect(),
-        );
-        self.meshes.insert(path.to_path_buf(), file.clone());
-        Ok(file)
+            materials: imported.materials,
+        })
     }
 
     fn add_prototype(&mut self, name: String, geometries: Vec<Geometry>) -> u32 {

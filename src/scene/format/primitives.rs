@@ -13,7 +13,8 @@
 //! `Loader::shape_of`: `mesh` (a file, loaded while building), CSG and
 //! `transform` (trees of other primitives).
 
-use std::cell::Cell;
+use std::cell::{Cell, RefCell};
+use std::collections::BTreeSet;
 use std::path::PathBuf;
 
 use crate::scene::kdl::Node;
@@ -27,6 +28,7 @@ use std::sync::Arc;
 use crate::blob::animation::Track;
 use crate::csg::CsgOp;
 use crate::math::Transform;
+use crate::scene::overrides::Overrides;
 use crate::shapes::cuboid::Cuboid;
 use crate::shapes::plane::Plane;
 use crate::shapes::sphere::Sphere;
@@ -73,6 +75,10 @@ pub struct Context<'a> {
     pub src: &'a Source<'a>,
     pub materials: &'a Materials,
     pub clock: &'a SceneClock,
+    /// Key values that replace the file's (see [`Overrides`]).
+    pub overrides: &'a Overrides,
+    /// The primitive kinds decoded so far (node names).
+    pub kinds: &'a RefCell<BTreeSet<&'static str>>,
 }
 
 /// The scene time (seconds, `frame / fps`) at which keyframed values are
@@ -136,7 +142,8 @@ pub fn names() -> impl Iterator<Item = &'static str> {
 
 /// Decodes a primitive node; `None` if the name is not a primitive.
 pub fn decode(cx: &Context, node: &Node) -> Option<Result<PrimitiveDesc>> {
-    let &(_, decoder) = PRIMITIVES.iter().find(|(n, _)| *n == node.name())?;
+    let &(name, decoder) = PRIMITIVES.iter().find(|(n, _)| *n == node.name())?;
+    cx.kinds.borrow_mut().insert(name);
     Some(Fields::decode(cx.src, node, |f| {
         Ok(PrimitiveDesc {
             shape: decoder(f, cx)?,

@@ -8,15 +8,19 @@ use super::primitives::{Context, ShapeDesc};
 use super::Result;
 use crate::math::{Aabb, DVec3};
 use crate::poly::Solver;
+use crate::scene::overrides::AlgebraicNormal;
 use crate::shapes::algebraic::{parse, Algebraic, NormalMethod};
 use crate::shapes::quadric::{Quadric, QuadricError, QuadricForm};
 use crate::shapes::torus::Torus;
 
-fn solver(f: &Fields) -> Result<Solver> {
-    match f.string("solver")? {
-        None => Ok(Solver::Auto),
-        Some(s) => s.parse().map_err(|e: String| f.error("solver", e)),
-    }
+/// The `solver` key, checked as written, then replaced by `forced` if the
+/// scene is loaded with an override for this kind.
+fn solver(f: &Fields, forced: Option<Solver>) -> Result<Solver> {
+    let written = match f.string("solver")? {
+        None => Solver::Auto,
+        Some(s) => s.parse().map_err(|e: String| f.error("solver", e))?,
+    };
+    Ok(forced.unwrap_or(written))
 }
 
 pub fn quadric(f: &Fields, _: &Context) -> Result<ShapeDesc> {
@@ -108,7 +112,7 @@ pub fn quadric(f: &Fields, _: &Context) -> Result<ShapeDesc> {
     }
 }
 
-pub fn torus(f: &Fields, _: &Context) -> Result<ShapeDesc> {
+pub fn torus(f: &Fields, cx: &Context) -> Result<ShapeDesc> {
     let major = f.number("major")?.unwrap_or(1.0);
     let minor = f.number("minor")?.unwrap_or(0.25);
     f.check("major", major > 0.0, "positive")?;
@@ -116,11 +120,11 @@ pub fn torus(f: &Fields, _: &Context) -> Result<ShapeDesc> {
     Ok(ShapeDesc::Shape(Arc::new(Torus::new(
         major,
         minor,
-        solver(f)?,
+        solver(f, cx.overrides.torus_solver)?,
     ))))
 }
 
-pub fn algebraic(f: &Fields, _: &Context) -> Result<ShapeDesc> {
+pub fn algebraic(f: &Fields, cx: &Context) -> Result<ShapeDesc> {
     let equation = f.string("equation")?;
     let equation = f.required("equation", equation)?;
     let params: Vec<(String, f64)> = f.params()?.into_iter().collect();
@@ -169,11 +173,21 @@ pub fn algebraic(f: &Fields, _: &Context) -> Result<ShapeDesc> {
             ))
         }
     };
+    let normals = match (cx.overrides.algebraic_normal, normals) {
+        (None, n) => n,
+        (Some(AlgebraicNormal::Gradient), _) => NormalMethod::Gradient,
+        (Some(AlgebraicNormal::CentralDifference), n @ NormalMethod::CentralDifference { .. }) => n,
+        (Some(AlgebraicNormal::CentralDifference), NormalMethod::Gradient) => {
+            NormalMethod::CentralDifference {
+                h: NormalMethod::default_step(&bounds),
+            }
+        }
+    };
     Ok(ShapeDesc::Shape(Arc::new(Algebraic::new(
         poly,
         bounds,
         clip_radius,
-        solver(f)?,
+        solver(f, cx.overrides.algebraic_solver)?,
         normals,
     ))))
 }

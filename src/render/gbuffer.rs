@@ -1,0 +1,72 @@
+//! The primary hit of every pixel as raw numbers: distance, world-space
+//! normal and object id from one ray through each pixel center, the values
+//! the depth, normal, id and hit AOVs display, unmapped, for comparing two
+//! renders of a scene (`bench::accuracy`).
+
+use rayon::prelude::*;
+
+use crate::accel::Accel;
+use crate::math::DVec3;
+use crate::render::aov::primary_hit;
+use crate::render::driver::RenderError;
+use crate::scene::Scene;
+
+/// What a pixel's primary ray hit.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Surfel {
+    /// Distance from the camera to the hit (the ray parameter times the
+    /// length of the camera ray's direction).
+    pub t: f64,
+    /// Unit geometric normal facing the camera.
+    pub normal: DVec3,
+    /// The object: `(instance, geometry)`, as the id AOV colours it.
+    pub id: (u32, u32),
+}
+
+/// Row-major, top row first; `None` where the ray misses.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GBuffer {
+    pub width: u32,
+    pub height: u32,
+    pub pixels: Vec<Option<Surfel>>,
+}
+
+/// The primary hits of a `width` x `height` image on `threads` threads (0:
+/// all cores).
+pub fn gbuffer(
+    scene: &Scene,
+    accel: &dyn Accel,
+    width: u32,
+    height: u32,
+    threads: usize,
+) -> Result<GBuffer, RenderError> {
+    let frame = scene
+        .camera
+        .frame(width, height)
+        .ok_or(RenderError::DegenerateCamera)?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| RenderError::Threads(threads, e.to_string()))?;
+    let pixels = pool.install(|| {
+        (0..width * height)
+            .into_par_iter()
+            .map(|i| {
+                let (x, y) = (i % width, i / width);
+                primary_hit(accel, &frame, x, y).map(|h| {
+                    let ray = frame.ray(x as f64 + 0.5, y as f64 + 0.5);
+                    Surfel {
+                        t: h.t() * ray.dir.length(),
+                        normal: scene.world.interaction(&ray, &h).n,
+                        id: (h.prim.instance, h.prim.geometry),
+                    }
+                })
+            })
+            .collect()
+    });
+    Ok(GBuffer {
+        width,
+        height,
+        pixels,
+    })
+}
