@@ -209,3 +209,113 @@ fn memory_does_not_grow_with_depth() {
         assert!(hits > 20, "{rule:?}: {hits}");
     }
 }
+
+/// The quaternion Julia set of `q²` (c = 0) after N iterations is a ball:
+/// `|q|^(2^N) <= 2` (the orbit stays within 2 for N steps), radius
+/// `2^(2^-N)`. Sphere tracing with the
+/// final bisection hits it where the closed-form sphere does, to the
+/// bisection's width, and misses where it misses (no band of tolerance
+/// around the silhouette); normals by AD are radial.
+#[test]
+fn julia_of_q_squared_is_the_ball_it_should_be() {
+    use rootray::fractal::distance::DistanceEstimated;
+    use rootray::fractal::escape::QuaternionJulia;
+    let n = 8;
+    let radius = 2f64.powf(0.5f64.powi(n as i32));
+    let set = QuaternionJulia {
+        c: [0.0; 4],
+        iterations: n,
+        slice: 0.0,
+    };
+    let de = DistanceEstimated::new(set, 1e-4).with_pixel_angle(2e-3);
+    let ball = Sphere::new(DVec3::ZERO, radius);
+    let mut g = Rng::new(13);
+    let (mut hits, mut worst_t, mut worst_n) = (0, 0.0f64, 0.0f64);
+    for ray in rays(&mut g, 3000, 1.2) {
+        let a = de.intersect(&ray, 0.0, f64::INFINITY);
+        let b = Shape::intersect(&ball, &ray, 0.0, f64::INFINITY);
+        assert_eq!(de.occluded(&ray, 0.0, f64::INFINITY), a.is_some());
+        match (a, b) {
+            (Some(a), Some(b)) => {
+                hits += 1;
+                worst_t = worst_t.max((a.t - b.t).abs() / b.t);
+                worst_n = worst_n.max(a.normal.normalize().angle_between(b.normal));
+            }
+            (None, None) => {}
+            (a, b) => {
+                // Only within an ulp-level band of tangency.
+                let n = b.map(|b| b.normal).or(a.map(|a| a.normal)).unwrap();
+                assert!(
+                    n.normalize().dot(ray.dir.normalize()).abs() < 1e-6,
+                    "{ray:?}: de {a:?} vs ball {b:?}"
+                );
+            }
+        }
+    }
+    eprintln!("julia c=0, {n} iterations: {hits} hits, t within {worst_t:e}, normals within {worst_n:e} rad");
+    assert!(hits > 1000);
+    assert!(worst_t < 1e-12, "{worst_t:e}");
+    // 2.1e-8 rad is the resolution of `angle_between` (an acos) near 0.
+    assert!(worst_n < 1e-7, "{worst_n:e}");
+}
+
+/// On the Mandelbulb and a Julia set: every hit point escapes (it is the
+/// outside end of the final bracket), and no point before it (sampled)
+/// lies in the set, except in pieces thinner than the tolerance the march
+/// may step over.
+#[test]
+fn distance_estimated_hits_lie_on_the_escape_boundary() {
+    use rootray::fractal::distance::DistanceEstimated;
+    use rootray::fractal::escape::{EscapeSet, Mandelbulb, QuaternionJulia};
+    fn check<S: EscapeSet>(set: S) {
+        let tol = 1e-5;
+        let de = DistanceEstimated::new(set, tol);
+        let set = de.set();
+        let mut g = Rng::new(17);
+        let (mut hits, mut skipped) = (0, 0);
+        for ray in rays(&mut g, 400, 1.0) {
+            let Some(h) = de.intersect(&ray, 0.0, f64::INFINITY) else {
+                continue;
+            };
+            hits += 1;
+            let p = ray.at(h.t);
+            assert!(
+                set.distance(p).is_some(),
+                "{}: the hit is inside",
+                set.name()
+            );
+            // Samples before the hit: a point in the set there must be in a
+            // piece the march could step over (within tolerance of leaving).
+            let len = ray.dir.length();
+            for i in 0..400 {
+                let t = h.t * i as f64 / 400.0;
+                if set.distance(ray.at(t)).is_none() {
+                    let thin = [-1.0, 1.0]
+                        .iter()
+                        .any(|s| set.distance(ray.at(t + s * tol / len)).is_some());
+                    assert!(
+                        thin,
+                        "{}: in the set at t = {t} before the hit {}",
+                        set.name(),
+                        h.t
+                    );
+                    skipped += 1;
+                }
+            }
+        }
+        eprintln!(
+            "{}: {hits} hits, {skipped} thin pieces stepped over",
+            set.name()
+        );
+        assert!(hits > 50, "{}: {hits}", set.name());
+    }
+    check(Mandelbulb {
+        power: 8.0,
+        iterations: 6,
+    });
+    check(QuaternionJulia {
+        c: [-0.2, 0.8, 0.0, 0.0],
+        iterations: 10,
+        slice: 0.0,
+    });
+}

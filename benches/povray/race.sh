@@ -63,7 +63,7 @@ superellipsoids|$SCENES/superellipsoids.pov||$SCENES/superellipsoids.kdl
 blob|$GEN/blob.pov||$GEN/blob.kdl
 csg|$SCENES/csg.pov||$SCENES/csg.kdl
 isosurface|$SCENES/gyroid.pov||$SCENES/gyroid.kdl
-julia|$SCENES/julia.pov||-
+julia|$SCENES/julia.pov||$SCENES/julia.kdl
 heightfield|$GEN/heightfield.pov||$GEN/heightfield.kdl
 instances|$GEN/instances.pov||$GEN/instances.kdl
 meshes|$GEN/meshes.pov||$GEN/meshes.kdl

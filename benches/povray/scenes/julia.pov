@@ -1,5 +1,5 @@
 // Family julia: a quaternion Julia set (POV `julia_fractal`, sqr, 8
-// iterations). rootray has no such primitive yet: POV-Ray only.
+// iterations). rootray twin: julia.kdl.
 #include "common.inc"
 Cam(<0, 1.1, -4>, <0, 0, 0>, 45)
 Light(<-5, 8, -6>, <0.1, 0.1, 0.15>)

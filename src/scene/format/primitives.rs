@@ -135,6 +135,8 @@ const PRIMITIVES: &[(&str, Decoder)] = &[
     ("sphereflake", super::fractals::sphereflake),
     ("menger-sponge", super::fractals::menger_sponge),
     ("sierpinski", super::fractals::sierpinski),
+    ("mandelbulb", super::fractals::mandelbulb),
+    ("julia", super::fractals::julia),
     ("transform", transformed),
 ];
 
