@@ -309,3 +309,23 @@ fn forwarded_groups_give_the_same_hits_as_flattened_ones() {
         assert!(hits > 5000, "{hits}");
     }
 }
+
+/// The boxes of all instances, each prototype's box computed once, are the
+/// boxes of the instances one by one (and their union the world's).
+#[test]
+fn instance_boxes_in_one_pass_equal_the_boxes_one_by_one() {
+    let scene =
+        rootray::scene::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/instances.kdl"))
+            .unwrap();
+    let w = &scene.world;
+    let all = w.instance_bounds_all();
+    assert_eq!(all.len(), w.instances.len());
+    assert!(all.len() > 10);
+    for (i, b) in all.iter().enumerate() {
+        assert_eq!(*b, w.instance_bounds(i), "instance {i}");
+    }
+    let union = all
+        .iter()
+        .fold(rootray::math::Aabb::EMPTY, |u, b| u.union(*b));
+    assert_eq!(union, w.bounds());
+}

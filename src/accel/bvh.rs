@@ -118,9 +118,11 @@ impl BvhAccel {
                 })
             })
             .collect::<Vec<_>>();
-        let tlas_leaves: Vec<Leaf> = (0..world.instances.len())
-            .map(|i| Leaf {
-                aabb: to_bvh_aabb(&world.instance_bounds(i)),
+        let tlas_leaves: Vec<Leaf> = world
+            .instance_bounds_all()
+            .iter()
+            .map(|b| Leaf {
+                aabb: to_bvh_aabb(b),
             })
             .collect();
         let tlas = (!tlas_leaves.is_empty()).then(|| build_cwbvh(&tlas_leaves));

@@ -123,6 +123,9 @@ pub struct World {
 }
 
 impl World {
+    /// The world box of one instance. It computes its prototype's box (for
+    /// a mesh, from all its vertices): for many instances use
+    /// [`World::instance_bounds_all`].
     pub fn instance_bounds(&self, instance: usize) -> Aabb {
         let inst = &self.instances[instance];
         self.prototypes[inst.prototype as usize]
@@ -130,8 +133,20 @@ impl World {
             .transformed(&inst.transform)
     }
 
+    /// The world box of every instance, each prototype's box computed once:
+    /// time in prototype size plus instances, not their product.
+    pub fn instance_bounds_all(&self) -> Vec<Aabb> {
+        let proto: Vec<Aabb> = self.prototypes.iter().map(Prototype::bounds).collect();
+        self.instances
+            .iter()
+            .map(|inst| proto[inst.prototype as usize].transformed(&inst.transform))
+            .collect()
+    }
+
     pub fn bounds(&self) -> Aabb {
-        (0..self.instances.len()).fold(Aabb::EMPTY, |b, i| b.union(self.instance_bounds(i)))
+        self.instance_bounds_all()
+            .into_iter()
+            .fold(Aabb::EMPTY, Aabb::union)
     }
 
     pub fn geometry(&self, prim: PrimRef) -> &Geometry {
