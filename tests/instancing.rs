@@ -269,6 +269,7 @@ fn forwarded_groups_give_the_same_hits_as_flattened_ones() {
         "flattened: {}",
         flat.world.instances.len()
     );
+
     let frame = flat.camera.frame(120, 80).unwrap();
     for &backend in Backend::available() {
         let a = accel::build(flat.world.clone(), backend).unwrap();
@@ -328,4 +329,27 @@ fn instance_boxes_in_one_pass_equal_the_boxes_one_by_one() {
         .iter()
         .fold(rootray::math::Aabb::EMPTY, |u, b| u.union(*b));
     assert_eq!(union, w.bounds());
+}
+
+/// `rootray info`'s triangle counts see through forwarded groups: a group
+/// of three placed meshes, placed twice, has the mesh's triangles once as
+/// unique and six times as instanced, flattened or forwarded.
+#[test]
+fn forwarded_groups_count_their_triangles() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
+    let scene = |nesting: &str| {
+        let text = format!(
+            "object \"m\" {{ mesh \"meshes/icosphere.obj\" }}\n\
+             object \"g\" nesting=\"{nesting}\" {{\n\
+             instance \"m\" {{ translate 0 0 0 }}\ninstance \"m\" {{ translate 3 0 0 }}\ninstance \"m\" {{ translate 6 0 0 }}\n}}\n\
+             instance \"g\" {{ translate 0 0 0 }}\ninstance \"g\" {{ translate 0 5 0 }}\n"
+        );
+        rootray::scene::format::load_str(&text, &dir.join("x.kdl"))
+            .unwrap_or_else(|e| panic!("{e}"))
+    };
+    let (flat, nested) = (scene("flatten"), scene("forward"));
+    let (unique, instanced) = flat.world.triangle_count();
+    assert!(unique > 0);
+    assert_eq!(instanced, 6 * unique);
+    assert_eq!(nested.world.triangle_count(), (unique, instanced));
 }

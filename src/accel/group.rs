@@ -72,6 +72,10 @@ impl Shape for Group {
         Some(part)
     }
 
+    fn triangle_counts(&self) -> (usize, usize) {
+        self.world.triangle_count()
+    }
+
     fn memory_bytes(&self) -> usize {
         std::mem::size_of::<Self>() + self.world.instances.len() * std::mem::size_of::<Instance>()
     }

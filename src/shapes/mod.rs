@@ -143,6 +143,12 @@ pub trait Shape: Send + Sync + Debug {
         None
     }
 
+    /// Triangles inside the shape, `(unique, instanced)`: nonzero for a
+    /// shape that holds meshes (a forwarded group), for `rootray info`.
+    fn triangle_counts(&self) -> (usize, usize) {
+        (0, 0)
+    }
+
     /// Heap and inline bytes, for `rootray info`.
     fn memory_bytes(&self) -> usize {
         std::mem::size_of_val(self)

@@ -217,25 +217,39 @@ impl World {
         )
     }
 
+    /// `(unique, instanced)` triangles: a placed prototype's triangles count
+    /// once as unique and once per placement as instanced, including those
+    /// inside forwarded groups ([`Shape::triangle_counts`]).
     pub fn triangle_count(&self) -> (usize, usize) {
-        let per_proto: Vec<usize> = self
+        let per_proto: Vec<(usize, usize)> = self
             .prototypes
             .iter()
             .map(|p| {
                 p.geometries
                     .iter()
                     .map(|g| match &g.kind {
-                        GeometryKind::Mesh(m) => m.triangle_count(),
-                        GeometryKind::Shape(_) => 0,
+                        GeometryKind::Mesh(m) => (m.triangle_count(), m.triangle_count()),
+                        GeometryKind::Shape(s) => s.triangle_counts(),
                     })
-                    .sum()
+                    .fold((0, 0), |a, b| (a.0 + b.0, a.1 + b.1))
             })
             .collect();
-        let unique = per_proto.iter().sum();
+        // Unique: prototypes placed here (one defined for a group only
+        // lives on inside that group's count).
+        let mut placed = vec![false; self.prototypes.len()];
+        for i in &self.instances {
+            placed[i.prototype as usize] = true;
+        }
+        let unique = per_proto
+            .iter()
+            .zip(&placed)
+            .filter(|(_, &p)| p)
+            .map(|(c, _)| c.0)
+            .sum();
         let instanced = self
             .instances
             .iter()
-            .map(|i| per_proto[i.prototype as usize])
+            .map(|i| per_proto[i.prototype as usize].1)
             .sum();
         (unique, instanced)
     }
