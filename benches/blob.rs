@@ -7,7 +7,7 @@
 //! One thread, primary rays only (`Shape::intersect` per pixel).
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
-use rootray::blob::spans::ComponentBvh;
+use rootray::blob::bvh::ComponentBvh;
 use rootray::blob::tree::NodeDesc;
 use rootray::blob::{Blob, Component, Kernel, Skeleton};
 use rootray::math::{DVec3, Ray};

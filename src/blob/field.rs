@@ -16,6 +16,7 @@
 use std::cell::RefCell;
 use std::sync::Arc;
 
+use crate::blob::chord::Chord;
 use crate::blob::kernel::Kernel;
 use crate::blob::skeleton::{Similarity, Skeleton};
 use crate::implicit::dual::Dual;
@@ -220,6 +221,28 @@ impl FieldVal for RangeVal {
     }
 }
 
+/// Value enclosures alone (the span cull).
+impl FieldVal for Iv {
+    fn zero() -> Self {
+        Iv::ZERO
+    }
+    fn scaled(self, w: f64) -> Self {
+        self.scale(w)
+    }
+    fn add(self, o: Self) -> Self {
+        self.plus(o)
+    }
+    fn max(self, o: Self) -> Self {
+        Iv::new(self.lo.max(o.lo), self.hi.max(o.hi))
+    }
+    fn min(self, o: Self) -> Self {
+        Iv::new(self.lo.min(o.lo), self.hi.min(o.hi))
+    }
+    fn reflect(self, c: f64) -> Self {
+        Iv::new(c - self.hi, c - self.lo)
+    }
+}
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct Component {
     pub skeleton: Skeleton,
@@ -283,9 +306,53 @@ impl Component {
 
     /// A ray interval containing the ray's part in the support.
     pub fn support_interval(&self, ray: &Ray) -> Option<(f64, f64)> {
+        self.support(ray).map(|(_, e, x)| (e, x))
+    }
+
+    /// [`Component::support_interval`] with the [`Chord`] of `q` along the
+    /// ray where the skeleton has one.
+    #[inline]
+    pub fn support(&self, ray: &Ray) -> Option<(Option<Chord>, f64, f64)> {
         match &self.implicit {
-            Some(l) => l.slab(ray).map(|(a, b, pad)| (a - pad, b + pad)),
-            None => self.skeleton.support_interval(ray, self.radius()),
+            Some(l) => l.slab(ray).map(|(a, b, pad)| (None, a - pad, b + pad)),
+            None => self.skeleton.support(ray, self.radius()),
+        }
+    }
+
+    /// An upper bound of the value along the whole ray (0 for carving
+    /// weights): the kernel at the chord's closest approach; infinite
+    /// without a chord.
+    #[inline]
+    pub fn peak(&self, chord: Option<&Chord>) -> f64 {
+        match chord {
+            Some(_) if self.weight <= 0.0 => 0.0,
+            Some(ch) => self.weight * self.kernel.value_max(ch.q_min()),
+            None => f64::INFINITY,
+        }
+    }
+
+    /// An enclosure of the value over `t in [t0, t1]`: from the chord
+    /// where there is one (the kernel at the ends of the exact range of
+    /// `q`), else from [`Component::range`].
+    #[inline]
+    pub fn value_range(
+        &self,
+        chord: Option<&Chord>,
+        ray: &Ray,
+        dir_len: f64,
+        t0: f64,
+        t1: f64,
+    ) -> Iv {
+        match chord {
+            Some(ch) => {
+                let (q0, q1) = ch.q_range(t0, t1);
+                let (f_min, f_max) = self.kernel.value_range(q0, q1);
+                Iv::new(f_min, f_max).scale(self.weight)
+            }
+            None => {
+                let h = 0.5 * (t1 - t0);
+                self.range(ray.at(t0 + h), ray.dir, dir_len, h).v
+            }
         }
     }
 

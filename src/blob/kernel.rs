@@ -117,26 +117,32 @@ impl Kernel {
     }
 
     /// `(F(q), F'(q))`; zero for `q >= 1`.
-    #[inline]
+    #[inline(always)]
     pub fn eval(&self, q: f64) -> (f64, f64) {
-        if q >= 1.0 {
-            return (0.0, 0.0);
+        self.eval_at([q])[0]
+    }
+
+    /// [`Kernel::eval`] at several `q`, with one dispatch on the kernel.
+    #[inline(always)]
+    pub fn eval_at<const N: usize>(&self, q: [f64; N]) -> [(f64, f64); N] {
+        #[inline(always)]
+        fn each<const N: usize>(q: [f64; N], f: impl Fn(f64) -> (f64, f64)) -> [(f64, f64); N] {
+            q.map(|q| if q >= 1.0 { (0.0, 0.0) } else { f(q.max(0.0)) })
         }
-        let q = q.max(0.0);
         match *self {
-            Kernel::InverseSquare { radius } => {
+            Kernel::InverseSquare { radius } => each(q, |q| {
                 let q = q.max(INVERSE_SQUARE_Q_MIN);
                 let k = 1.0 / (radius * radius);
                 let u = 1.0 - q;
                 (k * u * u / q, k * (1.0 - 1.0 / (q * q)))
-            }
-            Kernel::Gaussian { b, cutoff } => {
+            }),
+            Kernel::Gaussian { b, cutoff } => each(q, |q| {
                 let beta = Self::beta(b, cutoff);
                 let e = (-beta * q).exp();
                 let e1 = cutoff; // e^{-β}
                 (e - e1 * (1.0 + beta * (1.0 - q)), beta * (e1 - e))
-            }
-            Kernel::Wyvill { .. } => {
+            }),
+            Kernel::Wyvill { .. } => each(q, |q| {
                 if q <= 1.0 / 9.0 {
                     (1.0 - 3.0 * q, -3.0)
                 } else {
@@ -144,21 +150,21 @@ impl Kernel {
                     let u = 1.0 - s;
                     (1.5 * u * u, -1.5 * u / s)
                 }
-            }
-            Kernel::SoftObject { .. } => {
+            }),
+            Kernel::SoftObject { .. } => each(q, |q| {
                 let f = 1.0 + q * (-22.0 / 9.0 + q * (17.0 / 9.0 - 4.0 / 9.0 * q));
                 let d = -22.0 / 9.0 + q * (34.0 / 9.0 - 12.0 / 9.0 * q);
                 (f, d)
-            }
-            Kernel::Rational { d, .. } => {
+            }),
+            Kernel::Rational { d, .. } => each(q, |q| {
                 let u = 1.0 - q;
                 let w = 1.0 + d * q;
                 (u * u / w, -u * (2.0 * w + d * u) / (w * w))
-            }
-            Kernel::Quartic { .. } => {
+            }),
+            Kernel::Quartic { .. } => each(q, |q| {
                 let u = 1.0 - q;
                 (u * u, -2.0 * u)
-            }
+            }),
         }
     }
 
@@ -176,9 +182,8 @@ impl Kernel {
                 d2: 0.0,
             };
         }
+        let (f_min, f_max) = self.value_range(q0, q1);
         let q1 = q1.min(1.0);
-        let f_max = self.eval(q0).0;
-        let f_min = if q1 >= 1.0 { 0.0 } else { self.eval(q1).0 };
         let (d1, d2) = match *self {
             Kernel::InverseSquare { radius } => {
                 let q = q0.max(INVERSE_SQUARE_Q_MIN);
@@ -223,11 +228,30 @@ impl Kernel {
             Kernel::Quartic { .. } => (2.0 * (1.0 - q0), 2.0),
         };
         KernelBounds {
-            f_min: f_min / SLACK,
-            f_max: f_max * SLACK,
+            f_min,
+            f_max,
             d1: d1 * SLACK,
             d2: d2 * SLACK,
         }
+    }
+
+    /// `(F_min, F_max)` over `q in [q0, q1]` (`q0 <= q1`), widened for
+    /// the rounding of `F`: the values at the ends, every kernel being
+    /// decreasing in `q`.
+    #[inline]
+    pub fn value_range(&self, q0: f64, q1: f64) -> (f64, f64) {
+        if q0 >= 1.0 {
+            return (0.0, 0.0);
+        }
+        // (`eval` is 0 from `q = 1` on.)
+        let [(f_min, _), (f_max, _)] = self.eval_at([q1, q0]);
+        (f_min / SLACK, f_max * SLACK)
+    }
+
+    /// `F_max` over `q in [q0, 1]`, widened as in [`Kernel::value_range`].
+    #[inline]
+    pub fn value_max(&self, q0: f64) -> f64 {
+        self.eval(q0).0 * SLACK
     }
 
     /// `F''(q)` (for tests of the bounds).

@@ -12,8 +12,11 @@
 //! for deformable models.
 
 pub mod animation;
+pub mod bvh;
+pub mod chord;
 pub mod field;
 pub mod kernel;
+mod lanes;
 pub mod shape;
 pub mod skeleton;
 pub mod spans;

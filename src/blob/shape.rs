@@ -35,11 +35,13 @@ use std::ops::ControlFlow;
 
 use smallvec::SmallVec;
 
+use crate::blob::bvh::ComponentBvh;
 use crate::blob::field::{Component, FieldVal, Iv, PointVal, RangeVal};
-use crate::blob::spans::{self, ComponentBvh, Scratch};
+use crate::blob::spans::{self, Scratch, Support, Walk};
 use crate::blob::tree::{BlendOp, Tree};
 use crate::math::float::gamma;
 use crate::math::{Aabb, DVec3, Ray};
+use crate::poly::bernstein::sign_on_unit_interval;
 use crate::poly::{Poly, RayConditioning, SolveMode, Solver};
 use crate::shapes::{Crossing, NotSolid, Shape, SurfaceHit};
 
@@ -69,9 +71,10 @@ pub struct Blob {
     comps: Vec<Component>,
     tree: Tree,
     bvh: ComponentBvh,
-    /// Per component: `d²` is a quadratic along rays and the kernel has a
-    /// polynomial piece.
-    quadratic: Vec<bool>,
+    /// Per component: where its field is a polynomial along rays, as the
+    /// `q` below which its kernel is one (1: the whole support, 0: nowhere;
+    /// 0 too unless `d²` is a quadratic along rays).
+    cores: Vec<f64>,
     bounds: Aabb,
     march: March,
     /// Material of each part (index = [`Component::part`]); part 0 is the
@@ -80,7 +83,10 @@ pub struct Blob {
 }
 
 thread_local! {
-    static SCRATCH: RefCell<Vec<Scratch>> = const { RefCell::new(Vec::new()) };
+    // Boxed: taking one out and putting it back moves a pointer, not the
+    // buffers' headers (a nested sweep takes its own).
+    #[allow(clippy::vec_box)]
+    static SCRATCH: RefCell<Vec<Box<Scratch>>> = const { RefCell::new(Vec::new()) };
 }
 
 fn with_scratch<R>(f: impl FnOnce(&mut Scratch) -> R) -> R {
@@ -145,19 +151,24 @@ impl Blob {
         }
         let boxes: Vec<Aabb> = comps.iter().map(|c| c.support_box()).collect();
         let bounds = boxes.iter().fold(Aabb::EMPTY, |b, x| b.union(*x));
-        let quadratic = comps
+        let cores = comps
             .iter()
             .map(|c| {
-                c.implicit.is_none()
+                let quadratic = c.implicit.is_none()
                     && c.kernel.poly_in_q().is_some()
-                    && c.skeleton.quadratic(DVec3::ZERO, DVec3::X).is_some()
+                    && c.skeleton.quadratic(DVec3::ZERO, DVec3::X).is_some();
+                if quadratic {
+                    c.kernel.polynomial_below()
+                } else {
+                    0.0
+                }
             })
             .collect();
         Ok(Blob {
             bvh: ComponentBvh::build(&boxes),
             comps,
             tree,
-            quadratic,
+            cores,
             bounds,
             march: March::Auto,
             parts: vec![None],
@@ -235,7 +246,16 @@ impl Blob {
     }
 
     /// The exact path: the span's field as a polynomial in `s in [0, 1]`.
-    fn solve_polynomial(&self, active: &[u32], ray: &Ray, t0: f64, t1: f64, out: &mut SpanResult) {
+    ///
+    /// `Some(inside)` when the span has no crossing; otherwise `out`.
+    fn solve_polynomial(
+        &self,
+        active: &[u32],
+        ray: &Ray,
+        t0: f64,
+        t1: f64,
+        out: &mut SpanResult,
+    ) -> Option<bool> {
         let cond = RayConditioning::from_interval(t0, t1);
         let o = ray.at(cond.t_offset);
         let v = ray.dir * cond.t_scale;
@@ -249,29 +269,25 @@ impl Blob {
             };
             let q = q.map(|x| x * comp.inv_r2);
             let f = comp.kernel.poly_in_q().unwrap_or(&[]);
-            // Σ f_k q(s)^k with q(s) = q0 + q1 s + q2 s².
-            let mut pw = [0.0f64; 7];
-            pw[0] = 1.0;
-            let mut pw_deg = 0;
-            for (k, &fk) in f.iter().enumerate() {
-                if k > 0 {
-                    let mut next = [0.0f64; 7];
-                    for j in 0..=pw_deg {
-                        for (l, &ql) in q.iter().enumerate() {
-                            if j + l < 7 {
-                                next[j + l] += pw[j] * ql;
-                            }
-                        }
-                    }
-                    pw = next;
-                    pw_deg += 2;
-                }
-                for j in 0..=pw_deg.min(6) {
-                    c[j] += comp.weight * fk * pw[j];
-                }
-            }
-            degree = degree.max(pw_deg.min(6));
+            let w = comp.weight;
+            // Unrolled for each kernel's length (the same operations).
+            let deg = if let Ok(f) = <&[f64; 3]>::try_from(f) {
+                add_kernel_poly(&mut c, q, w, f)
+            } else if let Ok(f) = <&[f64; 4]>::try_from(f) {
+                add_kernel_poly(&mut c, q, w, f)
+            } else if let Ok(f) = <&[f64; 2]>::try_from(f) {
+                add_kernel_poly(&mut c, q, w, f)
+            } else {
+                0
+            };
+            degree = degree.max(deg);
         }
+        // Most spans the cull cannot decide still stay on one side of τ.
+        if let Some(inside) = sign_on_unit_interval(&c[..=degree]) {
+            return Some(inside);
+        }
+        out.roots.clear();
+        out.states.clear();
         let p = Poly::new(&c[..=degree]);
         let roots = Solver::Auto.solve(&p, 0.0, 1.0, SolveMode::All);
         let mut prev = 0.0;
@@ -281,6 +297,7 @@ impl Blob {
             prev = s;
         }
         out.states.push(p.eval(0.5 * (prev + 1.0)) > 0.0);
+        None
     }
 
     /// The robust path on `[a, b]` with known `g(a)`, `g(b)`.
@@ -359,29 +376,60 @@ impl Blob {
         0.5 * (a + b)
     }
 
-    #[allow(clippy::too_many_arguments)]
-    fn solve_span(
+    /// An enclosure of the field over the span `[t0, t1]` (the cull).
+    fn span_value(
         &self,
-        active: &[u32],
+        walk: &Walk,
+        sups: &[Support],
         ray: &Ray,
         dir_len: f64,
         t0: f64,
         t1: f64,
-        all_poly: bool,
-        out: &mut SpanResult,
-    ) {
-        out.roots.clear();
-        out.states.clear();
-        let h = 0.5 * (t1 - t0);
-        let r = self.range(active, ray.at(t0 + h), ray.dir, dir_len, h);
-        let tau = self.tree.tau;
-        if r.v.lo > tau || r.v.hi < tau {
-            out.states.push(r.v.lo > tau);
-            return;
+    ) -> Iv {
+        let value = |s: &Support| {
+            self.comps[s.comp as usize].value_range(s.chord.as_ref(), ray, dir_len, t0, t1)
+        };
+        if self.tree.linear {
+            walk.supports(sups)
+                .fold(Iv::ZERO, |acc, s| acc.plus(value(s)))
+        } else {
+            self.tree.eval(walk.supports(sups).map(|s| {
+                let c = &self.comps[s.comp as usize];
+                (c.parent, c.position, value(s))
+            }))
         }
-        if all_poly && self.tree.linear && self.march == March::Auto {
+    }
+
+    /// The span `[t0, t1]`: `Some(inside)` when it has no crossing (the
+    /// usual case, decided by the cull or the certificate), otherwise its
+    /// roots and states in `out`.
+    #[allow(clippy::too_many_arguments)]
+    fn solve_span(
+        &self,
+        walk: &mut Walk,
+        sups: &[Support],
+        ray: &Ray,
+        dir_len: f64,
+        t0: f64,
+        t1: f64,
+        out: &mut SpanResult,
+    ) -> Option<bool> {
+        let tau = self.tree.tau;
+        // Below τ even at every component's peak: outside, nothing to do.
+        if self.tree.linear && walk.peak_sum() < tau {
+            return Some(false);
+        }
+        let v = self.span_value(walk, sups, ray, dir_len, t0, t1);
+        if v.lo > tau || v.hi < tau {
+            return Some(v.lo > tau);
+        }
+        let polynomial = walk.all_polynomial();
+        let active = walk.components();
+        if polynomial && self.tree.linear && self.march == March::Auto {
             return self.solve_polynomial(active, ray, t0, t1, out);
         }
+        out.roots.clear();
+        out.states.clear();
         let (ga, gb) = (self.g(active, ray, t0), self.g(active, ray, t1));
         self.isolate(active, ray, dir_len, t0, t1, ga, gb, 0, &mut out.roots);
         let mut inside = ga > 0.0;
@@ -390,6 +438,7 @@ impl Blob {
             inside = !inside;
             out.states.push(inside);
         }
+        None
     }
 
     fn hit_at(&self, active: &[u32], ray: &Ray, t: f64, span: f64) -> SurfaceHit {
@@ -507,13 +556,12 @@ impl Blob {
             let clipped = spans::collect(
                 &self.comps,
                 &self.bvh,
-                &self.quadratic,
+                &self.cores,
                 ray,
                 t_min,
                 t_max,
-                &mut s.events,
+                &mut s.supports,
             );
-            s.active.clear();
             let mut sweep = SpanSweep {
                 ray,
                 dir_len,
@@ -522,29 +570,28 @@ impl Blob {
                 state: if clipped { None } else { Some(false) },
                 res: SpanResult::default(),
             };
-            let events = std::mem::take(&mut s.events);
-            let mut i = 0;
-            let n = events.len();
-            while i < n {
-                let t0 = events[i].t;
-                while i < n && events[i].t == t0 {
-                    let c = events[i].comp as usize;
-                    let polynomial =
-                        self.quadratic[c] && self.comps[c].kernel.polynomial_below() >= 1.0;
-                    s.active.apply(&events[i], polynomial);
-                    i += 1;
-                }
-                if i >= n || t0 > t_max {
+            // Below τ even with every support at its peak at once: the ray
+            // meets no surface.
+            if self.tree.linear && spans::peak_sum(&s.supports) < self.tree.tau {
+                return;
+            }
+            let mut at = s.walk.start(&s.supports);
+            while let Some(t0) = at {
+                at = s.walk.advance(&mut s.supports, t0);
+                let Some(t1) = at else { break };
+                if t0 > t_max {
                     break;
                 }
-                if self
-                    .sweep_span(&mut sweep, s, t0, events[i].t, &mut emit)
-                    .is_break()
-                {
+                // Outside and staying so (below τ even at every active
+                // component's peak): nothing to solve or report.
+                let below = self.tree.linear && s.walk.peak_sum() < self.tree.tau;
+                if below && sweep.state == Some(false) {
+                    continue;
+                }
+                if self.sweep_span(&mut sweep, s, t0, t1, &mut emit).is_break() {
                     break;
                 }
             }
-            s.events = events;
         });
     }
 
@@ -559,11 +606,11 @@ impl Blob {
         emit: &mut impl FnMut(Crossing) -> bool,
     ) -> ControlFlow<()> {
         let ray = sw.ray;
-        if s.active.comps.is_empty() {
+        if s.walk.is_empty() {
             if sw.state == Some(true) {
                 // Only rounding gets here (the field is 0 < τ on an empty
                 // span): leave with the last span's normal.
-                let hit = self.hit_at(&s.sorted, ray, t0, t1 - t0);
+                let hit = self.hit_at(&s.last, ray, t0, t1 - t0);
                 if t0 >= sw.t_min
                     && !emit(Crossing {
                         hit,
@@ -576,21 +623,30 @@ impl Blob {
             sw.state = Some(false);
             return ControlFlow::Continue(());
         }
-        // A sorted copy makes the sums independent of event order.
-        s.sorted.clear();
-        s.sorted.extend_from_slice(&s.active.comps);
-        s.sorted.sort_unstable();
-        let sorted = &s.sorted;
-        let all_poly = s.active.all_polynomial();
-        self.solve_span(sorted, ray, sw.dir_len, t0, t1, all_poly, &mut sw.res);
+        let uniform;
+        let (states, roots): (&[bool], &[f64]) = match self.solve_span(
+            &mut s.walk,
+            &s.supports,
+            ray,
+            sw.dir_len,
+            t0,
+            t1,
+            &mut sw.res,
+        ) {
+            Some(inside) => {
+                uniform = [inside];
+                (&uniform, &[])
+            }
+            None => (&sw.res.states, &sw.res.roots),
+        };
         let mut at = t0;
-        for (k, &inside) in sw.res.states.iter().enumerate() {
+        for (k, &inside) in states.iter().enumerate() {
             let changed = sw.state.is_some_and(|st| st != inside);
             if changed && at >= sw.t_min {
                 if at > sw.t_max {
                     return ControlFlow::Break(());
                 }
-                let hit = self.hit_at(sorted, ray, at, t1 - t0);
+                let hit = self.hit_at(s.walk.components(), ray, at, t1 - t0);
                 if !emit(Crossing {
                     hit,
                     entering: inside,
@@ -599,12 +655,44 @@ impl Blob {
                 }
             }
             sw.state = Some(inside);
-            if k < sw.res.roots.len() {
-                at = sw.res.roots[k];
+            if k < roots.len() {
+                at = roots[k];
             }
+        }
+        if sw.state == Some(true) {
+            s.last.clear();
+            s.last.extend_from_slice(s.walk.components());
         }
         ControlFlow::Continue(())
     }
+}
+
+/// Adds `w Σ_k f_k q(s)^k` (`q(s) = q0 + q1 s + q2 s²`, at most four
+/// `f_k`) to the coefficients `c` in `s`, and returns its degree. The powers
+/// of `q` come by repeated products, and each coefficient of `c` takes the
+/// terms in the order of `k`: every span's polynomial, hence its roots,
+/// has one set of bits.
+#[inline(always)]
+fn add_kernel_poly<const M: usize>(c: &mut [f64; 7], q: [f64; 3], w: f64, f: &[f64; M]) -> usize {
+    const { assert!(M >= 1 && M <= 4) };
+    let mut pw = [0.0f64; 7];
+    pw[0] = 1.0;
+    for (k, &fk) in f.iter().enumerate() {
+        if k > 0 {
+            let mut next = [0.0f64; 7];
+            for j in 0..=2 * (k - 1) {
+                for (l, &ql) in q.iter().enumerate() {
+                    next[j + l] += pw[j] * ql;
+                }
+            }
+            pw = next;
+        }
+        let a = w * fk;
+        for j in 0..=2 * k {
+            c[j] += a * pw[j];
+        }
+    }
+    2 * (M - 1)
 }
 
 /// A field value tagged with the part that decides it: `max` keeps its
@@ -712,6 +800,6 @@ impl Shape for Blob {
             + self.comps.len() * std::mem::size_of::<Component>()
             + self.tree.nodes.len() * std::mem::size_of::<crate::blob::tree::Node>()
             + self.bvh.memory_bytes()
-            + self.quadratic.len()
+            + self.cores.len() * 8
     }
 }

@@ -15,6 +15,7 @@
 //! with those semi-axes); its `d` is `1/min(radii)`-Lipschitz and the Hessian
 //! of `d²` is at most `2/min(radii)²`.
 
+use crate::blob::chord::{sphere_interval, Chord};
 use crate::math::{Aabb, DMat3, DVec3, Ray};
 
 #[derive(Clone, Debug, PartialEq)]
@@ -107,23 +108,6 @@ fn closest_on_triangle(p: DVec3, a: DVec3, b: DVec3, c: DVec3) -> DVec3 {
     a + ab * (vb * denom) + ac * (vc * denom)
 }
 
-/// Ray interval inside the sphere `|x - c| <= r`, computed without
-/// cancellation (perpendicular distance first, as in `shapes::sphere`) and
-/// widened by a few ulps so the support is never clipped by rounding.
-pub fn sphere_interval(ray: &Ray, c: DVec3, r: f64) -> Option<(f64, f64)> {
-    let o = ray.origin - c;
-    let a = ray.dir.length_squared();
-    let tc = -o.dot(ray.dir) / a;
-    let perp2 = (o + tc * ray.dir).length_squared();
-    let h2 = r * r - perp2;
-    if h2 < 0.0 {
-        return None;
-    }
-    let h = (h2 / a).sqrt();
-    let pad = 1e-12 * (tc.abs() + h);
-    Some((tc - h - pad, tc + h + pad))
-}
-
 impl Skeleton {
     /// `(d(x)², ∇ d²)`.
     #[inline]
@@ -207,25 +191,34 @@ impl Skeleton {
     /// support box and a bounding sphere (the field is exactly zero on the
     /// extra part, and C¹ across the true boundary, so that is harmless).
     pub fn support_interval(&self, ray: &Ray, radius: f64) -> Option<(f64, f64)> {
+        self.support(ray, radius).map(|(_, e, x)| (e, x))
+    }
+
+    /// [`Skeleton::support_interval`], with the [`Chord`] of
+    /// `q = d² / radius²` along the ray for points and ellipsoids.
+    #[inline]
+    pub fn support(&self, ray: &Ray, radius: f64) -> Option<(Option<Chord>, f64, f64)> {
+        let chord = |(c, e, x)| (Some(c), e, x);
         match self {
-            Skeleton::Point(c) => sphere_interval(ray, *c, radius),
+            Skeleton::Point(c) => Chord::sphere(ray, *c, radius).map(chord),
             Skeleton::Ellipsoid {
                 center,
                 axes,
                 radii,
             } => {
                 // In local coordinates scaled by radius·radii the support is
-                // the unit sphere.
+                // the unit sphere, and `q` is the squared local distance.
                 let s = *radii * radius;
                 let o = (axes.transpose() * (ray.origin - *center)) / s;
                 let d = (axes.transpose() * ray.dir) / s;
                 let local = Ray { origin: o, dir: d };
-                sphere_interval(&local, DVec3::ZERO, 1.0)
+                Chord::sphere(&local, DVec3::ZERO, 1.0).map(chord)
             }
             _ => {
                 let (c, r) = self.bounding_sphere(radius);
                 let (s0, s1) = sphere_interval(ray, c, r)?;
-                self.support_box(radius).ray_range(ray, s0, s1)
+                let (e, x) = self.support_box(radius).ray_range(ray, s0, s1)?;
+                Some((None, e, x))
             }
         }
     }

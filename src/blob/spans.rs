@@ -1,198 +1,145 @@
-//! Per-ray active sets: a BVH over the components' support boxes finds the
-//! components whose support the ray crosses, each gives its entry and exit
-//! `t` (exact for points and ellipsoids), and the sorted entries and exits
-//! cut the ray into spans with a constant active set. A ray then costs
-//! `O(log n + k log k)` for `k` active components, not `O(n)`.
+//! Per-ray active sets: the component BVH finds the components whose
+//! support the ray crosses, each gives a [`Support`] (its entry and exit
+//! `t`, exact for points and ellipsoids, and the [`Chord`] of `q` along
+//! the ray where the skeleton has one), and the [`Walk`] visits the entries
+//! and exits in `t` order, cutting the ray into spans with a constant
+//! active set. A ray then costs `O(log n + k log k)` for `k` active
+//! components, not `O(n)`.
 //!
 //! Components whose kernel is polynomial only near the skeleton (the
-//! three-piece soft object inside `r = b/3`) add two more events there, so
+//! three-piece soft object inside `r = b/3`) have a core interval too, so
 //! a span knows whether every active component is polynomial on it.
+//!
+//! The walk merges the supports' events instead of sorting them all: the
+//! supports are sorted by entry, and the next event is the earlier of the
+//! next entry and the pending events of the active supports (a handful). A
+//! support is active on a span `[t0, t1]` exactly when its entry is at or
+//! before `t0` and its exit after it, and polynomial there when its
+//! kernel is, or `t0` lies in its core interval.
 
+use crate::blob::bvh::ComponentBvh;
+use crate::blob::chord::Chord;
 use crate::blob::field::Component;
-use crate::math::{Aabb, DVec3, Ray};
+use crate::math::Ray;
 
+/// A component's support on one ray.
 #[derive(Clone, Copy, Debug)]
-struct BvhNode {
-    bounds: Aabb,
-    /// Leaf: `count > 0`, components `first..first + count` of `order`;
-    /// inner: children `first` and `first + 1`.
-    first: u32,
-    count: u32,
-}
-
-/// A binary BVH over component support boxes (median split on the widest
-/// centroid axis, up to 4 components per leaf).
-#[derive(Clone, Debug, Default)]
-pub struct ComponentBvh {
-    nodes: Vec<BvhNode>,
-    order: Vec<u32>,
-}
-
-const LEAF: usize = 4;
-
-impl ComponentBvh {
-    pub fn build(boxes: &[Aabb]) -> Self {
-        let mut order: Vec<u32> = (0..boxes.len() as u32).collect();
-        let mut nodes = Vec::with_capacity(2 * boxes.len() / LEAF + 1);
-        if !boxes.is_empty() {
-            nodes.push(BvhNode {
-                bounds: Aabb::EMPTY,
-                first: 0,
-                count: 0,
-            });
-            Self::split(boxes, &mut order, 0, boxes.len(), 0, &mut nodes);
-        }
-        ComponentBvh { nodes, order }
-    }
-
-    fn split(
-        boxes: &[Aabb],
-        order: &mut [u32],
-        lo: usize,
-        hi: usize,
-        at: usize,
-        nodes: &mut Vec<BvhNode>,
-    ) {
-        let bounds = order[lo..hi]
-            .iter()
-            .fold(Aabb::EMPTY, |b, &i| b.union(boxes[i as usize]));
-        if hi - lo <= LEAF {
-            nodes[at] = BvhNode {
-                bounds,
-                first: lo as u32,
-                count: (hi - lo) as u32,
-            };
-            return;
-        }
-        let cb = order[lo..hi].iter().fold(Aabb::EMPTY, |b, &i| {
-            b.with_point(boxes[i as usize].center())
-        });
-        let ext = cb.diagonal();
-        let axis = if ext.x >= ext.y && ext.x >= ext.z {
-            0
-        } else if ext.y >= ext.z {
-            1
-        } else {
-            2
-        };
-        let mid = (lo + hi) / 2;
-        order[lo..hi].select_nth_unstable_by(mid - lo, |&a, &b| {
-            boxes[a as usize].center()[axis].total_cmp(&boxes[b as usize].center()[axis])
-        });
-        let first = nodes.len();
-        nodes.push(BvhNode {
-            bounds: Aabb::EMPTY,
-            first: 0,
-            count: 0,
-        });
-        nodes.push(BvhNode {
-            bounds: Aabb::EMPTY,
-            first: 0,
-            count: 0,
-        });
-        nodes[at] = BvhNode {
-            bounds,
-            first: first as u32,
-            count: 0,
-        };
-        Self::split(boxes, order, lo, mid, first, nodes);
-        Self::split(boxes, order, mid, hi, first + 1, nodes);
-    }
-
-    /// Calls `f` for every component whose box the ray meets in
-    /// `[t0, t1]`.
-    pub fn visit(&self, ray: &Ray, t0: f64, t1: f64, mut f: impl FnMut(u32)) {
-        if self.nodes.is_empty() {
-            return;
-        }
-        let inv_dir = DVec3::ONE / ray.dir;
-        let mut stack: smallvec::SmallVec<[u32; 64]> = smallvec::SmallVec::new();
-        stack.push(0);
-        while let Some(i) = stack.pop() {
-            let n = &self.nodes[i as usize];
-            if n.bounds.ray_range_inv(ray, inv_dir, t0, t1).is_none() {
-                continue;
-            }
-            if n.count > 0 {
-                for &c in &self.order[n.first as usize..(n.first + n.count) as usize] {
-                    f(c);
-                }
-            } else {
-                stack.push(n.first + 1);
-                stack.push(n.first);
-            }
-        }
-    }
-
-    /// Components whose box contains `p`.
-    pub fn visit_point(&self, p: crate::math::DVec3, mut f: impl FnMut(u32)) {
-        if self.nodes.is_empty() {
-            return;
-        }
-        let mut stack: smallvec::SmallVec<[u32; 64]> = smallvec::SmallVec::new();
-        stack.push(0);
-        while let Some(i) = stack.pop() {
-            let n = &self.nodes[i as usize];
-            if !n.bounds.contains(p) {
-                continue;
-            }
-            if n.count > 0 {
-                for &c in &self.order[n.first as usize..(n.first + n.count) as usize] {
-                    f(c);
-                }
-            } else {
-                stack.push(n.first + 1);
-                stack.push(n.first);
-            }
-        }
-    }
-
-    pub fn memory_bytes(&self) -> usize {
-        self.nodes.len() * std::mem::size_of::<BvhNode>() + self.order.len() * 4
-    }
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
-pub enum EventKind {
-    /// Leaving the polynomial core (ordered first at equal t).
-    CoreExit,
-    Exit,
-    Enter,
-    CoreEnter,
-}
-
-#[derive(Clone, Copy, Debug)]
-pub struct Event {
-    pub t: f64,
-    pub kind: EventKind,
+pub struct Support {
     pub comp: u32,
+    /// Which of `events` happens next (4: none).
+    stage: u32,
+    /// Entry (clipped to the sweep's `t_min`), the polynomial core's entry
+    /// and exit, exit: in increasing order, and `+inf` after the last.
+    /// Without a core both core events are at the exit.
+    events: [f64; 5],
+    /// Polynomial along the ray on the whole support.
+    poly: bool,
+    pub chord: Option<Chord>,
+    /// [`Component::peak`].
+    peak: f64,
+}
+
+impl Support {
+    pub fn enter(&self) -> f64 {
+        self.events[0]
+    }
+
+    pub fn exit(&self) -> f64 {
+        self.events[3]
+    }
+
+    /// The next event, `+inf` after the last.
+    #[inline]
+    fn event(&self) -> f64 {
+        self.events[self.stage as usize]
+    }
+
+    /// Passes the events at `t`.
+    #[inline]
+    fn pass(&mut self, t: f64) {
+        while self.event() == t {
+            self.stage += 1;
+        }
+    }
+
+    fn done(&self) -> bool {
+        self.stage >= 4
+    }
+
+    fn polynomial(&self) -> bool {
+        self.poly || self.stage == 2
+    }
 }
 
 /// Per-ray scratch, reused across rays (thread-local in the shape).
 #[derive(Default, Debug)]
 pub struct Scratch {
-    pub events: Vec<Event>,
-    pub active: ActiveSet,
-    /// The active set sorted (sums in a fixed order).
-    pub sorted: Vec<u32>,
+    pub supports: Vec<Support>,
+    pub walk: Walk,
+    /// The active components of the last span that ended inside.
+    pub last: Vec<u32>,
 }
 
-/// The components whose support the ray is in on the current span, and for
-/// each whether its field is a polynomial along the ray there (its kernel's
-/// polynomial core), kept up to date event by event.
+/// The active set on the current span, in increasing component order (so
+/// every sum over it has one fixed order).
 #[derive(Default, Debug)]
-pub struct ActiveSet {
-    pub comps: Vec<u32>,
-    poly: Vec<bool>,
+pub struct Walk {
+    active: Vec<Active>,
+    /// The supports by entry, as [`entry_key`]s.
+    order: Vec<u128>,
+    /// The first of `order` not entered yet.
+    next: usize,
     /// How many active components are not polynomial on the span.
     non_poly: usize,
+    /// The active components, filled by [`Walk::components`].
+    comps: Vec<u32>,
 }
 
-impl ActiveSet {
-    pub fn clear(&mut self) {
-        self.comps.clear();
-        self.poly.clear();
+/// An active support: its next event, where it is, its peak.
+#[derive(Clone, Copy, Debug)]
+struct Active {
+    t: f64,
+    comp: u32,
+    sup: u32,
+    peak: f64,
+}
+
+impl Walk {
+    /// The time of the first event; `None` without supports.
+    pub fn start(&mut self, sups: &[Support]) -> Option<f64> {
+        self.active.clear();
+        self.next = 0;
         self.non_poly = 0;
+        self.order.clear();
+        self.order.extend(
+            sups.iter()
+                .enumerate()
+                .map(|(k, s)| entry_key(s.enter(), s.comp, k as u32)),
+        );
+        self.order.sort_unstable();
+        self.order.first().map(|&e| sups[e as u32 as usize].enter())
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.active.is_empty()
+    }
+
+    /// The supports of the active components, in component order.
+    pub fn supports<'s>(&'s self, all: &'s [Support]) -> impl Iterator<Item = &'s Support> + 's {
+        self.active.iter().map(move |a| &all[a.sup as usize])
+    }
+
+    /// The active components, in increasing order.
+    pub fn components(&mut self) -> &[u32] {
+        self.comps.clear();
+        self.comps.extend(self.active.iter().map(|a| a.comp));
+        &self.comps
+    }
+
+    /// An upper bound of the sum of the active values on the whole ray
+    /// (an all-sum tree's field there), from the supports' peaks.
+    pub fn peak_sum(&self) -> f64 {
+        self.active.iter().map(|a| a.peak).sum()
     }
 
     /// Whether every active component is polynomial on the span.
@@ -200,99 +147,133 @@ impl ActiveSet {
         self.non_poly == 0
     }
 
-    /// Applies one event; `polynomial` says whether an entering component's
-    /// field is polynomial on entry.
-    pub fn apply(&mut self, e: &Event, polynomial: bool) {
-        let slot = || self.comps.iter().position(|&a| a == e.comp);
-        match e.kind {
-            EventKind::Enter => {
-                self.comps.push(e.comp);
-                self.poly.push(polynomial);
-                self.non_poly += !polynomial as usize;
-            }
-            EventKind::Exit => {
-                if let Some(k) = slot() {
-                    self.non_poly -= !self.poly[k] as usize;
-                    self.comps.swap_remove(k);
-                    self.poly.swap_remove(k);
+    /// Applies every event at `t` (the time [`Walk::start`] or the last
+    /// call returned) and returns the time of the next one, if any is left.
+    pub fn advance(&mut self, sups: &mut [Support], t: f64) -> Option<f64> {
+        let mut next = f64::INFINITY;
+        let mut k = 0;
+        while k < self.active.len() {
+            let a = &mut self.active[k];
+            if a.t == t {
+                let s = &mut sups[a.sup as usize];
+                let was = s.polynomial();
+                s.pass(t);
+                if s.done() {
+                    self.non_poly -= !was as usize;
+                    self.active.remove(k);
+                    continue;
                 }
+                self.non_poly = self.non_poly + was as usize - s.polynomial() as usize;
+                a.t = s.event();
             }
-            EventKind::CoreEnter | EventKind::CoreExit => {
-                if let Some(k) = slot() {
-                    let p = e.kind == EventKind::CoreEnter;
-                    if self.poly[k] != p {
-                        self.poly[k] = p;
-                        if p {
-                            self.non_poly -= 1;
-                        } else {
-                            self.non_poly += 1;
-                        }
-                    }
-                }
+            if a.t < next {
+                next = a.t;
             }
+            k += 1;
         }
+        while let Some(&e) = self.order.get(self.next) {
+            let sup = e as u32;
+            let s = &mut sups[sup as usize];
+            let (enter, comp) = (s.enter(), s.comp);
+            if enter != t {
+                next = next.min(enter);
+                break;
+            }
+            s.pass(t);
+            if !s.done() {
+                let a = Active {
+                    t: s.event(),
+                    comp,
+                    sup,
+                    peak: s.peak,
+                };
+                // In component order: from the back (entries come
+                // roughly in component order along a ray, and the set is
+                // a handful long).
+                self.active.push(a);
+                let mut j = self.active.len() - 1;
+                while j > 0 && self.active[j - 1].comp > comp {
+                    self.active.swap(j - 1, j);
+                    j -= 1;
+                }
+                self.non_poly += !s.polynomial() as usize;
+                next = next.min(a.t);
+            }
+            self.next += 1;
+        }
+        (next != f64::INFINITY).then_some(next)
     }
 }
 
-/// Collects the events of the components the ray meets in `[t_min, t_max]`.
-/// Entries before `t_min` are clipped to it; exits are kept as they are
-/// (independent of `t_max`, so the spans before `t_max` do not depend on
-/// it). Returns whether any support contains the ray at `t_min`.
+/// [`Walk::peak_sum`] over all of `sups`: a bound of the field on the
+/// whole ray.
+pub fn peak_sum(sups: &[Support]) -> f64 {
+    sups.iter().map(|s| s.peak).sum()
+}
+
+/// A sort key of support `sup` of component `comp` entered at `t`: by
+/// entry, then component (one integer comparison: the bits of `t` mapped
+/// to an order-preserving `u64`, negative numbers reversed below the
+/// positive ones).
+#[inline]
+fn entry_key(t: f64, comp: u32, sup: u32) -> u128 {
+    let b = t.to_bits();
+    let key = if b >> 63 == 1 { !b } else { b | 1 << 63 };
+    (key as u128) << 64 | (comp as u128) << 32 | sup as u128
+}
+
+/// Collects the supports of the components the ray meets in
+/// `[t_min, t_max]`. Entries before `t_min` are clipped to
+/// it; exits are kept as they are (independent of `t_max`, so the spans
+/// before `t_max` do not depend on it). `cores[i]`: the `q` below which
+/// component `i`'s field is a polynomial along rays (1: everywhere, 0:
+/// nowhere). Returns whether any support contains the ray at `t_min`.
 pub fn collect(
     comps: &[Component],
     bvh: &ComponentBvh,
-    quadratic_ok: &[bool],
+    cores: &[f64],
     ray: &Ray,
     t_min: f64,
     t_max: f64,
-    out: &mut Vec<Event>,
+    out: &mut Vec<Support>,
 ) -> bool {
     out.clear();
     let mut clipped = false;
-    bvh.visit(ray, t_min, t_max, |i| {
-        let c = &comps[i as usize];
-        let r = c.radius();
-        let Some((e, x)) = c.support_interval(ray) else {
-            return;
-        };
-        if x < t_min || e > t_max {
+    let mut add = |i: u32, c: &Component, (chord, e, x): (Option<Chord>, f64, f64)| {
+        // (NaN ends: no support.)
+        if e.is_nan() || x.is_nan() || e > x || x < t_min || e > t_max {
             return;
         }
         if e <= t_min {
             clipped = true;
         }
-        out.push(Event {
-            t: e.max(t_min),
-            kind: EventKind::Enter,
-            comp: i,
-        });
-        out.push(Event {
-            t: x,
-            kind: EventKind::Exit,
-            comp: i,
-        });
-        let core = c.kernel.polynomial_below();
-        if core > 0.0 && core < 1.0 && quadratic_ok[i as usize] {
-            if let Some((ce, cx)) = c.skeleton.support_interval(ray, r * core.sqrt()) {
-                if cx > t_min {
-                    out.push(Event {
-                        t: ce.max(t_min),
-                        kind: EventKind::CoreEnter,
-                        comp: i,
-                    });
-                    out.push(Event {
-                        t: cx,
-                        kind: EventKind::CoreExit,
-                        comp: i,
-                    });
+        let enter = e.max(t_min);
+        let mut events = [enter, x, x, x, f64::INFINITY];
+        let core = cores[i as usize];
+        if core > 0.0 && core < 1.0 {
+            if let Some((ce, cx)) = c.skeleton.support_interval(ray, c.radius() * core.sqrt()) {
+                let (ce, cx) = (ce.max(enter), cx.min(x));
+                if ce < cx {
+                    events[1..3].copy_from_slice(&[ce, cx]);
                 }
             }
         }
-    });
-    out.sort_unstable_by(|a, b| {
-        a.t.total_cmp(&b.t)
-            .then(a.kind.cmp(&b.kind))
-            .then(a.comp.cmp(&b.comp))
+        out.push(Support {
+            comp: i,
+            stage: 0,
+            events,
+            poly: core >= 1.0,
+            peak: c.peak(chord.as_ref()),
+            chord,
+        });
+    };
+    bvh.visit_leaves(ray, t_min, t_max, |leaf| {
+        for &i in leaf {
+            let c = &comps[i as usize];
+            if let Some(s) = c.support(ray) {
+                add(i, c, s);
+            }
+        }
     });
     clipped
 }

@@ -86,6 +86,7 @@
 
 pub mod analytic;
 pub mod auto;
+pub mod bernstein;
 pub mod compensated;
 pub mod conditioning;
 mod dispatch;
