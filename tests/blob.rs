@@ -290,6 +290,71 @@ fn crossings_alternate_and_agree_with_contains() {
     }
 }
 
+/// Shadow segments: `occluded` answers exactly `intersect(..).is_some()`
+/// on every test blob, both solvers, for rays from outside aimed at and
+/// past the blob, rays leaving hit points (shadow rays proper), and
+/// segments ending just before, at and just after a hit.
+#[test]
+fn occluded_answers_exactly_whether_intersect_hits() {
+    let mut rng = rootray::bench::suites::Rng::new(29);
+    for march in [March::Auto, March::Robust] {
+        for (name, b) in blobs() {
+            let (b, solver) = (b.with_march(march), format!("{march:?}"));
+            let bb = b.bounds();
+            let (c, ext) = (bb.center(), bb.diagonal().max_element());
+            let check = |ray: &Ray, t_min: f64, t_max: f64| {
+                let hit = b.intersect(ray, t_min, t_max).is_some();
+                assert_eq!(
+                    b.occluded(ray, t_min, t_max),
+                    hit,
+                    "{name} ({solver}): {ray:?} on [{t_min}, {t_max}]"
+                );
+                hit
+            };
+            let (mut hits, mut misses) = (0, 0);
+            for _ in 0..600 {
+                let origin = c + rng.in_cube(1.5 * ext);
+                let target = c + rng.in_cube(0.25 * ext);
+                let ray = Ray::new(origin, (target - origin) * rng.range(0.2, 3.0));
+                check(&ray, 0.0, rng.range(0.0, 2.0));
+                if check(&ray, 0.0, f64::INFINITY) {
+                    hits += 1;
+                } else {
+                    misses += 1;
+                }
+                let Some(h) = b.intersect(&ray, 0.0, f64::INFINITY) else {
+                    continue;
+                };
+                // Ending around the first hit.
+                for t_max in [
+                    h.t.next_down(),
+                    h.t,
+                    h.t.next_up(),
+                    0.999 * h.t,
+                    1.001 * h.t,
+                ] {
+                    check(&ray, 0.0, t_max);
+                }
+                // Leaving the hit point, as a shadow ray does, to the
+                // segment's end or beyond.
+                let p = ray.at(h.t);
+                let to = c + rng.in_cube(1.5 * ext);
+                let shadow = Ray::new(p, to - p);
+                let eps = h.error / shadow.dir.length() + 1e-9;
+                for t_max in [1.0, f64::INFINITY, rng.range(eps, 1.0)] {
+                    check(&shadow, eps, t_max);
+                }
+                // From inside, just past the hit.
+                check(&ray, h.t + 1e-3 * ext / ray.dir.length(), f64::INFINITY);
+            }
+            assert!(
+                hits > 50 && misses > 50,
+                "{name} ({solver}): {hits} hits, {misses} misses"
+            );
+        }
+    }
+}
+
 #[test]
 fn exact_and_robust_paths_agree() {
     // The same soft-object blob as a plain sum (polynomial per span) and

@@ -230,6 +230,7 @@ impl ComponentBvh {
 
     /// [`ComponentBvh::visit`] a leaf at a time (at most [`MAX_LEAF`]
     /// components).
+    #[inline]
     pub fn visit_leaves(&self, ray: &Ray, t0: f64, t1: f64, f: impl FnMut(&[u32])) {
         let inv = DVec3::ONE / ray.dir;
         let widen = 4.0 * gamma(3);

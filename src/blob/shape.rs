@@ -105,8 +105,39 @@ struct SpanSweep<'r> {
     /// Inside the blob at the current span's start (`None` until known:
     /// the ray starts inside a support).
     state: Option<bool>,
+    search: Search,
     /// Reused by every span's solve.
     res: SpanResult,
+}
+
+/// What a sweep looks for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Search {
+    /// Every crossing at its refined `t` (closest hits, CSG).
+    Crossings,
+    /// Whether there is a crossing in `[t_min, t_max]` (shadow rays): a
+    /// robust span stops at its first bracketed root and refines it only
+    /// when its bracket straddles `t_max`, which gives the answer of
+    /// [`Search::Crossings`] without its work.
+    Any,
+}
+
+/// A shadow ray's question to one span: is there a crossing before
+/// `t_max`, the ray being in `state` at the span's start?
+#[derive(Clone, Copy, Debug)]
+struct AnyBefore {
+    t_max: f64,
+    state: Option<bool>,
+}
+
+/// A crossing found by [`Blob::sweep`], before its hit is built (which
+/// shadow rays skip): where, which way, and the components active there.
+struct Found<'a> {
+    t: f64,
+    entering: bool,
+    active: &'a [u32],
+    /// The length of the span it lies on (bounds its error in `t`).
+    span: f64,
 }
 
 /// What a span solve found: roots strictly inside, and the inside state of
@@ -300,9 +331,12 @@ impl Blob {
         None
     }
 
-    /// The robust path on `[a, b]` with known `g(a)`, `g(b)`.
+    /// The robust path on `[a, b]` with known `g(a)`, `g(b)`. `ANY`
+    /// (shadow rays): it stops at the first root, and pushes a bracket's
+    /// end instead of refining it when the whole bracket lies on one side
+    /// of `t_max` (the refined root would lie on that side too).
     #[allow(clippy::too_many_arguments)]
-    fn isolate(
+    fn isolate<const ANY: bool>(
         &self,
         active: &[u32],
         ray: &Ray,
@@ -312,8 +346,12 @@ impl Blob {
         ga: f64,
         gb: f64,
         depth: u32,
+        t_max: f64,
         roots: &mut SmallVec<[f64; 8]>,
     ) {
+        if ANY && !roots.is_empty() {
+            return;
+        }
         let m = 0.5 * (a + b);
         let h = 0.5 * (b - a);
         let r = self.range(active, ray.at(m), ray.dir, dir_len, h);
@@ -325,13 +363,20 @@ impl Blob {
         if !r.d.contains_zero() || depth >= MAX_DEPTH || m <= a || m >= b {
             // Monotone (at most one simple root), or as deep as we go.
             if change {
-                roots.push(self.illinois(active, ray, a, b, ga, gb));
+                let root = if ANY && b <= t_max {
+                    b
+                } else if ANY && a > t_max {
+                    a
+                } else {
+                    self.illinois(active, ray, a, b, ga, gb)
+                };
+                roots.push(root);
             }
             return;
         }
         let gm = self.g(active, ray, m);
-        self.isolate(active, ray, dir_len, a, m, ga, gm, depth + 1, roots);
-        self.isolate(active, ray, dir_len, m, b, gm, gb, depth + 1, roots);
+        self.isolate::<ANY>(active, ray, dir_len, a, m, ga, gm, depth + 1, t_max, roots);
+        self.isolate::<ANY>(active, ray, dir_len, m, b, gm, gb, depth + 1, t_max, roots);
     }
 
     /// Illinois (modified regula falsi) on a bracket with a sign change.
@@ -402,7 +447,8 @@ impl Blob {
 
     /// The span `[t0, t1]`: `Some(inside)` when it has no crossing (the
     /// usual case, decided by the cull or the certificate), otherwise its
-    /// roots and states in `out`.
+    /// roots and states in `out`. `any` (shadow rays): only the first
+    /// change of state matters (see [`Search::Any`]).
     #[allow(clippy::too_many_arguments)]
     fn solve_span(
         &self,
@@ -412,6 +458,7 @@ impl Blob {
         dir_len: f64,
         t0: f64,
         t1: f64,
+        any: Option<AnyBefore>,
         out: &mut SpanResult,
     ) -> Option<bool> {
         let tau = self.tree.tau;
@@ -431,8 +478,21 @@ impl Blob {
         out.roots.clear();
         out.states.clear();
         let (ga, gb) = (self.g(active, ray, t0), self.g(active, ray, t1));
-        self.isolate(active, ray, dir_len, t0, t1, ga, gb, 0, &mut out.roots);
         let mut inside = ga > 0.0;
+        let roots = &mut out.roots;
+        match any {
+            // The state changes at `t0` already: that is the crossing.
+            Some(AnyBefore {
+                state: Some(state), ..
+            }) if state != inside => {}
+            Some(AnyBefore { t_max, .. }) => {
+                self.isolate::<true>(active, ray, dir_len, t0, t1, ga, gb, 0, t_max, roots)
+            }
+            None => {
+                let t_max = f64::INFINITY;
+                self.isolate::<false>(active, ray, dir_len, t0, t1, ga, gb, 0, t_max, roots)
+            }
+        }
         out.states.push(inside);
         for _ in 0..out.roots.len() {
             inside = !inside;
@@ -506,7 +566,7 @@ impl Blob {
         t_min: f64,
         t_max: f64,
         n: u32,
-        mut emit: impl FnMut(Crossing) -> bool,
+        mut emit: impl FnMut(Found) -> bool,
     ) {
         let Some((t0, t1)) = self.bounds.ray_range(ray, t_min, t_max) else {
             return;
@@ -532,8 +592,13 @@ impl Blob {
                 let mut active: SmallVec<[u32; 32]> = SmallVec::new();
                 self.bvh.visit_point(ray.at(th), |i| active.push(i));
                 active.sort_unstable();
-                let hit = self.hit_at(&active, ray, th, b - a);
-                if !emit(Crossing { hit, entering: st }) {
+                let found = Found {
+                    t: th,
+                    entering: st,
+                    active: &active,
+                    span: b - a,
+                };
+                if !emit(found) {
                     return;
                 }
             }
@@ -544,6 +609,24 @@ impl Blob {
     /// Walks the ray's spans from `t_min`, calling `emit` for every crossing
     /// in `[t_min, t_max]` in order until it returns false.
     pub fn sweep(&self, ray: &Ray, t_min: f64, t_max: f64, mut emit: impl FnMut(Crossing) -> bool) {
+        self.search(ray, t_min, t_max, Search::Crossings, |f| {
+            let hit = self.hit_at(f.active, ray, f.t, f.span);
+            emit(Crossing {
+                hit,
+                entering: f.entering,
+            })
+        });
+    }
+
+    /// [`Blob::sweep`] for `search`, before the hits are built.
+    fn search(
+        &self,
+        ray: &Ray,
+        t_min: f64,
+        t_max: f64,
+        search: Search,
+        mut emit: impl FnMut(Found) -> bool,
+    ) {
         // NaN or infinite parts would keep the span walk from ending.
         if !ray.is_defined() || t_min.is_nan() || t_max.is_nan() || t_min > t_max {
             return;
@@ -568,6 +651,7 @@ impl Blob {
                 t_min,
                 t_max,
                 state: if clipped { None } else { Some(false) },
+                search,
                 res: SpanResult::default(),
             };
             // Below τ even with every support at its peak at once: the ray
@@ -603,26 +687,30 @@ impl Blob {
         s: &mut Scratch,
         t0: f64,
         t1: f64,
-        emit: &mut impl FnMut(Crossing) -> bool,
+        emit: &mut impl FnMut(Found) -> bool,
     ) -> ControlFlow<()> {
         let ray = sw.ray;
         if s.walk.is_empty() {
             if sw.state == Some(true) {
                 // Only rounding gets here (the field is 0 < τ on an empty
                 // span): leave with the last span's normal.
-                let hit = self.hit_at(&s.last, ray, t0, t1 - t0);
-                if t0 >= sw.t_min
-                    && !emit(Crossing {
-                        hit,
-                        entering: false,
-                    })
-                {
+                let found = Found {
+                    t: t0,
+                    entering: false,
+                    active: &s.last,
+                    span: t1 - t0,
+                };
+                if t0 >= sw.t_min && !emit(found) {
                     return ControlFlow::Break(());
                 }
             }
             sw.state = Some(false);
             return ControlFlow::Continue(());
         }
+        let any = (sw.search == Search::Any).then_some(AnyBefore {
+            t_max: sw.t_max,
+            state: sw.state,
+        });
         let uniform;
         let (states, roots): (&[bool], &[f64]) = match self.solve_span(
             &mut s.walk,
@@ -631,6 +719,7 @@ impl Blob {
             sw.dir_len,
             t0,
             t1,
+            any,
             &mut sw.res,
         ) {
             Some(inside) => {
@@ -646,11 +735,13 @@ impl Blob {
                 if at > sw.t_max {
                     return ControlFlow::Break(());
                 }
-                let hit = self.hit_at(s.walk.components(), ray, at, t1 - t0);
-                if !emit(Crossing {
-                    hit,
+                let found = Found {
+                    t: at,
                     entering: inside,
-                }) {
+                    active: s.walk.components(),
+                    span: t1 - t0,
+                };
+                if !emit(found) {
                     return ControlFlow::Break(());
                 }
             }
@@ -766,6 +857,16 @@ impl Shape for Blob {
             false
         });
         first
+    }
+
+    /// Any crossing in the segment ([`Search::Any`]), without its hit.
+    fn occluded(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
+        let mut found = false;
+        self.search(ray, t_min, t_max, Search::Any, |_| {
+            found = true;
+            false
+        });
+        found
     }
 
     fn crossings(
