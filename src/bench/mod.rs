@@ -1,7 +1,9 @@
 //! Benchmarks that measure run time against accuracy, as library code so the
 //! command line (`rootray bench ...`), `benches/` and the tests share them:
 //! [`roots`] times every root finder against the third-party baselines on
-//! [`suites`], polynomials with honestly known roots.
+//! [`suites`], polynomials with honestly known roots (among them the
+//! [`extremes`] of magnitude, degree and conditioning).
 
+pub mod extremes;
 pub mod roots;
 pub mod suites;

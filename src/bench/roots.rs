@@ -348,7 +348,7 @@ pub fn run_roots_bench(quick: bool) -> BenchReport {
     let mut rows = Vec::new();
     let mut plan: Vec<(SuiteKind, usize)> = Vec::new();
     for &d in &DEGREES {
-        for k in SuiteKind::FROM_ROOTS {
+        for k in SuiteKind::FROM_ROOTS.into_iter().chain(SuiteKind::EXTREMES) {
             if d >= k.min_degree() {
                 plan.push((k, d));
             }

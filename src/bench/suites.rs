@@ -13,7 +13,9 @@
 //! Generation is deterministic (SplitMix64 seeded per suite) so tests and
 //! benchmark rows are reproducible.
 
+use super::extremes::{generate_extreme, Extreme};
 use crate::math::{DVec3, Ray};
+use crate::poly::wide_range::WideTerms;
 use crate::poly::{DoubleDouble, Poly, RayConditioning, SolveMode, MAX_DEGREE};
 use std::ops::{Add, Mul, Sub};
 
@@ -108,10 +110,20 @@ pub enum SuiteKind {
     Magnitudes,
     SmallLeading,
     Ends,
-    TorusRandom { shifted: bool },
-    TorusGrazing { shifted: bool },
-    TorusAxis { shifted: bool },
-    TorusFarEye { shifted: bool },
+    TorusRandom {
+        shifted: bool,
+    },
+    TorusGrazing {
+        shifted: bool,
+    },
+    TorusAxis {
+        shifted: bool,
+    },
+    TorusFarEye {
+        shifted: bool,
+    },
+    /// The families of [`super::extremes`].
+    Extreme(Extreme),
 }
 
 impl SuiteKind {
@@ -125,6 +137,14 @@ impl SuiteKind {
         SuiteKind::Magnitudes,
         SuiteKind::SmallLeading,
         SuiteKind::Ends,
+    ];
+
+    /// The extreme families ([`super::extremes`]).
+    pub const EXTREMES: [SuiteKind; 4] = [
+        SuiteKind::Extreme(Extreme::ALL[0]),
+        SuiteKind::Extreme(Extreme::ALL[1]),
+        SuiteKind::Extreme(Extreme::ALL[2]),
+        SuiteKind::Extreme(Extreme::ALL[3]),
     ];
 
     pub fn torus(shifted: bool) -> [SuiteKind; 4] {
@@ -168,6 +188,7 @@ impl SuiteKind {
             SuiteKind::Triple => 3,
             SuiteKind::Cluster4 | SuiteKind::Cluster8 | SuiteKind::Double | SuiteKind::Ends => 2,
             SuiteKind::SmallLeading => 2,
+            SuiteKind::Extreme(e) => e.min_degree(),
             _ => 1,
         }
     }
@@ -188,6 +209,7 @@ impl SuiteKind {
             SuiteKind::TorusGrazing { shifted } => torus("grazing", shifted),
             SuiteKind::TorusAxis { shifted } => torus("axis", shifted),
             SuiteKind::TorusFarEye { shifted } => torus("far-eye", shifted),
+            SuiteKind::Extreme(e) => e.name().into(),
         }
     }
 }
@@ -195,6 +217,9 @@ impl SuiteKind {
 /// `count` cases of `kind` at `degree` (ignored for torus suites, which
 /// are quartics). Deterministic in `seed`.
 pub fn generate(kind: SuiteKind, degree: usize, count: usize, seed: u64) -> Vec<Case> {
+    if let SuiteKind::Extreme(e) = kind {
+        return generate_extreme(e, degree.clamp(1, MAX_DEGREE), count, seed);
+    }
     let mut rng = Rng::new(seed ^ (degree as u64) << 32);
     (0..count)
         .map(|_| match kind {
@@ -338,6 +363,12 @@ fn from_roots_case(kind: SuiteKind, d: usize, rng: &mut Rng) -> Case {
 /// perturbations of size `ε` move `r` by about `ε cond(r) |r|`. Infinite at
 /// a multiple root.
 pub fn root_condition(p: &Poly, r: f64) -> f64 {
+    // Where `|r|^n` leaves the f64 range, the same ratio over a common
+    // power of two.
+    let (_, bound) = p.eval_with_bound(r);
+    if r != 0.0 && (bound.is_nan() || bound >= 1e250) {
+        return WideTerms::new(p.coeffs(), r).root_condition();
+    }
     let (_, d) = p.eval_with_derivative(r);
     let m: f64 = p
         .coeffs()
@@ -686,6 +717,17 @@ impl Case {
                 sc.conds.push(cond);
             } else {
                 sc.missed += 1;
+            }
+        }
+        // In `First` mode an optional root (a tangent, a root at an end)
+        // before the first required one is a correct answer: it is first.
+        if mode == SolveMode::First && sc.missed > 0 {
+            let before_first = |x: f64| expected.first().is_none_or(|&r| x < r);
+            let optional_first = mapped.first().is_some_and(|&x| {
+                before_first(x) && self.optional.iter().any(|&r| self.rel(x, r) <= 1e-6)
+            });
+            if optional_first {
+                sc.missed = 0;
             }
         }
         for &x in &mapped {

@@ -17,8 +17,9 @@
 use super::compensated::{compensated_body, polish_root_inline, polish_roots_inline};
 use super::dispatch::cpu_dispatch;
 use super::ordered::{clamp_unit, max_sel, sign_of};
-use super::polynomial::{leading_term_significant, taylor_shifted_into, touches_zero, BINOM};
+use super::polynomial::{leading_term_significant, taylor_shifted_into, touches_zero_plain, BINOM};
 use super::roots::sort_small;
+use super::touch::push_extremum;
 use super::{quartic, yuksel, Accepted, Poly, Roots, SolveMode};
 
 /// A leading term below this fraction of the others on the interval (a
@@ -168,8 +169,8 @@ pub(crate) fn finish(
     // that of the better-conditioned shifted/scaled forms, is what decides
     // whether the minimum can be told apart from zero.
     for &s in r.tangents.iter() {
-        if accepted.contains(h + s) && touches_zero(p, h + s) {
-            out.push(h + s);
+        if touches_zero_plain(p, h + s) {
+            push_extremum(p, h + s, accepted, out);
         }
     }
     // Near-double pairs: two roots where `p` verifiably changes sign,
@@ -330,7 +331,11 @@ fn cubic(c3: f64, c2: f64, c1: f64, c0: f64, out: &mut Found) {
             best = i;
         }
     }
-    let x1 = buf[best];
+    let x1 = if n > 0 && buf[best].is_finite() {
+        buf[best]
+    } else {
+        far_cubic_root(a)
+    };
     if x1 == 0.0 {
         // c == 0 and the other roots are those of x^2 + a x + b.
         out.roots.push(0.0);
@@ -356,6 +361,17 @@ fn cubic(c3: f64, c2: f64, c1: f64, c0: f64, out: &mut Found) {
         (p, q)
     };
     quadratic(1.0, p, q, 1.0, out);
+}
+
+/// The root estimate of `x^3 + a x^2 + b x + c` when the invariants
+/// overflowed (`a^3` or `Q^3` beyond f64: a leading coefficient below about
+/// `1e-100` of the others): such a cubic is `x^2 (x + a)` plus terms that
+/// matter only near 0, so its far root is `-a` to within `b / a`, which
+/// the Newton steps and the deflation that follow then correct.
+#[cold]
+#[inline(never)]
+fn far_cubic_root(a: f64) -> f64 {
+    -a
 }
 
 /// Two Newton steps on `x^3 + a x^2 + b x + c` from `s`.
@@ -527,8 +543,8 @@ pub(crate) fn near_pair(p: &[f64], m: f64, disc: f64, accepted: Accepted, out: &
             }
         }
     }
-    if accepted.contains(m) && touches_zero(p, m) {
-        out.push(m);
+    if touches_zero_plain(p, m) {
+        push_extremum(p, m, accepted, out);
     }
 }
 

@@ -22,6 +22,7 @@ use super::dispatch::cpu_dispatch;
 use super::ordered::max_sel;
 use super::polynomial::conditioning;
 use super::quartic::certainly_rootless;
+use super::wide_range::variable_scale_exponent;
 use super::{Roots, SolveMode};
 
 /// `Solver::solve_into` for `Auto` and `Analytic` on `p` (constant term
@@ -69,10 +70,13 @@ fn solve_body<const N: usize, const FMA: bool>(
     }
     // NaN or an infinity: no roots. A leading term negligible to rounding
     // on the interval is trimmed by the general path (degree drop).
-    let Some((deg, k)) = conditioning(p, max_sel(t0.abs(), t1.abs())) else {
+    let x_max = max_sel(t0.abs(), t1.abs());
+    let Some((deg, k)) = conditioning(p, x_max) else {
         return true;
     };
-    if deg + 1 != N {
+    // An interval so wide that the terms overflow is solved in a scaled
+    // variable by the general path.
+    if deg + 1 != N || variable_scale_exponent(deg, x_max).is_some() {
         return false;
     }
     let q = p.map(|c| c * k);

@@ -23,8 +23,11 @@
 //! `|Im z| <= 1e-4 |z|` the real part is polished and reported if
 //! [`Poly::touches_zero`] holds there.
 
-use super::compensated::polish_root;
-use super::{Poly, Roots, SolveMode, MAX_DEGREE};
+use super::compensated::{horner_compensated, polish_root};
+use super::polynomial::touches_zero_plain;
+use super::touch::{push_extremum, zero_within_rounding};
+use super::yuksel;
+use super::{Accepted, Poly, Roots, SolveMode, MAX_DEGREE};
 use crate::math::float::gamma;
 use crate::math::float::UNIT_ROUNDOFF;
 
@@ -106,7 +109,15 @@ fn eval2(c: &[f64], z: Complex) -> (Complex, Complex, Complex, f64) {
 
 /// Runs Laguerre on the real polynomial `c` from `z`, for at most `iters`
 /// iterations (restarts enabled when `restart`).
-fn laguerre(c: &[f64], mut z: Complex, iters: usize, restart: bool) -> Complex {
+fn laguerre(c: &[f64], z: Complex, iters: usize, restart: bool) -> Complex {
+    laguerre_converged(c, z, iters, restart).0
+}
+
+/// [`laguerre`], and whether it converged (the residual within its bound,
+/// or a step below an ulp) rather than ran out of iterations at its best
+/// point: a root near 0 far below the others (`p'/p` near `1e274`, whose
+/// square overflows) makes every step non-finite.
+fn laguerre_converged(c: &[f64], mut z: Complex, iters: usize, restart: bool) -> (Complex, bool) {
     let n = (c.len() - 1) as f64;
     let mut best = (f64::INFINITY, z);
     let mut since_best = 0;
@@ -115,7 +126,7 @@ fn laguerre(c: &[f64], mut z: Complex, iters: usize, restart: bool) -> Complex {
         let (p, d, f, bound) = eval2(c, z);
         let ap = p.abs();
         if ap <= bound {
-            return z;
+            return (z, true);
         }
         if ap < best.0 {
             best = (ap, z);
@@ -143,17 +154,18 @@ fn laguerre(c: &[f64], mut z: Complex, iters: usize, restart: bool) -> Complex {
         let step = Complex::new(n, 0.0).div(den);
         let zn = z.sub(step);
         if zn == z || step.abs() <= UNIT_ROUNDOFF * z.abs() {
-            return zn;
+            return (zn, true);
         }
         z = zn;
     }
-    best.1
+    (best.1, false)
 }
 
 /// Laguerre always finds every root; the interval and mode are applied by
 /// [`Roots::finalize`].
-pub fn solve_into(p: &Poly, _t0: f64, _t1: f64, _mode: SolveMode, out: &mut Roots) {
+pub fn solve_into(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) {
     let orig = p.coeffs();
+    let start = out.len();
     let mut w = [0.0; MAX_DEGREE + 1];
     let mut deg = p.degree();
     w[..=deg].copy_from_slice(orig);
@@ -165,7 +177,11 @@ pub fn solve_into(p: &Poly, _t0: f64, _t1: f64, _mode: SolveMode, out: &mut Root
             out.push(polish_root(p, -w[0] / w[1]));
             break;
         }
-        let z = laguerre(&w[..=deg], Complex::default(), MAX_ITERS, true);
+        let (z, converged) = laguerre_converged(&w[..=deg], Complex::default(), MAX_ITERS, true);
+        if !converged {
+            out.truncate(start);
+            return yuksel::solve_into(p, t0, t1, mode, out);
+        }
         // Real or complex? Laguerre may stop with a tiny spurious imaginary
         // part on a real root (or a tiny true one on a near-double root);
         // deflating a real root as a conjugate pair would destroy a second
@@ -192,8 +208,16 @@ pub fn solve_into(p: &Poly, _t0: f64, _t1: f64, _mode: SolveMode, out: &mut Root
             }
             w[deg] = 0.0;
             deg -= 1;
-            // Polished on the undeflated polynomial.
-            out.push(polish_root(p, r));
+            // Polished on the undeflated polynomial, and checked there: a
+            // root of the deflated one that is none of `p` (deflation
+            // error, a near-real pair taken as two real roots) sends the
+            // whole solve to `Yuksel`.
+            let x = polish_root(p, r);
+            if !is_root(orig, x) {
+                out.truncate(start);
+                return yuksel::solve_into(p, t0, t1, mode, out);
+            }
+            out.push(x);
         } else {
             // Division by x^2 - 2 re x + |z|^2, from the top.
             let (b, cq) = (-2.0 * z.re, z.re * z.re + z.im * z.im);
@@ -224,10 +248,62 @@ pub fn solve_into(p: &Poly, _t0: f64, _t1: f64, _mode: SolveMode, out: &mut Root
             z
         };
         let x = polish_root(p, z.re);
-        if p.touches_zero(x) {
-            out.push(x);
+        if touches_zero_plain(p.coeffs(), x) {
+            push_extremum(p.coeffs(), x, Accepted::new(f64::MIN, f64::MAX), out);
         }
     }
+    merge_unverified_pairs(orig, start, out);
+}
+
+/// Two real roots closer than `1e-4` (relative) without a verified sign
+/// change of `p` between them and beyond them are the real parts of a
+/// pair just off the axis that Laguerre split (each passes the tangent
+/// rule on so flat a minimum): they are replaced by what the rule makes of
+/// the extremum between them (a touch, a pair, or nothing).
+fn merge_unverified_pairs(c: &[f64], start: usize, out: &mut Roots) {
+    let mut found = [0.0; MAX_DEGREE];
+    let n = out.len() - start;
+    found[..n].copy_from_slice(&out[start..]);
+    let found = &mut found[..n];
+    found.sort_by(f64::total_cmp);
+    out.truncate(start);
+    let mut i = 0;
+    while i < n {
+        if i + 1 < n {
+            let (a, b) = (found[i], found[i + 1]);
+            if b - a <= 1e-4 * b.abs().max(a.abs()) && !sign_change_verified(c, a, b) {
+                push_extremum(c, 0.5 * (a + b), Accepted::new(f64::MIN, f64::MAX), out);
+                i += 2;
+                continue;
+            }
+        }
+        out.push(found[i]);
+        i += 1;
+    }
+}
+
+/// Compensated Horner shows `p` of certain sign between `a < b` opposite
+/// to its certain sign beyond them (both sides).
+fn sign_change_verified(c: &[f64], a: f64, b: f64) -> bool {
+    let w = b - a;
+    let (vi, bi) = horner_compensated(c, 0.5 * (a + b));
+    let (vl, bl) = horner_compensated(c, a - w);
+    let (vr, br) = horner_compensated(c, b + w);
+    let certain = vi.abs() > bi && vl.abs() > bl && vr.abs() > br;
+    certain && (vi < 0.0) != (vl < 0.0) && (vi < 0.0) != (vr < 0.0)
+}
+
+/// Whether `x` is a real root of `c`: compensated Horner shows `p` with
+/// certain, opposite signs a few ulps either side of it, or `x` passes the
+/// tangent rule ([`zero_within_rounding`]). The real parts of a conjugate
+/// pair near the axis (backward error of many units of `u`) pass neither.
+/// Where `|x|^n` leaves the f64 range the sign test is left to the rule,
+/// which scales its terms.
+fn is_root(c: &[f64], x: f64) -> bool {
+    let h = 4.0 * UNIT_ROUNDOFF * x.abs() + f64::MIN_POSITIVE;
+    let ((va, ba), (vb, bb)) = (horner_compensated(c, x - h), horner_compensated(c, x + h));
+    let certain = va.abs() > ba && vb.abs() > bb && va.is_finite() && vb.is_finite();
+    (certain && (va < 0.0) != (vb < 0.0)) || zero_within_rounding(c, x)
 }
 
 /// A few plain Newton steps on a real polynomial (refining the real part of

@@ -16,7 +16,12 @@
 //!   ([`Poly::trimmed_for`]); the coefficients are scaled by a power of two
 //!   ([`Poly::normalized`]). Roots within a few ulps outside the interval are
 //!   clamped onto it ([`Accepted`]), and an interval end where
-//!   `p` is indistinguishable from zero ([`Poly::touches_zero`]) is a root.
+//!   `p` is zero within the rounding of its coefficients
+//!   ([`Poly::touches_zero`]) is a root.
+//! * Where the interval is so wide that `|x|^n` overflows, or several roots
+//!   may sit more than fifteen decades below its scale, the interval is
+//!   cut into pieces of twenty octaves, each solved in its own power-of-two
+//!   scaled variable (`magnitude_bands`).
 //! * `Auto` and `Analytic` then ask [`quartic::certainly_rootless`]: a
 //!   quartic whose discriminant and sign invariants prove, beyond their
 //!   rounding error, that it has no real root (a ray missing a torus) is
@@ -49,11 +54,15 @@
 //!
 //! A grazing ray gives a double root: `p` touches zero without a sign
 //! change, and after rounding it may even miss zero by a hair. All solvers
-//! share one criterion, [`Poly::touches_zero`]: at a candidate point `x`, the
-//! root is reported if `|p(x)|` is at most twice the running error bound of
-//! Horner's rule (`gamma(2n) Σ|c_i||x|^i`), i.e. when the computed minimum
-//! cannot be distinguished from zero. A tangent root is reported **once**
-//! (roots are distinct). How each solver finds the candidate `x`:
+//! share one rule (`touch`): at a candidate point `x`, moved onto the
+//! extremum by Newton steps on `p'`, the root is reported if
+//! `|p(x)| <= 2 u Σ|c_i||x|^i`, `p` evaluated by compensated Horner with
+//! its rigorous bound added, i.e. where `x` is a double root of a
+//! polynomial within two roundings of each coefficient; where compensated
+//! Horner shows the extremum past zero, the two roots of the pair are
+//! reported instead. Plain Horner's test (`|p| <= 2 gamma(2n) Σ`) is the
+//! cheap filter in front. A tangent root is reported **once** (roots are
+//! distinct). How each solver finds the candidate `x`:
 //!
 //! * `Analytic`: the quadratic (and each quadratic factor of the quartic,
 //!   and the deflated quadratic of the cubic) with a negative discriminant
@@ -79,7 +88,9 @@
 //!   too (`tests/roots_accuracy.rs::sturm_reports_double_roots`).
 //! * `Laguerre`: a double root comes out as a conjugate pair with an
 //!   imaginary part of order `sqrt(u)|z|`; for pairs with `|Im z| <= 1e-4|z|`
-//!   the real part is polished and tested.
+//!   the real part is polished and tested. A real root that is none of `p`
+//!   (no verified sign change, fails the rule) or a Laguerre run that does
+//!   not converge sends the solve to `Yuksel`.
 //!
 //! Clusters closer than the polynomial can resolve (e.g. 1e-8 apart at unit
 //! scale) may likewise be reported as one root.
@@ -91,11 +102,14 @@ pub mod conditioning;
 mod dispatch;
 mod fast_path;
 pub mod laguerre;
+mod magnitude_bands;
 mod ordered;
 mod polynomial;
 pub mod quartic;
 pub(crate) mod roots;
 pub mod sturm;
+mod touch;
+pub(crate) mod wide_range;
 pub mod yuksel;
 
 pub use compensated::DoubleDouble;
@@ -104,8 +118,10 @@ pub use polynomial::{Poly, MAX_DEGREE};
 pub(crate) use roots::Accepted;
 pub use roots::Roots;
 
+use magnitude_bands::{for_each_band, needs_bands};
 use std::fmt;
 use std::str::FromStr;
+use wide_range::WideTerms;
 
 /// Whether all roots in the interval are wanted or only the smallest.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -173,6 +189,15 @@ impl Solver {
         if !prepare(p, t0, t1, &mut q) {
             return;
         }
+        if needs_bands(p.coeffs(), q.degree(), t0, t1) {
+            return self.solve_banded(p, t0, t1, mode, r);
+        }
+        self.solve_conditioned(&q, t0, t1, mode, r);
+    }
+
+    /// The solve proper of the conditioned `q` (as from [`prepare`]).
+    #[inline(always)]
+    fn solve_conditioned(&self, q: &Poly, t0: f64, t1: f64, mode: SolveMode, r: &mut Roots) {
         if matches!(self, Solver::Auto | Solver::Analytic)
             && quartic::certainly_rootless(q.coeffs())
         {
@@ -182,13 +207,47 @@ impl Solver {
         // by value through each layer cost measurable time (copies, and
         // store-forwarding stalls on reading them back).
         match self {
-            Solver::Auto => auto::solve_into(&q, t0, t1, mode, r),
-            Solver::Analytic => analytic::solve_into(&q, t0, t1, mode, r),
-            Solver::Laguerre => laguerre::solve_into(&q, t0, t1, mode, r),
-            Solver::Sturm => sturm::solve_into(&q, t0, t1, mode, r),
-            Solver::Yuksel => yuksel::solve_into(&q, t0, t1, mode, r),
+            Solver::Auto => auto::solve_into(q, t0, t1, mode, r),
+            Solver::Analytic => analytic::solve_into(q, t0, t1, mode, r),
+            Solver::Laguerre => laguerre::solve_into(q, t0, t1, mode, r),
+            Solver::Sturm => sturm::solve_into(q, t0, t1, mode, r),
+            Solver::Yuksel => yuksel::solve_into(q, t0, t1, mode, r),
         }
         add_end_roots_and_finalize(q.coeffs(), t0, t1, mode, r);
+    }
+
+    /// `p` (as given: the normalisation of the whole may have flushed the
+    /// coefficients of its smallest roots to zero) piece by piece where the magnitudes of its roots
+    /// or of the interval need more than one scale ([`magnitude_bands`]),
+    /// each piece in `y = x / 2^k`, whose coefficients `q_i 2^(k i)` (over
+    /// a common power of two) are exact scalings, its roots mapped back by
+    /// the exact `x = 2^k y`. Cold: ray polynomials come here only with
+    /// several roots crowded near 0.
+    #[cold]
+    #[inline(never)]
+    fn solve_banded(&self, p: &Poly, t0: f64, t1: f64, mode: SolveMode, r: &mut Roots) {
+        let mut all = Roots::new();
+        for_each_band(p.coeffs(), t0, t1, |a, b, scale| {
+            let scaled = Poly::new(WideTerms::new(p.coeffs(), scale).coefficients());
+            let (ya, yb) = (a / scale, b / scale);
+            let mut piece = Roots::new();
+            let mut c = Poly::zero();
+            if prepare(&scaled, ya, yb, &mut c) {
+                self.solve_conditioned(&c, ya, yb, mode, &mut piece);
+            }
+            // A root on a cut between pieces is one only by the end rule:
+            // `finalize` clamps onto the piece whatever lies within its
+            // slack, which for a piece `[2^-20, 1]` reaches down to 0.
+            for &y in piece.iter() {
+                let on_cut = (y == ya && a != t0) || (y == yb && b != t1);
+                if !on_cut || c.touches_zero(y) {
+                    all.push(y * scale);
+                }
+            }
+            mode == SolveMode::First && !piece.is_empty()
+        });
+        *r = all;
+        r.finalize(t0, t1, mode);
     }
 }
 

@@ -10,16 +10,18 @@ use super::compensated::{
     dd_mul_conjugate_pair, dd_mul_linear, horner_compensated, two_prod, two_sum, DoubleDouble,
 };
 use super::ordered::max_sel;
+use super::touch::zero_within_rounding;
+use super::wide_range::WideTerms;
 use crate::math::float::{gamma, UNIT_ROUNDOFF};
 
 /// Highest degree a [`Poly`] can hold.
 pub const MAX_DEGREE: usize = 16;
 
-/// How many times the plain-Horner error bound a local extremum of `p` may
-/// sit away from zero and still be reported as a tangent (double) root. The
-/// factor 2 also covers the rounding of the coefficients themselves (one `u`
-/// each), which is typically the larger source of uncertainty for ray
-/// polynomials.
+/// How many plain-Horner error bounds `|p(x)|` may be for `x` to be a
+/// candidate of the tangent and end rule ([`super::touch`]): with 2 the
+/// plain test admits every point the rule accepts (`2 u Σ` plus the
+/// evaluation errors), so it can stand in front of the rule as a cheap
+/// filter.
 const TANGENT_SLACK: f64 = 2.0;
 
 /// Binomial coefficients `BINOM[i][k] = C(i, k)` for `i <= MAX_DEGREE`
@@ -226,10 +228,10 @@ impl Poly {
         horner_compensated(self.coeffs(), x)
     }
 
-    /// True if `p(x)` cannot be told apart from zero given the rounding
-    /// error of evaluating `p` in f64 (and of its coefficients). This is the
-    /// single criterion all solvers use to report a tangent root at a local
-    /// extremum that shows no sign change.
+    /// True if `x` is a root of `p` within the rounding of its coefficients
+    /// (`|p(x)| <= 2 u Σ|c_i||x|^i`, `p` in compensated arithmetic: the rule
+    /// of [`super::touch`]). The single criterion all solvers use at interval
+    /// ends and at extrema that show no sign change.
     pub fn touches_zero(&self, x: f64) -> bool {
         touches_zero(self.coeffs(), x)
     }
@@ -484,9 +486,17 @@ pub(crate) fn eval_with_bound(c: &[f64], x: f64) -> (f64, f64) {
     (s, gamma(2 * n.max(1)) * m)
 }
 
-/// [`Poly::touches_zero`] on coefficients.
+/// [`Poly::touches_zero`] on coefficients: the plain-Horner superset
+/// first (the hot path's whole cost), then the rule itself.
 #[inline(always)]
 pub(crate) fn touches_zero(c: &[f64], x: f64) -> bool {
+    touches_zero_plain(c, x) && zero_within_rounding(c, x)
+}
+
+/// `|p(x)|` within `TANGENT_SLACK` plain-Horner bounds: a superset of
+/// [`zero_within_rounding`] (true, too, where the evaluation overflows).
+#[inline(always)]
+pub(crate) fn touches_zero_plain(c: &[f64], x: f64) -> bool {
     let (v, bound) = eval_with_bound(c, x);
     v.abs() <= TANGENT_SLACK * bound
 }
@@ -506,7 +516,12 @@ pub(crate) fn touches_zero_at(c: &[f64], x0: f64, x1: f64) -> (bool, bool) {
         m1 = m1 * a1 + a.abs();
     }
     let g = TANGENT_SLACK * gamma(2 * n.max(1));
-    (s0.abs() <= g * m0, s1.abs() <= g * m1)
+    // The plain tests pass at a root, and also wherever the evaluation
+    // overflowed (`inf <= inf`): the rule decides those, off the hot path.
+    (
+        s0.abs() <= g * m0 && zero_within_rounding(c, x0),
+        s1.abs() <= g * m1 && zero_within_rounding(c, x1),
+    )
 }
 
 /// `max |c_i|`, or NaN if a coefficient is NaN or two are infinities of
@@ -581,6 +596,15 @@ fn degree_without_negligible_terms(c: &[f64], x_max: f64, tol: f64) -> usize {
         *t = c.abs() * pw;
         pw *= x_max;
     }
+    // A term that overflowed (or a nonzero one that underflowed) makes the
+    // comparisons meaningless (`inf <= u inf` dropped the sextic term of
+    // `x^5 + 1e-80 x^6` on `|x| <= 1e81`): the same terms over a common
+    // power of two then.
+    let out_of_range =
+        |(t, v): (&f64, &f64)| !t.is_finite() || (*v != 0.0 && *t < f64::MIN_POSITIVE);
+    if terms.iter().zip(c).any(out_of_range) {
+        terms = WideTerms::new(c, x_max).magnitudes();
+    }
     let mut rest: f64 = terms[..n].iter().sum();
     let mut deg = n;
     while deg > 0 && terms[deg] <= tol * rest {
@@ -596,7 +620,9 @@ fn degree_without_negligible_terms(c: &[f64], x_max: f64, tol: f64) -> usize {
 #[inline(always)]
 pub(crate) fn normalizing_scale(m: f64) -> f64 {
     if m >= f64::MIN_POSITIVE {
-        let e = ((m.to_bits() >> 52) & 0x7ff) as i64 - 1023;
+        // 2^-1023 is subnormal (its bits would be read as 0): a largest
+        // magnitude in [2^1023, 2^1024) is brought into [2, 4) instead.
+        let e = (((m.to_bits() >> 52) & 0x7ff) as i64 - 1023).min(1022);
         f64::from_bits(((1023 - e) as u64) << 52)
     } else {
         1.0

@@ -40,8 +40,10 @@ mod workspace;
 
 use super::compensated::polish_root_coeffs;
 use super::polynomial::{
-    derivative_into, eval_with_bound, horner, normalize_coeffs, touches_zero, trim_and_normalize,
+    derivative_into, eval_with_bound, horner, normalize_coeffs, touches_zero_plain,
+    trim_and_normalize,
 };
+use super::touch::{push_extremum, resolve_extremum, Extremum};
 use super::{Accepted, DoubleDouble, Poly, Roots, SolveMode};
 use crate::math::float::{pow2, round_log2, UNIT_ROUNDOFF};
 use workspace::{with_workspace, SequenceStore};
@@ -137,8 +139,8 @@ fn tangent_range_end(n: usize, t0: f64, t1: f64, mode: SolveMode, found: &Roots)
 fn add_touches(p: &[f64], critical: &[f64], t0: f64, t1: f64, out: &mut Roots) {
     for &c in critical {
         let known = out.iter().any(|&x| (x - c).abs() <= 1e-9 * (1.0 + c.abs()));
-        if !known && c >= t0 && c <= t1 && touches_zero(p, c) {
-            out.push(c);
+        if !known && c >= t0 && c <= t1 && touches_zero_plain(p, c) {
+            push_extremum(p, c, Accepted::new(t0, t1), out);
         }
     }
 }
@@ -251,12 +253,12 @@ fn isolate(
             // interval cannot shrink, the count alone places the root.
             None if !exhausted => {}
             None => {
-                out.push(m);
+                push_if_near_zero(p, a, b, m, out);
                 return;
             }
         }
     } else if exhausted {
-        out.push(m);
+        push_if_near_zero(p, a, b, m, out);
         return;
     }
     let nm = count(m).clamp(nb, na);
@@ -265,6 +267,18 @@ fn isolate(
         return;
     }
     isolate(count, p, d, m, b, nm, nb, depth + 1, mode, out);
+}
+
+/// The place of roots that the count puts in `(a, b]` once bisection
+/// cannot shrink it: its midpoint `m`, if `p` changes sign across it or an
+/// end is in `p`'s rounding noise. Otherwise the count was wrong (the
+/// sequence's own rounding: `x^5 + 4x - 0.004` on `[0.001, 1000]` counted a
+/// root near 320, where `p` is 3e12) and nothing is pushed.
+fn push_if_near_zero(p: &[f64], a: f64, b: f64, m: f64, out: &mut Roots) {
+    let ((fa, ea), (fb, eb)) = (eval_with_bound(p, a), eval_with_bound(p, b));
+    if fa.abs() <= ea || fb.abs() <= eb || (fa < 0.0) != (fb < 0.0) {
+        out.push(m);
+    }
 }
 
 /// The single root of `p` (derivative `d`) in `(a, b]`: by Illinois if `p`
@@ -288,8 +302,10 @@ fn single_root(p: &[f64], d: &[f64], a: f64, b: f64) -> Option<f64> {
     let (da, db) = (horner(d, a), horner(d, b));
     if da != 0.0 && db != 0.0 && (da < 0.0) != (db < 0.0) {
         let x = illinois(d, a, b, da, db);
-        if touches_zero(p, x) {
-            return Some(x);
+        if touches_zero_plain(p, x) {
+            if let Extremum::Touch(t) = resolve_extremum(p, x) {
+                return Some(t);
+            }
         }
     }
     None
@@ -302,7 +318,10 @@ fn single_root(p: &[f64], d: &[f64], a: f64, b: f64) -> Option<f64> {
 fn illinois(p: &[f64], mut a: f64, mut b: f64, mut fa: f64, mut fb: f64) -> f64 {
     let mut side = 0i8;
     let mut width = b - a;
-    let mut x = 0.5 * (a + b);
+    // No previous iterate yet: a first step that falls back to the
+    // midpoint (the secant point rounded onto an end, as when `|fa|` is
+    // tiny against `|fb|`) must not count as converged.
+    let mut x = f64::NAN;
     for i in 0..200 {
         let mut xn = (a * fb - b * fa) / (fb - fa);
         if i % 2 == 1 {
@@ -377,6 +396,14 @@ mod tests {
     /// reference solver.
     fn solver_both(p: &Poly, t0: f64, t1: f64, mode: SolveMode) -> (Roots, Roots) {
         let new = super::super::Solver::Sturm.solve(p, t0, t1, mode);
+        // Input solved by magnitude bands takes a layer above the solver,
+        // shared by all of them; compared there is the raw solver only.
+        let mut q = Poly::zero();
+        if super::super::prepare(p, t0, t1, &mut q)
+            && super::super::magnitude_bands::needs_bands(p.coeffs(), q.degree(), t0, t1)
+        {
+            return (new, new);
+        }
         let mut old = Roots::new();
         let mut q = Poly::zero();
         if super::super::prepare(p, t0, t1, &mut q) {

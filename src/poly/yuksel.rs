@@ -44,6 +44,8 @@
 
 use super::compensated::compensated_body;
 use super::dispatch::cpu_dispatch;
+use super::polynomial::touches_zero_plain;
+use super::touch::{resolve_extremum, Extremum};
 use super::{analytic, Poly, Roots, SolveMode, MAX_DEGREE};
 use crate::math::float::gamma;
 use crate::math::float::UNIT_ROUNDOFF;
@@ -247,14 +249,29 @@ fn bracket_roots<const FMA: bool>(
             let (x, fx) = (xs[i], fs[i]);
             let changed = flo != 0.0 && fx != 0.0 && (flo < 0.0) != (fx < 0.0);
             if let Some((c, ratio)) = pending.take() {
-                // `touches_zero` recomputes this same plain value and bound
-                // and accepts within `TANGENT_SLACK` (2) bounds: far beyond
-                // that, the extremum is clearly off zero, and the second
-                // evaluation is skipped.
-                if !changed && ratio <= 8.0 && q.touches_zero(c) {
-                    res[nres] = c;
-                    nres += 1;
-                    if first {
+                // `touches_zero_plain` recomputes this same plain value and
+                // bound and accepts within `TANGENT_SLACK` (2) bounds: far
+                // beyond that, the extremum is clearly off zero, and the
+                // second evaluation is skipped. Past it, the rule of
+                // `touch` decides (a touch, a hidden real pair, or nothing).
+                if !changed && ratio <= 8.0 && touches_zero_plain(q.coeffs(), c) {
+                    let before = nres;
+                    match resolve_extremum(q.coeffs(), c) {
+                        Extremum::Clear => {}
+                        Extremum::Touch(t) => {
+                            res[nres] = t;
+                            nres += 1;
+                        }
+                        // (At most `n` real roots exist: the guard only
+                        // stops numerical garbage from overrunning.)
+                        Extremum::Pair(a, b) if nres + 2 <= res.len() => {
+                            res[nres] = a;
+                            res[nres + 1] = b;
+                            nres += 2;
+                        }
+                        Extremum::Pair(..) => {}
+                    }
+                    if first && nres > before {
                         break 'scan;
                     }
                 }
