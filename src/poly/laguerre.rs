@@ -300,10 +300,15 @@ fn sign_change_verified(c: &[f64], a: f64, b: f64) -> bool {
 /// Where `|x|^n` leaves the f64 range the sign test is left to the rule,
 /// which scales its terms.
 fn is_root(c: &[f64], x: f64) -> bool {
+    // The rule first: one compensated evaluation, and a polished simple
+    // root (backward error about `u / cond`) passes it.
+    if zero_within_rounding(c, x) {
+        return true;
+    }
     let h = 4.0 * UNIT_ROUNDOFF * x.abs() + f64::MIN_POSITIVE;
     let ((va, ba), (vb, bb)) = (horner_compensated(c, x - h), horner_compensated(c, x + h));
     let certain = va.abs() > ba && vb.abs() > bb && va.is_finite() && vb.is_finite();
-    (certain && (va < 0.0) != (vb < 0.0)) || zero_within_rounding(c, x)
+    certain && (va < 0.0) != (vb < 0.0)
 }
 
 /// A few plain Newton steps on a real polynomial (refining the real part of

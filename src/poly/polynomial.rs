@@ -516,11 +516,23 @@ pub(crate) fn touches_zero_at(c: &[f64], x0: f64, x1: f64) -> (bool, bool) {
         m1 = m1 * a1 + a.abs();
     }
     let g = TANGENT_SLACK * gamma(2 * n.max(1));
+    let (near0, near1) = (s0.abs() <= g * m0, s1.abs() <= g * m1);
     // The plain tests pass at a root, and also wherever the evaluation
-    // overflowed (`inf <= inf`): the rule decides those, off the hot path.
+    // overflowed (`inf <= inf`): the rule decides those, behind one branch
+    // that the hot path (neither end near zero) does not take.
+    if near0 | near1 {
+        return ends_within_rounding(c, x0, x1, near0, near1);
+    }
+    (false, false)
+}
+
+/// The rule of [`super::touch`] at the ends the plain test let through.
+#[cold]
+#[inline(never)]
+fn ends_within_rounding(c: &[f64], x0: f64, x1: f64, near0: bool, near1: bool) -> (bool, bool) {
     (
-        s0.abs() <= g * m0 && zero_within_rounding(c, x0),
-        s1.abs() <= g * m1 && zero_within_rounding(c, x1),
+        near0 && zero_within_rounding(c, x0),
+        near1 && zero_within_rounding(c, x1),
     )
 }
 
