@@ -1,11 +1,13 @@
 //! Benchmarks that measure run time against accuracy, as library code so the
 //! command line (`rootray bench ...`), `benches/` and the tests share them:
 //! [`roots`] times every root finder against the third-party baselines on
-//! [`suites`], polynomials with honestly known roots; [`accuracy`] renders
+//! [`suites`], polynomials with honestly known roots (among them the
+//! [`extremes`] of magnitude, degree and conditioning); [`accuracy`] renders
 //! scenes under a matrix of settings against a reference render. Both mark
 //! their [`pareto`] front and write [`table`]s.
 
 pub mod accuracy;
+pub mod extremes;
 pub mod pareto;
 pub mod roots;
 pub mod suites;
