@@ -5,6 +5,7 @@
 
 use crate::math::float::gamma;
 use crate::math::{Aabb, DVec3, Ray};
+use crate::shapes::convex::Chord;
 use crate::shapes::{Crossing, NotSolid, Shape, SurfaceHit};
 
 #[derive(Clone, Debug, PartialEq)]
@@ -13,8 +14,8 @@ pub struct Cuboid {
     pub max: DVec3,
 }
 
-/// Where a line meets a slab pair: (t, axis, side: -1 at `min`, +1 at `max`).
-type SlabHit = (f64, usize, f64);
+/// The face of a slab hit: (axis, side: -1 at `min`, +1 at `max`).
+type Face = (usize, f64);
 
 impl Cuboid {
     /// `min < max` on every axis (the scene loader checks it).
@@ -22,10 +23,9 @@ impl Cuboid {
         Self { min, max }
     }
 
-    /// Entry and exit (t, axis, side) along the whole line, if it meets the box.
-    fn slabs(&self, ray: &Ray) -> Option<(SlabHit, SlabHit)> {
-        let (mut near, mut far): (SlabHit, SlabHit) =
-            ((f64::NEG_INFINITY, 0, 0.0), (f64::INFINITY, 0, 0.0));
+    /// Entry and exit along the whole line, if it meets the box.
+    fn slabs(&self, ray: &Ray) -> Option<Chord<Face>> {
+        let (mut near, mut far) = ((f64::NEG_INFINITY, (0, 0.0)), (f64::INFINITY, (0, 0.0)));
         for axis in 0..3 {
             let d = ray.dir[axis];
             let o = ray.origin[axis];
@@ -43,16 +43,16 @@ impl Cuboid {
                 std::mem::swap(&mut s0, &mut s1);
             }
             if t0 > near.0 {
-                near = (t0, axis, s0);
+                near = (t0, (axis, s0));
             }
             if t1 < far.0 {
-                far = (t1, axis, s1);
+                far = (t1, (axis, s1));
             }
         }
-        (near.0 <= far.0 && near.0.is_finite() && far.0.is_finite()).then_some((near, far))
+        (near.0 <= far.0 && near.0.is_finite() && far.0.is_finite()).then_some(Chord { near, far })
     }
 
-    fn hit(&self, ray: &Ray, (t, axis, side): SlabHit) -> SurfaceHit {
+    fn hit(&self, ray: &Ray, (t, (axis, side)): (f64, Face)) -> SurfaceHit {
         let mut p = ray.at(t);
         // Reproject onto the face and clamp into the box: the point then lies
         // inside the bounds exactly.
@@ -78,11 +78,12 @@ impl Shape for Cuboid {
     }
 
     fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<SurfaceHit> {
-        let (near, far) = self.slabs(ray)?;
-        [near, far]
-            .into_iter()
-            .find(|&(t, _, _)| t >= t_min && t <= t_max)
-            .map(|e| self.hit(ray, e))
+        let end = self.slabs(ray)?.first_in(t_min, t_max)?;
+        Some(self.hit(ray, end))
+    }
+
+    fn occluded(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
+        self.slabs(ray).is_some_and(|c| c.meets(t_min, t_max))
     }
 
     fn crossings(
@@ -92,15 +93,8 @@ impl Shape for Cuboid {
         t_max: f64,
         out: &mut Vec<Crossing>,
     ) -> Result<(), NotSolid> {
-        if let Some((near, far)) = self.slabs(ray) {
-            for (e, entering) in [(near, true), (far, false)] {
-                if e.0 >= t_min && e.0 <= t_max {
-                    out.push(Crossing {
-                        hit: self.hit(ray, e),
-                        entering,
-                    });
-                }
-            }
+        if let Some(c) = self.slabs(ray) {
+            c.crossings(t_min, t_max, |e| self.hit(ray, e), out);
         }
         Ok(())
     }

@@ -7,6 +7,7 @@
 //! f64 test to the BVH backend and to hit refinement.
 
 pub mod algebraic;
+pub mod convex;
 pub mod cuboid;
 pub mod mesh;
 pub mod mesh_solid;

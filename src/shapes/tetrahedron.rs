@@ -9,6 +9,7 @@
 
 use crate::math::float::gamma;
 use crate::math::{Aabb, DVec3, Ray};
+use crate::shapes::convex::Chord;
 use crate::shapes::{Crossing, NotSolid, Shape, SurfaceHit};
 
 /// The corners of the unit tetrahedron (half-edge of the cube 1).
@@ -26,9 +27,6 @@ pub struct Tetrahedron {
     pub size: f64,
 }
 
-/// Where a line meets a face plane: (t, face).
-type FaceHit = (f64, usize);
-
 impl Tetrahedron {
     pub fn new(center: DVec3, size: f64) -> Self {
         Self { center, size }
@@ -36,7 +34,7 @@ impl Tetrahedron {
 
     /// Entry and exit (t, face) along the whole line, if it meets the solid.
     #[inline]
-    fn faces(&self, ray: &Ray) -> Option<(FaceHit, FaceHit)> {
+    fn faces(&self, ray: &Ray) -> Option<Chord<usize>> {
         let o = ray.origin - self.center;
         let (mut near, mut far) = ((f64::NEG_INFINITY, 0), (f64::INFINITY, 0));
         for (k, v) in CORNERS.iter().enumerate() {
@@ -58,10 +56,10 @@ impl Tetrahedron {
                 far = (t, k);
             }
         }
-        (near.0 <= far.0 && near.0.is_finite() && far.0.is_finite()).then_some((near, far))
+        (near.0 <= far.0 && near.0.is_finite() && far.0.is_finite()).then_some(Chord { near, far })
     }
 
-    fn hit(&self, ray: &Ray, (t, face): FaceHit) -> SurfaceHit {
+    fn hit(&self, ray: &Ray, (t, face): (f64, usize)) -> SurfaceHit {
         let v = CORNERS[face];
         // Outward normal of the face opposite corner `face`.
         let n = -v / 3f64.sqrt();
@@ -83,17 +81,12 @@ impl Shape for Tetrahedron {
     }
 
     fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<SurfaceHit> {
-        let (near, far) = self.faces(ray)?;
-        [near, far]
-            .into_iter()
-            .find(|&(t, _)| t >= t_min && t <= t_max)
-            .map(|e| self.hit(ray, e))
+        let end = self.faces(ray)?.first_in(t_min, t_max)?;
+        Some(self.hit(ray, end))
     }
 
     fn occluded(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
-        self.faces(ray).is_some_and(|(near, far)| {
-            near.0 >= t_min && near.0 <= t_max || far.0 >= t_min && far.0 <= t_max
-        })
+        self.faces(ray).is_some_and(|c| c.meets(t_min, t_max))
     }
 
     fn crossings(
@@ -103,15 +96,8 @@ impl Shape for Tetrahedron {
         t_max: f64,
         out: &mut Vec<Crossing>,
     ) -> Result<(), NotSolid> {
-        if let Some((near, far)) = self.faces(ray) {
-            for (e, entering) in [(near, true), (far, false)] {
-                if e.0 >= t_min && e.0 <= t_max {
-                    out.push(Crossing {
-                        hit: self.hit(ray, e),
-                        entering,
-                    });
-                }
-            }
+        if let Some(c) = self.faces(ray) {
+            c.crossings(t_min, t_max, |e| self.hit(ray, e), out);
         }
         Ok(())
     }
