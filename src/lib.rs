@@ -10,7 +10,7 @@
 //! | 0 | [`math`] | rays, boxes, transforms, floating-point error bounds |
 //! | 1 | [`poly`] | polynomials and the root finders |
 //! | 2 | [`shapes`] | the [`shapes::Shape`] interface and the primitives |
-//! | 3 | [`implicit`], [`csg`], [`fractal`], [`world`] | implicit surfaces, CSG, recursive fractals, prototypes and instances |
+//! | 3 | [`implicit`], [`csg`], [`fractal`], [`terrain`], [`world`] | implicit surfaces, CSG, recursive fractals, heightfield terrain, prototypes and instances |
 //! | 4 | [`blob`], [`accel`] | metaballs and BlobTrees; the Embree and obvhs backends |
 //! | 5 | [`scene`] | the scene model and its KDL format |
 //! | 6 | [`render`] | shading, AOVs, film, the parallel driver |
@@ -34,4 +34,5 @@ pub mod poly;
 pub mod render;
 pub mod scene;
 pub mod shapes;
+pub mod terrain;
 pub mod world;

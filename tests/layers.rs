@@ -20,6 +20,7 @@ const FLOORS: &[(&str, u32)] = &[
     ("implicit", 3),
     ("csg", 3),
     ("fractal", 3),
+    ("terrain", 3),
     ("world", 3),
     ("blob", 4),
     ("accel", 4),

@@ -42,8 +42,9 @@ pub enum MeshError {
 /// Embree indexes with 32-bit ids; beyond this use instancing.
 pub const MAX_TRIANGLES: usize = 1 << 30;
 
+/// An f32 vertex (as stored) in f64, exactly.
 #[inline]
-fn v3(p: [f32; 3]) -> DVec3 {
+pub fn v3(p: [f32; 3]) -> DVec3 {
     DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64)
 }
 
@@ -123,72 +124,38 @@ impl TriangleMesh {
         t_min: f64,
         t_max: f64,
     ) -> Option<SurfaceHit> {
-        let [p0, p1, p2] = self.vertices(tri);
-        let d = ray.dir;
-        // Permute so that the largest |d| component is z.
-        let kz = d.abs().max_position();
-        let kx = if kz == 2 { 0 } else { kz + 1 };
-        let ky = if kx == 2 { 0 } else { kx + 1 };
-        let perm = |v: DVec3| DVec3::new(v[kx], v[ky], v[kz]);
-        let dp = perm(d);
-        let mut a = perm(p0 - ray.origin);
-        let mut b = perm(p1 - ray.origin);
-        let mut c = perm(p2 - ray.origin);
-        let (sx, sy, sz) = (-dp.x / dp.z, -dp.y / dp.z, 1.0 / dp.z);
-        a.x += sx * a.z;
-        a.y += sy * a.z;
-        b.x += sx * b.z;
-        b.y += sy * b.z;
-        c.x += sx * c.z;
-        c.y += sy * c.z;
-        let e0 = b.x * c.y - b.y * c.x;
-        let e1 = c.x * a.y - c.y * a.x;
-        let e2 = a.x * b.y - a.y * b.x;
-        if (e0 < 0.0 || e1 < 0.0 || e2 < 0.0) && (e0 > 0.0 || e1 > 0.0 || e2 > 0.0) {
-            return None;
-        }
-        let det = e0 + e1 + e2;
-        if det == 0.0 {
-            return None;
-        }
-        a.z *= sz;
-        b.z *= sz;
-        c.z *= sz;
-        let t_scaled = e0 * a.z + e1 * b.z + e2 * c.z;
-        // Range test before the division, with the sign of det.
-        if det < 0.0 && (t_scaled > t_min * det || t_scaled < t_max * det) {
-            return None;
-        }
-        if det > 0.0 && (t_scaled < t_min * det || t_scaled > t_max * det) {
-            return None;
-        }
-        let inv_det = 1.0 / det;
-        let (b0, b1, b2) = (e0 * inv_det, e1 * inv_det, e2 * inv_det);
-        let t = t_scaled * inv_det;
-        // pbrt-v4's conservative bound that t > 0 with the rounding of every
-        // step; below it the hit may be behind the origin.
-        let max_z = DVec3::new(a.z, b.z, c.z).abs().max_element();
-        let delta_z = gamma(3) * max_z;
-        let max_x = DVec3::new(a.x, b.x, c.x).abs().max_element();
-        let max_y = DVec3::new(a.y, b.y, c.y).abs().max_element();
-        let delta_x = gamma(5) * (max_x + max_z);
-        let delta_y = gamma(5) * (max_y + max_z);
-        let delta_e = 2.0 * (gamma(2) * max_x * max_y + delta_y * max_x + delta_x * max_y);
-        let max_e = DVec3::new(e0, e1, e2).abs().max_element();
-        let delta_t =
-            3.0 * (gamma(3) * max_e * max_z + delta_e * max_z + delta_z * max_e) * inv_det.abs();
-        if t <= delta_t && t_min >= 0.0 {
-            return None;
-        }
+        let p = self.vertices(tri);
+        let hit = watertight_triangle(p, ray, t_min, t_max)?;
+        let normals = self.normals.as_ref().map(|ns| {
+            let idx = self.indices[tri];
+            idx.map(|i| v3(ns[i as usize]))
+        });
+        Some(hit.surface_hit(p, normals))
+    }
+}
+
+/// Where a ray crosses one triangle: the parameter, the barycentric
+/// coordinates of the crossing, and nothing else, so that every caller
+/// (a mesh, a terrain cell) finishes the hit the same way.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TriangleCrossing {
+    pub t: f64,
+    pub barycentric: [f64; 3],
+}
+
+impl TriangleCrossing {
+    /// The hit of triangle `p` at this crossing: geometric normal
+    /// `(p1 - p0) x (p2 - p0)`, shading normal interpolated from the vertex
+    /// normals (kept on the geometric side), error bound from the
+    /// barycentric point.
+    #[inline]
+    pub fn surface_hit(&self, p: [DVec3; 3], normals: Option<[DVec3; 3]>) -> SurfaceHit {
+        let [p0, p1, p2] = p;
+        let [b0, b1, b2] = self.barycentric;
         let n = (p1 - p0).cross(p2 - p0);
-        let shading = match &self.normals {
-            Some(ns) => {
-                let idx = self.indices[tri];
-                let s = b0 * v3(ns[idx[0] as usize])
-                    + b1 * v3(ns[idx[1] as usize])
-                    + b2 * v3(ns[idx[2] as usize]);
-                let s = s.try_normalize().unwrap_or(n);
-                // Keep the interpolated normal on the geometric side.
+        let shading = match normals {
+            Some([n0, n1, n2]) => {
+                let s = (b0 * n0 + b1 * n1 + b2 * n2).try_normalize().unwrap_or(n);
                 if s.dot(n) < 0.0 {
                     -s
                 } else {
@@ -198,14 +165,84 @@ impl TriangleMesh {
             None => n,
         };
         let p_abs = (b0 * p0).abs() + (b1 * p1).abs() + (b2 * p2).abs();
-        Some(SurfaceHit {
-            t,
+        SurfaceHit {
+            t: self.t,
             normal: n,
             shading_normal: shading,
             error: gamma(7) * p_abs.max_element(),
             part: 0,
-        })
+        }
     }
+}
+
+/// The watertight ray-triangle test in f64 (see module docs) of the
+/// triangle `[p0, p1, p2]`, for `t_min <= t <= t_max`.
+#[inline]
+pub fn watertight_triangle(
+    [p0, p1, p2]: [DVec3; 3],
+    ray: &Ray,
+    t_min: f64,
+    t_max: f64,
+) -> Option<TriangleCrossing> {
+    let d = ray.dir;
+    // Permute so that the largest |d| component is z.
+    let kz = d.abs().max_position();
+    let kx = if kz == 2 { 0 } else { kz + 1 };
+    let ky = if kx == 2 { 0 } else { kx + 1 };
+    let perm = |v: DVec3| DVec3::new(v[kx], v[ky], v[kz]);
+    let dp = perm(d);
+    let mut a = perm(p0 - ray.origin);
+    let mut b = perm(p1 - ray.origin);
+    let mut c = perm(p2 - ray.origin);
+    let (sx, sy, sz) = (-dp.x / dp.z, -dp.y / dp.z, 1.0 / dp.z);
+    a.x += sx * a.z;
+    a.y += sy * a.z;
+    b.x += sx * b.z;
+    b.y += sy * b.z;
+    c.x += sx * c.z;
+    c.y += sy * c.z;
+    let e0 = b.x * c.y - b.y * c.x;
+    let e1 = c.x * a.y - c.y * a.x;
+    let e2 = a.x * b.y - a.y * b.x;
+    if (e0 < 0.0 || e1 < 0.0 || e2 < 0.0) && (e0 > 0.0 || e1 > 0.0 || e2 > 0.0) {
+        return None;
+    }
+    let det = e0 + e1 + e2;
+    if det == 0.0 {
+        return None;
+    }
+    a.z *= sz;
+    b.z *= sz;
+    c.z *= sz;
+    let t_scaled = e0 * a.z + e1 * b.z + e2 * c.z;
+    // Range test before the division, with the sign of det.
+    if det < 0.0 && (t_scaled > t_min * det || t_scaled < t_max * det) {
+        return None;
+    }
+    if det > 0.0 && (t_scaled < t_min * det || t_scaled > t_max * det) {
+        return None;
+    }
+    let inv_det = 1.0 / det;
+    let t = t_scaled * inv_det;
+    // pbrt-v4's conservative bound that t > 0 with the rounding of every
+    // step; below it the hit may be behind the origin.
+    let max_z = DVec3::new(a.z, b.z, c.z).abs().max_element();
+    let delta_z = gamma(3) * max_z;
+    let max_x = DVec3::new(a.x, b.x, c.x).abs().max_element();
+    let max_y = DVec3::new(a.y, b.y, c.y).abs().max_element();
+    let delta_x = gamma(5) * (max_x + max_z);
+    let delta_y = gamma(5) * (max_y + max_z);
+    let delta_e = 2.0 * (gamma(2) * max_x * max_y + delta_y * max_x + delta_x * max_y);
+    let max_e = DVec3::new(e0, e1, e2).abs().max_element();
+    let delta_t =
+        3.0 * (gamma(3) * max_e * max_z + delta_e * max_z + delta_z * max_e) * inv_det.abs();
+    if t <= delta_t && t_min >= 0.0 {
+        return None;
+    }
+    Some(TriangleCrossing {
+        t,
+        barycentric: [e0 * inv_det, e1 * inv_det, e2 * inv_det],
+    })
 }
 
 /// For each vertex of a mesh, the triangles that use it (compressed rows):

@@ -25,6 +25,7 @@ mod primitives;
 mod settings;
 mod source;
 mod surfaces;
+mod terrain;
 
 use std::cell::RefCell;
 use std::collections::{BTreeSet, HashMap, HashSet};
@@ -588,6 +589,7 @@ impl<'a> Loader<'a> {
                     material: desc.material.or(*own).unwrap_or(0),
                 })
                 .collect(),
+            ShapeDesc::Triangles(mesh) => shape(GeometryKind::Mesh(mesh)),
             // The geometry's own material applies to every part without
             // one, so the shape needs no material wrapper of its own.
             other => shape(GeometryKind::Shape(self.shape_of(
@@ -646,6 +648,14 @@ impl<'a> Loader<'a> {
                     Some(m) => Arc::new(Placed::new(acc, Transform::IDENTITY, Some(m))),
                     None => acc,
                 }
+            }
+            ShapeDesc::Triangles(_) => {
+                return Err(self.src.error(
+                    offset,
+                    "trace",
+                    "a terrain traced as a mesh cannot be transformed or a CSG operand; \
+                     place it by an instance, or trace it \"dda\"",
+                ))
             }
             ShapeDesc::Mesh { path } => {
                 // A mesh as a solid (a CSG operand or a transformed

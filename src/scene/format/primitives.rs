@@ -10,8 +10,9 @@
 //! a file of this module (declared in `format/mod.rs`), and add its row to
 //! [`PRIMITIVES`]. Only a kind that is not one shape when decoded needs more,
 //! a [`ShapeDesc`] variant and its arms in `Loader::build` and
-//! `Loader::shape_of`: `mesh` (a file, loaded while building), CSG and
-//! `transform` (trees of other primitives).
+//! `Loader::shape_of`: `mesh` (a file, loaded while building), `terrain`
+//! traced as a mesh (triangles for the backends), CSG and `transform`
+//! (trees of other primitives).
 
 use std::cell::{Cell, RefCell};
 use std::collections::BTreeSet;
@@ -30,6 +31,7 @@ use crate::csg::CsgOp;
 use crate::math::Transform;
 use crate::scene::overrides::Overrides;
 use crate::shapes::cuboid::Cuboid;
+use crate::shapes::mesh::TriangleMesh;
 use crate::shapes::plane::Plane;
 use crate::shapes::sphere::Sphere;
 use crate::shapes::Shape;
@@ -44,6 +46,9 @@ pub enum ShapeDesc {
     Shape(Arc<dyn Shape>),
     /// A mesh file, resolved against the scene's directory.
     Mesh { path: PathBuf },
+    /// Triangles made while decoding (`terrain` with `trace "mesh"`),
+    /// traced natively by the backends.
+    Triangles(Arc<TriangleMesh>),
     /// A CSG node over two or more operands (folded left to right).
     Csg {
         op: CsgOp,
@@ -135,6 +140,7 @@ const PRIMITIVES: &[(&str, Decoder)] = &[
     ("sphereflake", super::fractals::sphereflake),
     ("menger-sponge", super::fractals::menger_sponge),
     ("sierpinski", super::fractals::sierpinski),
+    ("terrain", super::terrain::terrain),
     ("transform", transformed),
 ];
 
