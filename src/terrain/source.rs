@@ -3,6 +3,8 @@
 
 use std::path::PathBuf;
 
+use rayon::prelude::*;
+
 use super::diamond_square::diamond_square;
 use super::noise::{fbm, Noise};
 use super::{HeightGrid, TerrainError, MAX_RESOLUTION};
@@ -33,24 +35,19 @@ impl HeightSource {
     /// The grid of this source, `extent` wide in x, heights scaled to
     /// `[-height, height]` (generators, about) or `[0, height]` (a DEM).
     pub fn grid(&self, extent: f64, height: f64) -> Result<HeightGrid, TerrainError> {
-        let square = |n: u32, h: Vec<f64>| {
+        let square = |n: u32, h: Vec<f32>| {
             let side = n as usize + 1;
-            HeightGrid::new(
-                side,
-                side,
-                h.into_iter().map(|v| v as f32).collect(),
-                extent,
-            )
+            HeightGrid::new(side, side, h, extent)
         };
         match *self {
             HeightSource::DiamondSquare {
                 resolution,
                 seed,
                 roughness,
-            } => square(
-                resolution,
-                diamond_square(resolution, seed, roughness, height)?,
-            ),
+            } => {
+                let h = diamond_square(resolution, seed, roughness, height)?;
+                square(resolution, h.into_iter().map(|v| v as f32).collect())
+            }
             HeightSource::Fbm {
                 noise,
                 resolution,
@@ -66,13 +63,15 @@ impl HeightSource {
                 // Lattice units per cell; the product with the index is one
                 // rounding, the same everywhere.
                 let step = frequency / resolution as f64;
-                let mut h = Vec::with_capacity(side * side);
-                for j in 0..side {
-                    for i in 0..side {
+                // Rows in parallel: each height is a function of its point
+                // alone, so the threads cannot change a bit of it.
+                let mut h = vec![0.0f32; side * side];
+                h.par_chunks_mut(side).enumerate().for_each(|(j, row)| {
+                    for (i, out) in row.iter_mut().enumerate() {
                         let (x, z) = (i as f64 * step, j as f64 * step);
-                        h.push(height * fbm(noise, seed, octaves, roughness, x, z));
+                        *out = (height * fbm(noise, seed, octaves, roughness, x, z)) as f32;
                     }
-                }
+                });
                 square(resolution, h)
             }
             HeightSource::Png(ref path) => super::dem::read_png(path, extent, height),
