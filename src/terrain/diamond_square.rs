@@ -54,7 +54,11 @@ pub fn diamond_square(
         // Square step: the midpoints of the squares' edges, those at odd
         // multiples of `half` in exactly one coordinate.
         for z in (0..=n).step_by(half) {
-            let first = if (z / half).is_multiple_of(2) { half } else { 0 };
+            let first = if (z / half).is_multiple_of(2) {
+                half
+            } else {
+                0
+            };
             for x in (first..=n).step_by(step) {
                 let (mut sum, mut count) = (0.0, 0.0);
                 for (dx, dz) in [(-1isize, 0isize), (1, 0), (0, -1), (0, 1)] {
