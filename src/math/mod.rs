@@ -8,6 +8,7 @@
 
 pub mod bounds;
 pub mod float;
+pub mod hash;
 pub mod ray;
 pub mod transform;
 

@@ -2,6 +2,7 @@
 //! the order written, each line applied after the ones above it, so
 //! `scale 2; translate 1 0 0` scales about the object's origin and then moves.
 
+use crate::math::hash::{mix64, signed_unit};
 use crate::scene::kdl::Node;
 
 use super::fields::{Field, Fields};
@@ -133,17 +134,6 @@ pub struct ArrayDesc<'a> {
     pub material: Option<u32>,
 }
 
-fn mix(mut z: u64) -> u64 {
-    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-    z ^ (z >> 31)
-}
-
-/// Uniform in [-1, 1) from a hash.
-fn signed_unit(h: u64) -> f64 {
-    (h >> 11) as f64 * (2.0 / (1u64 << 53) as f64) - 1.0
-}
-
 pub fn decode_array<'a>(
     src: &'a Source<'a>,
     materials: &Materials,
@@ -201,18 +191,18 @@ fn grid(f: &Fields, base: &Transform) -> Result<Vec<Transform>> {
         for j in 0..ny {
             for i in 0..nx {
                 let index = (k * ny + j) * nx + i;
-                let h = mix(seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ index);
+                let h = mix64(seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ index);
                 let offset = DVec3::new(
                     signed_unit(h),
-                    signed_unit(mix(h ^ 1)),
-                    signed_unit(mix(h ^ 2)),
+                    signed_unit(mix64(h ^ 1)),
+                    signed_unit(mix64(h ^ 2)),
                 );
                 let at = origin
                     + DVec3::new(i as f64, j as f64, k as f64) * spacing
                     + jitter * offset * spacing;
                 let mut t = *base;
                 if spin {
-                    let deg = 180.0 * signed_unit(mix(h ^ 3));
+                    let deg = 180.0 * signed_unit(mix64(h ^ 3));
                     t = Transform::rotate(DVec3::Y, deg)
                         .unwrap_or_default()
                         .then(&t);
