@@ -428,6 +428,10 @@ fn shipped_scene_traces_the_same_as_dda_and_as_mesh() {
     let path = dir().join("scenes/terrain.kdl");
     let text = std::fs::read_to_string(&path).unwrap();
     assert!(text.contains("trace \"dda\""));
+    // Without the trees: `scatter` stands on traced terrains only.
+    let start = text.find("scatter \"tree\" {").unwrap();
+    let end = start + text[start..].find("\n}").unwrap() + 2;
+    let text = format!("{}{}", &text[..start], &text[end..]);
     let dda = load_str(&text, &path).unwrap();
     let mesh = load_str(&text.replace("trace \"dda\"", "trace \"mesh\""), &path).unwrap();
     let eye = DVec3::new(0.0, 1.8, 17.0);
@@ -447,4 +451,66 @@ fn shipped_scene_traces_the_same_as_dda_and_as_mesh() {
         }
         assert!(terrain > 500, "{backend}: {terrain}");
     }
+}
+
+/// `scatter` in the shipped terrain scene: every tree stands on the ground
+/// (a vertical ray meets the terrain at its origin), within the altitude
+/// and slope limits, no two closer than the spacing; the same seed gives
+/// the same trees; a scatter on a mesh is refused with its key.
+#[test]
+fn scatter_places_trees_on_the_ground_within_their_limits() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/terrain.kdl");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let scene = load_str(&text, &path).unwrap();
+    let w = &scene.world;
+    let proto = |name: &str| w.prototypes.iter().position(|p| p.name == name).unwrap() as u32;
+    let (land, tree) = (proto("land"), proto("tree"));
+    let GeometryKind::Shape(ground) = &w.prototypes[land as usize].geometries[0].kind else {
+        panic!("the land is a traced terrain");
+    };
+    let trees: Vec<DVec3> = w
+        .instances
+        .iter()
+        .filter(|i| i.prototype == tree)
+        .map(|i| i.transform.point(DVec3::ZERO))
+        .collect();
+    assert!(trees.len() > 100, "{} trees", trees.len());
+    for (k, p) in trees.iter().enumerate() {
+        assert!((1.35..=3.2).contains(&p.y), "tree {k} at {p}");
+        let ray = Ray::new(DVec3::new(p.x, 100.0, p.z), DVec3::NEG_Y);
+        let h = ground
+            .intersect(&ray, 0.0, f64::INFINITY)
+            .expect("ground below");
+        let at = ray.at(h.t);
+        assert!(
+            (at.y - p.y).abs() <= 1e-9 * p.y.abs().max(1.0),
+            "tree {k} floats: {p} vs ground {at}"
+        );
+        let n = h.normal.normalize();
+        assert!(
+            n.y.abs() >= 35f64.to_radians().cos() - 1e-9,
+            "tree {k} on a slope: {n}"
+        );
+        for q in &trees[k + 1..] {
+            assert!(
+                (p.x - q.x).hypot(p.z - q.z) >= 0.7,
+                "trees {p} and {q} too close"
+            );
+        }
+    }
+    let again = load_str(&text, &path).unwrap();
+    let same: Vec<_> = again
+        .world
+        .instances
+        .iter()
+        .filter(|i| i.prototype == tree)
+        .map(|i| i.transform.point(DVec3::ZERO))
+        .collect();
+    assert_eq!(same, trees);
+    let meshed = text.replace("trace \"dda\"", "trace \"mesh\"");
+    let e = load_str(&meshed, &path).unwrap_err();
+    assert!(
+        e.to_string().contains("`on`") || e.to_string().contains("mesh"),
+        "{e}"
+    );
 }

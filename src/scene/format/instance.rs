@@ -100,7 +100,7 @@ pub struct Placement<'a> {
 
 /// What `instance` and `instance-array` share: the object's name, the
 /// transform lines and `material`.
-fn placement<'a>(f: &Fields<'a>, materials: &Materials) -> Result<Placement<'a>> {
+pub(super) fn placement<'a>(f: &Fields<'a>, materials: &Materials) -> Result<Placement<'a>> {
     Ok(Placement {
         object: f.argument(0, "object name")?,
         transform: compose(f)?,

@@ -22,6 +22,7 @@ mod implicits;
 mod instance;
 mod materials;
 mod primitives;
+mod scatter;
 mod settings;
 mod source;
 mod surfaces;
@@ -185,11 +186,12 @@ const TOP_LEVEL: &[&str] = &[
     "object",
     "instance",
     "instance-array",
+    "scatter",
 ];
 
 /// Nodes that place objects (at the top level, or inside an object to make
 /// a group).
-const PLACEMENTS: &[&str] = &["instance", "instance-array"];
+const PLACEMENTS: &[&str] = &["instance", "instance-array", "scatter"];
 
 /// The name of the prototype holding the primitives written at the top
 /// level.
@@ -356,7 +358,7 @@ impl<'a> Loader<'a> {
                 }
                 self.materials.add(name.to_string(), m);
             }
-            "object" | "instance" | "instance-array" => {}
+            "object" | "instance" | "instance-array" | "scatter" => {}
             name if primitives::is_primitive(name) => {}
             name => {
                 let expected: Vec<&str> = TOP_LEVEL
@@ -459,9 +461,44 @@ impl<'a> Loader<'a> {
         Ok(())
     }
 
+    /// The shapes of the object `name`, for `scatter` to stand on.
+    fn ground(&self, name: &str) -> std::result::Result<scatter::Ground, String> {
+        let proto = self
+            .objects
+            .get(name)
+            .ok_or_else(|| format!("unknown object `{name}`"))?
+            .proto
+            .ok_or_else(|| format!("object `{name}` has no geometry of its own"))?;
+        let mut shapes = Vec::new();
+        let mut bounds = crate::math::Aabb::EMPTY;
+        for g in &self.prototypes[proto as usize].geometries {
+            match &g.kind {
+                GeometryKind::Shape(s) => {
+                    bounds = bounds.union(s.bounds());
+                    shapes.push(s.clone());
+                }
+                GeometryKind::Mesh(_) => {
+                    return Err(format!(
+                        "object `{name}` holds a mesh; `scatter` stands on shapes (a terrain with trace \"dda\")"
+                    ))
+                }
+            }
+        }
+        Ok(scatter::Ground { shapes, bounds })
+    }
+
     /// The (object, transform, material override) triples a placement node
     /// stands for: one for `instance`, many for `instance-array`.
     fn placements_of(&self, node: &'a Node<'a>) -> Result<Vec<(&'a str, Transform, Option<u32>)>> {
+        if node.name() == "scatter" {
+            let ground = |name: &str| self.ground(name);
+            let a = scatter::decode(self.src, &self.materials, node, &ground)?;
+            return Ok(a
+                .transforms
+                .into_iter()
+                .map(|t| (a.object, t, a.material))
+                .collect());
+        }
         if node.name() == "instance-array" {
             let a = instance::decode_array(self.src, &self.materials, node)?;
             if a.transforms.len() > MAX_INSTANCES {
