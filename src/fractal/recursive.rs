@@ -262,7 +262,10 @@ impl RecursiveFractal {
                 order.push((t, k as u8));
             }
         }
-        // Nearest bound first (insertion sort: at most 20, mostly 1-4).
+        // Nearest bound first (insertion sort: at most 20, mostly 1-4). The
+        // order holds child indices and the frame is composed again below:
+        // carrying the 112-byte frames through the sort measured 3-11 %
+        // more instructions per pixel on the three fractal scenes.
         for i in 1..order.len() {
             let mut j = i;
             while j > 0 && order[j - 1].0 > order[j].0 {
