@@ -67,7 +67,8 @@ fn bench(c: &mut Criterion) {
                 prototype: 0,
                 transform: Transform::IDENTITY,
                 material: None,
-            }],
+            }]
+            .into(),
         });
         for &backend in Backend::available() {
             let accel = accel::build(world.clone(), backend).unwrap();

@@ -7,7 +7,7 @@ use std::path::Path;
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use rootray::accel::{self, Backend};
-use rootray::world::{GeometryKind, Instance};
+use rootray::world::GeometryKind;
 
 fn scene_text(nesting: &str) -> String {
     format!(
@@ -52,7 +52,7 @@ fn instance_bytes(world: &rootray::world::World) -> usize {
             _ => 0,
         })
         .sum();
-    world.instances.len() * std::mem::size_of::<Instance>() + groups
+    world.instances.memory_bytes() + groups
 }
 
 fn bench(c: &mut Criterion) {

@@ -50,7 +50,7 @@ fn world() -> World {
             material: 0,
         }],
     };
-    let instances = (0..4)
+    let instances: Vec<Instance> = (0..4)
         .map(|k| Instance {
             prototype: 0,
             transform: Transform::translate(DVec3::new(
@@ -63,7 +63,7 @@ fn world() -> World {
         .collect();
     World {
         prototypes: vec![proto],
-        instances,
+        instances: instances.into(),
     }
 }
 

@@ -715,7 +715,8 @@ fn hit_mask(shape: Arc<dyn Shape>, w: u32, h: u32) -> Vec<bool> {
             prototype: 0,
             transform: rootray::math::Transform::IDENTITY,
             material: None,
-        }],
+        }]
+        .into(),
     };
     let mut scene = common::scene_of(world);
     scene.camera = rootray::scene::camera::Camera {

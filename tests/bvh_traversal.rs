@@ -39,7 +39,8 @@ fn long_direction_from_inside_a_leaf_box_is_not_culled() {
             prototype: 0,
             transform: Transform::IDENTITY,
             material: None,
-        }],
+        }]
+        .into(),
     });
     let ray = Ray::new(
         DVec3::new(
@@ -91,7 +92,8 @@ fn a_box_left_within_1e_4_of_the_origin_is_visited() {
                 prototype: 0,
                 transform: Transform::scale(DVec3::splat(scale)).unwrap(),
                 material: None,
-            }],
+            }]
+            .into(),
         });
         for &backend in Backend::available() {
             let a = accel::build(world.clone(), backend).unwrap();

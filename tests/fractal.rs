@@ -83,7 +83,7 @@ fn traversal_equals_the_expansion_as_instances_on_both_backends() {
             Rule::Menger => Arc::new(Cuboid::new(DVec3::splat(-1.0), DVec3::splat(1.0))),
             Rule::Sierpinski => Arc::new(Tetrahedron::new(DVec3::ZERO, 1.0)),
         };
-        let instances = f
+        let instances: Vec<Instance> = f
             .expand()
             .into_iter()
             .map(|(_, p)| {
@@ -108,7 +108,7 @@ fn traversal_equals_the_expansion_as_instances_on_both_backends() {
                     material: 0,
                 }],
             }],
-            instances,
+            instances: instances.into(),
         });
         for &backend in Backend::available() {
             let a = accel::build(world.clone(), backend).unwrap();

@@ -37,7 +37,8 @@ fn world_of(geometry: GeometryKind, transform: Transform) -> Arc<World> {
             prototype: 0,
             transform,
             material: None,
-        }],
+        }]
+        .into(),
     })
 }
 
@@ -284,8 +285,12 @@ fn forwarded_groups_give_the_same_hits_as_flattened_ones() {
                 );
                 match (ha, hb) {
                     (Some(p), Some(q)) => {
+                        // Array placements are f32 records: flattening rounds
+                        // the composed matrix once, forwarding rounds each
+                        // level's, so the two place a leaf a few f32 ulps
+                        // apart.
                         assert!(
-                            (p.t() - q.t()).abs() <= 1e-9 * p.t(),
+                            (p.t() - q.t()).abs() <= 1e-6 * p.t(),
                             "{backend} {x},{y}: {} vs {}",
                             p.t(),
                             q.t()

@@ -36,7 +36,8 @@ fn unit_sphere_scene() -> rootray::scene::Scene {
             prototype: 0,
             transform: rootray::math::Transform::IDENTITY,
             material: None,
-        }],
+        }]
+        .into(),
     };
     let mut scene = common::scene_of(world);
     scene.camera = Camera {

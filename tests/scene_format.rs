@@ -759,7 +759,7 @@ fn instance_transform(body: &str) -> rootray::math::Transform {
         "object \"a\" {{ sphere }}\ninstance \"a\" {{ {body} }}"
     ))
     .unwrap();
-    s.world.instances[0].transform
+    s.world.instances.get(0).transform
 }
 
 #[test]
@@ -802,8 +802,8 @@ fn transforms_compose_in_written_order() {
 fn instance_material_override() {
     let s = load("material \"m\"\nobject \"a\" { sphere }\ninstance \"a\" { material \"m\" }\ninstance \"a\"")
         .unwrap();
-    assert_eq!(s.world.instances[0].material, Some(1));
-    assert_eq!(s.world.instances[1].material, None);
+    assert_eq!(s.world.instances.get(0).material, Some(1));
+    assert_eq!(s.world.instances.get(1).material, None);
 }
 
 // --- meshes we ship ----------------------------------------------------------

@@ -277,7 +277,8 @@ fn world_of(kind: GeometryKind) -> Arc<World> {
             prototype: 0,
             transform: rootray::math::Transform::IDENTITY,
             material: None,
-        }],
+        }]
+        .into(),
     })
 }
 

@@ -76,7 +76,8 @@ fn sphere() -> Sphere {
             prototype: 0,
             transform: Transform::IDENTITY,
             material: None,
-        }],
+        }]
+        .into(),
     });
     Sphere {
         mesh,

@@ -103,9 +103,11 @@ pov_args() {
   for d in ${3//,/ } "${@:4}"; do POV_ARGS+=("Declare=$d"); done
 }
 
-# load, build, render wall and render CPU seconds from rootray's closing line.
+# load (parse + decode), build, render wall and render CPU seconds from
+# rootray's closing line.
 rr_times() {
-  sed -n 's/.*load \([0-9.]*\) s, build \([0-9.]*\) s, render \([0-9.]*\) s (\([0-9.]*\) CPU-s).*/\1 \2 \3 \4/p' "$1" | tail -n 1
+  sed -n 's/.*parse \([0-9.]*\) s, load \([0-9.]*\) s, build \([0-9.]*\) s, render \([0-9.]*\) s (\([0-9.]*\) CPU-s).*/\1 \2 \3 \4 \5/p' "$1" |
+    tail -n 1 | awk '{ printf "%.3f %s %s %s\n", $1 + $2, $3, $4, $5 }'
 }
 
 RESULTS=$OUT/results.tsv

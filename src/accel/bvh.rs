@@ -118,11 +118,12 @@ impl BvhAccel {
                 })
             })
             .collect::<Vec<_>>();
+        let proto = world.prototype_bounds();
         let tlas_leaves: Vec<Leaf> = world
-            .instance_bounds_all()
-            .iter()
+            .instances
+            .world_boxes(&proto)
             .map(|b| Leaf {
-                aabb: to_bvh_aabb(b),
+                aabb: to_bvh_aabb(&b),
             })
             .collect();
         let tlas = (!tlas_leaves.is_empty()).then(|| build_cwbvh(&tlas_leaves));
@@ -145,11 +146,11 @@ impl BvhAccel {
         let (world_bvh_ray, world_param) = to_bvh_ray(ray, t_min, t_max);
         tlas.ray_traverse(world_bvh_ray, &mut top_hit, |_, id| {
             let instance = tlas.primitive_indices[id];
-            let inst = &self.world.instances[instance as usize];
-            let Some(blas) = &self.blas[inst.prototype as usize] else {
+            let slot = self.world.instances.slot(instance as usize);
+            let Some(blas) = &self.blas[slot.prototype() as usize] else {
                 return f32::INFINITY;
             };
-            let object_ray = self.world.object_ray(instance, ray);
+            let object_ray = slot.object_ray(ray);
             let mut hit = RayHit::none();
             let mut found = false;
             let (object_bvh_ray, object_param) = to_bvh_ray(&object_ray, t_min, best);
@@ -211,11 +212,11 @@ impl Accel for BvhAccel {
                 return 0.0;
             }
             let instance = tlas.primitive_indices[id];
-            let inst = &self.world.instances[instance as usize];
-            let Some(blas) = &self.blas[inst.prototype as usize] else {
+            let slot = self.world.instances.slot(instance as usize);
+            let Some(blas) = &self.blas[slot.prototype() as usize] else {
                 return f32::INFINITY;
             };
-            let object_ray = self.world.object_ray(instance, ray);
+            let object_ray = slot.object_ray(ray);
             let miss =
                 blas.bvh
                     .ray_traverse_miss(to_bvh_ray(&object_ray, t_min, t_max).0, |_, leaf| {

@@ -12,7 +12,7 @@ use crate::accel::bvh::BvhAccel;
 use crate::accel::Accel;
 use crate::math::{Aabb, Ray};
 use crate::shapes::{Shape, SurfaceHit};
-use crate::world::{Instance, World};
+use crate::world::World;
 
 pub struct Group {
     world: Arc<World>,
@@ -54,8 +54,8 @@ impl Shape for Group {
         let hit = self.accel.intersect(ray, t_min, t_max)?;
         // From the inner instance's object space into group space; the part
         // carries the inner material.
-        let xf = &self.world.instances[hit.prim.instance as usize].transform;
-        let mut s = hit.surface.to_outer_space(xf, ray);
+        let xf = self.world.instances.transform(hit.prim.instance as usize);
+        let mut s = hit.surface.to_outer_space(&xf, ray);
         s.part = self.world.material_of(&hit);
         Some(s)
     }
@@ -77,6 +77,6 @@ impl Shape for Group {
     }
 
     fn memory_bytes(&self) -> usize {
-        std::mem::size_of::<Self>() + self.world.instances.len() * std::mem::size_of::<Instance>()
+        std::mem::size_of::<Self>() + self.world.instances.memory_bytes()
     }
 }

@@ -4,12 +4,12 @@
 
 mod accuracy;
 mod check;
-mod cpu;
 mod info;
 mod plot;
 mod render;
 mod roots;
 mod roots_input;
+mod usage;
 
 use std::path::PathBuf;
 use std::process::ExitCode;

@@ -5,26 +5,41 @@ use std::time::{Duration, Instant};
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
-use super::cpu::process_cpu_seconds;
+use super::usage::{peak_memory_bytes, process_cpu_seconds};
 use super::{CliError, RenderArgs};
 use rootray::render::{render_with_progress, RenderRequest};
-use rootray::scene::format::{SceneFile, MAX_PIXELS, MAX_SPP};
+use rootray::scene::format::{DecodeTimes, SceneFile, MAX_PIXELS, MAX_SPP};
+
+/// The time before tracing: reading the file, parsing it, decoding it into
+/// a world (mesh files imported).
+struct LoadTimes {
+    read: Duration,
+    decode: DecodeTimes,
+}
 
 pub fn run(args: &RenderArgs) -> Result<(), CliError> {
     let start = Instant::now();
     let mut file = SceneFile::read(&args.scene)?;
+    let read = start.elapsed();
     let first = file.at(0.0)?;
     let Some(frames) = &args.frames else {
-        return render_scene(args, &first, &args.output, start.elapsed());
+        let times = LoadTimes {
+            read,
+            decode: file.times(),
+        };
+        return render_scene(args, &first, &args.output, &times);
     };
     let (a, b) = parse_frames(frames)?;
     let fps = first.options.fps;
     for n in a..=b {
         // Meshes were imported by the first decode; a scene without
         // keyframes is not decoded again.
-        let start = Instant::now();
         let scene = file.at(n as f64 / fps)?;
-        render_scene(args, &scene, &frame_path(&args.output, n), start.elapsed())?;
+        let times = LoadTimes {
+            read: Duration::ZERO,
+            decode: file.times(),
+        };
+        render_scene(args, &scene, &frame_path(&args.output, n), &times)?;
     }
     Ok(())
 }
@@ -64,7 +79,7 @@ fn render_scene(
     args: &RenderArgs,
     scene: &rootray::scene::Scene,
     output: &std::path::Path,
-    load: Duration,
+    load: &LoadTimes,
 ) -> Result<(), CliError> {
     let width = args.width.unwrap_or(scene.options.width);
     let height = args.height.unwrap_or(scene.options.height);
@@ -103,12 +118,16 @@ fn render_scene(
     film.write_png(output)?;
     if !args.quiet {
         let cpu = render_cpu.map_or(String::new(), |c| format!(" ({c:.3} CPU-s)"));
+        let peak = peak_memory_bytes().map_or(String::new(), |b| {
+            format!(", peak memory {:.1} MiB", b as f64 / (1u64 << 20) as f64)
+        });
         eprintln!(
-            "{}: {width}x{height}, {spp} spp, {} backend, {} threads: load {:.3} s, build {:.3} s, render {:.3} s{cpu}, {} rays ({} primary, {} shadow, {} reflection), {:.2} Mrays/s",
+            "{}: {width}x{height}, {spp} spp, {} backend, {} threads: parse {:.3} s, load {:.3} s, build {:.3} s, render {:.3} s{cpu}, {} rays ({} primary, {} shadow, {} reflection), {:.2} Mrays/s{peak}",
             output.display(),
             args.backend,
             stats.threads,
-            load.as_secs_f64(),
+            (load.read + load.decode.parse).as_secs_f64(),
+            load.decode.load.as_secs_f64(),
             build.as_secs_f64(),
             stats.elapsed.as_secs_f64(),
             stats.rays.total(),

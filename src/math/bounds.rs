@@ -101,10 +101,15 @@ impl Aabb {
 
     /// Box of the transformed box (of its transformed corners).
     pub fn transformed(&self, xf: &Transform) -> Self {
+        self.transformed_by(&xf.m)
+    }
+
+    /// The box of this one's corners under the affine map `m`.
+    pub fn transformed_by(&self, m: &glam::DAffine3) -> Self {
         if self.is_empty() {
             return *self;
         }
-        Self::from_points(self.corners().into_iter().map(|p| xf.point(p)))
+        Self::from_points(self.corners().into_iter().map(|p| m.transform_point3(p)))
     }
 
     /// f32 box that contains this one (rounded outward).

@@ -2,7 +2,7 @@
 //! (the lecture's method: the ray goes into object space by the inverse, points
 //! come back by the matrix, normals by the inverse transpose).
 
-use glam::{DAffine3, DMat3, DMat4, DVec3};
+use glam::{DAffine3, DMat4, DVec3};
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Transform {
@@ -113,25 +113,5 @@ impl Transform {
             origin: self.inv.transform_point3(ray.origin),
             dir: self.inv.transform_vector3(ray.dir),
         }
-    }
-
-    /// 3x4 column-major f32 matrix as Embree's `FLOAT3X4_COLUMN_MAJOR` wants.
-    pub fn to_embree_3x4(&self) -> [f32; 12] {
-        let c: DMat3 = self.m.matrix3;
-        let t = self.m.translation;
-        [
-            c.x_axis.x as f32,
-            c.x_axis.y as f32,
-            c.x_axis.z as f32,
-            c.y_axis.x as f32,
-            c.y_axis.y as f32,
-            c.y_axis.z as f32,
-            c.z_axis.x as f32,
-            c.z_axis.y as f32,
-            c.z_axis.z as f32,
-            t.x as f32,
-            t.y as f32,
-            t.z as f32,
-        ]
     }
 }

@@ -10,15 +10,17 @@
 //! ([`Interaction`]), so both directions of the transform live here.
 
 mod hit;
+mod instances;
 mod interaction;
 
 use std::sync::Arc;
 
-use crate::math::{Aabb, Ray, Transform};
+use crate::math::{Aabb, Ray};
 use crate::shapes::mesh::TriangleMesh;
 use crate::shapes::{Shape, SurfaceHit};
 
 pub use hit::{ClosestHit, Hit, PrimRef};
+pub use instances::{Affine32, Instance, InstanceRun, Instances, Placement, Slot};
 pub use interaction::Interaction;
 
 #[derive(Clone, Debug)]
@@ -107,19 +109,10 @@ impl Prototype {
     }
 }
 
-/// A placement of a prototype.
-#[derive(Clone, Debug)]
-pub struct Instance {
-    pub prototype: u32,
-    pub transform: Transform,
-    /// Replaces the materials of all the prototype's geometries.
-    pub material: Option<u32>,
-}
-
 #[derive(Clone, Debug, Default)]
 pub struct World {
     pub prototypes: Vec<Prototype>,
-    pub instances: Vec<Instance>,
+    pub instances: Instances,
 }
 
 impl World {
@@ -127,30 +120,33 @@ impl World {
     /// a mesh, from all its vertices): for many instances use
     /// [`World::instance_bounds_all`].
     pub fn instance_bounds(&self, instance: usize) -> Aabb {
-        let inst = &self.instances[instance];
-        self.prototypes[inst.prototype as usize]
+        let p = self.instances.get(instance);
+        self.prototypes[p.prototype as usize]
             .bounds()
-            .transformed(&inst.transform)
+            .transformed(&p.transform)
+    }
+
+    /// Each prototype's box, computed once.
+    pub fn prototype_bounds(&self) -> Vec<Aabb> {
+        self.prototypes.iter().map(Prototype::bounds).collect()
     }
 
     /// The world box of every instance, each prototype's box computed once:
     /// time in prototype size plus instances, not their product.
     pub fn instance_bounds_all(&self) -> Vec<Aabb> {
-        let proto: Vec<Aabb> = self.prototypes.iter().map(Prototype::bounds).collect();
-        self.instances
-            .iter()
-            .map(|inst| proto[inst.prototype as usize].transformed(&inst.transform))
-            .collect()
+        let proto = self.prototype_bounds();
+        self.instances.world_boxes(&proto).collect()
     }
 
     pub fn bounds(&self) -> Aabb {
-        self.instance_bounds_all()
-            .into_iter()
+        let proto = self.prototype_bounds();
+        self.instances
+            .world_boxes(&proto)
             .fold(Aabb::EMPTY, Aabb::union)
     }
 
     pub fn geometry(&self, prim: PrimRef) -> &Geometry {
-        let proto = self.instances[prim.instance as usize].prototype as usize;
+        let proto = self.instances.prototype(prim.instance as usize) as usize;
         &self.prototypes[proto].geometries[prim.geometry as usize]
     }
 
@@ -158,8 +154,8 @@ impl World {
     /// own (CSG leaves), else the geometry's.
     pub fn material_of(&self, hit: &Hit) -> u32 {
         let geometry = self.geometry(hit.prim);
-        self.instances[hit.prim.instance as usize]
-            .material
+        self.instances
+            .material(hit.prim.instance as usize)
             .or_else(|| match &geometry.kind {
                 GeometryKind::Shape(s) => s.part_material(hit.surface.part),
                 GeometryKind::Mesh(_) => None,
@@ -171,12 +167,7 @@ impl World {
     /// f32 transform, so both backends see the same object-space ray).
     #[inline]
     pub fn object_ray(&self, instance: u32, ray: &Ray) -> Ray {
-        let xf = &self.instances[instance as usize].transform;
-        if xf.is_identity() {
-            *ray
-        } else {
-            xf.ray_to_object(ray)
-        }
+        self.instances.object_ray(instance as usize, ray)
     }
 
     /// The one primitive intersection both backends call.
@@ -211,7 +202,7 @@ impl World {
     #[inline]
     pub fn interaction(&self, ray: &Ray, hit: &Hit) -> Interaction {
         Interaction::new(
-            &self.instances[hit.prim.instance as usize].transform,
+            &self.instances.transform(hit.prim.instance as usize),
             ray,
             hit,
         )
@@ -237,8 +228,8 @@ impl World {
         // Unique: prototypes placed here (one defined for a group only
         // lives on inside that group's count).
         let mut placed = vec![false; self.prototypes.len()];
-        for i in &self.instances {
-            placed[i.prototype as usize] = true;
+        for p in self.instances.prototypes() {
+            placed[p as usize] = true;
         }
         let unique = per_proto
             .iter()
@@ -248,8 +239,8 @@ impl World {
             .sum();
         let instanced = self
             .instances
-            .iter()
-            .map(|i| per_proto[i.prototype as usize].1)
+            .prototypes()
+            .map(|p| per_proto[p as usize].1)
             .sum();
         (unique, instanced)
     }

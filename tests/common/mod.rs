@@ -112,7 +112,7 @@ pub fn mixed_world() -> World {
     }
     World {
         prototypes,
-        instances,
+        instances: instances.into(),
     }
 }
 

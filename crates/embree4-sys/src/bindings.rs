@@ -543,6 +543,7 @@ pub enum RTCBufferType {
     VERTEX_CREASE_INDEX = 20,
     VERTEX_CREASE_WEIGHT = 21,
     HOLE = 22,
+    TRANSFORM = 23,
     FLAGS = 32,
 }
 #[repr(C)]

@@ -36,7 +36,7 @@ pub(super) unsafe extern "C" fn intersect(args: *const sys::RTCIntersectFunction
     let user = &*(args.geometryUserPtr as *const UserGeometry);
     let world = &*user.world;
     let ctx = &mut *(args.context as *mut QueryContext);
-    let instance = user.instance(ctx.base.instID[0]);
+    let instance = user.instance(ctx.base.instID[0], ctx.base.instPrimID[0]);
     let prim = PrimRef {
         instance,
         geometry: user.geometry,
@@ -70,7 +70,7 @@ pub(super) unsafe extern "C" fn intersect(args: *const sys::RTCIntersectFunction
         let ids = h as *mut u32;
         *ids.add(hitn::PRIM_ID * n + lane) = args.primID;
         *ids.add(hitn::GEOM_ID * n + lane) = args.geomID;
-        *ids.add(hitn::INST_ID * n + lane) = instance;
+        *ids.add(hitn::INST_ID * n + lane) = ctx.base.instID[0];
         *ids.add(hitn::INST_PRIM_ID * n + lane) = ctx.base.instPrimID[0];
     }
 }
@@ -82,7 +82,7 @@ pub(super) unsafe extern "C" fn occluded(args: *const sys::RTCOccludedFunctionNA
     let world = &*user.world;
     let ctx = &*(args.context as *const QueryContext);
     let prim = PrimRef {
-        instance: user.instance(ctx.base.instID[0]),
+        instance: user.instance(ctx.base.instID[0], ctx.base.instPrimID[0]),
         geometry: user.geometry,
         prim: args.primID,
     };
@@ -116,7 +116,10 @@ unsafe fn filter_prim(
     let n = args.N as usize;
     let ids = args.hit as *const u32;
     PrimRef {
-        instance: user.instance(*ids.add(hitn::INST_ID * n + lane)),
+        instance: user.instance(
+            *ids.add(hitn::INST_ID * n + lane),
+            *ids.add(hitn::INST_PRIM_ID * n + lane),
+        ),
         geometry: user.geometry,
         prim: *ids.add(hitn::PRIM_ID * n + lane),
     }

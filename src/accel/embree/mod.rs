@@ -3,10 +3,10 @@
 //! - Each prototype is an Embree scene: meshes as native `TRIANGLE` geometry,
 //!   every other shape as `USER` geometry whose callbacks ([`callbacks`]) call
 //!   the shared Rust shape code through [`World::intersect_primitive`].
-//! - Each instance is an Embree `INSTANCE` of its prototype's scene in the top
-//!   scene, with `geomID` = instance index. This Embree build has one instance
-//!   level (`RTC_MAX_INSTANCE_LEVEL_COUNT = 1`), which is what the flattened
-//!   [`World`] needs.
+//! - Instances are elements of Embree instance arrays of the prototypes'
+//!   scenes in the top scene ([`instances`]). This Embree build has one
+//!   instance level (`RTC_MAX_INSTANCE_LEVEL_COUNT = 1`), which is what the
+//!   flattened [`World`] needs.
 //!
 //! Numerical parity with the BVH backend: the user-geometry callbacks ignore
 //! the f32 object-space ray that Embree computed and re-derive it from the
@@ -20,6 +20,7 @@
 
 mod callbacks;
 mod device;
+mod instances;
 
 use std::ffi::c_void;
 use std::sync::Arc;
@@ -32,7 +33,14 @@ use crate::math::Ray;
 use crate::shapes::mesh::{TriangleMesh, VertexRing};
 use crate::world::{ClosestHit, Geometry, GeometryKind, Hit, World};
 
+use instances::ArrayInstances;
+
 pub use device::Device;
+
+/// From this many instances on, the top scene is built `COMPACT`: over
+/// 4e6 instances it cut the peak memory by a quarter (docs/benchmarks.md),
+/// while on 2e5 the render time and memory did not change measurably.
+const COMPACT_TOP_INSTANCES: usize = 1 << 20;
 
 /// What a user geometry's `geometryUserPtr` points at.
 pub(crate) struct UserGeometry {
@@ -46,8 +54,10 @@ pub(crate) struct UserGeometry {
     pub ring: std::sync::OnceLock<VertexRing>,
     /// The instance, for a geometry attached directly to the top scene
     /// ([`INSTANCED`] for one inside an instanced prototype scene, whose
-    /// instance Embree reports in the context).
+    /// instance Embree reports as an array and an element of it).
     pub instance: u32,
+    /// The top scene's instance arrays, by `geomID`.
+    pub arrays: *const Vec<ArrayInstances>,
 }
 
 /// [`UserGeometry::instance`] of a geometry reached through an Embree
@@ -66,11 +76,15 @@ impl UserGeometry {
         }
     }
 
-    /// The instance of a hit, given the one Embree reports.
+    /// The instance of a hit, given the array (`instID`) and element
+    /// (`instPrimID`) Embree reports.
+    ///
+    /// # Safety
+    /// `self.arrays` must point at the accelerator's live array list.
     #[inline]
-    pub fn instance(&self, embree_instance: u32) -> u32 {
+    pub unsafe fn instance(&self, array: u32, element: u32) -> u32 {
         if self.instance == INSTANCED {
-            embree_instance
+            (&*self.arrays)[array as usize].instance(element)
         } else {
             self.instance
         }
@@ -99,6 +113,9 @@ pub struct EmbreeAccel {
     /// do not move while the vector grows.
     #[allow(clippy::vec_box)]
     _user_data: Vec<Box<UserGeometry>>,
+    /// What [`UserGeometry::arrays`] points at; boxed so it does not move.
+    #[allow(clippy::box_collection)]
+    _arrays: Box<Vec<ArrayInstances>>,
 }
 
 // Embree scenes are safe to query from many threads once committed; the raw
@@ -113,7 +130,8 @@ impl EmbreeAccel {
     pub fn build(world: Arc<World>) -> Result<Self, AccelError> {
         let device = Device::new()?;
         let mut user_data = Vec::new();
-        let inline = inline_instances(&world);
+        let inline = instances::inline_instances(&world);
+        let arrays = Box::new(instances::plan(&world, &inline));
         let mut prototypes = Vec::with_capacity(world.prototypes.len());
         // SAFETY: every handle below comes from `device` and is released by
         // `Drop` (scenes) or by Embree with its scene (geometries); the
@@ -121,9 +139,15 @@ impl EmbreeAccel {
         unsafe {
             let top = sys::rtcNewScene(device.raw());
             sys::rtcSetSceneFlags(top, sys::RTCSceneFlags::ROBUST);
-            // Instances take geomID = instance index; directly attached
+            if world.instances.len() >= COMPACT_TOP_INSTANCES {
+                sys::rtcSetSceneFlags(
+                    top,
+                    sys::RTCSceneFlags::ROBUST | sys::RTCSceneFlags::COMPACT,
+                );
+            }
+            // Instance arrays take the first geomIDs, directly attached
             // geometries the IDs after them.
-            let mut next_direct_id = world.instances.len() as u32;
+            let mut next_direct_id = arrays.len() as u32;
             for (pi, proto) in world.prototypes.iter().enumerate() {
                 let (scene, instance) = match inline[pi] {
                     Some(ii) => (top, ii),
@@ -141,6 +165,7 @@ impl EmbreeAccel {
                         geometry: gi as u32,
                         ring: std::sync::OnceLock::new(),
                         instance,
+                        arrays: &*arrays,
                     });
                     let g = match &geom.kind {
                         GeometryKind::Mesh(mesh) => new_mesh(&device, mesh, &data)?,
@@ -164,7 +189,7 @@ impl EmbreeAccel {
                     prototypes.push(std::ptr::null_mut());
                 }
             }
-            attach_instances(&device, &world, &prototypes, &inline, top);
+            instances::attach(&device, &world, &prototypes, &arrays, top);
             sys::rtcCommitScene(top);
             if let Some(e) = device.take_error() {
                 return Err(AccelError::Embree(e));
@@ -175,6 +200,7 @@ impl EmbreeAccel {
                 top,
                 prototypes,
                 _user_data: user_data,
+                _arrays: arrays,
             })
         }
     }
@@ -246,54 +272,6 @@ unsafe fn new_shape(device: &Device, data: &UserGeometry) -> sys::RTCGeometry {
     sys::rtcSetGeometryIntersectFunction(g, Some(callbacks::intersect));
     sys::rtcSetGeometryOccludedFunction(g, Some(callbacks::occluded));
     g
-}
-
-/// For each prototype, the instance that places it if that is its only
-/// placement and it has no transform.
-fn inline_instances(world: &World) -> Vec<Option<u32>> {
-    let mut placements = vec![0u32; world.prototypes.len()];
-    for inst in &world.instances {
-        placements[inst.prototype as usize] += 1;
-    }
-    let mut inline = vec![None; world.prototypes.len()];
-    for (ii, inst) in world.instances.iter().enumerate() {
-        let p = inst.prototype as usize;
-        if placements[p] == 1 && inst.transform.is_identity() {
-            inline[p] = Some(ii as u32);
-        }
-    }
-    inline
-}
-
-/// Attaches one `INSTANCE` of its prototype's scene per instance whose
-/// prototype is not inline, with `geomID` = instance index.
-///
-/// # Safety
-/// The prototype scenes must be committed and alive.
-unsafe fn attach_instances(
-    device: &Device,
-    world: &World,
-    prototypes: &[sys::RTCScene],
-    inline: &[Option<u32>],
-    top: sys::RTCScene,
-) {
-    for (ii, inst) in world.instances.iter().enumerate() {
-        if inline[inst.prototype as usize].is_some() {
-            continue;
-        }
-        let g = sys::rtcNewGeometry(device.raw(), sys::RTCGeometryType::INSTANCE);
-        sys::rtcSetGeometryInstancedScene(g, prototypes[inst.prototype as usize]);
-        let m = inst.transform.to_embree_3x4();
-        sys::rtcSetGeometryTransform(
-            g,
-            0,
-            sys::RTCFormat::FLOAT3X4_COLUMN_MAJOR,
-            m.as_ptr() as *const c_void,
-        );
-        sys::rtcCommitGeometry(g);
-        sys::rtcAttachGeometryByID(top, g, ii as u32);
-        sys::rtcReleaseGeometry(g);
-    }
 }
 
 fn embree_ray(ray: &Ray, t_min: f64, t_max: f64) -> sys::RTCRay {

@@ -10,6 +10,9 @@ use super::materials::Materials;
 use super::source::Source;
 use super::Result;
 use crate::math::{DVec3, Transform};
+use crate::world::Affine32;
+use glam::DAffine3;
+use rayon::prelude::*;
 
 /// What a transform line does. Blob nodes read the same lines as
 /// similarities (`super::blobs`).
@@ -127,10 +130,11 @@ pub const MAX_ARRAY: u64 = 1 << 27;
 /// lines, then (optionally) a random rotation about y, then moved to
 /// `origin + (i, j, k) * spacing` plus a random offset of up to `jitter`
 /// times the spacing. The randomness is a fixed function of `seed` and the
-/// element index.
+/// element index. Elements are computed in f64 and stored as f32 records
+/// ([`Affine32`]), in parallel, straight into the one list the world keeps.
 pub struct ArrayDesc<'a> {
     pub object: &'a str,
-    pub transforms: Vec<Transform>,
+    pub placements: Vec<Affine32>,
     pub material: Option<u32>,
 }
 
@@ -143,7 +147,7 @@ pub fn decode_array<'a>(
         let base = placement(f, materials)?;
         Ok(ArrayDesc {
             object: base.object,
-            transforms: grid(f, &base.transform)?,
+            placements: grid(f, &base.transform)?,
             material: base.material,
         })
     })
@@ -178,38 +182,36 @@ fn counts(f: &Fields) -> Result<[u64; 3]> {
     Ok(counts.map(|c| c as u64))
 }
 
-/// The transforms of the grid's elements, each after `base`.
-fn grid(f: &Fields, base: &Transform) -> Result<Vec<Transform>> {
+/// The grid's elements, each after `base`.
+fn grid(f: &Fields, base: &Transform) -> Result<Vec<Affine32>> {
     let [nx, ny, nz] = counts(f)?;
     let spacing = f.vec3("spacing")?.unwrap_or(DVec3::ONE);
     let origin = f.vec3("origin")?.unwrap_or(DVec3::ZERO);
     let jitter = f.non_negative("jitter", 0.0)?;
     let spin = f.boolean("random-rotate-y")?.unwrap_or(false);
     let seed = f.integer("seed", 0, u32::MAX)?.unwrap_or(0) as u64;
-    let mut transforms = Vec::with_capacity((nx * ny * nz) as usize);
-    for k in 0..nz {
-        for j in 0..ny {
-            for i in 0..nx {
-                let index = (k * ny + j) * nx + i;
-                let h = mix64(seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ index);
-                let offset = DVec3::new(
-                    signed_unit(h),
-                    signed_unit(mix64(h ^ 1)),
-                    signed_unit(mix64(h ^ 2)),
-                );
-                let at = origin
-                    + DVec3::new(i as f64, j as f64, k as f64) * spacing
-                    + jitter * offset * spacing;
-                let mut t = *base;
-                if spin {
-                    let deg = 180.0 * signed_unit(mix64(h ^ 3));
-                    t = Transform::rotate(DVec3::Y, deg)
-                        .unwrap_or_default()
-                        .then(&t);
-                }
-                transforms.push(Transform::translate(at).then(&t));
-            }
+    let element = |index: usize| {
+        let index = index as u64;
+        let (i, j, k) = (index % nx, (index / nx) % ny, index / (nx * ny));
+        let h = mix64(seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ index);
+        let offset = DVec3::new(
+            signed_unit(h),
+            signed_unit(mix64(h ^ 1)),
+            signed_unit(mix64(h ^ 2)),
+        );
+        let at =
+            origin + DVec3::new(i as f64, j as f64, k as f64) * spacing + jitter * offset * spacing;
+        let mut m = base.m;
+        if spin {
+            let deg = 180.0 * signed_unit(mix64(h ^ 3));
+            m = DAffine3::from_axis_angle(DVec3::Y, deg.to_radians()) * m;
         }
-    }
-    Ok(transforms)
+        Affine32::from_affine(&(DAffine3::from_translation(at) * m))
+    };
+    let mut placements = Vec::new();
+    (0..(nx * ny * nz) as usize)
+        .into_par_iter()
+        .map(element)
+        .collect_into_vec(&mut placements);
+    Ok(placements)
 }

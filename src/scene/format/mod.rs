@@ -50,7 +50,9 @@ use crate::shapes::mesh::TriangleMesh;
 use crate::shapes::mesh_solid::MeshSolid;
 use crate::shapes::placed::Placed;
 use crate::shapes::Shape;
-use crate::world::{Geometry, GeometryKind, Instance, Prototype, World};
+use crate::world::{
+    Affine32, Geometry, GeometryKind, Instance, InstanceRun, Instances, Prototype, World,
+};
 
 pub use self::fields::MAX_COORD;
 pub use self::primitives::DEFAULT_PLANE_SIZE;
@@ -75,6 +77,17 @@ pub struct SceneFile {
     overrides: Overrides,
     /// The primitive kinds (node names) of the last decode.
     kinds: BTreeSet<&'static str>,
+    times: DecodeTimes,
+}
+
+/// How long the last [`SceneFile::at`] spent in each stage (zero when it
+/// reused a still scene).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct DecodeTimes {
+    /// The KDL text into a document.
+    pub parse: std::time::Duration,
+    /// The document into a world, mesh files imported.
+    pub load: std::time::Duration,
 }
 
 impl SceneFile {
@@ -100,6 +113,7 @@ impl SceneFile {
             still: None,
             overrides: Overrides::default(),
             kinds: BTreeSet::new(),
+            times: DecodeTimes::default(),
         }
     }
 
@@ -126,15 +140,23 @@ impl SceneFile {
         &self.kinds
     }
 
+    /// The stage times of the last [`SceneFile::at`].
+    pub fn times(&self) -> DecodeTimes {
+        self.times
+    }
+
     /// The scene at scene time `time` seconds (an animation frame is at
     /// `frame / fps`), keyframed values (blobs) sampled there.
     pub fn at(&mut self, time: f64) -> Result<Scene> {
+        self.times = DecodeTimes::default();
         if let Some(scene) = &self.still {
             return Ok(scene.clone());
         }
+        let start = std::time::Instant::now();
         let clock = SceneClock::at(time);
         let src = Source::new(&self.path, &self.text);
         let doc = src.parse()?;
+        let parsed = std::time::Instant::now();
         let mut l = Loader::new(
             &src,
             &clock,
@@ -146,6 +168,10 @@ impl SceneFile {
         self.kinds = l.kinds.take();
         decoded?;
         let scene = l.finish();
+        self.times = DecodeTimes {
+            parse: parsed - start,
+            load: parsed.elapsed(),
+        };
         if !clock.sampled() {
             self.still = Some(scene.clone());
         }
@@ -200,6 +226,20 @@ const TOP_LEVEL_OBJECT: &str = "(top level)";
 /// Deepest nesting of groups (objects placing objects).
 pub const MAX_GROUP_DEPTH: usize = 64;
 
+/// What a placement node places ([`Loader::placements_of`]).
+enum Placements<'a> {
+    One {
+        object: &'a str,
+        transform: Transform,
+        material: Option<u32>,
+    },
+    Bulk {
+        object: &'a str,
+        placements: Vec<Affine32>,
+        material: Option<u32>,
+    },
+}
+
 /// An object: its own geometry (if any) and the placements inside it.
 struct ObjectDef<'a> {
     proto: Option<u32>,
@@ -249,7 +289,7 @@ struct Loader<'a> {
     objects: HashMap<String, ObjectDef<'a>>,
     /// Prototypes of forwarded groups, by object name.
     groups: HashMap<String, u32>,
-    instances: Vec<Instance>,
+    instances: Instances,
     /// The prototype of the primitives written at the top level, placed once
     /// (the first instance): one object of many geometries, not an instance
     /// per primitive, so a ray meets them in one acceleration structure
@@ -282,7 +322,7 @@ impl<'a> Loader<'a> {
             prototypes: Vec::new(),
             objects: HashMap::new(),
             groups: HashMap::new(),
-            instances: Vec::new(),
+            instances: Instances::default(),
             top_level: None,
             meshes,
             mesh_files: HashMap::new(),
@@ -452,13 +492,21 @@ impl<'a> Loader<'a> {
         Ok(())
     }
 
-    /// Pass 3: a top-level `instance` or `instance-array`.
+    /// Pass 3: a top-level `instance`, `instance-array` or `scatter`.
     fn placement(&mut self, node: &'a Node<'a>) -> Result<()> {
         let mut stack = Vec::new();
-        for (object, transform, material) in self.placements_of(node)? {
-            self.flatten(node, object, transform, material, &mut stack)?;
+        match self.placements_of(node)? {
+            Placements::One {
+                object,
+                transform,
+                material,
+            } => self.flatten(node, object, transform, material, &mut stack),
+            Placements::Bulk {
+                object,
+                placements,
+                material,
+            } => self.flatten_bulk(node, object, placements, material, &mut stack),
         }
-        Ok(())
     }
 
     /// The shapes of the object `name`, for `scatter` to stand on.
@@ -487,45 +535,37 @@ impl<'a> Loader<'a> {
         Ok(scatter::Ground { shapes, bounds })
     }
 
-    /// The (object, transform, material override) triples a placement node
-    /// stands for: one for `instance`, many for `instance-array`.
-    fn placements_of(&self, node: &'a Node<'a>) -> Result<Vec<(&'a str, Transform, Option<u32>)>> {
+    /// What a placement node places: one object by an f64 transform
+    /// (`instance`), or many as f32 records (`instance-array`, `scatter`).
+    fn placements_of(&self, node: &'a Node<'a>) -> Result<Placements<'a>> {
         if node.name() == "scatter" {
             let ground = |name: &str| self.ground(name);
             let a = scatter::decode(self.src, &self.materials, node, &ground)?;
-            return Ok(a
-                .transforms
-                .into_iter()
-                .map(|t| (a.object, t, a.material))
-                .collect());
+            return Ok(Placements::Bulk {
+                object: a.object,
+                placements: a.placements,
+                material: a.material,
+            });
         }
         if node.name() == "instance-array" {
             let a = instance::decode_array(self.src, &self.materials, node)?;
-            if a.transforms.len() > MAX_INSTANCES {
-                return Err(self.error(node, format!("more than {MAX_INSTANCES} instances")));
-            }
-            return Ok(a
-                .transforms
-                .into_iter()
-                .map(|t| (a.object, t, a.material))
-                .collect());
+            return Ok(Placements::Bulk {
+                object: a.object,
+                placements: a.placements,
+                material: a.material,
+            });
         }
         let p = instance::decode(self.src, &self.materials, node)?;
-        Ok(vec![(p.object, p.transform, p.material)])
+        Ok(Placements::One {
+            object: p.object,
+            transform: p.transform,
+            material: p.material,
+        })
     }
 
-    /// Places `object` with `transform`: its own geometry as one instance,
-    /// its nested placements recursively, composed into one level (this
-    /// Embree build allows a single instance level, and the BVH backend is
-    /// fastest on one level too). Inner material overrides win over outer.
-    fn flatten(
-        &mut self,
-        at: &'a Node<'a>,
-        object: &'a str,
-        transform: Transform,
-        material: Option<u32>,
-        stack: &mut Vec<&'a str>,
-    ) -> Result<()> {
+    /// The definition of `object`, refusing unknown names, cycles and
+    /// nesting deeper than [`MAX_GROUP_DEPTH`].
+    fn definition(&self, at: &Node, object: &str, stack: &[&str]) -> Result<&ObjectDef<'a>> {
         let Some(def) = self.objects.get(object) else {
             let mut known: Vec<&str> = self.objects.keys().map(String::as_str).collect();
             known.sort_unstable();
@@ -549,7 +589,22 @@ impl<'a> Loader<'a> {
                 format!("groups nest deeper than {MAX_GROUP_DEPTH} levels"),
             ));
         }
-        if def.forward {
+        Ok(def)
+    }
+
+    /// Places `object` with `transform`: its own geometry as one instance,
+    /// its nested placements recursively, composed into one level (this
+    /// Embree build allows a single instance level, and the BVH backend is
+    /// fastest on one level too). Inner material overrides win over outer.
+    fn flatten(
+        &mut self,
+        at: &'a Node<'a>,
+        object: &'a str,
+        transform: Transform,
+        material: Option<u32>,
+        stack: &mut Vec<&'a str>,
+    ) -> Result<()> {
+        if self.definition(at, object, stack)?.forward {
             let group = self.group_prototype(at, object, stack)?;
             return self.add_instance(at, group, transform, material);
         }
@@ -572,11 +627,88 @@ impl<'a> Loader<'a> {
         }
         stack.push(object);
         for child in children {
-            for (inner, t, m) in self.placements_of(child)? {
-                self.flatten(child, inner, transform.then(&t), m.or(material), stack)?;
+            match self.placements_of(child)? {
+                Placements::One {
+                    object: inner,
+                    transform: t,
+                    material: m,
+                } => self.flatten(child, inner, transform.then(&t), m.or(material), stack)?,
+                Placements::Bulk {
+                    object: inner,
+                    placements,
+                    material: m,
+                } => {
+                    let placements = if transform.is_identity() {
+                        placements
+                    } else {
+                        placements
+                            .iter()
+                            .map(|a| Affine32::from_affine(&(transform.m * a.affine())))
+                            .collect()
+                    };
+                    self.flatten_bulk(child, inner, placements, m.or(material), stack)?
+                }
             }
         }
         stack.pop();
+        Ok(())
+    }
+
+    /// [`Self::flatten`] for many placements of one object given as f32
+    /// records: they stay records, one run per prototype reached.
+    fn flatten_bulk(
+        &mut self,
+        at: &'a Node<'a>,
+        object: &'a str,
+        placements: Vec<Affine32>,
+        material: Option<u32>,
+        stack: &mut Vec<&'a str>,
+    ) -> Result<()> {
+        let def = self.definition(at, object, stack)?;
+        if def.forward {
+            let group = self.group_prototype(at, object, stack)?;
+            return self.add_run(at, group, placements, material);
+        }
+        let (proto, children) = (def.proto, def.children.clone());
+        stack.push(object);
+        for child in children {
+            let (inner, composed, m) = match self.placements_of(child)? {
+                Placements::One {
+                    object: inner,
+                    transform: t,
+                    material: m,
+                } => (
+                    inner,
+                    placements
+                        .iter()
+                        .map(|a| Affine32::from_affine(&(a.affine() * t.m)))
+                        .collect(),
+                    m,
+                ),
+                Placements::Bulk {
+                    object: inner,
+                    placements: own,
+                    material: m,
+                } => {
+                    let count = placements.len() as u128 * own.len() as u128;
+                    self.check_instance_count(child, count)?;
+                    let mut composed = Vec::with_capacity(count as usize);
+                    for a in &placements {
+                        let outer = a.affine();
+                        composed.extend(
+                            own.iter()
+                                .map(|b| Affine32::from_affine(&(outer * b.affine()))),
+                        );
+                    }
+                    (inner, composed, m)
+                }
+            };
+            self.flatten_bulk(child, inner, composed, m.or(material), stack)?;
+        }
+        stack.pop();
+        if let Some(proto) = proto {
+            self.add_run(at, proto, placements, material)?;
+        }
         Ok(())
     }
 
@@ -784,6 +916,21 @@ impl<'a> Loader<'a> {
         (self.prototypes.len() - 1) as u32
     }
 
+    /// Refuses `more` placements beyond [`MAX_INSTANCES`], before anything
+    /// is allocated for them.
+    fn check_instance_count(&self, node: &Node, more: u128) -> Result<()> {
+        if self.instances.len() as u128 + more > MAX_INSTANCES as u128 {
+            return Err(self.error(
+                node,
+                format!(
+                    "{} instances and {more} more: at most {MAX_INSTANCES}",
+                    self.instances.len()
+                ),
+            ));
+        }
+        Ok(())
+    }
+
     fn add_instance(
         &mut self,
         node: &Node,
@@ -791,13 +938,27 @@ impl<'a> Loader<'a> {
         transform: Transform,
         material: Option<u32>,
     ) -> Result<()> {
-        if self.instances.len() >= MAX_INSTANCES {
-            return Err(self.error(node, format!("more than {MAX_INSTANCES} instances")));
-        }
+        self.check_instance_count(node, 1)?;
         self.instances.push(Instance {
             prototype,
             transform,
             material,
+        });
+        Ok(())
+    }
+
+    fn add_run(
+        &mut self,
+        node: &Node,
+        prototype: u32,
+        placements: Vec<Affine32>,
+        material: Option<u32>,
+    ) -> Result<()> {
+        self.check_instance_count(node, placements.len() as u128)?;
+        self.instances.push_run(InstanceRun {
+            prototype,
+            material,
+            placements,
         });
         Ok(())
     }

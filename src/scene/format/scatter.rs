@@ -24,6 +24,7 @@ use crate::math::hash::{signed_unit, splitmix64};
 use crate::math::{Aabb, DVec3, Ray, Transform};
 use crate::scene::kdl::Node;
 use crate::shapes::Shape;
+use crate::world::Affine32;
 
 /// Darts thrown per requested instance before giving up on filling it.
 const DARTS_PER_INSTANCE: u64 = 30;
@@ -143,7 +144,7 @@ pub fn decode<'a>(
         }
         Ok(ArrayDesc {
             object: base.object,
-            transforms,
+            placements: transforms.iter().map(Affine32::from_transform).collect(),
             material: base.material,
         })
     })
