@@ -358,3 +358,94 @@ fn forwarded_groups_count_their_triangles() {
     assert_eq!(instanced, 6 * unique);
     assert_eq!(nested.world.triangle_count(), (unique, instanced));
 }
+
+/// Arrays of arrays flatten into one run of composed f32 records: element
+/// (i, j) of a 4-array of 3-arrays sits at the sum of both offsets, to f32
+/// precision, and explicit placements keep their f64 transform exactly.
+#[test]
+fn arrays_of_arrays_flatten_into_composed_records() {
+    let text = r#"
+        object "ball" { sphere { radius 0.1 } }
+        object "row" { instance-array "ball" { count 3; spacing 0.5 0 0 } }
+        instance-array "row" { count 1 4 1; spacing 0 0.25 0; origin 0.1 0.2 0.3 }
+        instance "ball" { translate 0.1 0.2 0.3; rotate-y 30 }
+    "#;
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/inline.kdl");
+    let s = rootray::scene::format::load_str(text, &path).unwrap();
+    let w = &s.world;
+    assert_eq!(w.instances.len(), 1 + 12);
+    assert_eq!(w.instances.runs().len(), 1);
+    let explicit = w.instances.get(0).transform;
+    // Lines apply in the order written: the move, then the turn.
+    let exact = Transform::rotate(DVec3::Y, 30.0)
+        .unwrap()
+        .then(&Transform::translate(DVec3::new(0.1, 0.2, 0.3)));
+    assert_eq!(explicit, exact);
+    let mut seen: Vec<DVec3> = (1..13)
+        .map(|i| w.instances.get(i).transform.point(DVec3::ZERO))
+        .collect();
+    seen.sort_by(|a, b| a.to_array().partial_cmp(&b.to_array()).unwrap());
+    let mut want = Vec::new();
+    for i in 0..3 {
+        for j in 0..4 {
+            want.push(DVec3::new(0.1 + 0.5 * i as f64, 0.2 + 0.25 * j as f64, 0.3));
+        }
+    }
+    for (p, q) in seen.iter().zip(&want) {
+        assert!((*p - *q).abs().max_element() <= 1e-7, "{p} vs {q}");
+    }
+}
+
+/// Past a quarter million instances the BVH backend builds its top level
+/// as Morton-ordered clusters; its hits stay those of Embree, whose
+/// instance arrays share nothing with that code, bit for bit.
+#[test]
+fn a_clustered_top_level_gives_the_embree_hits() {
+    if !Backend::available().contains(&Backend::Embree) {
+        return;
+    }
+    let text = r#"
+        camera { position 0 6 -12; look-at 0 0 60; fov 60 }
+        object "knot" { torus { major 0.3; minor 0.08 } }
+        object "ball" { sphere { radius 0.15 } }
+        instance-array "knot" { count 600 1 450; spacing 0.5 1 0.5; origin -150 0 -5; jitter 0.3; random-rotate-y #true; rotate-x 90 }
+        instance-array "ball" { count 200 1 100; spacing 1.5 1 1.5; origin -150 0.5 -5; jitter 0.4; seed 7 }
+    "#;
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/inline.kdl");
+    let s = rootray::scene::format::load_str(text, &path).unwrap();
+    assert!(s.world.instances.len() > 1 << 18);
+    let bvh = accel::build(s.world.clone(), Backend::Bvh).unwrap();
+    let embree = accel::build(s.world.clone(), Backend::Embree).unwrap();
+    let frame = s.camera.frame(96, 64).unwrap();
+    let mut hits = 0;
+    for y in 0..64 {
+        for x in 0..96 {
+            let ray = frame.ray(x as f64 + 0.5, y as f64 + 0.5);
+            let (a, b) = (
+                bvh.intersect(&ray, 0.0, f64::INFINITY),
+                embree.intersect(&ray, 0.0, f64::INFINITY),
+            );
+            match (a, b) {
+                (Some(p), Some(q)) => {
+                    assert_eq!(p.prim, q.prim, "{x},{y}");
+                    assert_eq!(p.t().to_bits(), q.t().to_bits(), "{x},{y}");
+                    hits += 1;
+                    let shadow =
+                        Ray::new(ray.at(p.t()) + DVec3::Y * 1e-3, DVec3::new(0.3, 1.0, 0.2));
+                    assert_eq!(
+                        bvh.occluded(&shadow, 0.0, 100.0),
+                        embree.occluded(&shadow, 0.0, 100.0),
+                        "shadow {x},{y}"
+                    );
+                }
+                (None, None) => {}
+                (p, q) => panic!(
+                    "{x},{y}: bvh {:?} embree {:?}",
+                    p.map(|h| h.t()),
+                    q.map(|h| h.t())
+                ),
+            }
+        }
+    }
+    assert!(hits > 2000, "{hits} hits");
+}

@@ -483,8 +483,10 @@ fn scatter_places_trees_on_the_ground_within_their_limits() {
             .intersect(&ray, 0.0, f64::INFINITY)
             .expect("ground below");
         let at = ray.at(h.t);
+        // A scattered tree is an f32 record: it stands on the ground to
+        // f32 precision of its coordinates.
         assert!(
-            (at.y - p.y).abs() <= 1e-9 * p.y.abs().max(1.0),
+            (at.y - p.y).abs() <= 2.0 * f32::EPSILON as f64 * p.abs().max_element().max(1.0),
             "tree {k} floats: {p} vs ground {at}"
         );
         let n = h.normal.normalize();

@@ -5,32 +5,16 @@
 //! tests; the f64 hit and its best `t` are tracked beside it.
 
 use std::sync::Arc;
-use std::time::Duration;
 
 use glam::Vec3A;
 use obvhs::cwbvh::CwBvh;
 use obvhs::ray::{Ray as BvhRay, RayHit};
-use obvhs::{Boundable, BvhBuildParams};
 
+use crate::accel::tlas::{build_cwbvh, to_bvh_aabb, Leaf, Tlas};
 use crate::accel::{Accel, Backend};
 use crate::math::float::next_up_f32;
-use crate::math::{Aabb, Ray};
+use crate::math::Ray;
 use crate::world::{ClosestHit, Hit, PrimRef, World};
-
-struct Leaf {
-    aabb: obvhs::aabb::Aabb,
-}
-
-impl Boundable for Leaf {
-    fn aabb(&self) -> obvhs::aabb::Aabb {
-        self.aabb
-    }
-}
-
-fn to_bvh_aabb(b: &Aabb) -> obvhs::aabb::Aabb {
-    let (lo, hi) = b.to_bvh_f32();
-    obvhs::aabb::Aabb::new(Vec3A::from(lo), Vec3A::from(hi))
-}
 
 struct Blas {
     bvh: CwBvh,
@@ -41,12 +25,7 @@ struct Blas {
 pub struct BvhAccel {
     world: Arc<World>,
     blas: Vec<Option<Blas>>,
-    tlas: Option<CwBvh>,
-}
-
-fn build_cwbvh(leaves: &[Leaf]) -> CwBvh {
-    let mut time = Duration::ZERO;
-    obvhs::cwbvh::builder::build_cwbvh(leaves, BvhBuildParams::medium_build(), &mut time)
+    tlas: Option<Tlas>,
 }
 
 /// How our t maps to the t of the f32 ray obvhs traverses with:
@@ -118,15 +97,7 @@ impl BvhAccel {
                 })
             })
             .collect::<Vec<_>>();
-        let proto = world.prototype_bounds();
-        let tlas_leaves: Vec<Leaf> = world
-            .instances
-            .world_boxes(&proto)
-            .map(|b| Leaf {
-                aabb: to_bvh_aabb(&b),
-            })
-            .collect();
-        let tlas = (!tlas_leaves.is_empty()).then(|| build_cwbvh(&tlas_leaves));
+        let tlas = Tlas::build(&world);
         Self { world, blas, tlas }
     }
 
@@ -142,10 +113,8 @@ impl BvhAccel {
     ) {
         let Some(tlas) = &self.tlas else { return };
         let mut best = t_max;
-        let mut top_hit = RayHit::none();
         let (world_bvh_ray, world_param) = to_bvh_ray(ray, t_min, t_max);
-        tlas.ray_traverse(world_bvh_ray, &mut top_hit, |_, id| {
-            let instance = tlas.primitive_indices[id];
+        tlas.traverse(world_bvh_ray, |instance| {
             let slot = self.world.instances.slot(instance as usize);
             let Some(blas) = &self.blas[slot.prototype() as usize] else {
                 return f32::INFINITY;
@@ -205,16 +174,11 @@ impl Accel for BvhAccel {
 
     fn occluded(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
         let Some(tlas) = &self.tlas else { return false };
-        let mut occluded = false;
-        // A miss-traversal stops at the first primitive that reports a hit.
-        tlas.ray_traverse_miss(to_bvh_ray(ray, t_min, t_max).0, |_, id| {
-            if occluded {
-                return 0.0;
-            }
-            let instance = tlas.primitive_indices[id];
+        // The traversal stops at the first instance that reports a hit.
+        tlas.any(to_bvh_ray(ray, t_min, t_max).0, |instance| {
             let slot = self.world.instances.slot(instance as usize);
             let Some(blas) = &self.blas[slot.prototype() as usize] else {
-                return f32::INFINITY;
+                return false;
             };
             let object_ray = slot.object_ray(ray);
             let miss =
@@ -236,13 +200,7 @@ impl Accel for BvhAccel {
                             f32::INFINITY
                         }
                     });
-            if miss {
-                f32::INFINITY
-            } else {
-                occluded = true;
-                0.0
-            }
-        });
-        occluded
+            !miss
+        })
     }
 }

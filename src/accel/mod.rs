@@ -15,6 +15,7 @@ pub mod bvh;
 #[cfg(feature = "embree")]
 pub mod embree;
 pub mod group;
+mod tlas;
 
 use std::fmt;
 use std::str::FromStr;

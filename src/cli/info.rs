@@ -2,11 +2,15 @@
 
 use std::collections::BTreeMap;
 use std::path::Path;
+use std::sync::Arc;
 
+use super::usage::{peak_memory_bytes, resident_memory_bytes};
 use super::CliError;
-use rootray::world::{GeometryKind, Instance, Prototype};
+use rootray::accel::Backend;
+use rootray::world::{GeometryKind, Instance, Prototype, World};
 
-pub fn run(path: &Path) -> Result<(), CliError> {
+pub fn run(path: &Path, backend: Backend) -> Result<(), CliError> {
+    let before_load = resident_memory_bytes();
     let scene = rootray::scene::load(path)?;
     let world = &scene.world;
     let mut kinds: BTreeMap<&str, usize> = BTreeMap::new();
@@ -27,7 +31,7 @@ pub fn run(path: &Path) -> Result<(), CliError> {
         }
     }
     let (unique_tris, instanced_tris) = world.triangle_count();
-    let instance_bytes = world.instances.len() * std::mem::size_of::<Instance>();
+    let instance_bytes = world.instances.memory_bytes();
     let proto_bytes = world.prototypes.len() * std::mem::size_of::<Prototype>();
     let b = world.bounds();
     println!("scene      {}", path.display());
@@ -56,18 +60,76 @@ pub fn run(path: &Path) -> Result<(), CliError> {
             b.min.x, b.min.y, b.min.z, b.max.x, b.max.y, b.max.z
         );
     }
-    let per_instance = if world.instances.is_empty() {
-        0.0
-    } else {
-        instance_bytes as f64 / world.instances.len() as f64
-    };
     println!(
-        "memory     ~{} geometry + {} objects + {} instances ({per_instance:.0} B/instance), before acceleration structures",
+        "memory     ~{} geometry + {} objects + {} instance records, before acceleration structures",
         human(geometry_bytes),
         human(proto_bytes),
         human(instance_bytes)
     );
+    if let Some(m) = measure_instances(world, backend, before_load)? {
+        let n = world.instances.len() as f64;
+        println!(
+            "instances  {:.0} B/instance held, {:.0} B/instance at peak ({backend} backend; measured: records plus the resident memory the instances' acceleration structure adds)",
+            (instance_bytes as f64 + m.held as f64) / n,
+            (instance_bytes as f64 + m.peak as f64) / n,
+        );
+    }
     Ok(())
+}
+
+/// Resident memory the instances add to an acceleration structure.
+struct InstanceMemory {
+    held: u64,
+    peak: u64,
+}
+
+/// Builds the world once with each placed prototype placed once, then in
+/// full (the first kept alive, so nothing freed is reused): the growth of
+/// the second build beyond the first's own size is what the instances cost.
+/// `None` where the platform does not report memory, or the world has no
+/// instances.
+fn measure_instances(
+    world: &Arc<World>,
+    backend: Backend,
+    before_load: Option<u64>,
+) -> Result<Option<InstanceMemory>, CliError> {
+    if world.instances.is_empty() || before_load.is_none() {
+        return Ok(None);
+    }
+    let mut placed = vec![false; world.prototypes.len()];
+    for p in world.instances.prototypes() {
+        placed[p as usize] = true;
+    }
+    let once = Arc::new(World {
+        prototypes: world.prototypes.clone(),
+        instances: (0..world.prototypes.len() as u32)
+            .filter(|&p| placed[p as usize])
+            .map(|prototype| Instance {
+                prototype,
+                transform: Default::default(),
+                material: None,
+            })
+            .collect::<Vec<_>>()
+            .into(),
+    });
+    let (Some(loaded), Some(peak_before)) = (resident_memory_bytes(), peak_memory_bytes()) else {
+        return Ok(None);
+    };
+    let prototypes_only = rootray::accel::build(once, backend)?;
+    let Some(with_prototypes) = resident_memory_bytes() else {
+        return Ok(None);
+    };
+    let full = rootray::accel::build(world.clone(), backend)?;
+    let (Some(with_all), Some(peak)) = (resident_memory_bytes(), peak_memory_bytes()) else {
+        return Ok(None);
+    };
+    drop((full, prototypes_only));
+    let prototype_accel = with_prototypes.saturating_sub(loaded);
+    let extra = |total: u64| total.saturating_sub(with_prototypes + prototype_accel);
+    Ok(Some(InstanceMemory {
+        held: extra(with_all),
+        peak: extra(peak.max(peak_before)),
+    }))
 }
 
 fn human(bytes: usize) -> String {

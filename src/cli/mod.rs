@@ -39,8 +39,14 @@ pub struct Cli {
 pub enum Command {
     /// Render a scene to a PNG.
     Render(RenderArgs),
-    /// Print primitive, mesh, triangle and instance counts, bounds and memory.
-    Info { scene: PathBuf },
+    /// Print primitive, mesh, triangle and instance counts, bounds, and the
+    /// memory the scene takes, measured by building it.
+    Info {
+        scene: PathBuf,
+        /// The backend whose acceleration structure is built and measured.
+        #[arg(long, default_value_t = Backend::default_available(), value_parser = backend_parser())]
+        backend: Backend,
+    },
     /// Parse and validate a scene only.
     Check { scene: PathBuf },
     /// Real roots of polynomials read one per line (coefficients, constant term first).
@@ -144,7 +150,7 @@ impl CliError {
 pub fn run(cli: Cli) -> Result<(), CliError> {
     match cli.command {
         Command::Render(args) => render::run(&args),
-        Command::Info { scene } => info::run(&scene),
+        Command::Info { scene, backend } => info::run(&scene, backend),
         Command::Check { scene } => check::run(&scene),
         Command::Roots(args) => roots::run(&args),
         Command::Bench(BenchCommand::Roots(args)) => roots::bench(&args),

@@ -126,6 +126,15 @@ impl Slot<'_> {
         }
     }
 
+    /// The object-to-world matrix.
+    #[inline]
+    pub fn matrix(&self) -> DAffine3 {
+        match self {
+            Slot::Explicit(inst) => inst.transform.m,
+            Slot::Packed(_, a) => a.affine(),
+        }
+    }
+
     /// The world ray in the placement's object space.
     #[inline]
     pub fn object_ray(&self, ray: &Ray) -> Ray {
@@ -246,7 +255,7 @@ impl Instances {
         self.explicit.iter().map(|i| i.prototype).chain(
             self.runs
                 .iter()
-                .flat_map(|r| std::iter::repeat(r.prototype).take(r.placements.len())),
+                .flat_map(|r| std::iter::repeat_n(r.prototype, r.placements.len())),
         )
     }
 
@@ -264,6 +273,12 @@ impl Instances {
                 .map(move |a| b.transformed_by(&a.affine()))
         });
         explicit.chain(packed)
+    }
+
+    /// Instance `i`'s world box given each prototype's box.
+    pub fn world_box(&self, i: usize, proto: &[Aabb]) -> Aabb {
+        let s = self.slot(i);
+        proto[s.prototype() as usize].transformed_by(&s.matrix())
     }
 
     /// Bytes held by the placement records (explicit instances, run
