@@ -449,3 +449,32 @@ fn a_clustered_top_level_gives_the_embree_hits() {
     }
     assert!(hits > 2000, "{hits} hits");
 }
+
+/// Bulk placements are costed before they are allocated: past the memory
+/// limit the scene is refused at once, naming the estimate and the limit,
+/// for one array and for an array of arrays alike.
+#[test]
+fn placements_past_the_memory_limit_are_refused_before_allocating() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/inline.kdl");
+    let cases = [
+        "object \"b\" { sphere {} }\ninstance-array \"b\" { count 512 512 512 }",
+        "object \"b\" { sphere {} }\nobject \"r\" { instance-array \"b\" { count 10000 } }\ninstance-array \"r\" { count 1 10000 1 }",
+    ];
+    for text in cases {
+        let start = std::time::Instant::now();
+        let err = rootray::scene::format::SceneFile::from_text(text.into(), &path)
+            .with_memory_limit(1 << 30)
+            .at(0.0)
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("memory limit of 1.1 GB"), "{err}");
+        assert!(err.contains("estimated"), "{err}");
+        assert!(start.elapsed().as_secs_f64() < 1.0, "{:?}", start.elapsed());
+    }
+    let fits = "object \"b\" { sphere {} }\ninstance-array \"b\" { count 100 100 1 }";
+    let s = rootray::scene::format::SceneFile::from_text(fits.into(), &path)
+        .with_memory_limit(1 << 30)
+        .at(0.0)
+        .unwrap();
+    assert_eq!(s.world.instances.len(), 10_000);
+}

@@ -95,6 +95,37 @@ pub struct RenderArgs {
     /// at time n / fps (settings `fps`), written to OUT_nnnn.png.
     #[arg(long, value_name = "A..B")]
     pub frames: Option<String>,
+    /// Refuse a scene whose estimated memory passes this many bytes (a
+    /// number with an optional K, M, G or T suffix, powers of 1024);
+    /// default three quarters of the machine's memory.
+    #[arg(long, value_name = "BYTES", value_parser = parse_bytes)]
+    pub memory_limit: Option<u64>,
+}
+
+/// `512M`, `8G`, `1000000`: bytes, with binary suffixes.
+fn parse_bytes(s: &str) -> Result<u64, String> {
+    let t = s.trim();
+    let (digits, shift) = match t.char_indices().last() {
+        Some((k, c)) if c.is_ascii_alphabetic() => {
+            let shift = match c.to_ascii_uppercase() {
+                'K' => 10,
+                'M' => 20,
+                'G' => 30,
+                'T' => 40,
+                _ => return Err(format!("`{s}`: the suffix is K, M, G or T")),
+            };
+            (&t[..k], shift)
+        }
+        _ => (t, 0),
+    };
+    let n: f64 = digits
+        .parse()
+        .map_err(|_| format!("`{s}`: expected a number of bytes such as 512M or 8G"))?;
+    let bytes = n * (1u64 << shift) as f64;
+    if !(bytes >= 1.0 && bytes < u64::MAX as f64) {
+        return Err(format!("`{s}`: must be at least one byte"));
+    }
+    Ok(bytes as u64)
 }
 
 /// `--backend`: every backend (one this build lacks is refused with the

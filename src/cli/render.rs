@@ -20,6 +20,9 @@ struct LoadTimes {
 pub fn run(args: &RenderArgs) -> Result<(), CliError> {
     let start = Instant::now();
     let mut file = SceneFile::read(&args.scene)?;
+    if let Some(limit) = args.memory_limit {
+        file = file.with_memory_limit(limit);
+    }
     let read = start.elapsed();
     let first = file.at(0.0)?;
     let Some(frames) = &args.frames else {

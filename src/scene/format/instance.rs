@@ -138,16 +138,18 @@ pub struct ArrayDesc<'a> {
     pub material: Option<u32>,
 }
 
+/// `reserve(count)` is asked before the elements are allocated.
 pub fn decode_array<'a>(
     src: &'a Source<'a>,
     materials: &Materials,
     node: &'a Node<'a>,
+    reserve: &dyn Fn(u64) -> Result<()>,
 ) -> Result<ArrayDesc<'a>> {
     Fields::decode(src, node, |f| {
         let base = placement(f, materials)?;
         Ok(ArrayDesc {
             object: base.object,
-            placements: grid(f, &base.transform)?,
+            placements: grid(f, &base.transform, reserve)?,
             material: base.material,
         })
     })
@@ -183,8 +185,13 @@ fn counts(f: &Fields) -> Result<[u64; 3]> {
 }
 
 /// The grid's elements, each after `base`.
-fn grid(f: &Fields, base: &Transform) -> Result<Vec<Affine32>> {
+fn grid(
+    f: &Fields,
+    base: &Transform,
+    reserve: &dyn Fn(u64) -> Result<()>,
+) -> Result<Vec<Affine32>> {
     let [nx, ny, nz] = counts(f)?;
+    reserve(nx * ny * nz)?;
     let spacing = f.vec3("spacing")?.unwrap_or(DVec3::ONE);
     let origin = f.vec3("origin")?.unwrap_or(DVec3::ZERO);
     let jitter = f.non_negative("jitter", 0.0)?;

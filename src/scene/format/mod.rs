@@ -21,6 +21,7 @@ mod fractals;
 mod implicits;
 mod instance;
 mod materials;
+pub mod memory;
 mod primitives;
 mod scatter;
 mod settings;
@@ -78,6 +79,7 @@ pub struct SceneFile {
     /// The primitive kinds (node names) of the last decode.
     kinds: BTreeSet<&'static str>,
     times: DecodeTimes,
+    memory_limit: u64,
 }
 
 /// How long the last [`SceneFile::at`] spent in each stage (zero when it
@@ -114,6 +116,7 @@ impl SceneFile {
             overrides: Overrides::default(),
             kinds: BTreeSet::new(),
             times: DecodeTimes::default(),
+            memory_limit: memory::default_limit(),
         }
     }
 
@@ -140,6 +143,16 @@ impl SceneFile {
         &self.kinds
     }
 
+    /// Decodes refuse scenes whose estimated memory passes `bytes`
+    /// (default: [`memory::default_limit`]).
+    pub fn with_memory_limit(mut self, bytes: u64) -> Self {
+        if bytes != self.memory_limit {
+            self.still = None;
+        }
+        self.memory_limit = bytes;
+        self
+    }
+
     /// The stage times of the last [`SceneFile::at`].
     pub fn times(&self) -> DecodeTimes {
         self.times
@@ -163,6 +176,7 @@ impl SceneFile {
             &self.overrides,
             std::mem::take(&mut self.meshes),
         );
+        l.memory_limit = self.memory_limit;
         let decoded = l.decode_document(&doc);
         self.meshes = std::mem::take(&mut l.meshes);
         self.kinds = l.kinds.take();
@@ -290,6 +304,10 @@ struct Loader<'a> {
     /// Prototypes of forwarded groups, by object name.
     groups: HashMap<String, u32>,
     instances: Instances,
+    /// [`memory`]'s limit, and the estimate of what the placements so far
+    /// commit.
+    memory_limit: u64,
+    committed: u64,
     /// The prototype of the primitives written at the top level, placed once
     /// (the first instance): one object of many geometries, not an instance
     /// per primitive, so a ray meets them in one acceleration structure
@@ -329,6 +347,8 @@ impl<'a> Loader<'a> {
             clock,
             overrides,
             kinds: RefCell::new(BTreeSet::new()),
+            memory_limit: u64::MAX,
+            committed: 0,
         }
     }
 
@@ -548,7 +568,9 @@ impl<'a> Loader<'a> {
             });
         }
         if node.name() == "instance-array" {
-            let a = instance::decode_array(self.src, &self.materials, node)?;
+            let reserve =
+                |n: u64| self.check_instances(node, n as u128, memory::BULK_INSTANCE_BYTES);
+            let a = instance::decode_array(self.src, &self.materials, node, &reserve)?;
             return Ok(Placements::Bulk {
                 object: a.object,
                 placements: a.placements,
@@ -677,21 +699,22 @@ impl<'a> Loader<'a> {
                     object: inner,
                     transform: t,
                     material: m,
-                } => (
-                    inner,
-                    placements
+                } => {
+                    let count = placements.len() as u128;
+                    self.check_instances(child, count, memory::BULK_INSTANCE_BYTES)?;
+                    let composed = placements
                         .iter()
                         .map(|a| Affine32::from_affine(&(a.affine() * t.m)))
-                        .collect(),
-                    m,
-                ),
+                        .collect();
+                    (inner, composed, m)
+                }
                 Placements::Bulk {
                     object: inner,
                     placements: own,
                     material: m,
                 } => {
                     let count = placements.len() as u128 * own.len() as u128;
-                    self.check_instance_count(child, count)?;
+                    self.check_instances(child, count, memory::BULK_INSTANCE_BYTES)?;
                     let mut composed = Vec::with_capacity(count as usize);
                     for a in &placements {
                         let outer = a.affine();
@@ -916,15 +939,28 @@ impl<'a> Loader<'a> {
         (self.prototypes.len() - 1) as u32
     }
 
-    /// Refuses `more` placements beyond [`MAX_INSTANCES`], before anything
-    /// is allocated for them.
-    fn check_instance_count(&self, node: &Node, more: u128) -> Result<()> {
+    /// Refuses `more` placements of `each` estimated bytes beyond
+    /// [`MAX_INSTANCES`] or the memory limit, before anything is allocated
+    /// for them.
+    fn check_instances(&self, node: &Node, more: u128, each: u64) -> Result<()> {
         if self.instances.len() as u128 + more > MAX_INSTANCES as u128 {
             return Err(self.error(
                 node,
                 format!(
                     "{} instances and {more} more: at most {MAX_INSTANCES}",
                     self.instances.len()
+                ),
+            ));
+        }
+        let need = (self.committed as u128).saturating_add(more.saturating_mul(each as u128));
+        if need > self.memory_limit as u128 {
+            let need = u64::try_from(need).unwrap_or(u64::MAX);
+            return Err(self.error(
+                node,
+                format!(
+                    "the instances need an estimated {} ({more} more at about {each} B each), more than the memory limit of {} (`--memory-limit`)",
+                    memory::human(need),
+                    memory::human(self.memory_limit)
                 ),
             ));
         }
@@ -938,7 +974,8 @@ impl<'a> Loader<'a> {
         transform: Transform,
         material: Option<u32>,
     ) -> Result<()> {
-        self.check_instance_count(node, 1)?;
+        self.check_instances(node, 1, memory::EXPLICIT_INSTANCE_BYTES)?;
+        self.committed += memory::EXPLICIT_INSTANCE_BYTES;
         self.instances.push(Instance {
             prototype,
             transform,
@@ -954,7 +991,9 @@ impl<'a> Loader<'a> {
         placements: Vec<Affine32>,
         material: Option<u32>,
     ) -> Result<()> {
-        self.check_instance_count(node, placements.len() as u128)?;
+        let n = placements.len() as u64;
+        self.check_instances(node, n as u128, memory::BULK_INSTANCE_BYTES)?;
+        self.committed += n * memory::BULK_INSTANCE_BYTES;
         self.instances.push_run(InstanceRun {
             prototype,
             material,
