@@ -12,7 +12,7 @@
 //! | 2 | [`shapes`] | the [`shapes::Shape`] interface and the primitives |
 //! | 3 | [`implicit`], [`csg`], [`fractal`], [`terrain`], [`world`] | implicit surfaces, CSG, recursive fractals, heightfield terrain, prototypes and instances |
 //! | 4 | [`blob`], [`accel`] | metaballs and BlobTrees; the Embree and obvhs backends |
-//! | 5 | [`scene`] | the scene model and its KDL format |
+//! | 5 | [`scene`], [`generate`] | the scene model and its KDL format; scene generators (a procedural forest) |
 //! | 6 | [`render`] | shading, AOVs, film, the parallel driver |
 //! | 7 | [`bench`] | run time against error: root finders, whole renders |
 //!
@@ -28,6 +28,7 @@ pub mod bench;
 pub mod blob;
 pub mod csg;
 pub mod fractal;
+pub mod generate;
 pub mod implicit;
 pub mod math;
 pub mod poly;

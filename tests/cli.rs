@@ -250,6 +250,35 @@ fn info_and_check_report_counts() {
     assert!(String::from_utf8_lossy(&o.stdout).contains("ok"));
 }
 
+#[test]
+fn generate_forest_writes_a_scene_that_info_counts() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().display().to_string();
+    let o = rootray(&[
+        "generate", "forest", "--plants", "3", "--instances", "50", "--resolution", "64", "-o", &out,
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = String::from_utf8_lossy(&o.stdout).into_owned();
+    // "3 plants, U unique triangles; 50 instances, I instanced triangles"
+    let numbers: Vec<&str> = text
+        .lines()
+        .last()
+        .unwrap()
+        .split(|c: char| !c.is_ascii_digit())
+        .filter(|w| !w.is_empty())
+        .collect();
+    assert_eq!(numbers.len(), 4, "{text}");
+    let scene = dir.path().join("forest.kdl").display().to_string();
+    let o = rootray(&["info", &scene]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let info = String::from_utf8_lossy(&o.stdout);
+    let want = format!("{} unique triangles, {} instanced", numbers[1], numbers[3]);
+    assert!(info.contains(&want), "{info} lacks {want}");
+    let o = rootray(&["generate", "forest", "--plants", "0", "-o", &out]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("--plants 0"), "{}", stderr(&o));
+}
+
 #[cfg(not(feature = "embree"))]
 #[test]
 fn embree_backend_is_refused_when_not_built() {

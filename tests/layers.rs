@@ -25,6 +25,7 @@ const FLOORS: &[(&str, u32)] = &[
     ("blob", 4),
     ("accel", 4),
     ("scene", 5),
+    ("generate", 5),
     ("render", 6),
     ("bench", 7),
 ];

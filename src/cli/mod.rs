@@ -5,6 +5,7 @@
 mod accuracy;
 mod check;
 mod cpu;
+mod generate;
 mod info;
 mod plot;
 mod render;
@@ -48,6 +49,16 @@ pub enum Command {
     /// Benchmarks with accuracy: run time against error.
     #[command(subcommand)]
     Bench(BenchCommand),
+    /// Write a procedural scene and its meshes.
+    #[command(subcommand)]
+    Generate(GenerateCommand),
+}
+
+#[derive(Subcommand, Debug)]
+pub enum GenerateCommand {
+    /// Procedural plants (L-system trees, shrubs, ferns) instanced over a
+    /// fractal terrain by `scatter`; tiled, also flat and nested.
+    Forest(generate::ForestArgs),
 }
 
 #[derive(Subcommand, Debug)]
@@ -149,6 +160,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Roots(args) => roots::run(&args),
         Command::Bench(BenchCommand::Roots(args)) => roots::bench(&args),
         Command::Bench(BenchCommand::Accuracy(args)) => accuracy::run_bench(&args),
+        Command::Generate(GenerateCommand::Forest(args)) => generate::forest(&args),
     }
 }
 
