@@ -255,7 +255,16 @@ fn generate_forest_writes_a_scene_that_info_counts() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().display().to_string();
     let o = rootray(&[
-        "generate", "forest", "--plants", "3", "--instances", "50", "--resolution", "64", "-o", &out,
+        "generate",
+        "forest",
+        "--plants",
+        "3",
+        "--instances",
+        "50",
+        "--resolution",
+        "64",
+        "-o",
+        &out,
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let text = String::from_utf8_lossy(&o.stdout).into_owned();

@@ -13,6 +13,8 @@ use rootray::generate::forest::{generate, Forest, ForestParams, GenerateError};
 use rootray::render::aov::Aov;
 use rootray::render::{render, RenderRequest};
 
+mod common;
+
 /// `--plants 3 --instances 50` on a small terrain.
 fn small() -> ForestParams {
     let mut p = ForestParams::default_forest();
@@ -23,20 +25,16 @@ fn small() -> ForestParams {
     p
 }
 
+/// Every file the generator wrote (scenes and meshes), by relative path.
 fn files(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
-    let mut out = BTreeMap::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        for e in std::fs::read_dir(&d).unwrap() {
-            let p = e.unwrap().path();
-            if p.is_dir() {
-                stack.push(p);
-            } else {
-                out.insert(p.strip_prefix(dir).unwrap().to_path_buf(), std::fs::read(&p).unwrap());
-            }
-        }
-    }
-    out
+    ["kdl", "obj"]
+        .iter()
+        .flat_map(|ext| common::files_with_extension(dir, ext))
+        .map(|p| {
+            let bytes = std::fs::read(&p).unwrap();
+            (p.strip_prefix(dir).unwrap().to_path_buf(), bytes)
+        })
+        .collect()
 }
 
 fn write(p: &ForestParams) -> (tempfile::TempDir, Forest) {
@@ -66,9 +64,15 @@ fn every_mesh_imports_with_the_triangles_built() {
     let (dir, f) = write(&small());
     for (i, plant) in f.plants.iter().enumerate() {
         for (part, built) in [("wood", &plant.wood), ("leaves", &plant.leaves)] {
-            let path = dir.path().join(format!("meshes/{}-{part}.obj", plant_name(i)));
+            let path = dir
+                .path()
+                .join(format!("meshes/{}-{part}.obj", plant_name(i)));
             let imported = rootray::scene::import::import(&path).unwrap_or_else(|e| panic!("{e}"));
-            let tris: usize = imported.meshes.iter().map(|m| m.mesh.triangle_count()).sum();
+            let tris: usize = imported
+                .meshes
+                .iter()
+                .map(|m| m.mesh.triangle_count())
+                .sum();
             assert_eq!(tris, built.triangles.len(), "{}", path.display());
             assert!(tris > 0, "{}", path.display());
         }
@@ -80,7 +84,8 @@ fn every_mesh_imports_with_the_triangles_built() {
 #[test]
 fn the_scene_counts_what_the_generator_built() {
     let (dir, f) = write(&small());
-    let scene = rootray::scene::load(&dir.path().join("forest.kdl")).unwrap_or_else(|e| panic!("{e}"));
+    let scene =
+        rootray::scene::load(&dir.path().join("forest.kdl")).unwrap_or_else(|e| panic!("{e}"));
     let per_plant: Vec<u64> = f.plants.iter().map(|p| p.triangles()).collect();
     assert_eq!(f.unique_triangles, per_plant.iter().sum::<u64>());
     assert_eq!(f.counts.iter().sum::<u64>(), 50);
@@ -96,7 +101,12 @@ fn the_scene_counts_what_the_generator_built() {
         let m = if per_plant[i] < per_plant[s] { i } else { s };
         (k, m)
     });
-    assert!(f.counts[small] > f.counts[big], "{:?} {:?}", per_plant, f.counts);
+    assert!(
+        f.counts[small] > f.counts[big],
+        "{:?} {:?}",
+        per_plant,
+        f.counts
+    );
 }
 
 #[test]
@@ -107,7 +117,11 @@ fn a_target_sets_the_totals() {
     let (_dir, f) = write(&p);
     let near = |a: u64, b: u64| (a as f64 / b as f64 - 1.0).abs() < 0.03;
     assert!(near(f.unique_triangles, 60_000), "{}", f.unique_triangles);
-    assert!(near(f.instanced_triangles, 600_000), "{}", f.instanced_triangles);
+    assert!(
+        near(f.instanced_triangles, 600_000),
+        "{}",
+        f.instanced_triangles
+    );
 }
 
 #[test]
@@ -140,7 +154,10 @@ fn bad_parameters_are_refused() {
     ] {
         let mut p = small();
         change(&mut p);
-        assert!(matches!(generate(&p, dir.path()), Err(GenerateError::BadParams(_))));
+        assert!(matches!(
+            generate(&p, dir.path()),
+            Err(GenerateError::BadParams(_))
+        ));
     }
 }
 
@@ -164,5 +181,8 @@ fn renders_the_same_bytes_on_both_backends() {
     let distinct: std::collections::BTreeSet<&[u8]> = bvh.chunks(3).collect();
     assert!(distinct.len() > 20, "{}", distinct.len());
     #[cfg(feature = "embree")]
-    assert!(image(Backend::Embree) == bvh, "embree and bvh images differ");
+    assert!(
+        image(Backend::Embree) == bvh,
+        "embree and bvh images differ"
+    );
 }

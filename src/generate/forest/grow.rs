@@ -132,7 +132,8 @@ fn axis(
     let n = sp.children[level as usize];
     let spin = rng.range(0.0, 360.0);
     for j in 0..n {
-        let t = sp.first_child + (1.0 - sp.first_child) * (j as f64 + rng.range(0.2, 0.8)) / n as f64;
+        let t =
+            sp.first_child + (1.0 - sp.first_child) * (j as f64 + rng.range(0.2, 0.8)) / n as f64;
         let (p, pd, r) = sk.tubes[index].at(t);
         let azimuth = spin + j as f64 * GOLDEN_ANGLE;
         let angle = sp.branch_angle * rng.range(0.8, 1.15);

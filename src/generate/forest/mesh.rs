@@ -150,8 +150,8 @@ pub fn leaves(sp: &Species, sk: &Skeleton, count: u64, rng: &mut Stream) -> Mesh
         let stalk = turn(d, rng.range(0.0, 360.0), 90.0) * (sp.leaf_length * rng.range(0.0, 1.2));
         let p = p + stalk;
         let azimuth = k as f64 * GOLDEN_ANGLE + rng.range(-20.0, 20.0);
-        let a = (turn(d, azimuth, sp.leaf_angle * rng.range(0.8, 1.2)) - DVec3::Y * 0.25)
-            .normalize();
+        let a =
+            (turn(d, azimuth, sp.leaf_angle * rng.range(0.8, 1.2)) - DVec3::Y * 0.25).normalize();
         let side = a.cross(d);
         let side = if side.length_squared() > 1e-8 {
             side.normalize()
@@ -160,7 +160,12 @@ pub fn leaves(sp: &Species, sk: &Skeleton, count: u64, rng: &mut Stream) -> Mesh
         };
         let size = rng.range(0.75, 1.25);
         let (l, w) = (sp.leaf_length * size, 0.5 * sp.leaf_width * size);
-        let q = [p, p + a * (0.4 * l) + side * w, p + a * l, p + a * (0.4 * l) - side * w];
+        let q = [
+            p,
+            p + a * (0.4 * l) + side * w,
+            p + a * l,
+            p + a * (0.4 * l) - side * w,
+        ];
         let first = m.positions.len() as u32;
         for v in q {
             m.vertex(v, None);

@@ -179,7 +179,10 @@ impl ForestParams {
             ));
         }
         if self.tiles % 2 == 1 || self.tiles > 4096 {
-            return bad(format!("--tiles {}: 0 or an even number up to 4096", self.tiles));
+            return bad(format!(
+                "--tiles {}: 0 or an even number up to 4096",
+                self.tiles
+            ));
         }
         let t = &self.terrain;
         if !(t.extent > 0.0 && t.extent <= 1e6 && t.height >= 0.0 && t.height <= 1e4) {
@@ -242,17 +245,24 @@ pub fn generate(p: &ForestParams, dir: &Path) -> Result<Forest, GenerateError> {
     let instances = p.instances * patches;
 
     let meshes = dir.join("meshes");
-    std::fs::create_dir_all(&meshes).map_err(|e| GenerateError::Io(meshes.clone(), e.to_string()))?;
+    std::fs::create_dir_all(&meshes)
+        .map_err(|e| GenerateError::Io(meshes.clone(), e.to_string()))?;
     let write = |path: PathBuf, text: &str| {
         std::fs::write(&path, text).map_err(|e| GenerateError::Io(path, e.to_string()))
     };
     for (i, plant) in plants.iter().enumerate() {
         let name = scene::plant_name(i);
         let wood = format!("{name}-wood");
-        write(meshes.join(format!("{wood}.obj")), &plant.wood.to_obj(&wood))?;
+        write(
+            meshes.join(format!("{wood}.obj")),
+            &plant.wood.to_obj(&wood),
+        )?;
         if !plant.leaves.triangles.is_empty() {
             let leaves = format!("{name}-leaves");
-            write(meshes.join(format!("{leaves}.obj")), &plant.leaves.to_obj(&leaves))?;
+            write(
+                meshes.join(format!("{leaves}.obj")),
+                &plant.leaves.to_obj(&leaves),
+            )?;
         }
     }
     let summary = format!(
@@ -272,7 +282,10 @@ pub fn generate(p: &ForestParams, dir: &Path) -> Result<Forest, GenerateError> {
     let mut scenes = Vec::new();
     for &(nesting, file) in layouts {
         let path = dir.join(file);
-        write(path.clone(), &scene::write(p, &plants, &counts, nesting, &summary))?;
+        write(
+            path.clone(),
+            &scene::write(p, &plants, &counts, nesting, &summary),
+        )?;
         scenes.push(path);
     }
     Ok(Forest {

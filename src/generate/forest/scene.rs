@@ -32,14 +32,27 @@ pub enum Nesting {
 }
 
 /// The scene text. `counts[i]` instances of plant `i` per patch.
-pub fn write(p: &ForestParams, plants: &[Plant], counts: &[u64], nesting: Nesting, summary: &str) -> String {
+pub fn write(
+    p: &ForestParams,
+    plants: &[Plant],
+    counts: &[u64],
+    nesting: Nesting,
+    summary: &str,
+) -> String {
     let mut s = String::new();
     let t = &p.terrain;
     let e = t.extent;
-    let tiles = if nesting == Nesting::Single { 1 } else { p.tiles };
+    let tiles = if nesting == Nesting::Single {
+        1
+    } else {
+        p.tiles
+    };
     let world = e * tiles as f64;
     let _ = writeln!(s, "// {summary}");
-    let _ = writeln!(s, "// Written by `rootray generate forest`; meshes in meshes/.");
+    let _ = writeln!(
+        s,
+        "// Written by `rootray generate forest`; meshes in meshes/."
+    );
     let _ = writeln!(
         s,
         "settings width={} height={} spp=1 max-depth=1",
@@ -75,7 +88,11 @@ pub fn write(p: &ForestParams, plants: &[Plant], counts: &[u64], nesting: Nestin
     let _ = writeln!(s);
     let _ = writeln!(s, "material \"ground\" {{ color 0.34 0.3 0.2 }}");
     for (i, c) in BARK_PALETTE.iter().enumerate() {
-        let _ = writeln!(s, "material \"bark-{i}\" {{ color {} {} {} }}", c[0], c[1], c[2]);
+        let _ = writeln!(
+            s,
+            "material \"bark-{i}\" {{ color {} {} {} }}",
+            c[0], c[1], c[2]
+        );
     }
     for (i, c) in LEAF_PALETTE.iter().enumerate() {
         let _ = writeln!(
@@ -85,7 +102,11 @@ pub fn write(p: &ForestParams, plants: &[Plant], counts: &[u64], nesting: Nestin
         );
     }
     let _ = writeln!(s);
-    let ground = if nesting == Nesting::Single { "land" } else { "tile" };
+    let ground = if nesting == Nesting::Single {
+        "land"
+    } else {
+        "tile"
+    };
     let _ = writeln!(s, "object \"{ground}\" {{");
     let _ = writeln!(
         s,
