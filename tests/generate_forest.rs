@@ -151,6 +151,8 @@ fn bad_parameters_are_refused() {
         |p| p.tiles = 3,
         |p| p.terrain.resolution = 100,
         |p| p.terrain.extent = -1.0,
+        |p| p.terrain.height = f64::NAN,
+        |p| p.unique_triangles = Some(1 << 40),
     ] {
         let mut p = small();
         change(&mut p);

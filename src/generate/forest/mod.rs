@@ -24,6 +24,10 @@ use std::path::{Path, PathBuf};
 pub use plant::Plant;
 pub use scene::Nesting;
 
+/// Most unique triangles a forest may aim for: the meshes are built in
+/// memory before they are written (about 100 bytes a triangle).
+pub const MAX_UNIQUE: u64 = 200_000_000;
+
 /// Why a forest was not written.
 #[derive(Debug, thiserror::Error)]
 pub enum GenerateError {
@@ -177,6 +181,9 @@ impl ForestParams {
                 "--instances {}: at least one per plant ({}) and at most 2^27",
                 self.instances, self.plants
             ));
+        }
+        if self.unique_triangles.is_some_and(|u| u > MAX_UNIQUE) {
+            return bad(format!("--unique-triangles: at most {MAX_UNIQUE:e}"));
         }
         if self.tiles % 2 == 1 || self.tiles > 4096 {
             return bad(format!(
