@@ -120,9 +120,15 @@ impl Slot<'_> {
 
     #[inline]
     pub fn transform(&self) -> Transform {
+        *self.transform_cow()
+    }
+
+    /// The transform, borrowed where it is stored.
+    #[inline]
+    pub fn transform_cow(&self) -> std::borrow::Cow<'_, Transform> {
         match self {
-            Slot::Explicit(inst) => inst.transform,
-            Slot::Packed(_, a) => a.transform(),
+            Slot::Explicit(inst) => std::borrow::Cow::Borrowed(&inst.transform),
+            Slot::Packed(_, a) => std::borrow::Cow::Owned(a.transform()),
         }
     }
 

@@ -202,7 +202,10 @@ impl World {
     #[inline]
     pub fn interaction(&self, ray: &Ray, hit: &Hit) -> Interaction {
         Interaction::new(
-            &self.instances.transform(hit.prim.instance as usize),
+            &self
+                .instances
+                .slot(hit.prim.instance as usize)
+                .transform_cow(),
             ray,
             hit,
         )

@@ -1,11 +1,15 @@
-//! Placements as Embree instance arrays (`INSTANCE_ARRAY`, Embree 4.3+):
-//! one array geometry per prototype for the explicit instances, and one per
-//! [`InstanceRun`](crate::world::InstanceRun) sharing the run's records, so an
-//! instance costs Embree its 48-byte transform and its share of the top BVH
-//! (one `INSTANCE` geometry per instance cost several hundred bytes).
+//! Placements in Embree's top scene:
 //!
-//! Embree reports a hit's array (`instID`, the array's `geomID`) and the
-//! element within it (`instPrimID`); [`ArrayInstances`] turns the pair back
+//! - each explicit instance as one `INSTANCE` geometry: several hundred
+//!   bytes each, but the fastest to traverse, and explicit instances are
+//!   as few as the lines that write them;
+//! - each [`InstanceRun`](crate::world::InstanceRun) as one instance array
+//!   (`INSTANCE_ARRAY`, Embree 4.3+) reading the run's records in place, so
+//!   a bulk instance costs Embree only its share of the top BVH. Traversing
+//!   an array costs more per ray than an instance (docs/benchmarks.md).
+//!
+//! Embree reports a hit's geometry (`instID`, its `geomID`) and the element
+//! within an array (`instPrimID`); [`ArrayInstances`] turns the pair back
 //! into our instance index.
 
 use std::ffi::c_void;
@@ -15,10 +19,10 @@ use embree4_sys as sys;
 use super::Device;
 use crate::world::{Affine32, Slot, World};
 
-/// Which of our instances an array's elements are.
+/// Which of our instances a top-scene instance geometry places.
 pub(crate) enum ArrayInstances {
-    /// Explicit instances of one prototype, by index.
-    Listed { prototype: u32, instances: Vec<u32> },
+    /// One explicit instance.
+    Single(u32),
     /// Run `run` of the world, whose elements are consecutive instances.
     Run { run: usize, start: u32 },
 }
@@ -27,7 +31,7 @@ impl ArrayInstances {
     #[inline]
     pub fn instance(&self, element: u32) -> u32 {
         match self {
-            ArrayInstances::Listed { instances, .. } => instances[element as usize],
+            ArrayInstances::Single(instance) => *instance,
             ArrayInstances::Run { start, .. } => start + element,
         }
     }
@@ -52,23 +56,16 @@ pub(crate) fn inline_instances(world: &World) -> Vec<Option<u32>> {
     inline
 }
 
-/// The arrays the top scene gets, in `geomID` order: the explicit instances
-/// not inlined, grouped by prototype, then one per run.
+/// The instance geometries the top scene gets, in `geomID` order: the
+/// explicit instances not inlined, then one array per run.
 pub(crate) fn plan(world: &World, inline: &[Option<u32>]) -> Vec<ArrayInstances> {
-    let mut listed: Vec<Vec<u32>> = vec![Vec::new(); world.prototypes.len()];
-    for (ii, inst) in world.instances.explicit().iter().enumerate() {
-        if inline[inst.prototype as usize].is_none() {
-            listed[inst.prototype as usize].push(ii as u32);
-        }
-    }
-    let mut arrays: Vec<ArrayInstances> = listed
-        .into_iter()
+    let mut arrays: Vec<ArrayInstances> = world
+        .instances
+        .explicit()
+        .iter()
         .enumerate()
-        .filter(|(_, l)| !l.is_empty())
-        .map(|(p, instances)| ArrayInstances::Listed {
-            prototype: p as u32,
-            instances,
-        })
+        .filter(|(_, inst)| inline[inst.prototype as usize].is_none())
+        .map(|(ii, _)| ArrayInstances::Single(ii as u32))
         .collect();
     arrays.extend(
         (0..world.instances.runs().len()).map(|run| ArrayInstances::Run {
@@ -93,34 +90,25 @@ pub(crate) unsafe fn attach(
     top: sys::RTCScene,
 ) {
     for (id, array) in arrays.iter().enumerate() {
-        let g = sys::rtcNewGeometry(device.raw(), sys::RTCGeometryType::INSTANCE_ARRAY);
         let stride = std::mem::size_of::<Affine32>();
-        match array {
-            ArrayInstances::Listed {
-                prototype,
-                instances,
-            } => {
-                sys::rtcSetGeometryInstancedScene(g, prototypes[*prototype as usize]);
-                let buf = sys::rtcSetNewGeometryBuffer(
+        let g = match array {
+            ArrayInstances::Single(ii) => {
+                let Slot::Explicit(inst) = world.instances.slot(*ii as usize) else {
+                    unreachable!("single instances are explicit")
+                };
+                let g = sys::rtcNewGeometry(device.raw(), sys::RTCGeometryType::INSTANCE);
+                sys::rtcSetGeometryInstancedScene(g, prototypes[inst.prototype as usize]);
+                let m = Affine32::from_transform(&inst.transform);
+                sys::rtcSetGeometryTransform(
                     g,
-                    sys::RTCBufferType::TRANSFORM,
                     0,
                     sys::RTCFormat::FLOAT3X4_COLUMN_MAJOR,
-                    stride,
-                    instances.len(),
-                ) as *mut Affine32;
-                if buf.is_null() {
-                    sys::rtcReleaseGeometry(g);
-                    continue;
-                }
-                for (k, &ii) in instances.iter().enumerate() {
-                    let Slot::Explicit(inst) = world.instances.slot(ii as usize) else {
-                        unreachable!("listed arrays hold explicit instances")
-                    };
-                    *buf.add(k) = Affine32::from_transform(&inst.transform);
-                }
+                    m.0.as_ptr() as *const c_void,
+                );
+                g
             }
             ArrayInstances::Run { run, .. } => {
+                let g = sys::rtcNewGeometry(device.raw(), sys::RTCGeometryType::INSTANCE_ARRAY);
                 let run = &world.instances.runs()[*run];
                 sys::rtcSetGeometryInstancedScene(g, prototypes[run.prototype as usize]);
                 sys::rtcSetSharedGeometryBuffer(
@@ -133,8 +121,9 @@ pub(crate) unsafe fn attach(
                     stride,
                     run.placements.len(),
                 );
+                g
             }
-        }
+        };
         sys::rtcCommitGeometry(g);
         sys::rtcAttachGeometryByID(top, g, id as u32);
         sys::rtcReleaseGeometry(g);
