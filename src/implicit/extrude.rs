@@ -48,7 +48,7 @@ impl Extruded2d {
             .into_iter()
             .filter_map(|e| {
                 let mut b = TapeBuilder::new();
-                let out = emit(&mut b, e);
+                let out = emit(&mut b, &e);
                 let tape = b.finish(out);
                 let r = piece_rect(&tape, lo, hi)?;
                 Some(Piece {

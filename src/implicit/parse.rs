@@ -13,18 +13,28 @@
 //! Names: `x`, `y`, `z`, `pi`, `e`, the caller's parameters, and the
 //! functions abs sqrt cbrt exp ln sin cos tan atan2 min max clamp hypot pow
 //! floor sign. Errors carry the byte offset of the offending token.
+//!
+//! The tree is only as deep as the nesting, which the parser bounds
+//! ([`MAX_NESTING`](crate::shapes::nesting::MAX_NESTING)): a sum or product of any length is one flat
+//! [`Expr::Chain`], so emitting, comparing and dropping a tree recurse at
+//! most that deep.
 
 use std::collections::HashMap;
 use std::fmt;
 
 use super::tape::{Node, Op, Tape, TapeBuilder};
+use crate::shapes::nesting::Nesting;
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum Expr {
     Num(f64),
     Var(usize),
     Neg(Box<Expr>),
+    /// `a - b` of an equation `a = b`, or `a ^ b`.
     Bin(char, Box<Expr>, Box<Expr>),
+    /// `first op e1 op e2 ...` of one precedence level (`+ -` or `* /`),
+    /// evaluated left to right.
+    Chain(Box<Expr>, Vec<(char, Expr)>),
     Call(&'static str, Vec<Expr>),
 }
 
@@ -67,6 +77,7 @@ struct Parser<'a> {
     s: &'a [u8],
     pos: usize,
     params: &'a HashMap<String, f64>,
+    nesting: Nesting,
 }
 
 type Res<T> = Result<T, ParseError>;
@@ -117,33 +128,44 @@ impl Parser<'_> {
         Ok(e)
     }
 
-    fn expr(&mut self) -> Res<Expr> {
-        let mut e = self.term()?;
-        loop {
-            let op = match self.peek() {
-                Some(b'+') => '+',
-                Some(b'-') => '-',
-                _ => return Ok(e),
-            };
+    /// `operand (op operand)*` with `ops` one precedence level, as a
+    /// chain (or the operand alone).
+    fn chain(&mut self, ops: [u8; 2], operand: fn(&mut Self) -> Res<Expr>) -> Res<Expr> {
+        let first = operand(self)?;
+        let mut rest = Vec::new();
+        while let Some(c) = self.peek().filter(|c| ops.contains(c)) {
             self.pos += 1;
-            e = Expr::Bin(op, Box::new(e), Box::new(self.term()?));
+            rest.push((c as char, operand(self)?));
         }
+        Ok(if rest.is_empty() {
+            first
+        } else {
+            Expr::Chain(Box::new(first), rest)
+        })
+    }
+
+    fn expr(&mut self) -> Res<Expr> {
+        self.chain([b'+', b'-'], Self::term)
     }
 
     fn term(&mut self) -> Res<Expr> {
-        let mut e = self.unary()?;
-        loop {
-            let op = match self.peek() {
-                Some(b'*') => '*',
-                Some(b'/') => '/',
-                _ => return Ok(e),
-            };
-            self.pos += 1;
-            e = Expr::Bin(op, Box::new(e), Box::new(self.unary()?));
-        }
+        self.chain([b'*', b'/'], Self::unary)
     }
 
+    /// Every recursion of the grammar passes here, so the nesting is
+    /// counted here.
     fn unary(&mut self) -> Res<Expr> {
+        self.skip();
+        let at = self.pos;
+        if let Err(m) = self.nesting.enter() {
+            return self.err(at, m);
+        }
+        let e = self.unary_inner();
+        self.nesting.leave();
+        e
+    }
+
+    fn unary_inner(&mut self) -> Res<Expr> {
         if self.eat(b'-') {
             return Ok(Expr::Neg(Box::new(self.unary()?)));
         }
@@ -292,6 +314,7 @@ pub fn parse(text: &str, params: &HashMap<String, f64>) -> Result<Expr, ParseErr
         s: text.as_bytes(),
         pos: 0,
         params,
+        nesting: Nesting::default(),
     };
     p.equation()
 }
@@ -309,14 +332,12 @@ pub fn emit(b: &mut TapeBuilder, e: &Expr) -> Node {
         }
         Expr::Bin(op, l, r) => {
             let (l, r) = (emit(b, l), emit(b, r));
-            match op {
-                '+' => b.add(l, r),
-                '-' => b.sub(l, r),
-                '*' => b.mul(l, r),
-                '/' => b.div(l, r),
-                _ => b.pow(l, r),
-            }
+            binary(b, *op, l, r)
         }
+        Expr::Chain(first, rest) => rest.iter().fold(emit(b, first), |acc, (op, e)| {
+            let r = emit(b, e);
+            binary(b, *op, acc, r)
+        }),
         Expr::Call(f, args) => {
             let a: Vec<Node> = args.iter().map(|x| emit(b, x)).collect();
             match *f {
@@ -349,6 +370,16 @@ pub fn emit(b: &mut TapeBuilder, e: &Expr) -> Node {
     }
 }
 
+fn binary(b: &mut TapeBuilder, op: char, l: Node, r: Node) -> Node {
+    match op {
+        '+' => b.add(l, r),
+        '-' => b.sub(l, r),
+        '*' => b.mul(l, r),
+        '/' => b.div(l, r),
+        _ => b.pow(l, r),
+    }
+}
+
 /// Parses and compiles in one go.
 pub fn compile(text: &str, params: &HashMap<String, f64>) -> Result<Tape, ParseError> {
     let e = parse(text, params)?;
@@ -357,14 +388,26 @@ pub fn compile(text: &str, params: &HashMap<String, f64>) -> Result<Tape, ParseE
     Ok(b.finish(out))
 }
 
-/// The factors of a top-level product (`a * b * c`), else `[e]`.
-pub fn factors(e: &Expr) -> Vec<&Expr> {
+/// The factors of a top-level product (`a * b * c`), else `[e]`. A
+/// quotient binds left to right, so `a * b / c * d` has the factors
+/// `a * b / c` and `d`.
+pub fn factors(e: &Expr) -> Vec<Expr> {
     match e {
-        Expr::Bin('*', l, r) => {
-            let mut v = factors(l);
-            v.extend(factors(r));
+        Expr::Chain(first, rest) if rest[0].0 == '*' || rest[0].0 == '/' => {
+            let split = rest.iter().rposition(|(op, _)| *op == '/');
+            let (head, tail) = match split {
+                None => (factors(first), &rest[..]),
+                Some(k) => (
+                    vec![Expr::Chain(first.clone(), rest[..=k].to_vec())],
+                    &rest[k + 1..],
+                ),
+            };
+            let mut v = head;
+            for (_, f) in tail {
+                v.extend(factors(f));
+            }
             v
         }
-        _ => vec![e],
+        _ => vec![e.clone()],
     }
 }

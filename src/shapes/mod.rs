@@ -11,6 +11,7 @@ pub mod convex;
 pub mod cuboid;
 pub mod mesh;
 pub mod mesh_solid;
+pub mod nesting;
 pub mod placed;
 pub mod plane;
 pub mod quadric;

@@ -18,6 +18,7 @@
 
 use super::trivariate::Trivariate;
 use crate::poly::MAX_DEGREE;
+use crate::shapes::nesting::Nesting;
 
 /// A parse error: byte offset into the equation and message.
 #[derive(Clone, Debug, PartialEq)]
@@ -36,6 +37,7 @@ struct Parser<'a> {
     s: &'a [u8],
     pos: usize,
     params: &'a [(String, f64)],
+    nesting: Nesting,
 }
 
 type R<T> = Result<T, ParseError>;
@@ -47,6 +49,7 @@ pub fn parse(equation: &str, params: &[(String, f64)]) -> R<Trivariate> {
         s: equation.as_bytes(),
         pos: 0,
         params,
+        nesting: Nesting::default(),
     };
     let lhs = p.sum()?;
     p.skip_ws();
@@ -162,8 +165,18 @@ impl Parser<'_> {
         }
     }
 
+    /// Every recursion of the grammar passes here, so the nesting is
+    /// counted here.
     fn unary(&mut self) -> R<Val> {
         self.skip_ws();
+        let at = self.pos;
+        self.nesting.enter().map_err(|m| self.err(at, m))?;
+        let v = self.unary_inner();
+        self.nesting.leave();
+        v
+    }
+
+    fn unary_inner(&mut self) -> R<Val> {
         match self.peek() {
             Some(b'-') => {
                 self.pos += 1;

@@ -1,0 +1,116 @@
+//! Extreme but well-formed input: every case gets a located error or a
+//! render in bounded time, never a stack overflow, a panic or a hang
+//! (`docs/reliability.md`, "Limits and stack depth").
+
+use std::path::Path;
+use std::time::{Duration, Instant};
+
+use rootray::accel::{self, Backend};
+use rootray::render::aov::Aov;
+use rootray::render::{render, RenderRequest};
+use rootray::scene::format::load_str;
+use rootray::scene::{Scene, SceneError};
+use rootray::shapes::nesting::MAX_NESTING;
+
+fn load(text: &str) -> Result<Scene, SceneError> {
+    load_str(text, Path::new("test.kdl"))
+}
+
+#[track_caller]
+fn fails(text: &str) -> SceneError {
+    match load(text) {
+        Ok(_) => panic!("expected an error"),
+        Err(e) => e,
+    }
+}
+
+/// The 8-bit image of `scene` at `w` x `h`, one sample per pixel.
+fn image(scene: &Scene, backend: Backend, w: u32, h: u32) -> Vec<u8> {
+    let accel = accel::build(scene.world.clone(), backend).unwrap_or_else(|e| panic!("{e}"));
+    let req = RenderRequest {
+        width: w,
+        height: h,
+        spp: 1,
+        aov: Aov::Color,
+        threads: 1,
+    };
+    render(scene, accel.as_ref(), &req).unwrap().0.to_rgb8()
+}
+
+const CAMERA: &str = "camera { position 0 0 5; look-at 0 0 0 }\n";
+
+fn with_equation(kind: &str, equation: &str) -> String {
+    format!("{CAMERA}{kind} {{ equation \"{equation}\"; bounds -1 -1 -1 1 1 1 }}\n")
+}
+
+/// Column of the equation's first character on line 2.
+fn equation_col(kind: &str) -> usize {
+    format!("{kind} {{ equation \"").len() + 1
+}
+
+#[test]
+fn equations_nested_past_the_limit_are_refused_where_they_pass_it() {
+    let n = MAX_NESTING + 50;
+    for kind in ["algebraic", "implicit"] {
+        let cases = [
+            format!("{}x{}+y", "(".repeat(n), ")".repeat(n)),
+            format!("{}x+y", "-".repeat(n)),
+            format!("{}x+y", "+-".repeat(n)),
+        ];
+        for eq in cases {
+            let e = fails(&with_equation(kind, &eq));
+            assert_eq!(e.key.as_deref(), Some("equation"), "{kind}: {e}");
+            assert_eq!(e.line, 2, "{kind}: {e}");
+            // The level past the limit opens at the 257th nesting character.
+            let depth_char = eq
+                .char_indices()
+                .filter(|&(_, c)| c != 'x')
+                .nth(MAX_NESTING);
+            let at = depth_char.unwrap().0;
+            assert_eq!(e.col, equation_col(kind) + at, "{kind}: {e}");
+            assert!(e.message.contains("nested deeper than"), "{kind}: {e}");
+        }
+    }
+    // Exponents and function arguments nest too.
+    let pow = format!("x{}", "^x".repeat(n));
+    assert!(fails(&with_equation("implicit", &pow))
+        .message
+        .contains("nested deeper"));
+    let call = format!("{}x{}", "sin(".repeat(n), ")".repeat(n));
+    assert!(fails(&with_equation("implicit", &call))
+        .message
+        .contains("nested deeper"));
+}
+
+#[test]
+fn equations_nested_to_the_limit_load_and_render() {
+    // Each parenthesis is one level and the sum inside another.
+    let k = MAX_NESTING - 1;
+    let sphere = "x*x+y*y+z*z-0.5";
+    let signs = format!("{}({sphere})", "--".repeat((MAX_NESTING - 2) / 2));
+    for kind in ["algebraic", "implicit"] {
+        let paren = format!("{}{sphere}{}", "(".repeat(k), ")".repeat(k));
+        for eq in [&paren, &signs] {
+            let s = load(&with_equation(kind, eq)).unwrap_or_else(|e| panic!("{kind}: {e}"));
+            let img = image(&s, Backend::Bvh, 8, 6);
+            assert!(img.iter().any(|&v| v > 0), "{kind}: the sphere is not seen");
+        }
+    }
+}
+
+#[test]
+fn long_flat_sums_and_products_are_loops_not_depth() {
+    // A sum of 87,000 terms was an 87,000-deep tree whose emission and drop
+    // overflowed the stack; a test thread has a 2 MiB stack.
+    let terms = 87_000;
+    let sum = vec!["x"; terms].join("+");
+    let start = Instant::now();
+    let s = load(&with_equation("implicit", &format!("{sum}-1"))).unwrap_or_else(|e| panic!("{e}"));
+    drop(s);
+    let product = vec!["x"; terms].join("*");
+    load(&with_equation("implicit", &product)).unwrap_or_else(|e| panic!("{e}"));
+    let quotient = vec!["(x+2)"; terms].join("/");
+    load(&with_equation("implicit", &quotient)).unwrap_or_else(|e| panic!("{e}"));
+    let elapsed = start.elapsed();
+    assert!(elapsed < Duration::from_secs(2), "{elapsed:?}");
+}
