@@ -114,3 +114,31 @@ fn long_flat_sums_and_products_are_loops_not_depth() {
     let elapsed = start.elapsed();
     assert!(elapsed < Duration::from_secs(2), "{elapsed:?}");
 }
+
+/// A `union` of `n` spheres about the origin: folded left to right, a
+/// CSG tree `n - 1` deep along every ray that hits it.
+fn flat_union(n: usize) -> String {
+    let kids: Vec<String> = (0..n)
+        .map(|i| format!("sphere {{ center {} 0 0; radius 0.5 }}", 1e-5 * i as f64))
+        .collect();
+    format!(
+        "{CAMERA}point-light {{ position 3 3 5 }}\nunion {{\n{}\n}}\n",
+        kids.join("\n")
+    )
+}
+
+#[test]
+fn csg_trees_at_the_depth_limit_render_and_deeper_ones_are_refused() {
+    // 8,192 levels took about 3.3 MB of stack, more than a default
+    // 2 MiB thread has: the render threads overflowed on both backends.
+    let max = rootray::csg::MAX_DEPTH as usize;
+    let s = load(&flat_union(max + 1)).unwrap_or_else(|e| panic!("{e}"));
+    for backend in [Backend::Embree, Backend::Bvh] {
+        let img = image(&s, backend, 8, 6);
+        assert!(img.iter().any(|&v| v > 0), "{backend:?}: nothing seen");
+    }
+    let e = fails(&flat_union(max + 2));
+    assert_eq!(e.key.as_deref(), Some("union"), "{e}");
+    assert_eq!(e.line, 4 + max + 1, "{e}");
+    assert!(e.message.contains("nest deeper than"), "{e}");
+}

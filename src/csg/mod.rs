@@ -13,4 +13,12 @@ pub mod node;
 pub mod spans;
 
 pub use node::{Csg, CsgOp};
+
+/// Deepest composite shape ([`crate::shapes::Shape::depth`]) a scene may
+/// hold. A ray recurses once per level (node, spans, operand crossings:
+/// about 410 bytes of stack a level, measured in a release build), and
+/// operands fold left to right, so `union` of n children is n deep. The
+/// render threads get a stack sized for this depth (`render::driver`),
+/// and the loader refuses deeper trees where they pass it.
+pub const MAX_DEPTH: u32 = 8192;
 pub use spans::{Boundary, Span, Spans};

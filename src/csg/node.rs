@@ -23,6 +23,7 @@ pub struct Csg {
     right: Arc<dyn Shape>,
     bounds: Aabb,
     left_parts: u32,
+    depth: u32,
 }
 
 /// What one node needs per ray, reused across rays: no allocation once
@@ -56,12 +57,14 @@ impl Csg {
             Op::Difference => lb,
         };
         let left_parts = left.part_count();
+        let depth = left.depth().max(right.depth()) + 1;
         Self {
             op,
             left,
             right,
             bounds,
             left_parts,
+            depth,
         }
     }
 
@@ -265,5 +268,9 @@ impl Shape for Csg {
 
     fn memory_bytes(&self) -> usize {
         std::mem::size_of::<Self>() + self.left.memory_bytes() + self.right.memory_bytes()
+    }
+
+    fn depth(&self) -> u32 {
+        self.depth
     }
 }

@@ -132,6 +132,15 @@ pub enum Op {
 }
 
 impl Op {
+    /// The scene-format node name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Op::Union => "union",
+            Op::Intersection => "intersection",
+            Op::Difference => "difference",
+        }
+    }
+
     fn apply(self, a: bool, b: bool) -> bool {
         match self {
             Op::Union => a || b,

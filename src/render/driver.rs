@@ -9,6 +9,7 @@ use std::time::{Duration, Instant};
 use rayon::prelude::*;
 
 use crate::accel::Accel;
+use crate::csg::MAX_DEPTH;
 use crate::math::DVec3;
 use crate::render::aov::{aov_value, normalize_depth, Aov};
 use crate::render::film::Film;
@@ -49,6 +50,29 @@ pub enum RenderError {
     Threads(usize, String),
 }
 
+/// Stack bytes a render thread may use per composite-shape level, five
+/// times what a level takes in a release build (about 410 bytes), for
+/// debug builds.
+const STACK_PER_LEVEL: usize = 2 << 10;
+
+/// Stack for everything but the composite-shape recursion: the
+/// integrator, the backends' traversal and the leaf shapes.
+const STACK_BASE: usize = 8 << 20;
+
+/// The render threads' stack: enough for a CSG tree of the deepest depth
+/// the loader accepts (24 MiB of address space, committed only as used).
+pub const RENDER_STACK: usize = STACK_BASE + STACK_PER_LEVEL * MAX_DEPTH as usize;
+
+/// A pool of `threads` render threads (0: one per core), each with
+/// [`RENDER_STACK`].
+pub fn thread_pool(threads: usize) -> Result<rayon::ThreadPool, RenderError> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .stack_size(RENDER_STACK)
+        .build()
+        .map_err(|e| RenderError::Threads(threads, e.to_string()))
+}
+
 /// Renders without progress reports.
 pub fn render(
     scene: &Scene,
@@ -70,10 +94,7 @@ pub fn render_with_progress(
         .camera
         .frame(req.width, req.height)
         .ok_or(RenderError::DegenerateCamera)?;
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(req.threads)
-        .build()
-        .map_err(|e| RenderError::Threads(req.threads, e.to_string()))?;
+    let pool = thread_pool(req.threads)?;
     let tiles_x = req.width.div_ceil(TILE);
     let tiles_y = req.height.div_ceil(TILE);
     let tiles: Vec<(u32, u32)> = (0..tiles_y)

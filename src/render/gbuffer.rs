@@ -8,7 +8,7 @@ use rayon::prelude::*;
 use crate::accel::Accel;
 use crate::math::DVec3;
 use crate::render::aov::primary_hit;
-use crate::render::driver::RenderError;
+use crate::render::driver::{thread_pool, RenderError};
 use crate::scene::Scene;
 
 /// What a pixel's primary ray hit.
@@ -44,10 +44,7 @@ pub fn gbuffer(
         .camera
         .frame(width, height)
         .ok_or(RenderError::DegenerateCamera)?;
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .map_err(|e| RenderError::Threads(threads, e.to_string()))?;
+    let pool = thread_pool(threads)?;
     let pixels = pool.install(|| {
         (0..width * height)
             .into_par_iter()

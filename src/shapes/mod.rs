@@ -155,6 +155,13 @@ pub trait Shape: Send + Sync + Debug {
     fn memory_bytes(&self) -> usize {
         std::mem::size_of_val(self)
     }
+
+    /// How many composite shapes (CSG nodes, transformed shapes) nest
+    /// inside this one, itself included: a ray recurses that deep, so the
+    /// render threads' stack bounds it (the CSG depth limit).
+    fn depth(&self) -> u32 {
+        0
+    }
 }
 
 /// A surface intersected in two steps (pbrt-v4's `BasicIntersect` and

@@ -88,4 +88,8 @@ impl Shape for Placed {
     fn memory_bytes(&self) -> usize {
         std::mem::size_of::<Self>() + self.shape.memory_bytes()
     }
+
+    fn depth(&self) -> u32 {
+        self.shape.depth() + 1
+    }
 }

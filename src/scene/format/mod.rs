@@ -40,7 +40,7 @@ use self::materials::Materials;
 use self::primitives::{Context, PrimitiveDesc, SceneClock, ShapeDesc};
 use self::source::Source;
 use crate::accel::group::Group;
-use crate::csg::Csg;
+use crate::csg::{self, Csg};
 use crate::math::{DVec3, Transform};
 use crate::scene::camera::{Camera, FovAxis};
 use crate::scene::light::Light;
@@ -637,6 +637,24 @@ impl<'a> Loader<'a> {
         })
     }
 
+    /// `s`, or the error at `offset` if it nests deeper than render threads
+    /// can trace ([`csg::MAX_DEPTH`]).
+    fn within_depth(&self, s: Arc<dyn Shape>, offset: usize, key: &str) -> Result<Arc<dyn Shape>> {
+        if s.depth() > csg::MAX_DEPTH {
+            return Err(self.src.error(
+                offset,
+                key,
+                format!(
+                    "CSG nodes and transforms nest deeper than {} levels here \
+                     (operands fold left to right, so `union` of n children is n deep; \
+                     group many solids in a nested `union`)",
+                    csg::MAX_DEPTH
+                ),
+            ));
+        }
+        Ok(s)
+    }
+
     /// Builds a non-mesh description into one shape: CSG trees and
     /// transformed primitives recursively, each operand keeping its own
     /// material as a part of the tree.
@@ -669,7 +687,7 @@ impl<'a> Loader<'a> {
             ShapeDesc::Transformed { transform, child } => {
                 let m = child.material.or(material);
                 let s = self.shape_of(child.shape, None, child.offset)?;
-                Arc::new(Placed::new(s, transform, m))
+                self.within_depth(Arc::new(Placed::new(s, transform, m)), offset, "transform")?
             }
             ShapeDesc::Csg { op, operands } => {
                 let mut it = operands.into_iter();
@@ -678,8 +696,9 @@ impl<'a> Loader<'a> {
                     .ok_or_else(|| self.src.error(offset, "csg", "a CSG node needs operands"))?;
                 let mut acc = operand(self, first)?;
                 for d in it {
+                    let at = d.offset;
                     let rhs = operand(self, d)?;
-                    acc = Arc::new(Csg::new(op, acc, rhs));
+                    acc = self.within_depth(Arc::new(Csg::new(op, acc, rhs)), at, op.name())?;
                 }
                 match material {
                     Some(m) => Arc::new(Placed::new(acc, Transform::IDENTITY, Some(m))),
