@@ -142,3 +142,34 @@ fn csg_trees_at_the_depth_limit_render_and_deeper_ones_are_refused() {
     assert_eq!(e.line, 4 + max + 1, "{e}");
     assert!(e.message.contains("nest deeper than"), "{e}");
 }
+
+#[test]
+fn huge_bounds_reach_both_builders_finite_and_render_alike() {
+    // obvhs indexed out of bounds on these (f32 surface areas overflowed),
+    // and Embree dropped the huge primitive (the plane rendered black).
+    let scenes = [
+        "plane { point 0 -1 0; size 1e30 }\nsphere {}\n",
+        "blob { kernel \"gaussian\"; b 1e-300; threshold 0.5\n point { center 0 0 0 }\n}\nsphere {}\n",
+    ];
+    for body in scenes {
+        let text = format!(
+            "camera {{ position 0 1 5; look-at 0 0 0 }}\npoint-light {{ position 3 3 5 }}\n{body}"
+        );
+        let s = load(&text).unwrap_or_else(|e| panic!("{e}"));
+        let embree = image(&s, Backend::Embree, 16, 12);
+        let bvh = image(&s, Backend::Bvh, 16, 12);
+        assert!(embree == bvh, "{body}: the backends differ");
+        // The bottom row sees the plane or the blob, not the background.
+        assert!(embree[embree.len() - 48..].iter().all(|&v| v > 0), "{body}");
+    }
+    // Embree gets instance transforms in f32: 1e60 would be infinite.
+    let e = fails(&format!(
+        "{CAMERA}object \"o\" {{ sphere {{}} }}\ninstance \"o\" {{ scale 1e30; scale 1e30 }}\n"
+    ));
+    assert_eq!((e.line, e.key.as_deref()), (3, Some("instance")), "{e}");
+    assert!(e.message.contains("more than 1e30"), "{e}");
+    let e = fails(&format!(
+        "{CAMERA}object \"o\" {{ sphere {{}} }}\ninstance \"o\" {{ scale 1e-20; scale 1e-20 }}\n"
+    ));
+    assert!(e.message.contains("inverse"), "{e}");
+}

@@ -10,6 +10,15 @@ use crate::math::{Ray, Transform};
 /// box surface.
 pub const BOX_PAD: f64 = 1.0 / (1u64 << 20) as f64;
 
+/// Largest coordinate magnitude of a box handed to a BVH builder. The
+/// builders weigh splits by f32 surface areas times primitive counts: a
+/// 1e30 box (a `plane { size 1e30 }`) squares to infinity, the costs turn
+/// to NaN and obvhs indexes out of bounds. At 1e12 a half area (3e24)
+/// times 2^31 primitives stays below `f32::MAX`. A box reaching past it is
+/// cut there, so both backends trace space within 1e12 of the origin: a
+/// ray from inside reaches every surface nearer than the cut.
+pub const MAX_BVH_COORD: f64 = 1e12;
+
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Aabb {
     pub min: DVec3,
@@ -123,10 +132,15 @@ impl Aabb {
         )
     }
 
-    /// The f32 box a BVH builder (Embree's or obvhs's) receives: padded by
-    /// [`BOX_PAD`], then rounded outward.
+    /// The f32 box a BVH builder (Embree's or obvhs's) receives: clamped to
+    /// [`MAX_BVH_COORD`], padded by [`BOX_PAD`], then rounded outward.
     pub fn to_bvh_f32(&self) -> ([f32; 3], [f32; 3]) {
-        self.padded(BOX_PAD, 0.0).to_f32_outward()
+        let (lo, hi) = (DVec3::splat(-MAX_BVH_COORD), DVec3::splat(MAX_BVH_COORD));
+        let clamped = Self {
+            min: self.min.clamp(lo, hi),
+            max: self.max.clamp(lo, hi),
+        };
+        clamped.padded(BOX_PAD, 0.0).to_f32_outward()
     }
 
     /// Parametric range `[t_enter, t_exit]` of the ray inside the box, clipped

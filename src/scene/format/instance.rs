@@ -5,7 +5,7 @@
 use crate::math::hash::{mix64, signed_unit};
 use crate::scene::kdl::Node;
 
-use super::fields::{Field, Fields};
+use super::fields::{Field, Fields, MAX_COORD};
 use super::materials::Materials;
 use super::source::Source;
 use super::Result;
@@ -85,6 +85,26 @@ pub fn compose(f: &Fields) -> Result<Transform> {
             f.node.span.start,
             f.kind(),
             "the composed transform is singular or not finite",
+        ));
+    }
+    // Embree receives the transform in f32 (and rays go into object space
+    // by its inverse): an entry past MAX_COORD is on its way to infinity.
+    let entries = |a: &glam::DAffine3| {
+        a.matrix3
+            .to_cols_array()
+            .into_iter()
+            .chain(a.translation.to_array())
+    };
+    let largest = entries(&transform.m)
+        .chain(entries(&transform.inv))
+        .fold(0.0f64, |m, v| m.max(v.abs()));
+    if largest > MAX_COORD {
+        return Err(f.src.error(
+            f.node.span.start,
+            f.kind(),
+            format!(
+                "the composed transform (or its inverse) has an entry of magnitude {largest:e}, more than {MAX_COORD:e}"
+            ),
         ));
     }
     Ok(transform)
