@@ -173,3 +173,22 @@ fn huge_bounds_reach_both_builders_finite_and_render_alike() {
     ));
     assert!(e.message.contains("inverse"), "{e}");
 }
+
+#[test]
+fn algebraic_expansion_is_paid_before_it_is_spent() {
+    // 100 KB of these took 22 s to expand (1 MB: minutes).
+    let term = "+0*(x+y+z+1)^16";
+    let eq = format!("x^2+y^2+z^2-1{}", term.repeat(100_000 / term.len()));
+    let start = Instant::now();
+    let e = fails(&with_equation("algebraic", &eq));
+    let elapsed = start.elapsed();
+    assert_eq!((e.line, e.key.as_deref()), (2, Some("equation")), "{e}");
+    assert!(e.message.contains("term operations"), "{e}");
+    assert!(elapsed < Duration::from_secs(2), "{elapsed:?}");
+    // A dense degree-16 expansion is well inside the budget.
+    load(&with_equation(
+        "algebraic",
+        "(x+y+z+1)^16 - (x+y+z)^8*(x-y+z+1)^8 - 1",
+    ))
+    .unwrap_or_else(|e| panic!("{e}"));
+}

@@ -17,6 +17,13 @@
 //! unknown names, and coefficients that overflow.
 
 use super::trivariate::Trivariate;
+
+/// Most term operations (a product of two terms, or one term carried
+/// through a sum) the expansion may take: about 0.7 s at the ~170 ns an
+/// operation measured. Each operation is paid before it is done, so an
+/// equation that would take minutes to expand (thousands of terms
+/// `+0*(x+y+z+1)^16`) is refused at once.
+pub const MAX_EXPANSION_WORK: u64 = 1 << 22;
 use crate::poly::MAX_DEGREE;
 use crate::shapes::nesting::Nesting;
 
@@ -38,6 +45,8 @@ struct Parser<'a> {
     pos: usize,
     params: &'a [(String, f64)],
     nesting: Nesting,
+    /// What is left of [`MAX_EXPANSION_WORK`].
+    budget: u64,
 }
 
 type R<T> = Result<T, ParseError>;
@@ -50,12 +59,15 @@ pub fn parse(equation: &str, params: &[(String, f64)]) -> R<Trivariate> {
         pos: 0,
         params,
         nesting: Nesting::default(),
+        budget: MAX_EXPANSION_WORK,
     };
     let lhs = p.sum()?;
     p.skip_ws();
     let f = if p.peek() == Some(b'=') {
         p.pos += 1;
+        let at = p.pos;
         let rhs = p.sum()?;
+        p.pay(at, (lhs.p.term_count() + rhs.p.term_count()) as u64)?;
         lhs.p.add(&rhs.p.scale(-1.0))
     } else {
         lhs.p
@@ -79,6 +91,27 @@ impl Parser<'_> {
             offset,
             message: message.into(),
         }
+    }
+
+    /// Takes `cost` from the expansion budget, or the error at `at`.
+    fn pay(&mut self, at: usize, cost: u64) -> R<()> {
+        match self.budget.checked_sub(cost) {
+            Some(left) => {
+                self.budget = left;
+                Ok(())
+            }
+            None => Err(self.expansion_error(at)),
+        }
+    }
+
+    fn expansion_error(&self, at: usize) -> ParseError {
+        self.err(
+            at,
+            format!(
+                "expanding the equation would take more than {MAX_EXPANSION_WORK} term operations; \
+                 write fewer or smaller products and powers"
+            ),
+        )
     }
 
     fn unexpected(&self, c: u8, wanted: &str) -> ParseError {
@@ -115,8 +148,10 @@ impl Parser<'_> {
                 Some(b'-') => -1.0,
                 _ => return Ok(acc),
             };
+            let at = self.pos;
             self.pos += 1;
             let r = self.product()?;
+            self.pay(at, (acc.p.term_count() + r.p.term_count()) as u64)?;
             acc = Val {
                 p: acc.p.add(&r.p.scale(sign)),
                 deg: acc.deg.max(r.deg),
@@ -143,11 +178,13 @@ impl Parser<'_> {
                         format!("the degree would be {deg}, more than {MAX_DEGREE}"),
                     ));
                 }
+                self.pay(at, acc.p.mul_cost(&r.p))?;
                 Val {
                     p: acc.p.mul(&r.p),
                     deg,
                 }
             } else {
+                self.pay(at, acc.p.term_count() as u64)?;
                 match r.p.as_constant() {
                     Some(k) if k != 0.0 => Val {
                         p: acc.p.scale(1.0 / k),
@@ -232,7 +269,10 @@ impl Parser<'_> {
             ));
         }
         let n = if base.deg == 0 { n.min(4096) } else { n } as u32;
-        let p = base.p.pow(n);
+        let p = base
+            .p
+            .pow_within(n, &mut self.budget)
+            .ok_or_else(|| self.expansion_error(at))?;
         if !p.is_finite() {
             return Err(self.err(at, "the power overflows"));
         }

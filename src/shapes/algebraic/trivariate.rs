@@ -116,19 +116,40 @@ impl Trivariate {
     }
 
     /// `self^n` by repeated squaring; the caller checks the degree.
-    pub fn pow(&self, mut n: u32) -> Self {
+    pub fn pow(&self, n: u32) -> Self {
+        let mut unlimited = u64::MAX;
+        self.pow_within(n, &mut unlimited)
+            .expect("an unlimited budget")
+    }
+
+    /// The cost [`Trivariate::mul`] takes: one term product per pair.
+    pub fn mul_cost(&self, o: &Self) -> u64 {
+        self.terms.len() as u64 * o.terms.len() as u64
+    }
+
+    /// `self^n`, each multiplication paid from `budget` (in term products,
+    /// [`Trivariate::mul_cost`]) before it is done; `None`, with nothing
+    /// more spent, when the next one costs more than is left.
+    pub fn pow_within(&self, mut n: u32, budget: &mut u64) -> Option<Self> {
+        let mut pay = |a: &Self, b: &Self| {
+            let cost = a.mul_cost(b);
+            *budget = budget.checked_sub(cost)?;
+            Some(())
+        };
         let mut base = self.clone();
         let mut acc = Self::constant(1.0);
         while n > 0 {
             if n & 1 == 1 {
+                pay(&acc, &base)?;
                 acc = acc.mul(&base);
             }
             n >>= 1;
             if n > 0 {
+                pay(&base, &base)?;
                 base = base.mul(&base);
             }
         }
-        acc
+        Some(acc)
     }
 
     /// `∂F/∂x_axis`.
