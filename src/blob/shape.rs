@@ -39,6 +39,7 @@ use crate::blob::bvh::ComponentBvh;
 use crate::blob::field::{Component, FieldVal, Iv, PointVal, RangeVal};
 use crate::blob::spans::{self, Scratch, Support, Walk};
 use crate::blob::tree::{BlendOp, Tree};
+use crate::implicit::solve::note_budget_exhausted;
 use crate::math::float::gamma;
 use crate::math::{Aabb, DVec3, Ray};
 use crate::poly::bernstein::sign_on_unit_interval;
@@ -48,6 +49,10 @@ use crate::shapes::{Crossing, NotSolid, Shape, SurfaceHit};
 /// Deepest bisection of a span in the robust path (2^-40 of its length).
 const MAX_DEPTH: u32 = 40;
 const MAX_ILLINOIS: u32 = 100;
+/// Most field enclosures the robust path evaluates on one span. Isolating
+/// the roots of a shipped blob takes far fewer; a span that needs more
+/// has a field no bisection resolves.
+const MAX_EVALS: u32 = 1 << 12;
 
 /// How rays are solved (see the module docs). `Auto` is the default and
 /// what scenes use unless they say otherwise.
@@ -347,11 +352,24 @@ impl Blob {
         gb: f64,
         depth: u32,
         t_max: f64,
+        evals: &mut u32,
         roots: &mut SmallVec<[f64; 8]>,
     ) {
         if ANY && !roots.is_empty() {
             return;
         }
+        // A field that oscillates faster than any bisection resolves
+        // (`sin(1e30 x)`) keeps every enclosure around τ, and the full tree
+        // to MAX_DEPTH is 2^40 cells: past the budget the span reports what
+        // it has found, and the give-up is counted like an implicit's.
+        if *evals >= MAX_EVALS {
+            if *evals == MAX_EVALS {
+                note_budget_exhausted();
+                *evals += 1;
+            }
+            return;
+        }
+        *evals += 1;
         let m = 0.5 * (a + b);
         let h = 0.5 * (b - a);
         let r = self.range(active, ray.at(m), ray.dir, dir_len, h);
@@ -375,8 +393,9 @@ impl Blob {
             return;
         }
         let gm = self.g(active, ray, m);
-        self.isolate::<ANY>(active, ray, dir_len, a, m, ga, gm, depth + 1, t_max, roots);
-        self.isolate::<ANY>(active, ray, dir_len, m, b, gm, gb, depth + 1, t_max, roots);
+        let d = depth + 1;
+        self.isolate::<ANY>(active, ray, dir_len, a, m, ga, gm, d, t_max, evals, roots);
+        self.isolate::<ANY>(active, ray, dir_len, m, b, gm, gb, d, t_max, evals, roots);
     }
 
     /// Illinois (modified regula falsi) on a bracket with a sign change.
@@ -486,11 +505,13 @@ impl Blob {
                 state: Some(state), ..
             }) if state != inside => {}
             Some(AnyBefore { t_max, .. }) => {
-                self.isolate::<true>(active, ray, dir_len, t0, t1, ga, gb, 0, t_max, roots)
+                let evals = &mut 0;
+                self.isolate::<true>(active, ray, dir_len, t0, t1, ga, gb, 0, t_max, evals, roots)
             }
             None => {
                 let t_max = f64::INFINITY;
-                self.isolate::<false>(active, ray, dir_len, t0, t1, ga, gb, 0, t_max, roots)
+                let evals = &mut 0;
+                self.isolate::<false>(active, ray, dir_len, t0, t1, ga, gb, 0, t_max, evals, roots)
             }
         }
         out.states.push(inside);

@@ -121,7 +121,7 @@ fn render_scene(
     // A search that gave up is a possible hole nobody sees: always say so.
     if gave_up > 0 {
         eprintln!(
-            "warning: {gave_up} implicit-surface searches stopped at their evaluation budget (`budget`, default {} per ray); those rays may miss a surface",
+            "warning: {gave_up} implicit-surface or blob searches stopped at their evaluation budget (`budget`, default {} per ray; a blob span has its own); those rays may miss a surface",
             rootray::implicit::solve::MAX_EVALS
         );
     }

@@ -43,6 +43,12 @@ pub fn budget_exhausted() -> u64 {
     EXHAUSTED.load(Ordering::Relaxed)
 }
 
+/// Counts one search that stopped at its budget (the blob's bisection
+/// reports here too, so `render` tells of both).
+pub fn note_budget_exhausted() {
+    EXHAUSTED.fetch_add(1, Ordering::Relaxed);
+}
+
 /// `g` along a ray, in the forms the solver needs.
 pub trait RayFunction {
     fn value(&mut self, t: f64) -> f64;
