@@ -192,3 +192,51 @@ fn algebraic_expansion_is_paid_before_it_is_spent() {
     ))
     .unwrap_or_else(|e| panic!("{e}"));
 }
+
+/// Renders `text` at `w` x `h` on both backends, each within `limit`.
+#[track_caller]
+fn renders_within(text: &str, w: u32, h: u32, limit: Duration) {
+    let s = load(text).unwrap_or_else(|e| panic!("{e}"));
+    for backend in [Backend::Embree, Backend::Bvh] {
+        let start = Instant::now();
+        image(&s, backend, w, h);
+        let elapsed = start.elapsed();
+        assert!(elapsed < limit, "{backend:?}: {elapsed:?}");
+    }
+}
+
+#[test]
+fn blob_isolation_stops_at_its_budget() {
+    // An 8x6 image of this leaf took more than 300 s: every bisection cell
+    // of the band |y| < 0.08 straddles τ, to 2^40 cells a span.
+    let leaf =
+        "camera { position 0 3.2 6.5; look-at 0 0 0; fov 40 }\npoint-light { position -4 8 6 }\n\
+        blob { kernel \"soft-object\"; radius 1; threshold 0.4\n\
+        implicit { equation \"y-0.08*sin(1e30*x)\"; bounds -2.5 -2 -2.5 2.5 2 2.5 }\n}\n";
+    renders_within(leaf, 8, 6, Duration::from_millis(500));
+    // Shadow rays along a segment's axis: 16 s at 32x24.
+    let segment =
+        "camera { position 0 2 6; look-at 0 0 0 }\ndirectional-light { direction 1 0 0 }\n\
+        blob { kernel \"soft-object\"; radius 1; threshold 0.4\n\
+        segment { from -1 0 0; to 1 0 0; radius 0.7 }\n}\n";
+    renders_within(segment, 32, 24, Duration::from_millis(500));
+}
+
+#[test]
+fn division_by_a_constant_zero_is_refused_by_both_equation_languages() {
+    // In `implicit` it loaded and spent the whole budget on every ray
+    // (batman.kdl with `(y/0)`: 4.9 CPU-s for 8x6).
+    for kind in ["algebraic", "implicit"] {
+        for (eq, at) in [
+            ("x^2+y^2/0-1", 7),
+            ("x^2 + y/(2-2) - 1", 7),
+            ("x^2+y/-0-1", 5),
+        ] {
+            let e = fails(&with_equation(kind, eq));
+            assert_eq!(e.key.as_deref(), Some("equation"), "{kind} {eq}: {e}");
+            assert_eq!(e.col, equation_col(kind) + at, "{kind} {eq}: {e}");
+            assert!(e.message.contains("division by zero"), "{kind} {eq}: {e}");
+        }
+    }
+    load(&with_equation("implicit", "x^2+y^2/(1-0.5)+z^2-1")).unwrap_or_else(|e| panic!("{e}"));
+}

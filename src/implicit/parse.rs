@@ -134,8 +134,16 @@ impl Parser<'_> {
         let first = operand(self)?;
         let mut rest = Vec::new();
         while let Some(c) = self.peek().filter(|c| ops.contains(c)) {
+            let at = self.pos;
             self.pos += 1;
-            rest.push((c as char, operand(self)?));
+            let e = operand(self)?;
+            if c == b'/' && constant_value(&e) == Some(0.0) {
+                // The algebraic parser's rule: a quotient by zero is no
+                // function, and its infinities leave the solver nothing to
+                // prune (it spends the whole budget on every ray).
+                return self.err(at, "division by zero");
+            }
+            rest.push((c as char, e));
         }
         Ok(if rest.is_empty() {
             first
@@ -368,6 +376,31 @@ pub fn emit(b: &mut TapeBuilder, e: &Expr) -> Node {
             }
         }
     }
+}
+
+/// Whether `e` names x, y or z.
+fn has_variable(e: &Expr) -> bool {
+    match e {
+        Expr::Num(_) => false,
+        Expr::Var(_) => true,
+        Expr::Neg(a) => has_variable(a),
+        Expr::Bin(_, l, r) => has_variable(l) || has_variable(r),
+        Expr::Chain(first, rest) => {
+            has_variable(first) || rest.iter().any(|(_, e)| has_variable(e))
+        }
+        Expr::Call(_, args) => args.iter().any(has_variable),
+    }
+}
+
+/// The value of an expression without variables (folded as the tape
+/// would fold it), else `None`.
+fn constant_value(e: &Expr) -> Option<f64> {
+    if has_variable(e) {
+        return None;
+    }
+    let mut b = TapeBuilder::new();
+    let n = emit(&mut b, e);
+    b.constant(n)
 }
 
 fn binary(b: &mut TapeBuilder, op: char, l: Node, r: Node) -> Node {

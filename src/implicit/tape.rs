@@ -107,6 +107,11 @@ impl TapeBuilder {
         Self::default()
     }
 
+    /// The value of `n` if it folded to a constant.
+    pub fn constant(&self, n: Node) -> Option<f64> {
+        self.constant_of(n)
+    }
+
     fn constant_of(&self, n: Node) -> Option<f64> {
         match self.ops[n.0 as usize] {
             Op::Const(c) => Some(c),
