@@ -240,3 +240,23 @@ fn division_by_a_constant_zero_is_refused_by_both_equation_languages() {
     }
     load(&with_equation("implicit", "x^2+y^2/(1-0.5)+z^2-1")).unwrap_or_else(|e| panic!("{e}"));
 }
+
+#[test]
+fn forty_thousand_top_level_spheres_load_in_linear_time() {
+    let spheres: Vec<String> = (0..40_000)
+        .map(|i| {
+            format!(
+                "sphere {{ center {} {} {}; radius 0.3 }}",
+                i % 100,
+                (i / 100) % 100,
+                i / 10_000
+            )
+        })
+        .collect();
+    let text = format!("{CAMERA}{}\n", spheres.join("\n"));
+    let start = Instant::now();
+    let s = load(&text).unwrap_or_else(|e| panic!("{e}"));
+    let elapsed = start.elapsed();
+    assert_eq!(s.world.prototypes[0].geometries.len(), 40_000);
+    assert!(elapsed < Duration::from_secs(2), "{elapsed:?}");
+}
