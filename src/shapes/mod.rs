@@ -11,6 +11,7 @@ pub mod convex;
 pub mod cuboid;
 pub mod mesh;
 pub mod mesh_solid;
+pub mod nesting;
 pub mod placed;
 pub mod plane;
 pub mod quadric;
@@ -153,6 +154,13 @@ pub trait Shape: Send + Sync + Debug {
     /// Heap and inline bytes, for `rootray info`.
     fn memory_bytes(&self) -> usize {
         std::mem::size_of_val(self)
+    }
+
+    /// How many composite shapes (CSG nodes, transformed shapes) nest
+    /// inside this one, itself included: a ray recurses that deep, so the
+    /// render threads' stack bounds it (the CSG depth limit).
+    fn depth(&self) -> u32 {
+        0
     }
 }
 

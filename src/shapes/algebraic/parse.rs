@@ -17,7 +17,15 @@
 //! unknown names, and coefficients that overflow.
 
 use super::trivariate::Trivariate;
+
+/// Most term operations (a product of two terms, or one term carried
+/// through a sum) the expansion may take: about 0.7 s at the ~170 ns an
+/// operation measured. Each operation is paid before it is done, so an
+/// equation that would take minutes to expand (thousands of terms
+/// `+0*(x+y+z+1)^16`) is refused at once.
+pub const MAX_EXPANSION_WORK: u64 = 1 << 22;
 use crate::poly::MAX_DEGREE;
+use crate::shapes::nesting::Nesting;
 
 /// A parse error: byte offset into the equation and message.
 #[derive(Clone, Debug, PartialEq)]
@@ -36,6 +44,9 @@ struct Parser<'a> {
     s: &'a [u8],
     pos: usize,
     params: &'a [(String, f64)],
+    nesting: Nesting,
+    /// What is left of [`MAX_EXPANSION_WORK`].
+    budget: u64,
 }
 
 type R<T> = Result<T, ParseError>;
@@ -47,12 +58,16 @@ pub fn parse(equation: &str, params: &[(String, f64)]) -> R<Trivariate> {
         s: equation.as_bytes(),
         pos: 0,
         params,
+        nesting: Nesting::default(),
+        budget: MAX_EXPANSION_WORK,
     };
     let lhs = p.sum()?;
     p.skip_ws();
     let f = if p.peek() == Some(b'=') {
         p.pos += 1;
+        let at = p.pos;
         let rhs = p.sum()?;
+        p.pay(at, (lhs.p.term_count() + rhs.p.term_count()) as u64)?;
         lhs.p.add(&rhs.p.scale(-1.0))
     } else {
         lhs.p
@@ -76,6 +91,27 @@ impl Parser<'_> {
             offset,
             message: message.into(),
         }
+    }
+
+    /// Takes `cost` from the expansion budget, or the error at `at`.
+    fn pay(&mut self, at: usize, cost: u64) -> R<()> {
+        match self.budget.checked_sub(cost) {
+            Some(left) => {
+                self.budget = left;
+                Ok(())
+            }
+            None => Err(self.expansion_error(at)),
+        }
+    }
+
+    fn expansion_error(&self, at: usize) -> ParseError {
+        self.err(
+            at,
+            format!(
+                "expanding the equation would take more than {MAX_EXPANSION_WORK} term operations; \
+                 write fewer or smaller products and powers"
+            ),
+        )
     }
 
     fn unexpected(&self, c: u8, wanted: &str) -> ParseError {
@@ -112,8 +148,10 @@ impl Parser<'_> {
                 Some(b'-') => -1.0,
                 _ => return Ok(acc),
             };
+            let at = self.pos;
             self.pos += 1;
             let r = self.product()?;
+            self.pay(at, (acc.p.term_count() + r.p.term_count()) as u64)?;
             acc = Val {
                 p: acc.p.add(&r.p.scale(sign)),
                 deg: acc.deg.max(r.deg),
@@ -140,11 +178,13 @@ impl Parser<'_> {
                         format!("the degree would be {deg}, more than {MAX_DEGREE}"),
                     ));
                 }
+                self.pay(at, acc.p.mul_cost(&r.p))?;
                 Val {
                     p: acc.p.mul(&r.p),
                     deg,
                 }
             } else {
+                self.pay(at, acc.p.term_count() as u64)?;
                 match r.p.as_constant() {
                     Some(k) if k != 0.0 => Val {
                         p: acc.p.scale(1.0 / k),
@@ -162,8 +202,18 @@ impl Parser<'_> {
         }
     }
 
+    /// Every recursion of the grammar passes here, so the nesting is
+    /// counted here.
     fn unary(&mut self) -> R<Val> {
         self.skip_ws();
+        let at = self.pos;
+        self.nesting.enter().map_err(|m| self.err(at, m))?;
+        let v = self.unary_inner();
+        self.nesting.leave();
+        v
+    }
+
+    fn unary_inner(&mut self) -> R<Val> {
         match self.peek() {
             Some(b'-') => {
                 self.pos += 1;
@@ -219,7 +269,10 @@ impl Parser<'_> {
             ));
         }
         let n = if base.deg == 0 { n.min(4096) } else { n } as u32;
-        let p = base.p.pow(n);
+        let p = base
+            .p
+            .pow_within(n, &mut self.budget)
+            .ok_or_else(|| self.expansion_error(at))?;
         if !p.is_finite() {
             return Err(self.err(at, "the power overflows"));
         }
