@@ -21,6 +21,7 @@ mod fractals;
 mod implicits;
 mod instance;
 mod materials;
+mod meshes;
 mod primitives;
 mod scatter;
 mod settings;
@@ -37,6 +38,7 @@ use crate::scene::kdl::{Document, Node};
 
 use self::fields::Fields;
 use self::materials::Materials;
+use self::meshes::{InstancedPart, MeshCache, MeshFile, MeshImport};
 use self::primitives::{Context, PrimitiveDesc, SceneClock, ShapeDesc};
 use self::source::Source;
 use crate::accel::group::Group;
@@ -240,10 +242,23 @@ enum Placements<'a> {
     },
 }
 
+/// A placement inside an object.
+#[derive(Clone)]
+enum Child<'a> {
+    /// A placement node (`instance`, `instance-array`, ...).
+    Node(&'a Node<'a>),
+    /// A mesh file's part placed more than once, by the `mesh` node `at`.
+    Part {
+        at: &'a Node<'a>,
+        prototype: u32,
+        part: Arc<InstancedPart>,
+    },
+}
+
 /// An object: its own geometry (if any) and the placements inside it.
 struct ObjectDef<'a> {
     proto: Option<u32>,
-    children: Vec<&'a Node<'a>>,
+    children: Vec<Child<'a>>,
     /// `nesting="forward"`: placed as one [`Group`] primitive whose inner
     /// BVH holds its contents once, instead of being flattened.
     forward: bool,
@@ -261,20 +276,12 @@ fn nesting(f: &Fields) -> Result<bool> {
     }
 }
 
-/// A mesh file's geometries with this decode's material ids, shared by
-/// every `mesh` node naming it.
-type MeshFile = Arc<Vec<(Arc<TriangleMesh>, Option<u32>)>>;
-
-/// A mesh file as imported, kept across decodes: its meshes with indices
-/// into its own materials, which each decode adds to its material list
-/// afresh (a decode starts from an empty list, so ids from another decode
-/// would point past it).
-struct MeshImport {
-    meshes: Vec<(Arc<TriangleMesh>, Option<usize>)>,
-    materials: Vec<import::ImportedMaterial>,
+/// What a primitive node builds: geometry for the object holding it, and
+/// (a `mesh` file's reused parts) placements inside that object.
+struct Built<'a> {
+    geometries: Vec<Geometry>,
+    parts: Vec<Child<'a>>,
 }
-
-type MeshCache = HashMap<PathBuf, Arc<MeshImport>>;
 
 struct Loader<'a> {
     src: &'a Source<'a>,
@@ -298,7 +305,10 @@ struct Loader<'a> {
     top_level: Option<u32>,
     meshes: MeshCache,
     /// The mesh files of this decode, their materials added.
-    mesh_files: HashMap<PathBuf, MeshFile>,
+    mesh_files: HashMap<PathBuf, Arc<MeshFile>>,
+    /// The prototype of each instanced mesh-file part, by file, part and
+    /// the `mesh` node's material.
+    part_prototypes: HashMap<(PathBuf, usize, Option<u32>), u32>,
     clock: &'a SceneClock,
     overrides: &'a Overrides,
     kinds: RefCell<BTreeSet<&'static str>>,
@@ -326,6 +336,7 @@ impl<'a> Loader<'a> {
             top_level: None,
             meshes,
             mesh_files: HashMap::new(),
+            part_prototypes: HashMap::new(),
             clock,
             overrides,
             kinds: RefCell::new(BTreeSet::new()),
@@ -426,20 +437,22 @@ impl<'a> Loader<'a> {
         let Some(desc) = self.decode_primitive(node) else {
             return Ok(());
         };
-        let geometries = self.build(desc?)?;
+        let built = self.build(node, desc?)?;
         match self.top_level {
-            Some(proto) => {
-                self.prototypes[proto as usize]
-                    .geometries
-                    .extend(geometries);
-                Ok(())
-            }
+            Some(proto) => self.prototypes[proto as usize]
+                .geometries
+                .extend(built.geometries),
+            None if built.geometries.is_empty() => {}
             None => {
-                let proto = self.add_prototype(TOP_LEVEL_OBJECT.to_string(), geometries);
+                let proto = self.add_prototype(TOP_LEVEL_OBJECT.to_string(), built.geometries);
                 self.top_level = Some(proto);
-                self.add_instance(node, proto, Transform::IDENTITY, None)
+                self.add_instance(node, proto, Transform::IDENTITY, None)?;
             }
         }
+        for part in &built.parts {
+            self.place_child(part, &Transform::IDENTITY, None, &mut Vec::new())?;
+        }
+        Ok(())
     }
 
     fn decode_primitive(&self, node: &Node) -> Option<Result<PrimitiveDesc>> {
@@ -468,9 +481,11 @@ impl<'a> Loader<'a> {
         let mut children = Vec::new();
         for child in contents {
             if let Some(desc) = self.decode_primitive(child) {
-                geometries.extend(self.build(desc?)?);
+                let built = self.build(child, desc?)?;
+                geometries.extend(built.geometries);
+                children.extend(built.parts);
             } else {
-                children.push(child);
+                children.push(Child::Node(child));
             }
         }
         if geometries.is_empty() && children.is_empty() {
@@ -492,7 +507,7 @@ impl<'a> Loader<'a> {
         Ok(())
     }
 
-    /// Pass 3: a top-level `instance`, `instance-array` or `scatter`.
+    /// Pass 3: a top-level placement node ([`PLACEMENTS`]).
     fn placement(&mut self, node: &'a Node<'a>) -> Result<()> {
         let mut stack = Vec::new();
         match self.placements_of(node)? {
@@ -626,32 +641,60 @@ impl<'a> Loader<'a> {
             self.add_instance(at, proto, transform, material)?;
         }
         stack.push(object);
-        for child in children {
-            match self.placements_of(child)? {
-                Placements::One {
-                    object: inner,
-                    transform: t,
-                    material: m,
-                } => self.flatten(child, inner, transform.then(&t), m.or(material), stack)?,
-                Placements::Bulk {
-                    object: inner,
-                    placements,
-                    material: m,
-                } => {
-                    let placements = if transform.is_identity() {
-                        placements
-                    } else {
-                        placements
-                            .iter()
-                            .map(|a| Affine32::from_affine(&(transform.m * a.affine())))
-                            .collect()
-                    };
-                    self.flatten_bulk(child, inner, placements, m.or(material), stack)?
-                }
-            }
+        for child in &children {
+            self.place_child(child, &transform, material, stack)?;
         }
         stack.pop();
         Ok(())
+    }
+
+    /// One placement inside an object placed by `transform`, flattened.
+    fn place_child(
+        &mut self,
+        child: &Child<'a>,
+        transform: &Transform,
+        material: Option<u32>,
+        stack: &mut Vec<&'a str>,
+    ) -> Result<()> {
+        let outer = |placements: Vec<Affine32>| {
+            if transform.is_identity() {
+                placements
+            } else {
+                placements
+                    .iter()
+                    .map(|a| Affine32::from_affine(&(transform.m * a.affine())))
+                    .collect()
+            }
+        };
+        let child = match child {
+            Child::Node(node) => *node,
+            Child::Part {
+                at,
+                prototype,
+                part,
+            } => {
+                self.check_instance_count(at, part.placement_count() as u128)?;
+                for t in &part.one {
+                    self.add_instance(at, *prototype, transform.then(t), material)?;
+                }
+                if !part.bulk.is_empty() {
+                    self.add_run(at, *prototype, outer(part.bulk.clone()), material)?;
+                }
+                return Ok(());
+            }
+        };
+        match self.placements_of(child)? {
+            Placements::One {
+                object: inner,
+                transform: t,
+                material: m,
+            } => self.flatten(child, inner, transform.then(&t), m.or(material), stack),
+            Placements::Bulk {
+                object: inner,
+                placements,
+                material: m,
+            } => self.flatten_bulk(child, inner, outer(placements), m.or(material), stack),
+        }
     }
 
     /// [`Self::flatten`] for many placements of one object given as f32
@@ -672,6 +715,35 @@ impl<'a> Loader<'a> {
         let (proto, children) = (def.proto, def.children.clone());
         stack.push(object);
         for child in children {
+            let child = match child {
+                Child::Node(node) => node,
+                Child::Part {
+                    at,
+                    prototype,
+                    part,
+                } => {
+                    // Every outer record after every placement of the part:
+                    // one run.
+                    let count = placements.len() as u128 * part.placement_count() as u128;
+                    self.check_instance_count(at, count)?;
+                    let mut composed = Vec::with_capacity(count as usize);
+                    for a in &placements {
+                        let outer = a.affine();
+                        composed.extend(
+                            part.one
+                                .iter()
+                                .map(|t| Affine32::from_affine(&(outer * t.m)))
+                                .chain(
+                                    part.bulk
+                                        .iter()
+                                        .map(|b| Affine32::from_affine(&(outer * b.affine()))),
+                                ),
+                        );
+                    }
+                    self.add_run(at, prototype, composed, material)?;
+                    continue;
+                }
+            };
             let (inner, composed, m) = match self.placements_of(child)? {
                 Placements::One {
                     object: inner,
@@ -745,19 +817,16 @@ impl<'a> Loader<'a> {
         Ok(proto)
     }
 
-    /// Turns a description into geometry, loading mesh files.
-    fn build(&mut self, desc: PrimitiveDesc) -> Result<Vec<Geometry>> {
+    /// Turns the description of primitive `node` into geometry, loading
+    /// mesh files.
+    fn build(&mut self, node: &'a Node<'a>, desc: PrimitiveDesc) -> Result<Built<'a>> {
         let material = desc.material.unwrap_or(0);
-        let shape = |kind: GeometryKind| vec![Geometry { kind, material }];
+        let shape = |kind: GeometryKind| Built {
+            geometries: vec![Geometry { kind, material }],
+            parts: Vec::new(),
+        };
         Ok(match desc.shape {
-            ShapeDesc::Mesh { path } => self
-                .mesh_file(&path, desc.offset)?
-                .iter()
-                .map(|(mesh, own)| Geometry {
-                    kind: GeometryKind::Mesh(mesh.clone()),
-                    material: desc.material.or(*own).unwrap_or(0),
-                })
-                .collect(),
+            ShapeDesc::Mesh { path } => self.mesh_parts(node, &path, desc.material, desc.offset)?,
             ShapeDesc::Triangles(mesh) => shape(GeometryKind::Mesh(mesh)),
             // The geometry's own material applies to every part without
             // one, so the shape needs no material wrapper of its own.
@@ -767,6 +836,45 @@ impl<'a> Loader<'a> {
                 desc.offset,
             )?)),
         })
+    }
+
+    /// A `mesh` node: the file's parts placed once as geometry of the
+    /// holding object, the others as a prototype each, placed inside it
+    /// ([`meshes`]).
+    fn mesh_parts(
+        &mut self,
+        node: &'a Node<'a>,
+        path: &Path,
+        material: Option<u32>,
+        offset: usize,
+    ) -> Result<Built<'a>> {
+        let file = self.mesh_file(path, offset)?;
+        let geometry = |(mesh, own): &(Arc<TriangleMesh>, Option<usize>)| Geometry {
+            kind: GeometryKind::Mesh(mesh.clone()),
+            material: material.or(file.material(*own)).unwrap_or(0),
+        };
+        let geometries = file.import.baked.iter().map(geometry).collect();
+        let mut parts = Vec::new();
+        for (k, part) in file.import.instanced.iter().enumerate() {
+            let key = (path.to_path_buf(), k, material);
+            let prototype = match self.part_prototypes.get(&key) {
+                Some(&p) => p,
+                None => {
+                    let p = self.add_prototype(
+                        format!("{}:{}", path.display(), part.name),
+                        part.meshes.iter().map(geometry).collect(),
+                    );
+                    self.part_prototypes.insert(key, p);
+                    p
+                }
+            };
+            parts.push(Child::Part {
+                at: node,
+                prototype,
+                part: part.clone(),
+            });
+        }
+        Ok(Built { geometries, parts })
     }
 
     /// Builds a non-mesh description into one shape: CSG trees and
@@ -830,18 +938,25 @@ impl<'a> Loader<'a> {
                 // A mesh as a solid (a CSG operand or a transformed
                 // primitive): the file's meshes merged, closed and oriented.
                 let file = self.mesh_file(&path, offset)?;
+                let copies = file.import.copies().map_err(|e| {
+                    self.src.error(
+                        offset,
+                        "mesh",
+                        format!("cannot use the mesh as a solid: {e}"),
+                    )
+                })?;
                 let mut merged = TriangleMesh {
                     name: path.display().to_string(),
                     ..TriangleMesh::default()
                 };
-                for (m, _) in file.iter() {
+                for (m, _) in &copies {
                     let base = merged.positions.len() as u32;
                     merged.positions.extend_from_slice(&m.positions);
                     merged
                         .indices
                         .extend(m.indices.iter().map(|t| t.map(|i| i + base)));
                 }
-                let file_material = file.first().and_then(|(_, own)| *own);
+                let file_material = copies.first().and_then(|(_, own)| file.material(*own));
                 let solid = MeshSolid::new(Arc::new(merged)).map_err(|e| {
                     self.src.error(
                         offset,
@@ -860,7 +975,7 @@ impl<'a> Loader<'a> {
 
     /// Imports a mesh file once and registers its materials as
     /// `"<path from the scene's directory>:<material name>"`.
-    fn mesh_file(&mut self, path: &Path, offset: usize) -> Result<MeshFile> {
+    fn mesh_file(&mut self, path: &Path, offset: usize) -> Result<Arc<MeshFile>> {
         if let Some(m) = self.mesh_files.get(path) {
             return Ok(m.clone());
         }
@@ -882,13 +997,10 @@ impl<'a> Loader<'a> {
                     .add_unique(format!("{shown}:{}", m.name), m.material.clone())
             })
             .collect();
-        let file: MeshFile = Arc::new(
-            imported
-                .meshes
-                .iter()
-                .map(|(mesh, own)| (mesh.clone(), own.and_then(|i| ids.get(i).copied())))
-                .collect(),
-        );
+        let file = Arc::new(MeshFile {
+            import: imported,
+            ids,
+        });
         self.mesh_files.insert(path.to_path_buf(), file.clone());
         Ok(file)
     }
@@ -899,16 +1011,9 @@ impl<'a> Loader<'a> {
         if !path.is_file() {
             return Err(fail(format!("mesh file `{}` not found", path.display())));
         }
-        let imported = import::import(path)
-            .map_err(|e| fail(format!("cannot import `{}`: {e}", path.display())))?;
-        Ok(MeshImport {
-            meshes: imported
-                .meshes
-                .into_iter()
-                .map(|m| (Arc::new(m.mesh), m.material))
-                .collect(),
-            materials: imported.materials,
-        })
+        let cannot = |e: String| fail(format!("cannot import `{}`: {e}", path.display()));
+        let imported = import::import(path).map_err(|e| cannot(e.to_string()))?;
+        MeshImport::new(imported).map_err(cannot)
     }
 
     fn add_prototype(&mut self, name: String, geometries: Vec<Geometry>) -> u32 {

@@ -1,12 +1,13 @@
 //! glTF 2.0 (`.gltf` with external or embedded buffers, and binary `.glb`).
 //!
 //! The default scene (else the first) is walked from its root nodes; each
-//! node's transform is composed with its parents' and **baked into the
-//! vertices** of a copy of every triangle primitive of its mesh. Baking keeps
-//! a glTF file usable anywhere a mesh is (inside an `object` next to spheres,
-//! under an instance transform) with no second level of instancing; a mesh
-//! used by several nodes is copied once per node. Mirroring transforms flip
-//! the winding back so geometric normals keep pointing outward.
+//! node's transform is composed with its parents' (in f64). Every glTF mesh
+//! a node reaches is read once, as one [`ImportedPart`] (its triangle
+//! primitives), and each node using it adds a placement: the composed
+//! transform, or, for a node with `EXT_mesh_gpu_instancing`, one record per
+//! instance (the node's transform after the instance's translation,
+//! rotation and scale). A node graph that reuses nodes thus costs one
+//! placement per path through it, not a copy of the mesh.
 //!
 //! Only triangle primitives are read; others (points, lines, strips, fans) are
 //! skipped, and a file with nothing else is refused. Images are never decoded
@@ -19,24 +20,47 @@ use std::path::Path;
 
 use ::gltf::accessor::{DataType, Dimensions};
 use ::gltf::mesh::Mode;
-use ::gltf::{Accessor, Node};
+use ::gltf::{Accessor, Document, Node};
 
-use super::{ImportError, Imported, ImportedMaterial, ImportedMesh};
-use crate::math::{DMat3, DMat4, DVec3};
+use super::{ImportError, Imported, ImportedMaterial, ImportedMesh, ImportedPart};
+use glam::DAffine3;
+
+use crate::math::{DMat4, DQuat, DVec3, Transform};
+use crate::scene::format::MAX_INSTANCES;
 use crate::scene::material::Material;
 use crate::shapes::mesh::TriangleMesh;
+use crate::world::Affine32;
 
 /// Deepest node hierarchy accepted, and most node visits (a DAG that reuses
-/// nodes could otherwise expand exponentially).
+/// nodes could otherwise expand exponentially; each visit of a node with a
+/// mesh is one placement).
 const MAX_DEPTH: usize = 256;
-const MAX_VISITS: usize = 1 << 20;
+pub const MAX_VISITS: usize = 1 << 20;
+
+/// The extension for instances given as accessors of a node.
+const GPU_INSTANCING: &str = "EXT_mesh_gpu_instancing";
 
 fn parse_error(e: impl std::fmt::Display) -> ImportError {
     ImportError::Parse(format!("glTF: {e}"))
 }
 
+/// The document, validated, with [`GPU_INSTANCING`] accepted when the file
+/// requires it (the gltf crate refuses required extensions it does not
+/// know; this importer reads that one itself).
+fn open(path: &Path) -> Result<::gltf::Gltf, ImportError> {
+    let bytes = std::fs::read(path).map_err(parse_error)?;
+    let raw = ::gltf::Gltf::from_slice_without_validation(&bytes).map_err(parse_error)?;
+    let mut json = raw.document.into_json();
+    json.extensions_required.retain(|e| e != GPU_INSTANCING);
+    let document = Document::from_json(json).map_err(parse_error)?;
+    Ok(::gltf::Gltf {
+        document,
+        blob: raw.blob,
+    })
+}
+
 pub fn load(path: &Path) -> Result<Imported, ImportError> {
-    let file = ::gltf::Gltf::open(path).map_err(parse_error)?;
+    let file = open(path)?;
     let base = path.parent().unwrap_or(Path::new("."));
     let buffers = ::gltf::import_buffers(&file.document, Some(base), file.blob.clone())
         .map_err(|e| parse_error(format!("cannot load its buffers: {e}")))?;
@@ -46,12 +70,15 @@ pub fn load(path: &Path) -> Result<Imported, ImportError> {
         .or_else(|| doc.scenes().next())
         .ok_or_else(|| parse_error("the file has no scene"))?;
     let mut walk = Walk {
+        doc,
         buffers: buffers.iter().map(|b| &b.0[..]).collect(),
         out: Imported::default(),
         materials: HashMap::new(),
+        parts: HashMap::new(),
         skipped: Vec::new(),
         stack: Vec::new(),
         visits: 0,
+        bulk: 0,
     };
     for node in scene.nodes() {
         walk.node(&node, DMat4::IDENTITY)?;
@@ -68,14 +95,19 @@ pub fn load(path: &Path) -> Result<Imported, ImportError> {
 }
 
 struct Walk<'b> {
+    doc: &'b Document,
     buffers: Vec<&'b [u8]>,
     out: Imported,
     /// glTF material index → index in `out.materials`.
     materials: HashMap<usize, usize>,
+    /// glTF mesh index → index in `out.parts` (`None`: no triangles).
+    parts: HashMap<usize, Option<usize>>,
     skipped: Vec<String>,
     /// Nodes on the path from the root, to detect cycles.
     stack: Vec<usize>,
     visits: usize,
+    /// Records read from GPU instancing so far.
+    bulk: usize,
 }
 
 impl Walk<'_> {
@@ -85,7 +117,10 @@ impl Walk<'_> {
             return Err(parse_error(format!("node {i} is its own ancestor")));
         }
         if self.stack.len() >= MAX_DEPTH || self.visits >= MAX_VISITS {
-            return Err(parse_error("node hierarchy is too deep or too large"));
+            return Err(parse_error(format!(
+                "the node hierarchy is too deep or too large (more than {MAX_DEPTH} levels \
+                 or {MAX_VISITS} node visits)"
+            )));
         }
         self.visits += 1;
         let local = DMat4::from_cols_array_2d(&node.transform().matrix().map(|c| c.map(f64::from)));
@@ -94,24 +129,15 @@ impl Walk<'_> {
             return Err(parse_error(format!("node {i} has a non-finite transform")));
         }
         if let Some(mesh) = node.mesh() {
-            for prim in mesh.primitives() {
-                if prim.mode() != Mode::Triangles {
-                    self.skipped.push(format!("{:?}", prim.mode()));
-                    continue;
+            if let Some(part) = self.part(&mesh)? {
+                if m != DMat4::IDENTITY && Transform::from_affine(DAffine3::from_mat4(m)).is_none()
+                {
+                    return Err(parse_error(format!("node {i}: singular transform")));
                 }
-                let name = format!(
-                    "{}#{}",
-                    mesh.name()
-                        .map_or_else(|| format!("mesh {}", mesh.index()), String::from),
-                    prim.index()
-                );
-                let mut tri = self.primitive(&prim, &name)?;
-                bake(&mut tri, &m).map_err(|e| parse_error(format!("node {i}: {e}")))?;
-                let material = self.material(&prim.material());
-                self.out.meshes.push(ImportedMesh {
-                    mesh: tri,
-                    material,
-                });
+                match self.gpu_instances(node, &m)? {
+                    Some(records) => self.out.parts[part].bulk.extend(records),
+                    None => self.out.parts[part].placements.push(m),
+                }
             }
         }
         self.stack.push(i);
@@ -120,6 +146,170 @@ impl Walk<'_> {
         }
         self.stack.pop();
         Ok(())
+    }
+
+    /// The part of a glTF mesh, its triangle primitives read on first use;
+    /// `None` for a mesh without triangles.
+    fn part(&mut self, mesh: &::gltf::Mesh) -> Result<Option<usize>, ImportError> {
+        if let Some(&p) = self.parts.get(&mesh.index()) {
+            return Ok(p);
+        }
+        let mesh_name = mesh
+            .name()
+            .map_or_else(|| format!("mesh {}", mesh.index()), String::from);
+        let first = self.out.meshes.len();
+        for prim in mesh.primitives() {
+            if prim.mode() != Mode::Triangles {
+                self.skipped.push(format!("{:?}", prim.mode()));
+                continue;
+            }
+            let name = format!("{mesh_name}#{}", prim.index());
+            let tri = self.primitive(&prim, &name)?;
+            let material = self.material(&prim.material());
+            self.out.meshes.push(ImportedMesh {
+                mesh: tri,
+                material,
+            });
+        }
+        let part = (self.out.meshes.len() > first).then(|| {
+            self.out.parts.push(ImportedPart {
+                name: mesh_name,
+                meshes: first..self.out.meshes.len(),
+                placements: Vec::new(),
+                bulk: Vec::new(),
+            });
+            self.out.parts.len() - 1
+        });
+        self.parts.insert(mesh.index(), part);
+        Ok(part)
+    }
+
+    /// The records of a node's `EXT_mesh_gpu_instancing` (each instance's
+    /// translation, rotation and scale, then the node's transform `m`), or
+    /// `None` without the extension.
+    fn gpu_instances(
+        &mut self,
+        node: &Node,
+        m: &DMat4,
+    ) -> Result<Option<Vec<Affine32>>, ImportError> {
+        let Some(ext) = node.extension_value(GPU_INSTANCING) else {
+            return Ok(None);
+        };
+        let i = node.index();
+        let err = |what: String| parse_error(format!("node {i}: {GPU_INSTANCING}: {what}"));
+        let attributes = ext
+            .get("attributes")
+            .and_then(|a| a.as_object())
+            .ok_or_else(|| err("has no `attributes` object".into()))?;
+        let mut count = None;
+        let mut accessor = |name: &str| -> Result<Option<Accessor>, ImportError> {
+            let Some(v) = attributes.get(name) else {
+                return Ok(None);
+            };
+            let acc = v
+                .as_u64()
+                .and_then(|k| self.doc.accessors().nth(k as usize))
+                .ok_or_else(|| err(format!("`{name}` is not an accessor index")))?;
+            match count {
+                Some(n) if n != acc.count() => {
+                    return Err(err(format!(
+                        "`{name}` has {} elements, another attribute {n}",
+                        acc.count()
+                    )))
+                }
+                _ => count = Some(acc.count()),
+            }
+            Ok(Some(acc))
+        };
+        let (t, r, s) = (
+            accessor("TRANSLATION")?,
+            accessor("ROTATION")?,
+            accessor("SCALE")?,
+        );
+        let Some(n) = count else {
+            return Err(err("names none of TRANSLATION, ROTATION, SCALE".into()));
+        };
+        if self.bulk as u128 + n as u128 > MAX_INSTANCES as u128 {
+            return Err(err(format!(
+                "{} instances and {n} more: at most {MAX_INSTANCES}",
+                self.bulk
+            )));
+        }
+        let vec3 = |w: &Self,
+                    acc: Option<Accessor>,
+                    name: &str,
+                    default: DVec3|
+         -> Result<Vec<DVec3>, ImportError> {
+            match acc {
+                None => Ok(vec![default; n]),
+                Some(acc) => {
+                    w.check(&acc, &[DataType::F32], Dimensions::Vec3)
+                        .map_err(|e| err(format!("`{name}`: {e}")))?;
+                    Ok(w.items::<[f32; 3]>(acc)
+                        .map(|v| DVec3::from_array(v.map(f64::from)))
+                        .collect())
+                }
+            }
+        };
+        let translations = vec3(self, t, "TRANSLATION", DVec3::ZERO)?;
+        let scales = vec3(self, s, "SCALE", DVec3::ONE)?;
+        let rotations: Vec<[f64; 4]> = match r {
+            None => vec![[0.0, 0.0, 0.0, 1.0]; n],
+            Some(acc) => {
+                self.check(
+                    &acc,
+                    &[DataType::F32, DataType::I8, DataType::I16],
+                    Dimensions::Vec4,
+                )
+                .map_err(|e| err(format!("`ROTATION`: {e}")))?;
+                // Normalized integers as the glTF specification maps them.
+                match acc.data_type() {
+                    DataType::I8 => self
+                        .items::<[i8; 4]>(acc)
+                        .map(|q| q.map(|c| (f64::from(c) / 127.0).max(-1.0)))
+                        .collect(),
+                    DataType::I16 => self
+                        .items::<[i16; 4]>(acc)
+                        .map(|q| q.map(|c| (f64::from(c) / 32767.0).max(-1.0)))
+                        .collect(),
+                    _ => self
+                        .items::<[f32; 4]>(acc)
+                        .map(|q| q.map(f64::from))
+                        .collect(),
+                }
+            }
+        };
+        let node_m = DAffine3::from_mat4(*m);
+        let mut records = Vec::with_capacity(n);
+        for k in 0..n {
+            let q = DQuat::from_array(rotations[k]);
+            let len = q.length();
+            let bad = |what: &str| err(format!("instance {k}: {what}"));
+            if !(len.is_finite() && len > 0.0) {
+                return Err(bad("the rotation is not a non-zero finite quaternion"));
+            }
+            let local =
+                DAffine3::from_scale_rotation_translation(scales[k], q / len, translations[k]);
+            let record = Affine32::from_affine(&(node_m * local));
+            if record.checked_transform().is_none() {
+                return Err(bad("the transform is singular or not finite"));
+            }
+            records.push(record);
+        }
+        self.bulk += n;
+        Ok(Some(records))
+    }
+
+    /// The elements of an accessor already [checked](Self::check).
+    fn items<T: ::gltf::accessor::Item + 'static>(
+        &self,
+        acc: Accessor,
+    ) -> impl Iterator<Item = T> + '_ {
+        ::gltf::accessor::Iter::new(acc, |b: ::gltf::Buffer| {
+            self.buffers.get(b.index()).copied()
+        })
+        .into_iter()
+        .flatten()
     }
 
     fn primitive(&self, prim: &::gltf::Primitive, name: &str) -> Result<TriangleMesh, ImportError> {
@@ -221,33 +411,4 @@ impl Walk<'_> {
             out.len() - 1
         }))
     }
-}
-
-/// Applies `m` to positions (and its inverse transpose to normals).
-fn bake(mesh: &mut TriangleMesh, m: &DMat4) -> Result<(), &'static str> {
-    if *m == DMat4::IDENTITY {
-        return Ok(());
-    }
-    let linear = DMat3::from_mat4(*m);
-    let det = linear.determinant();
-    if det.abs() < 1e-300 {
-        return Err("singular transform");
-    }
-    let normal_m = linear.inverse().transpose();
-    for p in &mut mesh.positions {
-        let q = m.transform_point3(DVec3::from_array(p.map(f64::from)));
-        *p = q.to_array().map(|c| c as f32);
-    }
-    if let Some(ns) = &mut mesh.normals {
-        for n in ns {
-            let q = (normal_m * DVec3::from_array(n.map(f64::from))).normalize_or_zero();
-            *n = q.to_array().map(|c| c as f32);
-        }
-    }
-    if det < 0.0 {
-        for t in &mut mesh.indices {
-            t.swap(1, 2);
-        }
-    }
-    Ok(())
 }

@@ -1,9 +1,12 @@
 //! Mesh importers: OBJ ([`obj`], via tobj) and glTF 2.0 / GLB ([`gltf`]).
 //!
 //! An import yields validated [`TriangleMesh`]es, each with an optional
-//! index into the file's own materials (OBJ `Kd`, glTF base color). The scene
-//! decoder registers those materials and turns an [`ImportError`] into a
-//! `SceneError` at the `mesh` node that named the file.
+//! index into the file's own materials (OBJ `Kd`, glTF base color), grouped
+//! into [`ImportedPart`]s with their placements: a glTF mesh used by several
+//! nodes is read once and placed at each node's transform, so the scene can
+//! instance it rather than copy it. The scene decoder registers the
+//! materials and turns an [`ImportError`] into a `SceneError` at the `mesh`
+//! node that named the file.
 //!
 //! Importers are defensive twice: they check what they read (index ranges,
 //! accessor bounds, finiteness via [`TriangleMesh::validate`]) and the whole
@@ -13,11 +16,14 @@
 pub mod gltf;
 pub mod obj;
 
+use std::ops::Range;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::Path;
 
+use crate::math::{DMat3, DMat4, DVec3};
 use crate::scene::material::Material;
 use crate::shapes::mesh::{MeshError, TriangleMesh};
+use crate::world::Affine32;
 
 /// A material defined by a mesh file.
 #[derive(Clone, Debug, PartialEq)]
@@ -33,11 +39,35 @@ pub struct ImportedMesh {
     pub material: Option<usize>,
 }
 
+/// Meshes placed together (a glTF mesh's triangle primitives; all of an
+/// OBJ file), with every placement of them in the file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ImportedPart {
+    pub name: String,
+    /// Indices into [`Imported::meshes`].
+    pub meshes: Range<usize>,
+    /// Placements written one by one (glTF nodes), each its composed node
+    /// transform in f64, affine and invertible.
+    pub placements: Vec<DMat4>,
+    /// Placements given in bulk (glTF `EXT_mesh_gpu_instancing`), as the
+    /// f32 records a run of instances stores, each invertible.
+    pub bulk: Vec<Affine32>,
+}
+
+impl ImportedPart {
+    /// How many times the part is placed.
+    pub fn placement_count(&self) -> usize {
+        self.placements.len() + self.bulk.len()
+    }
+}
+
 /// Everything one file contributes.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Imported {
+    /// Each mesh once, untransformed.
     pub meshes: Vec<ImportedMesh>,
     pub materials: Vec<ImportedMaterial>,
+    pub parts: Vec<ImportedPart>,
 }
 
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -86,6 +116,38 @@ pub fn import(path: &Path) -> Result<Imported, ImportError> {
         return Err(ImportError::NoTriangles(String::new()));
     }
     Ok(imported)
+}
+
+/// `mesh` under the affine map `m`: positions mapped (in f64, rounded to
+/// f32), normals by the inverse transpose, and the winding flipped where `m`
+/// mirrors, so geometric normals keep pointing outward.
+pub fn baked(mesh: &TriangleMesh, m: &DMat4) -> Result<TriangleMesh, &'static str> {
+    let mut mesh = mesh.clone();
+    if *m == DMat4::IDENTITY {
+        return Ok(mesh);
+    }
+    let linear = DMat3::from_mat4(*m);
+    let det = linear.determinant();
+    if det.abs() < 1e-300 {
+        return Err("singular transform");
+    }
+    let normal_m = linear.inverse().transpose();
+    for p in &mut mesh.positions {
+        let q = m.transform_point3(DVec3::from_array(p.map(f64::from)));
+        *p = q.to_array().map(|c| c as f32);
+    }
+    if let Some(ns) = &mut mesh.normals {
+        for n in ns {
+            let q = (normal_m * DVec3::from_array(n.map(f64::from))).normalize_or_zero();
+            *n = q.to_array().map(|c| c as f32);
+        }
+    }
+    if det < 0.0 {
+        for t in &mut mesh.indices {
+            t.swap(1, 2);
+        }
+    }
+    Ok(mesh)
 }
 
 /// `[f32; 3]` chunks of a flat array (the trailing partial chunk is dropped;

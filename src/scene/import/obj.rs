@@ -2,12 +2,12 @@
 //! faces triangulated, one index per vertex (positions and normals share it).
 //! `.mtl` materials become imported materials with `Kd` as the base color; a
 //! missing or broken `.mtl` leaves the meshes without materials rather than
-//! failing, as every OBJ viewer does.
+//! failing, as every OBJ viewer does. The file is one part, placed once.
 
 use std::path::Path;
 
-use super::{triples_f32, ImportError, Imported, ImportedMaterial, ImportedMesh};
-use crate::math::DVec3;
+use super::{triples_f32, ImportError, Imported, ImportedMaterial, ImportedMesh, ImportedPart};
+use crate::math::{DMat4, DVec3};
 use crate::scene::material::Material;
 use crate::shapes::mesh::TriangleMesh;
 
@@ -65,5 +65,16 @@ pub fn load(path: &Path) -> Result<Imported, ImportError> {
             material: m.material_id.filter(|&i| i < materials.len()),
         });
     }
-    Ok(Imported { meshes, materials })
+    // The file is one part, placed once where it stands.
+    let parts = vec![ImportedPart {
+        name: path.display().to_string(),
+        meshes: 0..meshes.len(),
+        placements: vec![DMat4::IDENTITY],
+        bulk: Vec::new(),
+    }];
+    Ok(Imported {
+        meshes,
+        materials,
+        parts,
+    })
 }
