@@ -20,6 +20,7 @@ mod fields;
 mod fractals;
 mod implicits;
 mod instance;
+mod instance_file;
 mod materials;
 mod meshes;
 mod primitives;
@@ -214,12 +215,13 @@ const TOP_LEVEL: &[&str] = &[
     "object",
     "instance",
     "instance-array",
+    "instance-file",
     "scatter",
 ];
 
 /// Nodes that place objects (at the top level, or inside an object to make
 /// a group).
-const PLACEMENTS: &[&str] = &["instance", "instance-array", "scatter"];
+const PLACEMENTS: &[&str] = &["instance", "instance-array", "instance-file", "scatter"];
 
 /// The name of the prototype holding the primitives written at the top
 /// level.
@@ -409,7 +411,7 @@ impl<'a> Loader<'a> {
                 }
                 self.materials.add(name.to_string(), m);
             }
-            "object" | "instance" | "instance-array" | "scatter" => {}
+            "object" | "instance" | "instance-array" | "instance-file" | "scatter" => {}
             name if primitives::is_primitive(name) => {}
             name => {
                 let expected: Vec<&str> = TOP_LEVEL
@@ -551,11 +553,20 @@ impl<'a> Loader<'a> {
     }
 
     /// What a placement node places: one object by an f64 transform
-    /// (`instance`), or many as f32 records (`instance-array`, `scatter`).
+    /// (`instance`), or many as f32 records (`instance-array`,
+    /// `instance-file`, `scatter`).
     fn placements_of(&self, node: &'a Node<'a>) -> Result<Placements<'a>> {
         if node.name() == "scatter" {
             let ground = |name: &str| self.ground(name);
             let a = scatter::decode(self.src, &self.materials, node, &ground)?;
+            return Ok(Placements::Bulk {
+                object: a.object,
+                placements: a.placements,
+                material: a.material,
+            });
+        }
+        if node.name() == "instance-file" {
+            let a = instance_file::decode(self.src, &self.materials, node)?;
             return Ok(Placements::Bulk {
                 object: a.object,
                 placements: a.placements,

@@ -1,4 +1,5 @@
-//! Mesh importers: OBJ ([`obj`], via tobj) and glTF 2.0 / GLB ([`gltf`]).
+//! Mesh importers: OBJ ([`obj`], via tobj) and glTF 2.0 / GLB ([`gltf`]);
+//! instance transforms from a file ([`transforms`]).
 //!
 //! An import yields validated [`TriangleMesh`]es, each with an optional
 //! index into the file's own materials (OBJ `Kd`, glTF base color), grouped
@@ -15,6 +16,7 @@
 
 pub mod gltf;
 pub mod obj;
+pub mod transforms;
 
 use std::ops::Range;
 use std::panic::{catch_unwind, AssertUnwindSafe};
