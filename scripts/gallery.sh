@@ -1,12 +1,14 @@
 #!/bin/bash
 # Renders every shipped scene (scenes/*.kdl) at 320x213, 2 spp, and tiles
-# them with their names into docs/gallery.png (needs python3 with Pillow).
+# them with their names into docs/gallery.png (needs python3 with Pillow;
+# scenes/assets.kdl needs the third-party assets, fetched first).
 # Usage: scripts/gallery.sh [rootray binary]
 set -euo pipefail
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 BIN="${1:-$ROOT/target/release/rootray}"
 OUT="$ROOT/target/gallery"
 mkdir -p "$OUT"
+"$ROOT/scripts/fetch-assets.sh"
 for s in "$ROOT"/scenes/*.kdl; do
   n=$(basename "$s" .kdl)
   "$BIN" render "$s" -o "$OUT/$n.png" --width 320 --height 213 --spp 2 --quiet

@@ -30,6 +30,32 @@ fn shipped_scenes() -> Vec<PathBuf> {
     out
 }
 
+/// Whether a scene uses third-party assets (`../assets/`, which
+/// scripts/fetch-assets.sh fills; they are not in the repository).
+fn needs_assets(p: &Path) -> bool {
+    std::fs::read_to_string(p).is_ok_and(|t| t.contains("\"../assets/"))
+}
+
+/// Runs the fetch script (it does nothing once the assets are there); the
+/// error says why they are missing.
+fn fetch_assets() -> Result<(), String> {
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts/fetch-assets.sh");
+    let out = std::process::Command::new("bash")
+        .arg(&script)
+        .output()
+        .map_err(|e| format!("cannot run {}: {e}", script.display()))?;
+    if out.status.success() {
+        Ok(())
+    } else {
+        Err(format!(
+            "{} failed ({}): {}",
+            script.display(),
+            out.status,
+            String::from_utf8_lossy(&out.stderr).trim()
+        ))
+    }
+}
+
 /// Scenes written to fail (documented bad inputs) live under scenes/bad/.
 fn is_bad_example(p: &Path) -> bool {
     p.components().any(|c| c.as_os_str() == "bad")
@@ -107,7 +133,22 @@ fn every_shipped_scene_gives_the_same_hits_on_both_backends() {
         scenes.len() >= 4,
         "expected the shipped scenes, found {scenes:?}"
     );
+    let mut assets = None;
     for path in scenes {
+        if needs_assets(&path) {
+            // Skipped, saying why, where the assets cannot be fetched
+            // (no apt or npm); CI sets ROOTRAY_REQUIRE_ASSETS, so there a
+            // missing asset fails the test instead.
+            if let Err(why) = assets.get_or_insert_with(fetch_assets) {
+                assert!(
+                    std::env::var_os("ROOTRAY_REQUIRE_ASSETS").is_none(),
+                    "{}: {why}",
+                    path.display()
+                );
+                eprintln!("{}: SKIPPED, its assets are missing: {why}", path.display());
+                continue;
+            }
+        }
         let hits = compare(&path);
         assert!(hits > 0, "{}: nothing visible", path.display());
         eprintln!("{}: {hits} hits, identical", path.display());
