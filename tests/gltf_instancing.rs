@@ -165,7 +165,7 @@ fn nodes_reusing_a_mesh_become_instances_of_one_prototype() {
     assert_eq!(s.world.triangle_count(), (4, 12 * N));
     assert_eq!(s.world.prototypes.len(), 1);
 
-    // As one solid the copies are merged, as every node used to be.
+    // As one solid the file is one mesh: every placement a merged copy.
     let s = load(&format!(
         "difference {{ mesh \"{}\"; sphere {{ center 0 0 0; radius 0.2 }} }}",
         shared.display()
