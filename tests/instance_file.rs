@@ -209,56 +209,45 @@ fn broken_files_are_refused_with_their_record() {
     nan[2][3] = f32::NAN;
     write("nan.bin", &bin(&nan));
     fails(&scene("nan.bin"), 3, 3, "file", &["record 2", "not finite"]);
-    write("bad.csv", b"x,y,z\n1,2,3\n1,two,3\n");
-    fails(
-        &scene("bad.csv"),
-        3,
-        3,
-        "file",
-        &["record 1 (line 3)", "`y` is `two`"],
-    );
-    write("short.csv", b"x,y,z\n1,2\n");
-    fails(
-        &scene("short.csv"),
-        3,
-        3,
-        "file",
-        &["line 2", "2 values for 3 columns"],
-    );
-    write("typo.csv", b"x,y,z,scal\n1,2,3,4\n");
-    fails(
-        &scene("typo.csv"),
-        3,
-        3,
-        "file",
-        &["line 1", "unknown column `scal`"],
-    );
-    write("mixed.csv", b"x,y,z,m00\n1,2,3,4\n");
-    fails(&scene("mixed.csv"), 3, 3, "file", &["not both"]);
-    write("zero.csv", b"x,y,z,scale\n1,2,3,0\n");
-    fails(
-        &scene("zero.csv"),
-        3,
-        3,
-        "file",
-        &["record 0 (line 2)", "singular"],
-    );
-    write("lying.ply", b"ply\nformat binary_little_endian 1.0\nelement vertex 1000000000\nproperty float x\nproperty float y\nproperty float z\nend_header\n");
-    fails(
-        &scene("lying.ply"),
-        3,
-        3,
-        "file",
-        &["12000000000 bytes", "the file has 0"],
-    );
-    write("ended.ply", b"ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nend_header\n1 2 3\n");
-    fails(
-        &scene("ended.ply"),
-        3,
-        3,
-        "file",
-        &["ends before vertex 1 of 3"],
-    );
+    let broken: [(&str, &[u8], &[&str]); 7] = [
+        (
+            "bad.csv",
+            b"x,y,z\n1,2,3\n1,two,3\n",
+            &["record 1 (line 3)", "`y` is `two`"],
+        ),
+        (
+            "short.csv",
+            b"x,y,z\n1,2\n",
+            &["line 2", "2 values for 3 columns"],
+        ),
+        (
+            "typo.csv",
+            b"x,y,z,scal\n1,2,3,4\n",
+            &["line 1", "unknown column `scal`"],
+        ),
+        ("mixed.csv", b"x,y,z,m00\n1,2,3,4\n", &["not both"]),
+        (
+            "zero.csv",
+            b"x,y,z,scale\n1,2,3,0\n",
+            &["record 0 (line 2)", "singular"],
+        ),
+        (
+            "lying.ply",
+            b"ply\nformat binary_little_endian 1.0\nelement vertex 1000000000\n\
+              property float x\nproperty float y\nproperty float z\nend_header\n",
+            &["12000000000 bytes", "the file has 0"],
+        ),
+        (
+            "ended.ply",
+            b"ply\nformat ascii 1.0\nelement vertex 3\n\
+              property float x\nproperty float y\nproperty float z\nend_header\n1 2 3\n",
+            &["ends before vertex 1 of 3"],
+        ),
+    ];
+    for (name, bytes, fragments) in broken {
+        write(name, bytes);
+        fails(&scene(name), 3, 3, "file", fragments);
+    }
     fails(
         &scene("none.bin"),
         3,

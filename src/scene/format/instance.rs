@@ -143,11 +143,23 @@ pub fn decode_array<'a>(
     materials: &Materials,
     node: &'a Node<'a>,
 ) -> Result<ArrayDesc<'a>> {
+    decode_bulk(src, materials, node, grid)
+}
+
+/// What the bulk placement nodes (`instance-array`, `instance-file`)
+/// share: the object, `material` and the transform lines, composed and
+/// given to `records`, which makes the placements.
+pub(super) fn decode_bulk<'a>(
+    src: &'a Source<'a>,
+    materials: &Materials,
+    node: &'a Node<'a>,
+    records: impl FnOnce(&Fields<'a>, &Transform) -> Result<Vec<Affine32>>,
+) -> Result<ArrayDesc<'a>> {
     Fields::decode(src, node, |f| {
         let base = placement(f, materials)?;
         Ok(ArrayDesc {
             object: base.object,
-            placements: grid(f, &base.transform)?,
+            placements: records(f, &base.transform)?,
             material: base.material,
         })
     })

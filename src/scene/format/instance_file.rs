@@ -8,8 +8,7 @@
 use crate::scene::import::transforms::{self, TransformFormat};
 use crate::scene::kdl::Node;
 
-use super::fields::Fields;
-use super::instance::{placement, ArrayDesc};
+use super::instance::{decode_bulk, ArrayDesc};
 use super::materials::Materials;
 use super::source::Source;
 use super::{Result, MAX_INSTANCES};
@@ -19,8 +18,7 @@ pub fn decode<'a>(
     materials: &Materials,
     node: &'a Node<'a>,
 ) -> Result<ArrayDesc<'a>> {
-    Fields::decode(src, node, |f| {
-        let base = placement(f, materials)?;
+    decode_bulk(src, materials, node, |f, base| {
         let rel = f.required("file", f.string("file")?)?;
         let dir = src.path.parent().unwrap_or(std::path::Path::new(""));
         let path = dir.join(rel);
@@ -44,12 +42,7 @@ pub fn decode<'a>(
                 )
             })?,
         };
-        let placements = transforms::read(&path, format, &base.transform.m, MAX_INSTANCES)
-            .map_err(|e| f.error("file", format!("`{}`: {e}", path.display())))?;
-        Ok(ArrayDesc {
-            object: base.object,
-            placements,
-            material: base.material,
-        })
+        transforms::read(&path, format, &base.m, MAX_INSTANCES)
+            .map_err(|e| f.error("file", format!("`{}`: {e}", path.display())))
     })
 }

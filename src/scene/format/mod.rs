@@ -266,6 +266,21 @@ struct ObjectDef<'a> {
     forward: bool,
 }
 
+/// Every record of `outer` after every inner placement, outer-major: the
+/// records of bulk-placed contents of a bulk-placed object (the caller
+/// checks the count first).
+fn products(
+    outer: &[Affine32],
+    inner: impl Iterator<Item = glam::DAffine3> + Clone,
+) -> Vec<Affine32> {
+    let mut out = Vec::with_capacity(outer.len() * inner.clone().count());
+    for a in outer {
+        let a = a.affine();
+        out.extend(inner.clone().map(|b| Affine32::from_affine(&(a * b))));
+    }
+    out
+}
+
 /// `nesting` of an object: whether it is placed as one forwarded group.
 fn nesting(f: &Fields) -> Result<bool> {
     match f.string("nesting")? {
@@ -556,36 +571,24 @@ impl<'a> Loader<'a> {
     /// (`instance`), or many as f32 records (`instance-array`,
     /// `instance-file`, `scatter`).
     fn placements_of(&self, node: &'a Node<'a>) -> Result<Placements<'a>> {
-        if node.name() == "scatter" {
-            let ground = |name: &str| self.ground(name);
-            let a = scatter::decode(self.src, &self.materials, node, &ground)?;
-            return Ok(Placements::Bulk {
-                object: a.object,
-                placements: a.placements,
-                material: a.material,
-            });
-        }
-        if node.name() == "instance-file" {
-            let a = instance_file::decode(self.src, &self.materials, node)?;
-            return Ok(Placements::Bulk {
-                object: a.object,
-                placements: a.placements,
-                material: a.material,
-            });
-        }
-        if node.name() == "instance-array" {
-            let a = instance::decode_array(self.src, &self.materials, node)?;
-            return Ok(Placements::Bulk {
-                object: a.object,
-                placements: a.placements,
-                material: a.material,
-            });
-        }
-        let p = instance::decode(self.src, &self.materials, node)?;
-        Ok(Placements::One {
-            object: p.object,
-            transform: p.transform,
-            material: p.material,
+        let (src, materials) = (self.src, &self.materials);
+        let bulk = match node.name() {
+            "scatter" => scatter::decode(src, materials, node, &|name: &str| self.ground(name))?,
+            "instance-file" => instance_file::decode(src, materials, node)?,
+            "instance-array" => instance::decode_array(src, materials, node)?,
+            _ => {
+                let p = instance::decode(src, materials, node)?;
+                return Ok(Placements::One {
+                    object: p.object,
+                    transform: p.transform,
+                    material: p.material,
+                });
+            }
+        };
+        Ok(Placements::Bulk {
+            object: bulk.object,
+            placements: bulk.placements,
+            material: bulk.material,
         })
     }
 
@@ -733,25 +736,17 @@ impl<'a> Loader<'a> {
                     prototype,
                     part,
                 } => {
-                    // Every outer record after every placement of the part:
-                    // one run.
-                    let count = placements.len() as u128 * part.placement_count() as u128;
-                    self.check_instance_count(at, count)?;
-                    let mut composed = Vec::with_capacity(count as usize);
-                    for a in &placements {
-                        let outer = a.affine();
-                        composed.extend(
-                            part.one
-                                .iter()
-                                .map(|t| Affine32::from_affine(&(outer * t.m)))
-                                .chain(
-                                    part.bulk
-                                        .iter()
-                                        .map(|b| Affine32::from_affine(&(outer * b.affine()))),
-                                ),
-                        );
-                    }
-                    self.add_run(at, prototype, composed, material)?;
+                    // Every placement of the part in one run.
+                    self.check_instance_count(
+                        at,
+                        placements.len() as u128 * part.placement_count() as u128,
+                    )?;
+                    let inner = part
+                        .one
+                        .iter()
+                        .map(|t| t.m)
+                        .chain(part.bulk.iter().map(Affine32::affine));
+                    self.add_run(at, prototype, products(&placements, inner), material)?;
                     continue;
                 }
             };
@@ -773,17 +768,12 @@ impl<'a> Loader<'a> {
                     placements: own,
                     material: m,
                 } => {
-                    let count = placements.len() as u128 * own.len() as u128;
-                    self.check_instance_count(child, count)?;
-                    let mut composed = Vec::with_capacity(count as usize);
-                    for a in &placements {
-                        let outer = a.affine();
-                        composed.extend(
-                            own.iter()
-                                .map(|b| Affine32::from_affine(&(outer * b.affine()))),
-                        );
-                    }
-                    (inner, composed, m)
+                    self.check_instance_count(child, placements.len() as u128 * own.len() as u128)?;
+                    (
+                        inner,
+                        products(&placements, own.iter().map(Affine32::affine)),
+                        m,
+                    )
                 }
             };
             self.flatten_bulk(child, inner, composed, m.or(material), stack)?;
