@@ -20,8 +20,10 @@ mod fields;
 mod fractals;
 mod implicits;
 mod instance;
+mod instance_file;
 mod materials;
 pub mod memory;
+mod meshes;
 mod primitives;
 mod scatter;
 mod settings;
@@ -38,6 +40,7 @@ use crate::scene::kdl::{Document, Node};
 
 use self::fields::Fields;
 use self::materials::Materials;
+use self::meshes::{InstancedPart, MeshCache, MeshFile, MeshImport};
 use self::primitives::{Context, PrimitiveDesc, SceneClock, ShapeDesc};
 use self::source::Source;
 use crate::accel::group::Group;
@@ -226,12 +229,13 @@ const TOP_LEVEL: &[&str] = &[
     "object",
     "instance",
     "instance-array",
+    "instance-file",
     "scatter",
 ];
 
 /// Nodes that place objects (at the top level, or inside an object to make
 /// a group).
-const PLACEMENTS: &[&str] = &["instance", "instance-array", "scatter"];
+const PLACEMENTS: &[&str] = &["instance", "instance-array", "instance-file", "scatter"];
 
 /// The name of the prototype holding the primitives written at the top
 /// level.
@@ -254,13 +258,41 @@ enum Placements<'a> {
     },
 }
 
+/// A placement inside an object.
+#[derive(Clone)]
+enum Child<'a> {
+    /// A placement node (`instance`, `instance-array`, ...).
+    Node(&'a Node<'a>),
+    /// A mesh file's part placed more than once, by the `mesh` node `at`.
+    Part {
+        at: &'a Node<'a>,
+        prototype: u32,
+        part: Arc<InstancedPart>,
+    },
+}
+
 /// An object: its own geometry (if any) and the placements inside it.
 struct ObjectDef<'a> {
     proto: Option<u32>,
-    children: Vec<&'a Node<'a>>,
+    children: Vec<Child<'a>>,
     /// `nesting="forward"`: placed as one [`Group`] primitive whose inner
     /// BVH holds its contents once, instead of being flattened.
     forward: bool,
+}
+
+/// Every record of `outer` after every inner placement, outer-major: the
+/// records of bulk-placed contents of a bulk-placed object (the caller
+/// checks the count first).
+fn products(
+    outer: &[Affine32],
+    inner: impl Iterator<Item = glam::DAffine3> + Clone,
+) -> Vec<Affine32> {
+    let mut out = Vec::with_capacity(outer.len() * inner.clone().count());
+    for a in outer {
+        let a = a.affine();
+        out.extend(inner.clone().map(|b| Affine32::from_affine(&(a * b))));
+    }
+    out
 }
 
 /// `nesting` of an object: whether it is placed as one forwarded group.
@@ -275,20 +307,12 @@ fn nesting(f: &Fields) -> Result<bool> {
     }
 }
 
-/// A mesh file's geometries with this decode's material ids, shared by
-/// every `mesh` node naming it.
-type MeshFile = Arc<Vec<(Arc<TriangleMesh>, Option<u32>)>>;
-
-/// A mesh file as imported, kept across decodes: its meshes with indices
-/// into its own materials, which each decode adds to its material list
-/// afresh (a decode starts from an empty list, so ids from another decode
-/// would point past it).
-struct MeshImport {
-    meshes: Vec<(Arc<TriangleMesh>, Option<usize>)>,
-    materials: Vec<import::ImportedMaterial>,
+/// What a primitive node builds: geometry for the object holding it, and
+/// (a `mesh` file's reused parts) placements inside that object.
+struct Built<'a> {
+    geometries: Vec<Geometry>,
+    parts: Vec<Child<'a>>,
 }
-
-type MeshCache = HashMap<PathBuf, Arc<MeshImport>>;
 
 struct Loader<'a> {
     src: &'a Source<'a>,
@@ -316,7 +340,10 @@ struct Loader<'a> {
     top_level: Option<u32>,
     meshes: MeshCache,
     /// The mesh files of this decode, their materials added.
-    mesh_files: HashMap<PathBuf, MeshFile>,
+    mesh_files: HashMap<PathBuf, Arc<MeshFile>>,
+    /// The prototype of each instanced mesh-file part, by file, part and
+    /// the `mesh` node's material.
+    part_prototypes: HashMap<(PathBuf, usize, Option<u32>), u32>,
     clock: &'a SceneClock,
     overrides: &'a Overrides,
     kinds: RefCell<BTreeSet<&'static str>>,
@@ -344,6 +371,7 @@ impl<'a> Loader<'a> {
             top_level: None,
             meshes,
             mesh_files: HashMap::new(),
+            part_prototypes: HashMap::new(),
             clock,
             overrides,
             kinds: RefCell::new(BTreeSet::new()),
@@ -418,7 +446,7 @@ impl<'a> Loader<'a> {
                 }
                 self.materials.add(name.to_string(), m);
             }
-            "object" | "instance" | "instance-array" | "scatter" => {}
+            "object" | "instance" | "instance-array" | "instance-file" | "scatter" => {}
             name if primitives::is_primitive(name) => {}
             name => {
                 let expected: Vec<&str> = TOP_LEVEL
@@ -446,20 +474,22 @@ impl<'a> Loader<'a> {
         let Some(desc) = self.decode_primitive(node) else {
             return Ok(());
         };
-        let geometries = self.build(desc?)?;
+        let built = self.build(node, desc?)?;
         match self.top_level {
-            Some(proto) => {
-                self.prototypes[proto as usize]
-                    .geometries
-                    .extend(geometries);
-                Ok(())
-            }
+            Some(proto) => self.prototypes[proto as usize]
+                .geometries
+                .extend(built.geometries),
+            None if built.geometries.is_empty() => {}
             None => {
-                let proto = self.add_prototype(TOP_LEVEL_OBJECT.to_string(), geometries);
+                let proto = self.add_prototype(TOP_LEVEL_OBJECT.to_string(), built.geometries);
                 self.top_level = Some(proto);
-                self.add_instance(node, proto, Transform::IDENTITY, None)
+                self.add_instance(node, proto, Transform::IDENTITY, None)?;
             }
         }
+        for part in &built.parts {
+            self.place_child(part, &Transform::IDENTITY, None, &mut Vec::new())?;
+        }
+        Ok(())
     }
 
     fn decode_primitive(&self, node: &Node) -> Option<Result<PrimitiveDesc>> {
@@ -488,9 +518,11 @@ impl<'a> Loader<'a> {
         let mut children = Vec::new();
         for child in contents {
             if let Some(desc) = self.decode_primitive(child) {
-                geometries.extend(self.build(desc?)?);
+                let built = self.build(child, desc?)?;
+                geometries.extend(built.geometries);
+                children.extend(built.parts);
             } else {
-                children.push(child);
+                children.push(Child::Node(child));
             }
         }
         if geometries.is_empty() && children.is_empty() {
@@ -512,7 +544,7 @@ impl<'a> Loader<'a> {
         Ok(())
     }
 
-    /// Pass 3: a top-level `instance`, `instance-array` or `scatter`.
+    /// Pass 3: a top-level placement node ([`PLACEMENTS`]).
     fn placement(&mut self, node: &'a Node<'a>) -> Result<()> {
         let mut stack = Vec::new();
         match self.placements_of(node)? {
@@ -556,32 +588,31 @@ impl<'a> Loader<'a> {
     }
 
     /// What a placement node places: one object by an f64 transform
-    /// (`instance`), or many as f32 records (`instance-array`, `scatter`).
+    /// (`instance`), or many as f32 records (`instance-array`,
+    /// `instance-file`, `scatter`).
     fn placements_of(&self, node: &'a Node<'a>) -> Result<Placements<'a>> {
-        if node.name() == "scatter" {
-            let ground = |name: &str| self.ground(name);
-            let a = scatter::decode(self.src, &self.materials, node, &ground)?;
-            return Ok(Placements::Bulk {
-                object: a.object,
-                placements: a.placements,
-                material: a.material,
-            });
-        }
-        if node.name() == "instance-array" {
-            let reserve =
-                |n: u64| self.check_instances(node, n as u128, memory::BULK_INSTANCE_BYTES);
-            let a = instance::decode_array(self.src, &self.materials, node, &reserve)?;
-            return Ok(Placements::Bulk {
-                object: a.object,
-                placements: a.placements,
-                material: a.material,
-            });
-        }
-        let p = instance::decode(self.src, &self.materials, node)?;
-        Ok(Placements::One {
-            object: p.object,
-            transform: p.transform,
-            material: p.material,
+        let (src, materials) = (self.src, &self.materials);
+        let bulk = match node.name() {
+            "scatter" => scatter::decode(src, materials, node, &|name: &str| self.ground(name))?,
+            "instance-file" => instance_file::decode(src, materials, node)?,
+            "instance-array" => {
+                let reserve =
+                    |n: u64| self.check_instances(node, n as u128, memory::BULK_INSTANCE_BYTES);
+                instance::decode_array(src, materials, node, &reserve)?
+            }
+            _ => {
+                let p = instance::decode(src, materials, node)?;
+                return Ok(Placements::One {
+                    object: p.object,
+                    transform: p.transform,
+                    material: p.material,
+                });
+            }
+        };
+        Ok(Placements::Bulk {
+            object: bulk.object,
+            placements: bulk.placements,
+            material: bulk.material,
         })
     }
 
@@ -648,32 +679,61 @@ impl<'a> Loader<'a> {
             self.add_instance(at, proto, transform, material)?;
         }
         stack.push(object);
-        for child in children {
-            match self.placements_of(child)? {
-                Placements::One {
-                    object: inner,
-                    transform: t,
-                    material: m,
-                } => self.flatten(child, inner, transform.then(&t), m.or(material), stack)?,
-                Placements::Bulk {
-                    object: inner,
-                    placements,
-                    material: m,
-                } => {
-                    let placements = if transform.is_identity() {
-                        placements
-                    } else {
-                        placements
-                            .iter()
-                            .map(|a| Affine32::from_affine(&(transform.m * a.affine())))
-                            .collect()
-                    };
-                    self.flatten_bulk(child, inner, placements, m.or(material), stack)?
-                }
-            }
+        for child in &children {
+            self.place_child(child, &transform, material, stack)?;
         }
         stack.pop();
         Ok(())
+    }
+
+    /// One placement inside an object placed by `transform`, flattened.
+    fn place_child(
+        &mut self,
+        child: &Child<'a>,
+        transform: &Transform,
+        material: Option<u32>,
+        stack: &mut Vec<&'a str>,
+    ) -> Result<()> {
+        let outer = |placements: Vec<Affine32>| {
+            if transform.is_identity() {
+                placements
+            } else {
+                placements
+                    .iter()
+                    .map(|a| Affine32::from_affine(&(transform.m * a.affine())))
+                    .collect()
+            }
+        };
+        let child = match child {
+            Child::Node(node) => *node,
+            Child::Part {
+                at,
+                prototype,
+                part,
+            } => {
+                let count = part.placement_count() as u128;
+                self.check_instances(at, count, memory::BULK_INSTANCE_BYTES)?;
+                for t in &part.one {
+                    self.add_instance(at, *prototype, transform.then(t), material)?;
+                }
+                if !part.bulk.is_empty() {
+                    self.add_run(at, *prototype, outer(part.bulk.clone()), material)?;
+                }
+                return Ok(());
+            }
+        };
+        match self.placements_of(child)? {
+            Placements::One {
+                object: inner,
+                transform: t,
+                material: m,
+            } => self.flatten(child, inner, transform.then(&t), m.or(material), stack),
+            Placements::Bulk {
+                object: inner,
+                placements,
+                material: m,
+            } => self.flatten_bulk(child, inner, outer(placements), m.or(material), stack),
+        }
     }
 
     /// [`Self::flatten`] for many placements of one object given as f32
@@ -694,6 +754,25 @@ impl<'a> Loader<'a> {
         let (proto, children) = (def.proto, def.children.clone());
         stack.push(object);
         for child in children {
+            let child = match child {
+                Child::Node(node) => node,
+                Child::Part {
+                    at,
+                    prototype,
+                    part,
+                } => {
+                    // Every placement of the part in one run.
+                    let count = placements.len() as u128 * part.placement_count() as u128;
+                    self.check_instances(at, count, memory::BULK_INSTANCE_BYTES)?;
+                    let inner = part
+                        .one
+                        .iter()
+                        .map(|t| t.m)
+                        .chain(part.bulk.iter().map(Affine32::affine));
+                    self.add_run(at, prototype, products(&placements, inner), material)?;
+                    continue;
+                }
+            };
             let (inner, composed, m) = match self.placements_of(child)? {
                 Placements::One {
                     object: inner,
@@ -715,15 +794,11 @@ impl<'a> Loader<'a> {
                 } => {
                     let count = placements.len() as u128 * own.len() as u128;
                     self.check_instances(child, count, memory::BULK_INSTANCE_BYTES)?;
-                    let mut composed = Vec::with_capacity(count as usize);
-                    for a in &placements {
-                        let outer = a.affine();
-                        composed.extend(
-                            own.iter()
-                                .map(|b| Affine32::from_affine(&(outer * b.affine()))),
-                        );
-                    }
-                    (inner, composed, m)
+                    (
+                        inner,
+                        products(&placements, own.iter().map(Affine32::affine)),
+                        m,
+                    )
                 }
             };
             self.flatten_bulk(child, inner, composed, m.or(material), stack)?;
@@ -768,19 +843,16 @@ impl<'a> Loader<'a> {
         Ok(proto)
     }
 
-    /// Turns a description into geometry, loading mesh files.
-    fn build(&mut self, desc: PrimitiveDesc) -> Result<Vec<Geometry>> {
+    /// Turns the description of primitive `node` into geometry, loading
+    /// mesh files.
+    fn build(&mut self, node: &'a Node<'a>, desc: PrimitiveDesc) -> Result<Built<'a>> {
         let material = desc.material.unwrap_or(0);
-        let shape = |kind: GeometryKind| vec![Geometry { kind, material }];
+        let shape = |kind: GeometryKind| Built {
+            geometries: vec![Geometry { kind, material }],
+            parts: Vec::new(),
+        };
         Ok(match desc.shape {
-            ShapeDesc::Mesh { path } => self
-                .mesh_file(&path, desc.offset)?
-                .iter()
-                .map(|(mesh, own)| Geometry {
-                    kind: GeometryKind::Mesh(mesh.clone()),
-                    material: desc.material.or(*own).unwrap_or(0),
-                })
-                .collect(),
+            ShapeDesc::Mesh { path } => self.mesh_parts(node, &path, desc.material, desc.offset)?,
             ShapeDesc::Triangles(mesh) => shape(GeometryKind::Mesh(mesh)),
             // The geometry's own material applies to every part without
             // one, so the shape needs no material wrapper of its own.
@@ -808,6 +880,45 @@ impl<'a> Loader<'a> {
             ));
         }
         Ok(s)
+    }
+
+    /// A `mesh` node: the file's parts placed once as geometry of the
+    /// holding object, the others as a prototype each, placed inside it
+    /// ([`meshes`]).
+    fn mesh_parts(
+        &mut self,
+        node: &'a Node<'a>,
+        path: &Path,
+        material: Option<u32>,
+        offset: usize,
+    ) -> Result<Built<'a>> {
+        let file = self.mesh_file(path, offset)?;
+        let geometry = |(mesh, own): &(Arc<TriangleMesh>, Option<usize>)| Geometry {
+            kind: GeometryKind::Mesh(mesh.clone()),
+            material: material.or(file.material(*own)).unwrap_or(0),
+        };
+        let geometries = file.import.baked.iter().map(geometry).collect();
+        let mut parts = Vec::new();
+        for (k, part) in file.import.instanced.iter().enumerate() {
+            let key = (path.to_path_buf(), k, material);
+            let prototype = match self.part_prototypes.get(&key) {
+                Some(&p) => p,
+                None => {
+                    let p = self.add_prototype(
+                        format!("{}:{}", path.display(), part.name),
+                        part.meshes.iter().map(geometry).collect(),
+                    );
+                    self.part_prototypes.insert(key, p);
+                    p
+                }
+            };
+            parts.push(Child::Part {
+                at: node,
+                prototype,
+                part: part.clone(),
+            });
+        }
+        Ok(Built { geometries, parts })
     }
 
     /// Builds a non-mesh description into one shape: CSG trees and
@@ -872,18 +983,25 @@ impl<'a> Loader<'a> {
                 // A mesh as a solid (a CSG operand or a transformed
                 // primitive): the file's meshes merged, closed and oriented.
                 let file = self.mesh_file(&path, offset)?;
+                let copies = file.import.copies().map_err(|e| {
+                    self.src.error(
+                        offset,
+                        "mesh",
+                        format!("cannot use the mesh as a solid: {e}"),
+                    )
+                })?;
                 let mut merged = TriangleMesh {
                     name: path.display().to_string(),
                     ..TriangleMesh::default()
                 };
-                for (m, _) in file.iter() {
+                for (m, _) in &copies {
                     let base = merged.positions.len() as u32;
                     merged.positions.extend_from_slice(&m.positions);
                     merged
                         .indices
                         .extend(m.indices.iter().map(|t| t.map(|i| i + base)));
                 }
-                let file_material = file.first().and_then(|(_, own)| *own);
+                let file_material = copies.first().and_then(|(_, own)| file.material(*own));
                 let solid = MeshSolid::new(Arc::new(merged)).map_err(|e| {
                     self.src.error(
                         offset,
@@ -902,7 +1020,7 @@ impl<'a> Loader<'a> {
 
     /// Imports a mesh file once and registers its materials as
     /// `"<path from the scene's directory>:<material name>"`.
-    fn mesh_file(&mut self, path: &Path, offset: usize) -> Result<MeshFile> {
+    fn mesh_file(&mut self, path: &Path, offset: usize) -> Result<Arc<MeshFile>> {
         if let Some(m) = self.mesh_files.get(path) {
             return Ok(m.clone());
         }
@@ -924,13 +1042,10 @@ impl<'a> Loader<'a> {
                     .add_unique(format!("{shown}:{}", m.name), m.material.clone())
             })
             .collect();
-        let file: MeshFile = Arc::new(
-            imported
-                .meshes
-                .iter()
-                .map(|(mesh, own)| (mesh.clone(), own.and_then(|i| ids.get(i).copied())))
-                .collect(),
-        );
+        let file = Arc::new(MeshFile {
+            import: imported,
+            ids,
+        });
         self.mesh_files.insert(path.to_path_buf(), file.clone());
         Ok(file)
     }
@@ -941,16 +1056,9 @@ impl<'a> Loader<'a> {
         if !path.is_file() {
             return Err(fail(format!("mesh file `{}` not found", path.display())));
         }
-        let imported = import::import(path)
-            .map_err(|e| fail(format!("cannot import `{}`: {e}", path.display())))?;
-        Ok(MeshImport {
-            meshes: imported
-                .meshes
-                .into_iter()
-                .map(|m| (Arc::new(m.mesh), m.material))
-                .collect(),
-            materials: imported.materials,
-        })
+        let cannot = |e: String| fail(format!("cannot import `{}`: {e}", path.display()));
+        let imported = import::import(path).map_err(|e| cannot(e.to_string()))?;
+        MeshImport::new(imported).map_err(cannot)
     }
 
     fn add_prototype(&mut self, name: String, geometries: Vec<Geometry>) -> u32 {
