@@ -404,3 +404,51 @@ fn bench_accuracy_refuses_an_unknown_scene_with_exit_2() {
     );
     assert!(!stderr(&o).contains("panicked"));
 }
+
+/// A FIFO, a directory or a missing directory as `-o` is refused with exit 2
+/// before rendering, naming the path given, and the FIFO stays a FIFO.
+#[cfg(unix)]
+#[test]
+fn render_refuses_an_output_that_is_not_a_regular_file() {
+    use std::os::unix::fs::FileTypeExt;
+    let dir = tempfile::tempdir().unwrap();
+    let fifo = dir.path().join("pipe.png");
+    assert!(Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .unwrap()
+        .success());
+    let missing = dir.path().join("no").join("x.png");
+    for (out, says) in [
+        (fifo.clone(), "is a FIFO".to_string()),
+        (dir.path().to_path_buf(), "is a directory".to_string()),
+        (
+            missing.clone(),
+            format!(
+                "directory {} does not exist",
+                missing.parent().unwrap().display()
+            ),
+        ),
+    ] {
+        let o = rootray(&[
+            "render",
+            &scene("spheres.kdl"),
+            "-q",
+            "--width",
+            "8",
+            "--height",
+            "6",
+            "-o",
+            out.to_str().unwrap(),
+        ]);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        assert!(
+            err.contains(&out.display().to_string()) && err.contains(&says),
+            "{err}"
+        );
+        assert!(!err.contains(".rootray-"), "{err}");
+    }
+    let meta = std::fs::symlink_metadata(&fifo).unwrap();
+    assert!(meta.file_type().is_fifo());
+}

@@ -22,6 +22,7 @@ use rootray::bench::accuracy::AccuracyError;
 use rootray::render::aov::Aov;
 use rootray::render::driver::RenderError;
 use rootray::render::film::FilmError;
+use rootray::render::output::OutputError;
 use rootray::scene::SceneError;
 
 #[derive(Parser, Debug)]
@@ -135,6 +136,11 @@ impl CliError {
                 AccuracyError::Scene(_) | AccuracyError::NoScenes | AccuracyError::Size(..),
             )
             | CliError::BadInput(_)
+            | CliError::Film(FilmError::Output(
+                OutputError::NotAFile { .. }
+                | OutputError::DanglingLink { .. }
+                | OutputError::NoDirectory { .. },
+            ))
             | CliError::Render(RenderError::DegenerateCamera) => 2,
             _ => 1,
         }

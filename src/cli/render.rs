@@ -79,6 +79,7 @@ fn render_scene(
             "--spp {spp}: must be 1..={MAX_SPP}"
         )));
     }
+    rootray::render::output::check(output).map_err(rootray::render::film::FilmError::from)?;
     let build_start = Instant::now();
     let accel = rootray::accel::build(scene.world.clone(), args.backend)?;
     let build = build_start.elapsed();

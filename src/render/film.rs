@@ -1,14 +1,14 @@
-//! The film: a linear-RGB pixel buffer, its 8-bit sRGB encoding and an
-//! atomic PNG writer (a temp file in the target directory, renamed into place,
-//! so an output file is never left half-written).
+//! The film: a linear-RGB pixel buffer, its 8-bit sRGB encoding and its PNG
+//! file, written through [`crate::render::output`] (atomic, and only over a
+//! regular file).
 
-use std::io::BufWriter;
 use std::path::Path;
 
 use image::codecs::png::PngEncoder;
 use image::{ExtendedColorType, ImageEncoder};
 
 use crate::math::DVec3;
+use crate::render::output::{write_atomic, OutputError};
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Film {
@@ -70,11 +70,8 @@ fn srgb8(v: f64) -> u8 {
 
 #[derive(Debug, thiserror::Error)]
 pub enum FilmError {
-    #[error("cannot write {path}: {source}")]
-    Io {
-        path: String,
-        source: std::io::Error,
-    },
+    #[error(transparent)]
+    Output(#[from] OutputError),
     #[error("cannot encode {path}: {source}")]
     Encode {
         path: String,
@@ -111,40 +108,22 @@ impl Film {
             .collect()
     }
 
-    /// Writes a PNG atomically: encode into a temporary file beside the
-    /// target, then rename it over the target.
+    /// Writes a PNG: encoded in memory first, so the temporary file beside
+    /// the target lives only for the write (see [`write_atomic`]).
     pub fn write_png(&self, path: &Path) -> Result<(), FilmError> {
-        let shown = path.display().to_string();
-        let io = |source| FilmError::Io {
-            path: shown.clone(),
-            source,
-        };
-        let dir = match path.parent() {
-            Some(d) if !d.as_os_str().is_empty() => d,
-            _ => Path::new("."),
-        };
-        let tmp = tempfile::Builder::new()
-            .prefix(".rootray-")
-            .suffix(".png.tmp")
-            .tempfile_in(dir)
-            .map_err(io)?;
-        {
-            let mut w = BufWriter::new(tmp.as_file());
-            PngEncoder::new(&mut w)
-                .write_image(
-                    &self.to_rgb8(),
-                    self.width,
-                    self.height,
-                    ExtendedColorType::Rgb8,
-                )
-                .map_err(|source| FilmError::Encode {
-                    path: shown.clone(),
-                    source,
-                })?;
-            std::io::Write::flush(&mut w).map_err(io)?;
-        }
-        tmp.as_file().sync_all().map_err(io)?;
-        tmp.persist(path).map_err(|e| io(e.error))?;
+        let mut png = Vec::new();
+        PngEncoder::new(&mut png)
+            .write_image(
+                &self.to_rgb8(),
+                self.width,
+                self.height,
+                ExtendedColorType::Rgb8,
+            )
+            .map_err(|source| FilmError::Encode {
+                path: path.display().to_string(),
+                source,
+            })?;
+        write_atomic(path, &png)?;
         Ok(())
     }
 }

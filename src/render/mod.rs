@@ -8,6 +8,7 @@ pub mod driver;
 pub mod film;
 pub mod gbuffer;
 pub mod integrator;
+pub mod output;
 pub mod sampler;
 
 pub use driver::{render, render_with_progress, RenderRequest, RenderStats};
