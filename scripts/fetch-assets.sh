@@ -10,7 +10,7 @@ set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 assets="$root/assets"
-stamp="$assets/.fetched-v1"
+stamp="$assets/.fetched-v2"
 [ -f "$stamp" ] && exit 0
 
 tmp="$(mktemp -d)"
@@ -43,6 +43,14 @@ copy() { # src-relative-to-models dest-dir [extra files...]
 copy OBJ/box.obj obj
 copy OBJ/cube_usemtl.obj obj cube_usemtl.mtl
 copy OBJ/spider.obj obj spider.mtl
+# A concave 66-sided face (a ring as a keyhole), a Latin-1 material name, an
+# empty `usemtl`.
+copy OBJ/concave_polygon.obj obj concave_polygon.mtl
+copy OBJ/regr01.obj obj regr01.mtl
+copy OBJ/empty_mat.obj obj empty_mat.mtl
+# glTF 1.0 (text and binary): refused with the version.
+copy glTF/BoxTextured-glTF/BoxTextured.gltf gltf1 BoxTextured.bin
+copy glTF/BoxTextured-glTF-Binary/BoxTextured.glb gltf1
 # Good glTF 2.0: separate .bin, embedded base64, binary .glb with a hierarchy.
 copy glTF2/BoxTextured-glTF/BoxTextured.gltf gltf-box BoxTextured0.bin
 copy glTF2/BoxTextured-glTF-Embedded/BoxTextured.gltf gltf-embedded

@@ -966,6 +966,72 @@ fn real_obj_files_import() {
     load_asset("assimp/obj/box.obj").unwrap();
 }
 
+fn area(m: &rootray::shapes::mesh::TriangleMesh) -> f64 {
+    m.indices
+        .iter()
+        .map(|t| {
+            let [a, b, c] = t.map(|k| DVec3::from_array(m.positions[k as usize].map(f64::from)));
+            0.5 * (b - a).cross(c - a).length()
+        })
+        .sum()
+}
+
+/// assimp's `concave_polygon.obj`: one 66-sided face, a ring written as a
+/// keyhole boundary. Its triangles cover the ring (the face's shoelace
+/// area from the file's decimals, 0.245496687; the mesh holds f32), not the
+/// 3.22 a fan covers.
+#[test]
+fn a_concave_obj_face_keeps_its_area() {
+    let s = load_asset("assimp/obj/concave_polygon.obj").unwrap();
+    let m = meshes_of(&s);
+    assert_eq!(m.len(), 1);
+    assert_eq!(m[0].triangle_count(), 64);
+    let a = area(m[0]);
+    assert!((a - 0.245_496_687).abs() < 1e-6, "area {a}");
+}
+
+/// assimp loads these; so do we: a Latin-1 material name (`regr01.obj`)
+/// and an empty `usemtl` (`empty_mat.obj`), materials attached.
+#[test]
+fn latin1_and_empty_material_names_import() {
+    let s = load_asset("assimp/obj/regr01.obj").unwrap();
+    assert!(
+        s.material_names
+            .iter()
+            .any(|n| n.ends_with("regr01.obj:Terraind\u{e6}k")),
+        "{:?}",
+        s.material_names
+    );
+    let s = load_asset("assimp/obj/empty_mat.obj").unwrap();
+    assert!(meshes_of(&s)[0].triangle_count() > 0);
+}
+
+/// glTF 1.0, text and binary: the version, not a JSON type error.
+#[test]
+fn gltf_1_is_refused_with_its_version() {
+    for rel in [
+        "assimp/gltf1/BoxTextured.gltf",
+        "assimp/gltf1/BoxTextured.glb",
+    ] {
+        let e = load_asset(rel).unwrap_err();
+        assert!(
+            e.message.contains("unsupported glTF version 1") && e.message.contains("only 2.0"),
+            "{e}"
+        );
+    }
+}
+
+/// Invalid UTF-8 in a scene names its byte offset and line:col.
+#[test]
+fn invalid_utf8_in_a_scene_is_located() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("bad.kdl");
+    std::fs::write(&p, b"camera { position 0 0 5 }\nsph\xe9re { radius 1 }\n").unwrap();
+    let e = rootray::scene::load(&p).unwrap_err();
+    assert_eq!((e.line, e.col), (2, 4), "{e}");
+    assert!(e.message.contains("invalid UTF-8 at byte 29"), "{e}");
+}
+
 #[test]
 fn real_gltf_files_import() {
     for rel in [

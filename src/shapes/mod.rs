@@ -13,6 +13,7 @@ pub mod mesh;
 pub mod mesh_solid;
 pub mod placed;
 pub mod plane;
+pub mod polygon;
 pub mod quadric;
 pub mod ratioquadric;
 pub mod raypoly;

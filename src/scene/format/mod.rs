@@ -77,17 +77,38 @@ pub struct SceneFile {
     kinds: BTreeSet<&'static str>,
 }
 
+/// Scene bytes as text; invalid UTF-8 is reported at its byte offset and
+/// `line:col` (counted in the valid text before it).
+fn utf8_scene(bytes: Vec<u8>, path: &Path) -> Result<String> {
+    String::from_utf8(bytes).map_err(|e| {
+        let offset = e.utf8_error().valid_up_to();
+        let bytes = e.as_bytes();
+        let valid = std::str::from_utf8(&bytes[..offset]).unwrap_or_default();
+        let (line, col) = Source::new(path, valid).position(offset);
+        SceneError {
+            file: path.to_path_buf(),
+            line,
+            col,
+            key: None,
+            message: format!(
+                "invalid UTF-8 at byte {offset} (0x{:02x}): scene files are UTF-8",
+                bytes[offset]
+            ),
+        }
+    })
+}
+
 impl SceneFile {
     /// Reads the file; errors name the path.
     pub fn read(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|e| SceneError {
+        let bytes = std::fs::read(path).map_err(|e| SceneError {
             file: path.to_path_buf(),
             line: 0,
             col: 0,
             key: None,
             message: format!("cannot read the scene: {e}"),
         })?;
-        Ok(Self::from_text(text, path))
+        Ok(Self::from_text(utf8_scene(bytes, path)?, path))
     }
 
     /// Scene text; `path` names the file in errors and is the base of

@@ -36,7 +36,8 @@ fn parse_error(e: impl std::fmt::Display) -> ImportError {
 }
 
 pub fn load(path: &Path) -> Result<Imported, ImportError> {
-    let file = ::gltf::Gltf::open(path).map_err(parse_error)?;
+    let file = ::gltf::Gltf::open(path)
+        .map_err(|e| version_error(path).unwrap_or_else(|| parse_error(e)))?;
     let base = path.parent().unwrap_or(Path::new("."));
     let buffers = ::gltf::import_buffers(&file.document, Some(base), file.blob.clone())
         .map_err(|e| parse_error(format!("cannot load its buffers: {e}")))?;
@@ -65,6 +66,29 @@ pub fn load(path: &Path) -> Result<Imported, ImportError> {
         return Err(ImportError::NoTriangles(note));
     }
     Ok(walk.out)
+}
+
+/// Why a file the gltf reader refused is not glTF 2.0, when it is not: its
+/// GLB header version or its `asset.version`, or the dictionaries glTF 1.0
+/// has where 2.0 has arrays (the reader's own message is then about JSON
+/// types).
+fn version_error(path: &Path) -> Option<ImportError> {
+    let bytes = super::read_capped(path).ok()?;
+    let unsupported =
+        |v: &str| parse_error(format!("unsupported glTF version {v} (only 2.0 is read)"));
+    if let Some(header) = bytes.strip_prefix(b"glTF") {
+        let version = u32::from_le_bytes(header.get(..4)?.try_into().ok()?);
+        return (version != 2).then(|| unsupported(&version.to_string()));
+    }
+    let json: serde_json::Value = serde_json::from_slice(&bytes).ok()?;
+    match json.pointer("/asset/version").and_then(|v| v.as_str()) {
+        Some(v) if !v.starts_with("2.") => Some(unsupported(v)),
+        Some(_) => None,
+        None => ["accessors", "meshes", "nodes"]
+            .iter()
+            .any(|k| json.get(k).is_some_and(|v| v.is_object()))
+            .then(|| unsupported("1.0")),
+    }
 }
 
 struct Walk<'b> {

@@ -13,6 +13,7 @@
 pub mod gltf;
 pub mod obj;
 
+use std::io::Read;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::Path;
 
@@ -92,4 +93,14 @@ pub fn import(path: &Path) -> Result<Imported, ImportError> {
 /// callers check lengths first).
 pub(crate) fn triples_f32(flat: &[f32]) -> Vec<[f32; 3]> {
     flat.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect()
+}
+
+/// A file's bytes, never more than the size it reports (a device such as
+/// `/dev/zero` named by an OBJ's `mtllib` reads as empty, not without end).
+pub(crate) fn read_capped(path: &Path) -> std::io::Result<Vec<u8>> {
+    let file = std::fs::File::open(path)?;
+    let len = file.metadata()?.len();
+    let mut bytes = Vec::new();
+    file.take(len).read_to_end(&mut bytes)?;
+    Ok(bytes)
 }
