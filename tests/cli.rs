@@ -405,8 +405,9 @@ fn bench_accuracy_refuses_an_unknown_scene_with_exit_2() {
     assert!(!stderr(&o).contains("panicked"));
 }
 
-/// A FIFO, a directory or a missing directory as `-o` is refused with exit 2
-/// before rendering, naming the path given, and the FIFO stays a FIFO.
+/// A FIFO or a directory as `-o` is refused with exit 2 before rendering, a
+/// missing directory with exit 1 (I/O), each naming the path given; the
+/// FIFO stays a FIFO.
 #[cfg(unix)]
 #[test]
 fn render_refuses_an_output_that_is_not_a_regular_file() {
@@ -419,15 +420,16 @@ fn render_refuses_an_output_that_is_not_a_regular_file() {
         .unwrap()
         .success());
     let missing = dir.path().join("no").join("x.png");
-    for (out, says) in [
-        (fifo.clone(), "is a FIFO".to_string()),
-        (dir.path().to_path_buf(), "is a directory".to_string()),
+    for (out, says, code) in [
+        (fifo.clone(), "is a FIFO".to_string(), 2),
+        (dir.path().to_path_buf(), "is a directory".to_string(), 2),
         (
             missing.clone(),
             format!(
                 "directory {} does not exist",
                 missing.parent().unwrap().display()
             ),
+            1,
         ),
     ] {
         let o = rootray(&[
@@ -442,7 +444,7 @@ fn render_refuses_an_output_that_is_not_a_regular_file() {
             out.to_str().unwrap(),
         ]);
         let err = stderr(&o);
-        assert_eq!(o.status.code(), Some(2), "{err}");
+        assert_eq!(o.status.code(), Some(code), "{err}");
         assert!(
             err.contains(&out.display().to_string()) && err.contains(&says),
             "{err}"

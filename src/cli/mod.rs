@@ -128,7 +128,9 @@ pub enum CliError {
 }
 
 impl CliError {
-    /// 2 for bad input, 1 for everything else.
+    /// 2 for bad input (an output path naming something that is not a
+    /// file among it), 1 for everything else (a missing output directory
+    /// is an I/O failure).
     pub fn exit_code(&self) -> u8 {
         match self {
             CliError::Scene(_)
@@ -137,9 +139,7 @@ impl CliError {
             )
             | CliError::BadInput(_)
             | CliError::Film(FilmError::Output(
-                OutputError::NotAFile { .. }
-                | OutputError::DanglingLink { .. }
-                | OutputError::NoDirectory { .. },
+                OutputError::NotAFile { .. } | OutputError::DanglingLink { .. },
             ))
             | CliError::Render(RenderError::DegenerateCamera) => 2,
             _ => 1,
