@@ -442,3 +442,53 @@ fn bench_accuracy_refuses_an_unknown_scene_with_exit_2() {
     );
     assert!(!stderr(&o).contains("panicked"));
 }
+
+/// A FIFO or a directory as `-o` is refused with exit 2 before rendering, a
+/// missing directory with exit 1 (I/O), each naming the path given; the
+/// FIFO stays a FIFO.
+#[cfg(unix)]
+#[test]
+fn render_refuses_an_output_that_is_not_a_regular_file() {
+    use std::os::unix::fs::FileTypeExt;
+    let dir = tempfile::tempdir().unwrap();
+    let fifo = dir.path().join("pipe.png");
+    assert!(Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .unwrap()
+        .success());
+    let missing = dir.path().join("no").join("x.png");
+    for (out, says, code) in [
+        (fifo.clone(), "is a FIFO".to_string(), 2),
+        (dir.path().to_path_buf(), "is a directory".to_string(), 2),
+        (
+            missing.clone(),
+            format!(
+                "directory {} does not exist",
+                missing.parent().unwrap().display()
+            ),
+            1,
+        ),
+    ] {
+        let o = rootray(&[
+            "render",
+            &scene("spheres.kdl"),
+            "-q",
+            "--width",
+            "8",
+            "--height",
+            "6",
+            "-o",
+            out.to_str().unwrap(),
+        ]);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(code), "{err}");
+        assert!(
+            err.contains(&out.display().to_string()) && err.contains(&says),
+            "{err}"
+        );
+        assert!(!err.contains(".rootray-"), "{err}");
+    }
+    let meta = std::fs::symlink_metadata(&fifo).unwrap();
+    assert!(meta.file_type().is_fifo());
+}

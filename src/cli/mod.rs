@@ -23,6 +23,7 @@ use rootray::bench::accuracy::AccuracyError;
 use rootray::render::aov::Aov;
 use rootray::render::driver::RenderError;
 use rootray::render::film::FilmError;
+use rootray::render::output::OutputError;
 use rootray::scene::SceneError;
 
 #[derive(Parser, Debug)]
@@ -175,7 +176,9 @@ pub enum CliError {
 }
 
 impl CliError {
-    /// 2 for bad input, 1 for everything else.
+    /// 2 for bad input (an output path naming something that is not a
+    /// file among it), 1 for everything else (a missing output directory
+    /// is an I/O failure).
     pub fn exit_code(&self) -> u8 {
         match self {
             CliError::Scene(_)
@@ -183,6 +186,9 @@ impl CliError {
                 AccuracyError::Scene(_) | AccuracyError::NoScenes | AccuracyError::Size(..),
             )
             | CliError::BadInput(_)
+            | CliError::Film(FilmError::Output(
+                OutputError::NotAFile { .. } | OutputError::DanglingLink { .. },
+            ))
             | CliError::Render(RenderError::DegenerateCamera) => 2,
             _ => 1,
         }

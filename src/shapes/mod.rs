@@ -14,6 +14,7 @@ pub mod mesh_solid;
 pub mod nesting;
 pub mod placed;
 pub mod plane;
+pub mod polygon;
 pub mod quadric;
 pub mod ratioquadric;
 pub mod raypoly;
