@@ -1,17 +1,18 @@
-//! The pure-Rust backend: a two-level obvhs CWBVH. Each prototype gets a BLAS
+//! The pure-Rust backend: a two-level obvhs BVH, CWBVH by default or BVH2
+//! ([`Tree`]). Each prototype gets a BLAS
 //! over its primitives; a TLAS spans the instances' world boxes. The ray is
 //! taken into object space per instance in f64 by [`World::object_ray`] (obvhs
 //! does not transform rays), and obvhs only ever sees f32 copies for its slab
 //! tests; the f64 hit and its best `t` are tracked beside it.
 
 use std::sync::Arc;
-use std::time::Duration;
 
 use glam::Vec3A;
 use obvhs::cwbvh::CwBvh;
 use obvhs::ray::{Ray as BvhRay, RayHit};
 use obvhs::{Boundable, BvhBuildParams};
 
+use crate::accel::tree::Tree;
 use crate::accel::{Accel, Backend};
 use crate::math::float::next_up_f32;
 use crate::math::{Aabb, Ray};
@@ -32,21 +33,16 @@ fn to_bvh_aabb(b: &Aabb) -> obvhs::aabb::Aabb {
     obvhs::aabb::Aabb::new(Vec3A::from(lo), Vec3A::from(hi))
 }
 
-struct Blas {
-    bvh: CwBvh,
+struct Blas<T> {
+    bvh: T,
     /// (geometry, prim) of each leaf, in build order.
     prims: Vec<(u32, u32)>,
 }
 
-pub struct BvhAccel {
+pub struct BvhAccel<T: Tree = CwBvh> {
     world: Arc<World>,
-    blas: Vec<Option<Blas>>,
-    tlas: Option<CwBvh>,
-}
-
-fn build_cwbvh(leaves: &[Leaf]) -> CwBvh {
-    let mut time = Duration::ZERO;
-    obvhs::cwbvh::builder::build_cwbvh(leaves, BvhBuildParams::medium_build(), &mut time)
+    blas: Vec<Option<Blas<T>>>,
+    tlas: Option<T>,
 }
 
 /// How our t maps to the t of the f32 ray obvhs traverses with:
@@ -92,8 +88,13 @@ fn cull_bound(t: f64, p: BvhParam) -> f32 {
     next_up_f32(t * p.len + p.shift).next_up()
 }
 
-impl BvhAccel {
+impl<T: Tree> BvhAccel<T> {
+    /// With obvhs's `medium` preset.
     pub fn build(world: Arc<World>) -> Self {
+        Self::build_with(world, BvhBuildParams::medium_build())
+    }
+
+    pub fn build_with(world: Arc<World>, params: BvhBuildParams) -> Self {
         let blas = world
             .prototypes
             .iter()
@@ -113,7 +114,7 @@ impl BvhAccel {
                     }
                 }
                 (!leaves.is_empty()).then(|| Blas {
-                    bvh: build_cwbvh(&leaves),
+                    bvh: T::build(&leaves, params),
                     prims,
                 })
             })
@@ -125,8 +126,19 @@ impl BvhAccel {
                 aabb: to_bvh_aabb(b),
             })
             .collect();
-        let tlas = (!tlas_leaves.is_empty()).then(|| build_cwbvh(&tlas_leaves));
+        let tlas = (!tlas_leaves.is_empty()).then(|| T::build(&tlas_leaves, params));
         Self { world, blas, tlas }
+    }
+
+    /// Bytes of the trees and the leaf tables (not of the world).
+    pub fn memory_bytes(&self) -> usize {
+        let blas: usize = self
+            .blas
+            .iter()
+            .flatten()
+            .map(|b| b.bvh.bytes() + std::mem::size_of_val(b.prims.as_slice()))
+            .sum();
+        blas + self.tlas.as_ref().map_or(0, Tree::bytes)
     }
 
     /// Calls `visit(instance, geometry, prim)` for every primitive whose boxes
@@ -144,7 +156,7 @@ impl BvhAccel {
         let mut top_hit = RayHit::none();
         let (world_bvh_ray, world_param) = to_bvh_ray(ray, t_min, t_max);
         tlas.ray_traverse(world_bvh_ray, &mut top_hit, |_, id| {
-            let instance = tlas.primitive_indices[id];
+            let instance = tlas.primitive_indices()[id];
             let inst = &self.world.instances[instance as usize];
             let Some(blas) = &self.blas[inst.prototype as usize] else {
                 return f32::INFINITY;
@@ -154,7 +166,7 @@ impl BvhAccel {
             let mut found = false;
             let (object_bvh_ray, object_param) = to_bvh_ray(&object_ray, t_min, best);
             blas.bvh.ray_traverse(object_bvh_ray, &mut hit, |_, leaf| {
-                let (geometry, prim) = blas.prims[blas.bvh.primitive_indices[leaf] as usize];
+                let (geometry, prim) = blas.prims[blas.bvh.primitive_indices()[leaf] as usize];
                 match visit(
                     PrimRef {
                         instance,
@@ -180,9 +192,13 @@ impl BvhAccel {
     }
 }
 
-impl Accel for BvhAccel {
+impl<T: Tree> Accel for BvhAccel<T> {
     fn backend(&self) -> Backend {
         Backend::Bvh
+    }
+
+    fn memory_bytes(&self) -> Option<usize> {
+        Some(BvhAccel::memory_bytes(self))
     }
 
     fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<Hit> {
@@ -210,7 +226,7 @@ impl Accel for BvhAccel {
             if occluded {
                 return 0.0;
             }
-            let instance = tlas.primitive_indices[id];
+            let instance = tlas.primitive_indices()[id];
             let inst = &self.world.instances[instance as usize];
             let Some(blas) = &self.blas[inst.prototype as usize] else {
                 return f32::INFINITY;
@@ -220,7 +236,7 @@ impl Accel for BvhAccel {
                 blas.bvh
                     .ray_traverse_miss(to_bvh_ray(&object_ray, t_min, t_max).0, |_, leaf| {
                         let (geometry, prim) =
-                            blas.prims[blas.bvh.primitive_indices[leaf] as usize];
+                            blas.prims[blas.bvh.primitive_indices()[leaf] as usize];
                         if self
                             .world
                             .geometry(PrimRef {

@@ -6,7 +6,10 @@
 //!   as Embree user geometry, prototypes as Embree scenes placed by Embree
 //!   instances (one instance level, which is all this Embree build allows).
 //! - [`bvh`]: a two-level obvhs BVH (a BLAS per prototype, a TLAS over
-//!   instances) that transforms the ray per instance itself.
+//!   instances) that transforms the ray per instance itself, in either of
+//!   obvhs's layouts ([`tree`]).
+//!
+//! [`BuildOptions`] choose how each is built ([`build_with`]).
 //!
 //! Rays given to either backend must have f32-representable origin and
 //! direction ([`Ray::rounded_to_f32`]): Embree only takes f32.
@@ -15,6 +18,8 @@ pub mod bvh;
 #[cfg(feature = "embree")]
 pub mod embree;
 pub mod group;
+pub mod options;
+pub mod tree;
 
 use std::fmt;
 use std::str::FromStr;
@@ -22,6 +27,8 @@ use std::sync::Arc;
 
 use crate::math::Ray;
 use crate::world::{Hit, World};
+
+pub use options::{BuildOptions, BvhLayout, BvhPreset, EmbreeQuality};
 
 /// A ray that is not [`Ray::is_defined`] (NaN or infinite parts, a zero
 /// direction) gets an answer, never a hang: shapes whose searches would not
@@ -33,6 +40,11 @@ pub trait Accel: Send + Sync {
     fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<Hit>;
     /// Whether anything lies in `[t_min, t_max]` (shadow rays: any hit).
     fn occluded(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool;
+    /// Bytes the structure holds, where the backend can tell (see each
+    /// backend's `memory_bytes`).
+    fn memory_bytes(&self) -> Option<usize> {
+        None
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -99,13 +111,34 @@ pub enum AccelError {
     Embree(String),
 }
 
-/// Builds the chosen backend over the world.
+/// Builds the chosen backend over the world with the default options.
 pub fn build(world: Arc<World>, backend: Backend) -> Result<Box<dyn Accel>, AccelError> {
+    build_with(world, backend, &BuildOptions::default())
+}
+
+/// Builds the chosen backend over the world; of `options`, Embree reads the
+/// quality and robust flag, the BVH backend the preset and layout.
+pub fn build_with(
+    world: Arc<World>,
+    backend: Backend,
+    options: &BuildOptions,
+) -> Result<Box<dyn Accel>, AccelError> {
+    let params = options.bvh_preset.params();
     match backend {
-        Backend::Bvh => Ok(Box::new(bvh::BvhAccel::build(world))),
+        Backend::Bvh => Ok(match options.bvh_layout {
+            BvhLayout::Cwbvh => Box::new(bvh::BvhAccel::<obvhs::cwbvh::CwBvh>::build_with(
+                world, params,
+            )),
+            BvhLayout::Bvh2 => Box::new(bvh::BvhAccel::<obvhs::bvh2::Bvh2>::build_with(
+                world, params,
+            )),
+        }),
         #[cfg(feature = "embree")]
-        Backend::Embree => Ok(Box::new(embree::EmbreeAccel::build(world)?)),
+        Backend::Embree => Ok(Box::new(embree::EmbreeAccel::build_with(world, options)?)),
         #[cfg(not(feature = "embree"))]
-        Backend::Embree => Err(AccelError::EmbreeNotBuilt),
+        Backend::Embree => {
+            let _ = world;
+            Err(AccelError::EmbreeNotBuilt)
+        }
     }
 }

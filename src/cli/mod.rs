@@ -3,6 +3,7 @@
 //! other failures (I/O, backend) with 1. Never a panic or a backtrace.
 
 mod accuracy;
+mod bvh;
 mod check;
 mod cpu;
 mod info;
@@ -59,6 +60,11 @@ pub enum BenchCommand {
     /// method and budget, blob march, samples) against a robust reference:
     /// wrong pixels, depth, normal and image error against CPU time.
     Accuracy(accuracy::BenchAccuracyArgs),
+    /// The acceleration structures under every build setting (Embree
+    /// quality and robust flag, obvhs presets and layouts): build time,
+    /// bytes, primary / shadow / incoherent rays per second on one and all
+    /// threads, a hit cross-check, and the raw libraries beside the renderer.
+    Bvh(bvh::BenchBvhArgs),
 }
 
 #[derive(clap::Args, Debug, Clone)]
@@ -149,6 +155,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Roots(args) => roots::run(&args),
         Command::Bench(BenchCommand::Roots(args)) => roots::bench(&args),
         Command::Bench(BenchCommand::Accuracy(args)) => accuracy::run_bench(&args),
+        Command::Bench(BenchCommand::Bvh(args)) => bvh::run(&args),
     }
 }
 

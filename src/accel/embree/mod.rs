@@ -20,13 +20,14 @@
 
 mod callbacks;
 mod device;
+pub(crate) mod quality;
 
 use std::ffi::c_void;
 use std::sync::Arc;
 
 use embree4_sys as sys;
 
-use crate::accel::{Accel, AccelError, Backend};
+use crate::accel::{Accel, AccelError, Backend, BuildOptions};
 use crate::math::float::{next_down_f32, next_up_f32};
 use crate::math::Ray;
 use crate::shapes::mesh::{TriangleMesh, VertexRing};
@@ -111,16 +112,27 @@ impl EmbreeAccel {
     /// written at the top level of a scene) are attached directly to the
     /// top scene: a ray then meets them without an instance step.
     pub fn build(world: Arc<World>) -> Result<Self, AccelError> {
+        Self::build_with(world, &BuildOptions::default())
+    }
+
+    pub fn build_with(world: Arc<World>, options: &BuildOptions) -> Result<Self, AccelError> {
         let device = Device::new()?;
         let mut user_data = Vec::new();
         let inline = inline_instances(&world);
+        let flags = quality::scene_flags(options);
+        let holds_instances = world
+            .instances
+            .iter()
+            .any(|i| inline[i.prototype as usize].is_none());
+        let top_quality = quality::build_quality(options.embree_top_quality(holds_instances));
         let mut prototypes = Vec::with_capacity(world.prototypes.len());
         // SAFETY: every handle below comes from `device` and is released by
         // `Drop` (scenes) or by Embree with its scene (geometries); the
         // user-data boxes outlive the scenes, being owned by `Self`.
         unsafe {
             let top = sys::rtcNewScene(device.raw());
-            sys::rtcSetSceneFlags(top, sys::RTCSceneFlags::ROBUST);
+            sys::rtcSetSceneFlags(top, flags);
+            sys::rtcSetSceneBuildQuality(top, top_quality);
             // Instances take geomID = instance index; directly attached
             // geometries the IDs after them.
             let mut next_direct_id = world.instances.len() as u32;
@@ -130,8 +142,11 @@ impl EmbreeAccel {
                     None => (sys::rtcNewScene(device.raw()), INSTANCED),
                 };
                 if instance == INSTANCED {
-                    sys::rtcSetSceneFlags(scene, sys::RTCSceneFlags::ROBUST);
-                    sys::rtcSetSceneBuildQuality(scene, sys::RTCBuildQuality::MEDIUM);
+                    sys::rtcSetSceneFlags(scene, flags);
+                    sys::rtcSetSceneBuildQuality(
+                        scene,
+                        quality::build_quality(options.embree_quality),
+                    );
                 }
                 for (gi, geom) in proto.geometries.iter().enumerate() {
                     let data = Box::new(UserGeometry {
@@ -349,6 +364,12 @@ impl Accel for EmbreeAccel {
         args.context = &mut ctx.base;
         unsafe { sys::rtcOccluded1(self.top, &mut r, &mut args) };
         r.tfar == f32::NEG_INFINITY
+    }
+
+    /// What Embree allocated ([`Device::allocated_bytes`]): its BVHs and its
+    /// copies of the triangle buffers.
+    fn memory_bytes(&self) -> Option<usize> {
+        Some(self.device.allocated_bytes())
     }
 }
 
