@@ -5,11 +5,12 @@
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
+use super::cpu::process_cpu_seconds;
 use super::plot::{scatter, Axes, Point, Series};
 use super::{backend_parser, CliError};
 use rootray::accel::Backend;
 use rootray::bench::bvh::scenes::{default_specs, SceneSpec};
-use rootray::bench::bvh::{run_scene, BvhBenchConfig, BvhReport, Candidate, SceneResult};
+use rootray::bench::bvh::{run_scene, BvhBenchConfig, BvhReport, Candidate, Clocks, SceneResult};
 
 #[derive(clap::Args, Debug, Clone)]
 pub struct BenchBvhArgs {
@@ -111,12 +112,16 @@ pub fn run(args: &BenchBvhArgs) -> Result<(), CliError> {
             .collect(),
         raw: !args.no_raw,
     };
+    // Without a CPU clock the wall clock is the best there is.
+    let start = std::time::Instant::now();
+    let cpu = || process_cpu_seconds().unwrap_or_else(|| start.elapsed().as_secs_f64());
+    let clocks = Clocks { one: &cpu };
     let mut scenes = Vec::new();
     for spec in &specs {
         let scene = spec
             .load()
             .map_err(|e| CliError::BadInput(e.to_string()))?;
-        let result = run_scene(&spec.name(), &scene, &cfg, &|step| {
+        let result = run_scene(&spec.name(), &scene, &cfg, &clocks, &|step| {
             if !quiet {
                 eprintln!("{step}");
             }

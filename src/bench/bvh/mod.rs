@@ -3,7 +3,10 @@
 //! both its layouts — on the same rays ([`rays`]): build time, bytes, and
 //! rays per second for primary, shadow (any hit) and incoherent rays on one
 //! thread and on all of rayon's. Beside each, the library alone on the same
-//! triangles ([`raw`]), so the renderer's cost over the library is a ratio.
+//! triangles ([`raw`]), so the renderer's cost over the library is a ratio:
+//! the two take turns within every timed repeat, and single-thread passes
+//! are timed by the caller's clock (the CLI's: process CPU time), so the
+//! load of other processes on a shared machine stays out of the ratio.
 //!
 //! Before anything is timed, every setting's answers are compared with the
 //! reference setting's (the default build on the default backend): the
@@ -271,54 +274,74 @@ fn raw_answers(raw: &dyn RawTracer, kind: Kind, queries: &[Query]) -> Vec<Option
         .collect()
 }
 
-/// Rays per second of `trace` (which says whether the ray hit) over
-/// `queries`, the fastest of `repeats` passes, on this thread and on all
-/// of rayon's.
-fn rates(queries: &[Query], repeats: usize, trace: &(dyn Fn(&Query) -> bool + Sync)) -> Rates {
-    if queries.is_empty() {
-        return Rates {
-            one: f64::NAN,
-            all: f64::NAN,
-        };
-    }
-    let best = |pass: &dyn Fn() -> usize| {
-        (0..repeats.max(1))
-            .map(|_| {
-                let start = Instant::now();
-                std::hint::black_box(pass());
-                start.elapsed().as_secs_f64()
-            })
-            .fold(f64::INFINITY, f64::min)
-    };
+/// What a timed pass runs: whether each query hit.
+type Trace<'a> = &'a (dyn Fn(&Query) -> bool + Sync);
+
+/// The clocks of the timed passes: `one` (seconds) for the single-thread
+/// passes, where the process's CPU time keeps other processes' load out of
+/// the figure; the wall clock for the passes on all threads.
+pub struct Clocks<'a> {
+    pub one: &'a dyn Fn() -> f64,
+}
+
+/// Rays per second of each of `traces` over `queries`, the fastest of
+/// `repeats` passes each, on this thread and on all of rayon's. The traces
+/// take turns within every repeat, so a change of the machine's load
+/// reaches all of them alike and their ratio holds.
+fn rates(queries: &[Query], repeats: usize, clocks: &Clocks, traces: &[Trace]) -> Vec<Rates> {
     let n = queries.len() as f64;
-    let one = best(&|| queries.iter().filter(|q| trace(q)).count());
-    let all = best(&|| {
-        queries
-            .par_chunks(256)
-            .map(|c| c.iter().filter(|q| trace(q)).count())
-            .sum::<usize>()
-    });
-    Rates {
-        one: n / one,
-        all: n / all,
+    if queries.is_empty() {
+        return vec![
+            Rates {
+                one: f64::NAN,
+                all: f64::NAN
+            };
+            traces.len()
+        ];
     }
-}
-
-fn accel_rates(accel: &dyn Accel, kind: Kind, queries: &[Query], repeats: usize) -> Rates {
-    if kind.any_hit() {
-        rates(queries, repeats, &|q| accel.occluded(&q.ray, q.t_min, q.t_max))
-    } else {
-        rates(queries, repeats, &|q| {
-            accel.intersect(&q.ray, q.t_min, q.t_max).is_some()
+    let mut one = vec![f64::INFINITY; traces.len()];
+    let mut all = vec![f64::INFINITY; traces.len()];
+    for _ in 0..repeats.max(1) {
+        for (k, trace) in traces.iter().enumerate() {
+            let t0 = (clocks.one)();
+            std::hint::black_box(queries.iter().filter(|q| trace(q)).count());
+            one[k] = one[k].min((clocks.one)() - t0);
+        }
+    }
+    for _ in 0..repeats.max(1) {
+        for (k, trace) in traces.iter().enumerate() {
+            let start = Instant::now();
+            std::hint::black_box(
+                queries
+                    .par_chunks(256)
+                    .map(|c| c.iter().filter(|q| trace(q)).count())
+                    .sum::<usize>(),
+            );
+            all[k] = all[k].min(start.elapsed().as_secs_f64());
+        }
+    }
+    one.iter()
+        .zip(&all)
+        .map(|(o, a)| Rates {
+            one: n / o,
+            all: n / a,
         })
+        .collect()
+}
+
+fn accel_trace(accel: &dyn Accel, kind: Kind) -> Box<dyn Fn(&Query) -> bool + Sync + '_> {
+    if kind.any_hit() {
+        Box::new(move |q| accel.occluded(&q.ray, q.t_min, q.t_max))
+    } else {
+        Box::new(move |q| accel.intersect(&q.ray, q.t_min, q.t_max).is_some())
     }
 }
 
-fn raw_rates(raw: &dyn RawTracer, kind: Kind, queries: &[Query], repeats: usize) -> Rates {
+fn raw_trace(raw: &dyn RawTracer, kind: Kind) -> Box<dyn Fn(&Query) -> bool + Sync + '_> {
     if kind.any_hit() {
-        rates(queries, repeats, &|q| raw.occluded(q))
+        Box::new(move |q| raw.occluded(q))
     } else {
-        rates(queries, repeats, &|q| raw.intersect(q).is_some())
+        Box::new(move |q| raw.intersect(q).is_some())
     }
 }
 
@@ -362,6 +385,7 @@ pub fn run_scene(
     name: &str,
     scene: &Scene,
     cfg: &BvhBenchConfig,
+    clocks: &Clocks,
     progress: &dyn Fn(&str),
 ) -> Result<SceneResult, BvhBenchError> {
     let world: Arc<World> = scene.world.clone();
@@ -398,31 +422,46 @@ pub fn run_scene(
             .map(|&k| answers(built.as_ref(), k, sets.get(k)))
             .collect();
         let vs_reference = [0, 1, 2].map(|k| Differences::of(&ours[k], &expected[k]));
-        let rates = Kind::ALL.map(|k| accel_rates(built.as_ref(), k, sets.get(k), cfg.repeats));
         let bytes = built.memory_bytes();
-        drop(built);
-        let raw = match &meshes {
+        let tracer = match &meshes {
             Some(meshes) => {
                 let start = Instant::now();
                 let tracer = build_raw(meshes, c)?;
-                let build_seconds = start.elapsed().as_secs_f64();
-                let vs_ours = [0, 1, 2].map(|k| {
-                    let theirs = raw_answers(tracer.as_ref(), Kind::ALL[k], sets.get(Kind::ALL[k]));
-                    let mine: Vec<Option<PrimRef>> =
-                        ours[k].iter().map(|a| a.map(|(p, _)| p)).collect();
-                    Differences::of(&theirs, &mine)
-                });
-                let rates =
-                    Kind::ALL.map(|k| raw_rates(tracer.as_ref(), k, sets.get(k), cfg.repeats));
-                Some(RawResult {
-                    build_seconds,
-                    bytes: tracer.memory_bytes(),
-                    rates,
-                    vs_ours,
-                })
+                Some((tracer, start.elapsed().as_secs_f64()))
             }
             None => None,
         };
+        let mut rates = [Rates::default(); 3];
+        let mut raw_rates = [Rates::default(); 3];
+        for (k, &kind) in Kind::ALL.iter().enumerate() {
+            let ours_trace = accel_trace(built.as_ref(), kind);
+            let mut traces: Vec<Trace> = vec![&*ours_trace];
+            let raw_trace = tracer.as_ref().map(|(t, _)| raw_trace(t.as_ref(), kind));
+            if let Some(t) = &raw_trace {
+                traces.push(&**t);
+            }
+            let r = self::rates(sets.get(kind), cfg.repeats, clocks, &traces);
+            rates[k] = r[0];
+            if let Some(&raw) = r.get(1) {
+                raw_rates[k] = raw;
+            }
+        }
+        drop(built);
+        let raw = tracer.map(|(tracer, build_seconds)| {
+            let vs_ours = [0, 1, 2].map(|k| {
+                let kind = Kind::ALL[k];
+                let theirs = raw_answers(tracer.as_ref(), kind, sets.get(kind));
+                let mine: Vec<Option<PrimRef>> =
+                    ours[k].iter().map(|a| a.map(|(p, _)| p)).collect();
+                Differences::of(&theirs, &mine)
+            });
+            RawResult {
+                build_seconds,
+                bytes: tracer.memory_bytes(),
+                rates: raw_rates,
+                vs_ours,
+            }
+        });
         measurements.push(Measurement {
             candidate: *c,
             build_seconds,
@@ -624,7 +663,8 @@ impl BvhReport {
 
     pub fn markdown(&self) -> String {
         format!(
-            "# rootray bench bvh\n\nMrays/s; 1T one thread, {n}T rayon's {n} threads. MiB: Embree's \
+            "# rootray bench bvh\n\nMrays/s; 1T one thread (CPU time), {n}T rayon's {n} threads \
+             (wall time). Build: wall time. MiB: Embree's \
              allocations (memory monitor: its BVHs and its copies of the triangles), obvhs's nodes, \
              primitive indices and leaf table (raw: plus its triangles).\n\n{}\n## Renderer \
              (`Accel::intersect` / `occluded`)\n\n{}\n## Raw library traversal\n\n{}",
