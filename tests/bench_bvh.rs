@@ -29,7 +29,15 @@ fn grid_obj(path: &Path) {
     for j in 0..n {
         for i in 0..n {
             let a = j * (n + 1) + i + 1;
-            s += &format!("f {} {} {}\nf {} {} {}\n", a, a + n + 1, a + 1, a + 1, a + n + 1, a + n + 2);
+            s += &format!(
+                "f {} {} {}\nf {} {} {}\n",
+                a,
+                a + n + 1,
+                a + 1,
+                a + 1,
+                a + n + 1,
+                a + n + 2
+            );
         }
     }
     std::fs::write(path, s).unwrap();

@@ -136,10 +136,13 @@ macro_rules! named {
         impl FromStr for $t {
             type Err = String;
             fn from_str(s: &str) -> Result<Self, String> {
-                <$t>::ALL.into_iter().find(|v| v.name() == s).ok_or_else(|| {
-                    let names: Vec<&str> = <$t>::ALL.iter().map(|v| v.name()).collect();
-                    format!("unknown {} `{s}` ({})", $what, names.join(", "))
-                })
+                <$t>::ALL
+                    .into_iter()
+                    .find(|v| v.name() == s)
+                    .ok_or_else(|| {
+                        let names: Vec<&str> = <$t>::ALL.iter().map(|v| v.name()).collect();
+                        format!("unknown {} `{s}` ({})", $what, names.join(", "))
+                    })
             }
         }
         impl fmt::Display for $t {

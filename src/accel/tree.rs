@@ -24,68 +24,60 @@ pub trait Tree: Send + Sync + Sized {
     fn build_triangles(tris: &[Triangle], params: BvhBuildParams) -> Self;
     fn primitive_indices(&self) -> &[u32];
     /// Closest hit; `visit(ray, leaf)` returns the new cull bound.
-    fn ray_traverse<F: FnMut(&Ray, usize) -> f32>(&self, ray: Ray, hit: &mut RayHit, visit: F)
-        -> bool;
+    fn ray_traverse<F: FnMut(&Ray, usize) -> f32>(
+        &self,
+        ray: Ray,
+        hit: &mut RayHit,
+        visit: F,
+    ) -> bool;
     /// Whether `visit` returned a bound below `tmax` for no leaf (any hit).
     fn ray_traverse_miss<F: FnMut(&Ray, usize) -> f32>(&self, ray: Ray, visit: F) -> bool;
     /// Bytes of the nodes and the primitive index table.
     fn bytes(&self) -> usize;
 }
 
-impl Tree for CwBvh {
-    fn build<T: Boundable>(prims: &[T], params: BvhBuildParams) -> Self {
-        obvhs::cwbvh::builder::build_cwbvh(prims, params, &mut Duration::default())
-    }
-    fn build_triangles(tris: &[Triangle], params: BvhBuildParams) -> Self {
-        obvhs::cwbvh::builder::build_cwbvh_from_tris(tris, params, &mut Duration::default())
-    }
-    fn primitive_indices(&self) -> &[u32] {
-        &self.primitive_indices
-    }
-    #[inline]
-    fn ray_traverse<F: FnMut(&Ray, usize) -> f32>(
-        &self,
-        ray: Ray,
-        hit: &mut RayHit,
-        visit: F,
-    ) -> bool {
-        CwBvh::ray_traverse(self, ray, hit, visit)
-    }
-    #[inline]
-    fn ray_traverse_miss<F: FnMut(&Ray, usize) -> f32>(&self, ray: Ray, visit: F) -> bool {
-        CwBvh::ray_traverse_miss(self, ray, visit)
-    }
-    fn bytes(&self) -> usize {
-        std::mem::size_of_val(self.nodes.as_slice())
-            + std::mem::size_of_val(self.primitive_indices.as_slice())
-    }
+/// The same calls on both: obvhs gives the two trees the same method
+/// names and signatures, with a builder module each.
+macro_rules! tree {
+    ($t:ty, $boxes:path, $tris:path) => {
+        impl Tree for $t {
+            fn build<T: Boundable>(prims: &[T], params: BvhBuildParams) -> Self {
+                $boxes(prims, params, &mut Duration::default())
+            }
+            fn build_triangles(tris: &[Triangle], params: BvhBuildParams) -> Self {
+                $tris(tris, params, &mut Duration::default())
+            }
+            fn primitive_indices(&self) -> &[u32] {
+                &self.primitive_indices
+            }
+            #[inline]
+            fn ray_traverse<F: FnMut(&Ray, usize) -> f32>(
+                &self,
+                ray: Ray,
+                hit: &mut RayHit,
+                visit: F,
+            ) -> bool {
+                <$t>::ray_traverse(self, ray, hit, visit)
+            }
+            #[inline]
+            fn ray_traverse_miss<F: FnMut(&Ray, usize) -> f32>(&self, ray: Ray, visit: F) -> bool {
+                <$t>::ray_traverse_miss(self, ray, visit)
+            }
+            fn bytes(&self) -> usize {
+                std::mem::size_of_val(self.nodes.as_slice())
+                    + std::mem::size_of_val(self.primitive_indices.as_slice())
+            }
+        }
+    };
 }
 
-impl Tree for Bvh2 {
-    fn build<T: Boundable>(prims: &[T], params: BvhBuildParams) -> Self {
-        obvhs::bvh2::builder::build_bvh2(prims, params, &mut Duration::default())
-    }
-    fn build_triangles(tris: &[Triangle], params: BvhBuildParams) -> Self {
-        obvhs::bvh2::builder::build_bvh2_from_tris(tris, params, &mut Duration::default())
-    }
-    fn primitive_indices(&self) -> &[u32] {
-        &self.primitive_indices
-    }
-    #[inline]
-    fn ray_traverse<F: FnMut(&Ray, usize) -> f32>(
-        &self,
-        ray: Ray,
-        hit: &mut RayHit,
-        visit: F,
-    ) -> bool {
-        Bvh2::ray_traverse(self, ray, hit, visit)
-    }
-    #[inline]
-    fn ray_traverse_miss<F: FnMut(&Ray, usize) -> f32>(&self, ray: Ray, visit: F) -> bool {
-        Bvh2::ray_traverse_miss(self, ray, visit)
-    }
-    fn bytes(&self) -> usize {
-        std::mem::size_of_val(self.nodes.as_slice())
-            + std::mem::size_of_val(self.primitive_indices.as_slice())
-    }
-}
+tree!(
+    CwBvh,
+    obvhs::cwbvh::builder::build_cwbvh,
+    obvhs::cwbvh::builder::build_cwbvh_from_tris
+);
+tree!(
+    Bvh2,
+    obvhs::bvh2::builder::build_bvh2,
+    obvhs::bvh2::builder::build_bvh2_from_tris
+);

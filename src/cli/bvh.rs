@@ -118,9 +118,7 @@ pub fn run(args: &BenchBvhArgs) -> Result<(), CliError> {
     let clocks = Clocks { one: &cpu };
     let mut scenes = Vec::new();
     for spec in &specs {
-        let scene = spec
-            .load()
-            .map_err(|e| CliError::BadInput(e.to_string()))?;
+        let scene = spec.load().map_err(|e| CliError::BadInput(e.to_string()))?;
         let result = run_scene(&spec.name(), &scene, &cfg, &clocks, &|step| {
             if !quiet {
                 eprintln!("{step}");
@@ -149,7 +147,13 @@ pub fn run(args: &BenchBvhArgs) -> Result<(), CliError> {
     }
     let mut out = std::io::stdout().lock();
     writeln!(out, "{markdown}")
-        .and_then(|_| writeln!(out, "written: {}/bvh.{{md,csv}}, bvh-raw.csv, bvh-*.svg", dir.display()))
+        .and_then(|_| {
+            writeln!(
+                out,
+                "written: {}/bvh.{{md,csv}}, bvh-raw.csv, bvh-*.svg",
+                dir.display()
+            )
+        })
         .map_err(|e| CliError::Io(e.to_string()))?;
     if report.cross_check_passed() {
         Ok(())
@@ -163,7 +167,13 @@ pub fn run(args: &BenchBvhArgs) -> Result<(), CliError> {
 
 fn file_safe(name: &str) -> String {
     name.chars()
-        .map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' { c } else { '_' })
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
         .collect()
 }
 
@@ -179,7 +189,10 @@ fn machine_line() -> String {
         })
         .unwrap_or_else(|| "unknown CPU".into());
     let cores = std::thread::available_parallelism().map_or(0, |n| n.get());
-    format!("Machine: {model}, {cores} hardware threads; date {} (UTC).\n", utc_date())
+    format!(
+        "Machine: {model}, {cores} hardware threads; date {} (UTC).\n",
+        utc_date()
+    )
 }
 
 /// Today's date from the system clock (days since 1970 to the civil

@@ -20,6 +20,7 @@
 
 mod callbacks;
 mod device;
+pub(crate) mod plain;
 pub(crate) mod quality;
 
 use std::ffi::c_void;
@@ -219,29 +220,7 @@ unsafe fn new_mesh(
     mesh: &TriangleMesh,
     data: &UserGeometry,
 ) -> Result<sys::RTCGeometry, AccelError> {
-    let g = sys::rtcNewGeometry(device.raw(), sys::RTCGeometryType::TRIANGLE);
-    let vb = sys::rtcSetNewGeometryBuffer(
-        g,
-        sys::RTCBufferType::VERTEX,
-        0,
-        sys::RTCFormat::FLOAT3,
-        12,
-        mesh.positions.len(),
-    ) as *mut [f32; 3];
-    let ib = sys::rtcSetNewGeometryBuffer(
-        g,
-        sys::RTCBufferType::INDEX,
-        0,
-        sys::RTCFormat::UINT3,
-        12,
-        mesh.indices.len(),
-    ) as *mut [u32; 3];
-    if vb.is_null() || ib.is_null() {
-        sys::rtcReleaseGeometry(g);
-        return Err(device.error_or("cannot allocate mesh buffers"));
-    }
-    std::ptr::copy_nonoverlapping(mesh.positions.as_ptr(), vb, mesh.positions.len());
-    std::ptr::copy_nonoverlapping(mesh.indices.as_ptr(), ib, mesh.indices.len());
+    let g = plain::new_triangles(device, &mesh.positions, &mesh.indices)?;
     sys::rtcSetGeometryUserData(g, data as *const UserGeometry as *mut c_void);
     sys::rtcSetGeometryIntersectFilterFunction(g, Some(callbacks::triangle_intersect_filter));
     sys::rtcSetGeometryOccludedFilterFunction(g, Some(callbacks::triangle_occluded_filter));
@@ -311,7 +290,7 @@ unsafe fn attach_instances(
     }
 }
 
-fn embree_ray(ray: &Ray, t_min: f64, t_max: f64) -> sys::RTCRay {
+pub(crate) fn embree_ray(ray: &Ray, t_min: f64, t_max: f64) -> sys::RTCRay {
     sys::RTCRay {
         org_x: ray.origin.x as f32,
         org_y: ray.origin.y as f32,
@@ -335,20 +314,7 @@ impl Accel for EmbreeAccel {
 
     fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<Hit> {
         let mut ctx = self.context(ray, t_min, t_max);
-        let mut rayhit = sys::RTCRayHit {
-            ray: embree_ray(ray, t_min, t_max),
-            hit: sys::RTCHit {
-                Ng_x: 0.0,
-                Ng_y: 0.0,
-                Ng_z: 0.0,
-                u: 0.0,
-                v: 0.0,
-                primID: sys::RTC_INVALID_GEOMETRY_ID,
-                geomID: sys::RTC_INVALID_GEOMETRY_ID,
-                instID: [sys::RTC_INVALID_GEOMETRY_ID],
-                instPrimID: [sys::RTC_INVALID_GEOMETRY_ID],
-            },
-        };
+        let mut rayhit = plain::ray_hit(embree_ray(ray, t_min, t_max));
         let mut args = sys::rtc_init_intersect_arguments();
         args.context = &mut ctx.base;
         unsafe { sys::rtcIntersect1(self.top, &mut rayhit, &mut args) };

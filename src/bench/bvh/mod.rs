@@ -527,22 +527,19 @@ impl BvhReport {
     /// reference.
     pub fn table(&self) -> Table {
         let n = self.threads;
-        let cols = [
+        let mut t = Table::new(&[
             ("scene", false),
             ("setting", false),
             ("build ms", true),
             ("MiB", true),
             ("primary 1T", true),
-            (&*format!("primary {n}T"), true),
+            (format!("primary {n}T").as_str(), true),
             ("shadow 1T", true),
-            (&*format!("shadow {n}T"), true),
+            (format!("shadow {n}T").as_str(), true),
             ("incoherent 1T", true),
-            (&*format!("incoherent {n}T"), true),
+            (format!("incoherent {n}T").as_str(), true),
             ("hits vs reference (p / s / i)", false),
-        ]
-        .map(|(a, b)| (a.to_string(), b));
-        let cols: Vec<(&str, bool)> = cols.iter().map(|(a, b)| (a.as_str(), *b)).collect();
-        let mut t = Table::new(&cols);
+        ]);
         for s in &self.scenes {
             for m in &s.measurements {
                 let mut row = vec![
@@ -567,23 +564,20 @@ impl BvhReport {
     /// whose answer differs from the renderer's.
     pub fn raw_table(&self) -> Table {
         let n = self.threads;
-        let cols = [
+        let mut t = Table::new(&[
             ("scene", false),
             ("setting", false),
             ("raw build ms", true),
             ("raw MiB", true),
             ("raw primary 1T", true),
-            (&*format!("raw primary {n}T"), true),
+            (format!("raw primary {n}T").as_str(), true),
             ("raw shadow 1T", true),
             ("raw incoherent 1T", true),
             ("raw/ours primary", true),
             ("raw/ours shadow", true),
             ("raw/ours incoherent", true),
             ("raw vs ours (p / s / i)", false),
-        ]
-        .map(|(a, b)| (a.to_string(), b));
-        let cols: Vec<(&str, bool)> = cols.iter().map(|(a, b)| (a.as_str(), *b)).collect();
-        let mut t = Table::new(&cols);
+        ]);
         for s in &self.scenes {
             for m in &s.measurements {
                 let Some(raw) = &m.raw else { continue };

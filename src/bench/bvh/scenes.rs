@@ -4,8 +4,8 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::math::DVec3;
 use crate::bench::bvh::BvhBenchError;
+use crate::math::DVec3;
 use crate::scene::{self, Camera, Scene};
 
 /// The `builtin:` scenes: a ≥ 1M-triangle single mesh, a gradient-fBm
@@ -63,7 +63,10 @@ impl SceneSpec {
             SceneSpec::File(p) => Ok(scene::load(p)?),
             SceneSpec::Builtin(name) => {
                 let text = BUILTINS.iter().find(|b| b.0 == *name).map_or("", |b| b.1);
-                framed(scene::format::load_str(text, Path::new(&format!("builtin:{name}")))?)
+                framed(scene::format::load_str(
+                    text,
+                    Path::new(&format!("builtin:{name}")),
+                )?)
             }
         }
     }
@@ -93,8 +96,7 @@ fn is_mesh_file(p: &Path) -> bool {
 /// A mesh file alone: the file as the only primitive, the camera framing
 /// its bounds.
 fn mesh_scene(path: &Path) -> Result<Scene, BvhBenchError> {
-    let abs = std::fs::canonicalize(path)
-        .map_err(|e| BvhBenchError::Io {
+    let abs = std::fs::canonicalize(path).map_err(|e| BvhBenchError::Io {
         path: path.to_path_buf(),
         message: e.to_string(),
     })?;
@@ -103,7 +105,10 @@ fn mesh_scene(path: &Path) -> Result<Scene, BvhBenchError> {
         .to_string()
         .replace('\\', "\\\\")
         .replace('"', "\\\"");
-    framed(scene::format::load_str(&format!("mesh \"{quoted}\"\n"), path)?)
+    framed(scene::format::load_str(
+        &format!("mesh \"{quoted}\"\n"),
+        path,
+    )?)
 }
 
 /// The scene with a camera that sees all of its bounds at a 4:3 aspect,
