@@ -5,7 +5,7 @@
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use super::cpu::process_cpu_seconds;
+use super::usage::process_cpu_seconds;
 use super::plot::{scatter, Axes, Point, Series};
 use super::{backend_parser, CliError};
 use rootray::accel::Backend;
