@@ -5,8 +5,8 @@
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use super::usage::process_cpu_seconds;
 use super::plot::{scatter, Axes, Point, Series};
+use super::usage::process_cpu_seconds;
 use super::{backend_parser, CliError};
 use rootray::accel::Backend;
 use rootray::bench::bvh::scenes::{default_specs, SceneSpec};

@@ -246,7 +246,7 @@ impl Instances {
         self.explicit.iter().map(|i| i.prototype).chain(
             self.runs
                 .iter()
-                .flat_map(|r| std::iter::repeat(r.prototype).take(r.placements.len())),
+                .flat_map(|r| std::iter::repeat_n(r.prototype, r.placements.len())),
         )
     }
 
