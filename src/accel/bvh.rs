@@ -1,5 +1,5 @@
-//! The pure-Rust backend: a two-level obvhs BVH, CWBVH by default or BVH2
-//! ([`Tree`]). Each prototype gets a BLAS
+//! The pure-Rust backend: a two-level obvhs BVH. Each prototype gets a BLAS
+//! (CWBVH by default or BVH2, [`Tree`])
 //! over its primitives; a TLAS spans the instances' world boxes. The ray is
 //! taken into object space per instance in f64 by [`World::object_ray`] (obvhs
 //! does not transform rays), and obvhs only ever sees f32 copies for its slab
@@ -10,28 +10,14 @@ use std::sync::Arc;
 use glam::Vec3A;
 use obvhs::cwbvh::CwBvh;
 use obvhs::ray::{Ray as BvhRay, RayHit};
-use obvhs::{Boundable, BvhBuildParams};
+use obvhs::BvhBuildParams;
 
+use crate::accel::tlas::{to_bvh_aabb, Leaf, Tlas};
 use crate::accel::tree::Tree;
 use crate::accel::{Accel, Backend};
 use crate::math::float::next_up_f32;
-use crate::math::{Aabb, Ray};
+use crate::math::Ray;
 use crate::world::{ClosestHit, Hit, PrimRef, World};
-
-struct Leaf {
-    aabb: obvhs::aabb::Aabb,
-}
-
-impl Boundable for Leaf {
-    fn aabb(&self) -> obvhs::aabb::Aabb {
-        self.aabb
-    }
-}
-
-fn to_bvh_aabb(b: &Aabb) -> obvhs::aabb::Aabb {
-    let (lo, hi) = b.to_bvh_f32();
-    obvhs::aabb::Aabb::new(Vec3A::from(lo), Vec3A::from(hi))
-}
 
 struct Blas<T> {
     bvh: T,
@@ -42,7 +28,7 @@ struct Blas<T> {
 pub struct BvhAccel<T: Tree = CwBvh> {
     world: Arc<World>,
     blas: Vec<Option<Blas<T>>>,
-    tlas: Option<T>,
+    tlas: Option<Tlas>,
 }
 
 /// How our t maps to the t of the f32 ray obvhs traverses with:
@@ -119,15 +105,7 @@ impl<T: Tree> BvhAccel<T> {
                 })
             })
             .collect::<Vec<_>>();
-        let proto = world.prototype_bounds();
-        let tlas_leaves: Vec<Leaf> = world
-            .instances
-            .world_boxes(&proto)
-            .map(|b| Leaf {
-                aabb: to_bvh_aabb(&b),
-            })
-            .collect();
-        let tlas = (!tlas_leaves.is_empty()).then(|| T::build(&tlas_leaves, params));
+        let tlas = Tlas::build(&world);
         Self { world, blas, tlas }
     }
 
@@ -139,7 +117,7 @@ impl<T: Tree> BvhAccel<T> {
             .flatten()
             .map(|b| b.bvh.bytes() + std::mem::size_of_val(b.prims.as_slice()))
             .sum();
-        blas + self.tlas.as_ref().map_or(0, Tree::bytes)
+        blas + self.tlas.as_ref().map_or(0, Tlas::bytes)
     }
 
     /// Calls `visit(instance, geometry, prim)` for every primitive whose boxes
@@ -154,10 +132,8 @@ impl<T: Tree> BvhAccel<T> {
     ) {
         let Some(tlas) = &self.tlas else { return };
         let mut best = t_max;
-        let mut top_hit = RayHit::none();
         let (world_bvh_ray, world_param) = to_bvh_ray(ray, t_min, t_max);
-        tlas.ray_traverse(world_bvh_ray, &mut top_hit, |_, id| {
-            let instance = tlas.primitive_indices()[id];
+        tlas.traverse(world_bvh_ray, |instance| {
             let slot = self.world.instances.slot(instance as usize);
             let Some(blas) = &self.blas[slot.prototype() as usize] else {
                 return f32::INFINITY;
@@ -221,16 +197,11 @@ impl<T: Tree> Accel for BvhAccel<T> {
 
     fn occluded(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
         let Some(tlas) = &self.tlas else { return false };
-        let mut occluded = false;
-        // A miss-traversal stops at the first primitive that reports a hit.
-        tlas.ray_traverse_miss(to_bvh_ray(ray, t_min, t_max).0, |_, id| {
-            if occluded {
-                return 0.0;
-            }
-            let instance = tlas.primitive_indices()[id];
+        // The traversal stops at the first instance that reports a hit.
+        tlas.any(to_bvh_ray(ray, t_min, t_max).0, |instance| {
             let slot = self.world.instances.slot(instance as usize);
             let Some(blas) = &self.blas[slot.prototype() as usize] else {
-                return f32::INFINITY;
+                return false;
             };
             let object_ray = slot.object_ray(ray);
             let miss =
@@ -252,13 +223,7 @@ impl<T: Tree> Accel for BvhAccel<T> {
                             f32::INFINITY
                         }
                     });
-            if miss {
-                f32::INFINITY
-            } else {
-                occluded = true;
-                0.0
-            }
-        });
-        occluded
+            !miss
+        })
     }
 }

@@ -19,6 +19,7 @@ pub mod bvh;
 pub mod embree;
 pub mod group;
 pub mod options;
+mod tlas;
 pub mod tree;
 
 use std::fmt;

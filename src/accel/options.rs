@@ -42,6 +42,8 @@ pub struct BuildOptions {
     /// `RTC_SCENE_FLAG_ROBUST` on every Embree scene: traversal that never
     /// misses a box edge at the price of some speed.
     pub robust: bool,
+    /// Of the BVH backend's prototype trees (BLAS); its top level is
+    /// always a CWBVH at `medium` ([`crate::accel::bvh`]).
     pub bvh_preset: BvhPreset,
     pub bvh_layout: BvhLayout,
 }
