@@ -1,4 +1,5 @@
-//! The pure-Rust backend: a two-level obvhs CWBVH. Each prototype gets a BLAS
+//! The pure-Rust backend: a two-level obvhs BVH. Each prototype gets a BLAS
+//! (CWBVH by default or BVH2, [`Tree`])
 //! over its primitives; a TLAS spans the instances' world boxes. The ray is
 //! taken into object space per instance in f64 by [`World::object_ray`] (obvhs
 //! does not transform rays), and obvhs only ever sees f32 copies for its slab
@@ -9,22 +10,24 @@ use std::sync::Arc;
 use glam::Vec3A;
 use obvhs::cwbvh::CwBvh;
 use obvhs::ray::{Ray as BvhRay, RayHit};
+use obvhs::BvhBuildParams;
 
-use crate::accel::tlas::{build_cwbvh, to_bvh_aabb, Leaf, Tlas};
+use crate::accel::tlas::{to_bvh_aabb, Leaf, Tlas};
+use crate::accel::tree::Tree;
 use crate::accel::{Accel, Backend};
 use crate::math::float::next_up_f32;
 use crate::math::Ray;
 use crate::world::{ClosestHit, Hit, PrimRef, World};
 
-struct Blas {
-    bvh: CwBvh,
+struct Blas<T> {
+    bvh: T,
     /// (geometry, prim) of each leaf, in build order.
     prims: Vec<(u32, u32)>,
 }
 
-pub struct BvhAccel {
+pub struct BvhAccel<T: Tree = CwBvh> {
     world: Arc<World>,
-    blas: Vec<Option<Blas>>,
+    blas: Vec<Option<Blas<T>>>,
     tlas: Option<Tlas>,
 }
 
@@ -71,8 +74,13 @@ fn cull_bound(t: f64, p: BvhParam) -> f32 {
     next_up_f32(t * p.len + p.shift).next_up()
 }
 
-impl BvhAccel {
+impl<T: Tree> BvhAccel<T> {
+    /// With obvhs's `medium` preset.
     pub fn build(world: Arc<World>) -> Self {
+        Self::build_with(world, BvhBuildParams::medium_build())
+    }
+
+    pub fn build_with(world: Arc<World>, params: BvhBuildParams) -> Self {
         let blas = world
             .prototypes
             .iter()
@@ -92,13 +100,24 @@ impl BvhAccel {
                     }
                 }
                 (!leaves.is_empty()).then(|| Blas {
-                    bvh: build_cwbvh(&leaves),
+                    bvh: T::build(&leaves, params),
                     prims,
                 })
             })
             .collect::<Vec<_>>();
         let tlas = Tlas::build(&world);
         Self { world, blas, tlas }
+    }
+
+    /// Bytes of the trees and the leaf tables (not of the world).
+    pub fn memory_bytes(&self) -> usize {
+        let blas: usize = self
+            .blas
+            .iter()
+            .flatten()
+            .map(|b| b.bvh.bytes() + std::mem::size_of_val(b.prims.as_slice()))
+            .sum();
+        blas + self.tlas.as_ref().map_or(0, Tlas::bytes)
     }
 
     /// Calls `visit(instance, geometry, prim)` for every primitive whose boxes
@@ -124,7 +143,7 @@ impl BvhAccel {
             let mut found = false;
             let (object_bvh_ray, object_param) = to_bvh_ray(&object_ray, t_min, best);
             blas.bvh.ray_traverse(object_bvh_ray, &mut hit, |_, leaf| {
-                let (geometry, prim) = blas.prims[blas.bvh.primitive_indices[leaf] as usize];
+                let (geometry, prim) = blas.prims[blas.bvh.primitive_indices()[leaf] as usize];
                 match visit(
                     PrimRef {
                         instance,
@@ -150,9 +169,13 @@ impl BvhAccel {
     }
 }
 
-impl Accel for BvhAccel {
+impl<T: Tree> Accel for BvhAccel<T> {
     fn backend(&self) -> Backend {
         Backend::Bvh
+    }
+
+    fn memory_bytes(&self) -> Option<usize> {
+        Some(BvhAccel::memory_bytes(self))
     }
 
     fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<Hit> {
@@ -185,7 +208,7 @@ impl Accel for BvhAccel {
                 blas.bvh
                     .ray_traverse_miss(to_bvh_ray(&object_ray, t_min, t_max).0, |_, leaf| {
                         let (geometry, prim) =
-                            blas.prims[blas.bvh.primitive_indices[leaf] as usize];
+                            blas.prims[blas.bvh.primitive_indices()[leaf] as usize];
                         if self
                             .world
                             .geometry(PrimRef {

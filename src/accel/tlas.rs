@@ -127,6 +127,14 @@ impl Tlas {
         })
     }
 
+    /// Bytes of the trees and the Morton order.
+    pub fn bytes(&self) -> usize {
+        use crate::accel::tree::Tree;
+        self.top.bytes()
+            + self.clusters.iter().map(|c| c.bvh.bytes()).sum::<usize>()
+            + std::mem::size_of_val(self.order.as_slice())
+    }
+
     /// Calls `visit(instance)` for every instance whose box the ray reaches
     /// before the current cull bound; `visit` returns the new bound in the
     /// ray's t (infinity when it found nothing).

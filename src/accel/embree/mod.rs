@@ -21,13 +21,15 @@
 mod callbacks;
 mod device;
 mod instances;
+pub(crate) mod plain;
+pub(crate) mod quality;
 
 use std::ffi::c_void;
 use std::sync::Arc;
 
 use embree4_sys as sys;
 
-use crate::accel::{Accel, AccelError, Backend};
+use crate::accel::{Accel, AccelError, Backend, BuildOptions};
 use crate::math::float::{next_down_f32, next_up_f32};
 use crate::math::Ray;
 use crate::shapes::mesh::{TriangleMesh, VertexRing};
@@ -128,23 +130,28 @@ impl EmbreeAccel {
     /// written at the top level of a scene) are attached directly to the
     /// top scene: a ray then meets them without an instance step.
     pub fn build(world: Arc<World>) -> Result<Self, AccelError> {
+        Self::build_with(world, &BuildOptions::default())
+    }
+
+    pub fn build_with(world: Arc<World>, options: &BuildOptions) -> Result<Self, AccelError> {
         let device = Device::new()?;
         let mut user_data = Vec::new();
         let inline = instances::inline_instances(&world);
         let arrays = Box::new(instances::plan(&world, &inline));
+        let flags = quality::scene_flags(options);
+        let top_quality = quality::build_quality(options.embree_top_quality(!arrays.is_empty()));
         let mut prototypes = Vec::with_capacity(world.prototypes.len());
         // SAFETY: every handle below comes from `device` and is released by
         // `Drop` (scenes) or by Embree with its scene (geometries); the
         // user-data boxes outlive the scenes, being owned by `Self`.
         unsafe {
             let top = sys::rtcNewScene(device.raw());
-            sys::rtcSetSceneFlags(top, sys::RTCSceneFlags::ROBUST);
             if world.instances.len() >= COMPACT_TOP_INSTANCES {
-                sys::rtcSetSceneFlags(
-                    top,
-                    sys::RTCSceneFlags::ROBUST | sys::RTCSceneFlags::COMPACT,
-                );
+                sys::rtcSetSceneFlags(top, flags | sys::RTCSceneFlags::COMPACT);
+            } else {
+                sys::rtcSetSceneFlags(top, flags);
             }
+            sys::rtcSetSceneBuildQuality(top, top_quality);
             // Instance arrays take the first geomIDs, directly attached
             // geometries the IDs after them.
             let mut next_direct_id = arrays.len() as u32;
@@ -154,8 +161,11 @@ impl EmbreeAccel {
                     None => (sys::rtcNewScene(device.raw()), INSTANCED),
                 };
                 if instance == INSTANCED {
-                    sys::rtcSetSceneFlags(scene, sys::RTCSceneFlags::ROBUST);
-                    sys::rtcSetSceneBuildQuality(scene, sys::RTCBuildQuality::MEDIUM);
+                    sys::rtcSetSceneFlags(scene, flags);
+                    sys::rtcSetSceneBuildQuality(
+                        scene,
+                        quality::build_quality(options.embree_quality),
+                    );
                 }
                 for (gi, geom) in proto.geometries.iter().enumerate() {
                     let data = Box::new(UserGeometry {
@@ -230,29 +240,7 @@ unsafe fn new_mesh(
     mesh: &TriangleMesh,
     data: &UserGeometry,
 ) -> Result<sys::RTCGeometry, AccelError> {
-    let g = sys::rtcNewGeometry(device.raw(), sys::RTCGeometryType::TRIANGLE);
-    let vb = sys::rtcSetNewGeometryBuffer(
-        g,
-        sys::RTCBufferType::VERTEX,
-        0,
-        sys::RTCFormat::FLOAT3,
-        12,
-        mesh.positions.len(),
-    ) as *mut [f32; 3];
-    let ib = sys::rtcSetNewGeometryBuffer(
-        g,
-        sys::RTCBufferType::INDEX,
-        0,
-        sys::RTCFormat::UINT3,
-        12,
-        mesh.indices.len(),
-    ) as *mut [u32; 3];
-    if vb.is_null() || ib.is_null() {
-        sys::rtcReleaseGeometry(g);
-        return Err(device.error_or("cannot allocate mesh buffers"));
-    }
-    std::ptr::copy_nonoverlapping(mesh.positions.as_ptr(), vb, mesh.positions.len());
-    std::ptr::copy_nonoverlapping(mesh.indices.as_ptr(), ib, mesh.indices.len());
+    let g = plain::new_triangles(device, &mesh.positions, &mesh.indices)?;
     sys::rtcSetGeometryUserData(g, data as *const UserGeometry as *mut c_void);
     sys::rtcSetGeometryIntersectFilterFunction(g, Some(callbacks::triangle_intersect_filter));
     sys::rtcSetGeometryOccludedFilterFunction(g, Some(callbacks::triangle_occluded_filter));
@@ -274,7 +262,7 @@ unsafe fn new_shape(device: &Device, data: &UserGeometry) -> sys::RTCGeometry {
     g
 }
 
-fn embree_ray(ray: &Ray, t_min: f64, t_max: f64) -> sys::RTCRay {
+pub(crate) fn embree_ray(ray: &Ray, t_min: f64, t_max: f64) -> sys::RTCRay {
     sys::RTCRay {
         org_x: ray.origin.x as f32,
         org_y: ray.origin.y as f32,
@@ -298,20 +286,7 @@ impl Accel for EmbreeAccel {
 
     fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<Hit> {
         let mut ctx = self.context(ray, t_min, t_max);
-        let mut rayhit = sys::RTCRayHit {
-            ray: embree_ray(ray, t_min, t_max),
-            hit: sys::RTCHit {
-                Ng_x: 0.0,
-                Ng_y: 0.0,
-                Ng_z: 0.0,
-                u: 0.0,
-                v: 0.0,
-                primID: sys::RTC_INVALID_GEOMETRY_ID,
-                geomID: sys::RTC_INVALID_GEOMETRY_ID,
-                instID: [sys::RTC_INVALID_GEOMETRY_ID],
-                instPrimID: [sys::RTC_INVALID_GEOMETRY_ID],
-            },
-        };
+        let mut rayhit = plain::ray_hit(embree_ray(ray, t_min, t_max));
         let mut args = sys::rtc_init_intersect_arguments();
         args.context = &mut ctx.base;
         unsafe { sys::rtcIntersect1(self.top, &mut rayhit, &mut args) };
@@ -327,6 +302,12 @@ impl Accel for EmbreeAccel {
         args.context = &mut ctx.base;
         unsafe { sys::rtcOccluded1(self.top, &mut r, &mut args) };
         r.tfar == f32::NEG_INFINITY
+    }
+
+    /// What Embree allocated ([`Device::allocated_bytes`]): its BVHs and its
+    /// copies of the triangle buffers.
+    fn memory_bytes(&self) -> Option<usize> {
+        Some(self.device.allocated_bytes())
     }
 }
 
