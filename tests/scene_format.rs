@@ -1032,6 +1032,28 @@ fn invalid_utf8_in_a_scene_is_located() {
     assert!(e.message.contains("invalid UTF-8 at byte 29"), "{e}");
 }
 
+/// A primitive whose `POSITION` names a missing accessor: an error naming
+/// it, not a panic inside the glTF reader's validation.
+#[test]
+fn a_gltf_position_naming_a_missing_accessor_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let gltf = dir.path().join("broken.gltf");
+    std::fs::write(
+        &gltf,
+        r#"{"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],
+           "meshes":[{"primitives":[{"attributes":{"POSITION":7}}]}]}"#,
+    )
+    .unwrap();
+    let scene = dir.path().join("s.kdl");
+    std::fs::write(&scene, "mesh \"broken.gltf\"\n").unwrap();
+    let e = rootray::scene::load(&scene).unwrap_err();
+    assert!(
+        e.message.contains("POSITION names accessor 7, but the file has 0"),
+        "{e}"
+    );
+    assert!(!e.message.contains("crashed"), "{e}");
+}
+
 #[test]
 fn real_gltf_files_import() {
     for rel in [

@@ -52,11 +52,37 @@ fn open(path: &Path) -> Result<::gltf::Gltf, ImportError> {
     let raw = ::gltf::Gltf::from_slice_without_validation(&bytes).map_err(parse_error)?;
     let mut json = raw.document.into_json();
     json.extensions_required.retain(|e| e != GPU_INSTANCING);
+    check_position_accessors(&json)?;
     let document = Document::from_json(json).map_err(parse_error)?;
     Ok(::gltf::Gltf {
         document,
         blob: raw.blob,
     })
+}
+
+/// Refuses a primitive whose `POSITION` names an accessor the file does not
+/// have: the gltf reader's validation indexes the accessor list with it
+/// before its own range check runs (gltf-json 1.4, `primitive_validate_hook`),
+/// so such a file would panic there instead of getting an error.
+fn check_position_accessors(json: &::gltf::json::Root) -> Result<(), ImportError> {
+    use ::gltf::json::validation::Checked;
+    use ::gltf::Semantic;
+    let count = json.accessors.len();
+    for (m, mesh) in json.meshes.iter().enumerate() {
+        for (p, prim) in mesh.primitives.iter().enumerate() {
+            let Some(index) = prim.attributes.get(&Checked::Valid(Semantic::Positions)) else {
+                continue;
+            };
+            if index.value() >= count {
+                return Err(parse_error(format!(
+                    "meshes[{m}].primitives[{p}].attributes.POSITION names accessor {}, \
+                     but the file has {count}",
+                    index.value()
+                )));
+            }
+        }
+    }
+    Ok(())
 }
 
 pub fn load(path: &Path) -> Result<Imported, ImportError> {
