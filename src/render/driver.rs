@@ -14,6 +14,7 @@ use crate::math::DVec3;
 use crate::render::aov::{aov_value, normalize_depth, Aov};
 use crate::render::film::Film;
 use crate::render::integrator::{Integrator, RayCount};
+use crate::render::light_sample::{lens_sample, pixel_seed};
 use crate::render::sampler::pixel_sample;
 use crate::scene::Scene;
 
@@ -118,8 +119,15 @@ pub fn render_with_progress(
                             let mut sum = DVec3::ZERO;
                             for i in 0..spp {
                                 let (dx, dy) = pixel_sample(x, y, i, spp);
-                                let ray = frame.ray(x as f64 + dx, y as f64 + dy);
-                                sum += integrator.li(&ray, &mut count);
+                                let (px, py) = (x as f64 + dx, y as f64 + dy);
+                                let seed = pixel_seed(x, y, i);
+                                let ray = if frame.has_lens() {
+                                    let (a, b) = lens_sample(seed, i, spp);
+                                    frame.lens_ray(px, py, a, b)
+                                } else {
+                                    frame.ray(px, py)
+                                };
+                                sum += integrator.li_seeded(&ray, seed, &mut count);
                             }
                             sum / spp as f64
                         } else {

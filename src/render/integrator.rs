@@ -1,12 +1,22 @@
 //! Whitted-style shading: Lambert + Blinn-Phong from point and directional
-//! lights with hard shadows (occlusion queries), optional mirror reflection
-//! up to a depth limit, background color on a miss. Secondary rays leave the
-//! world-space [`Interaction`] by its [`Interaction::spawn_ray`].
+//! lights with hard shadows (occlusion queries) and from area lights with
+//! soft shadows (stratified samples, each a point light), optional mirror
+//! reflection, dielectrics (Fresnel-weighted reflection and refraction,
+//! Beer–Lambert absorption inside) up to a depth limit, background color on
+//! a miss. Secondary rays leave the world-space [`Interaction`] by its
+//! [`Interaction::spawn_ray`].
+//!
+//! Shadow rays treat every surface as opaque, glass included: a dielectric
+//! casts a full shadow (the caustic it would focus is not traced).
 
 use crate::accel::Accel;
 use crate::math::{DVec3, Ray};
+use crate::render::light_sample::{hash, stratified};
+use crate::scene::light::AreaLight;
+use crate::scene::material::{fresnel_dielectric, refract, Dielectric, Material};
+use crate::scene::pigment::Pigment;
 use crate::scene::{Light, Scene};
-use crate::world::Interaction;
+use crate::world::{Hit, Interaction};
 
 pub struct Integrator<'a> {
     pub scene: &'a Scene,
@@ -19,88 +29,222 @@ pub struct RayCount {
     pub primary: u64,
     pub shadow: u64,
     pub reflection: u64,
+    pub refraction: u64,
 }
 
 impl RayCount {
     pub fn total(&self) -> u64 {
-        self.primary + self.shadow + self.reflection
+        self.primary + self.shadow + self.reflection + self.refraction
     }
 
     pub fn add(&mut self, o: &RayCount) {
         self.primary += o.primary;
         self.shadow += o.shadow;
         self.reflection += o.reflection;
+        self.refraction += o.refraction;
     }
 }
 
 impl Integrator<'_> {
-    /// Radiance along a primary ray.
+    /// Radiance along a primary ray, sampling area lights with seed 0.
     pub fn li(&self, ray: &Ray, count: &mut RayCount) -> DVec3 {
-        count.primary += 1;
-        self.trace(ray, 0, count)
+        self.li_seeded(ray, 0, count)
     }
 
-    fn trace(&self, ray: &Ray, depth: u32, count: &mut RayCount) -> DVec3 {
+    /// Radiance along a primary ray; `seed` (of the pixel sample, see
+    /// [`crate::render::light_sample::pixel_seed`]) places the area lights'
+    /// samples.
+    pub fn li_seeded(&self, ray: &Ray, seed: u64, count: &mut RayCount) -> DVec3 {
+        count.primary += 1;
+        self.trace(ray, 0, seed, count)
+    }
+
+    fn trace(&self, ray: &Ray, depth: u32, seed: u64, count: &mut RayCount) -> DVec3 {
         let Some(hit) = self.accel.intersect(ray, 0.0, f64::INFINITY) else {
             return self.scene.background;
         };
         let sp: Interaction = self.scene.world.interaction(ray, &hit);
         let mat = &self.scene.materials[self.scene.world.material_of(&hit) as usize];
+        let albedo = match &mat.pigment {
+            None => mat.color,
+            Some(p) => self.pigment_at(p, ray, &hit),
+        };
         let view = -ray.dir.normalize();
-        let mut color = mat.ambient * mat.color;
-        for light in &self.scene.lights {
+        let mut color = mat.ambient * albedo;
+        for (index, light) in self.scene.lights.iter().enumerate() {
             let (to_light, dist, radiance) = match light {
                 Light::Point {
                     position,
                     color,
                     falloff,
-                } => {
-                    let d = *position - sp.p;
-                    let dist = d.length();
-                    let k = if *falloff {
-                        1.0 / (dist * dist).max(1e-300)
-                    } else {
-                        1.0
-                    };
-                    (d / dist, dist, *color * k)
-                }
+                } => point_toward(sp.p, *position, *color, *falloff),
                 Light::Directional { direction, color } => {
                     (-direction.normalize(), f64::INFINITY, *color)
                 }
+                Light::Area(area) => {
+                    let stream = hash(((depth as u64) << 32) | index as u64);
+                    color += self.area(area, &sp, mat, albedo, view, seed ^ stream, count);
+                    continue;
+                }
             };
-            let cos = sp.ns.dot(to_light);
-            if cos <= 0.0 || sp.n.dot(to_light) <= 0.0 {
-                continue;
-            }
-            let shadow = sp.spawn_ray(to_light);
-            count.shadow += 1;
-            // The light itself is no geometry: everything short of it occludes.
-            if self.accel.occluded(&shadow, 0.0, dist) {
-                continue;
-            }
-            let diffuse = mat.diffuse * cos * mat.color;
-            // A lobe of no weight is exactly 0 (its cosine power is finite).
-            let spec = if mat.specular > 0.0 {
-                let half = (to_light + view).normalize_or_zero();
-                mat.specular * highlight(sp.ns.dot(half).max(0.0), mat.shininess)
-            } else {
-                0.0
-            };
-            color += radiance * (diffuse + DVec3::splat(spec));
+            color += self.direct(&sp, mat, albedo, view, to_light, dist, radiance, count);
+        }
+        if let Some(d) = &mat.dielectric {
+            return self.dielectric(d, ray, &hit, &sp, view, color, depth, seed, count);
         }
         if mat.reflect > 0.0 && depth < self.scene.options.max_depth {
-            let d = ray.dir.normalize();
-            let r = d - 2.0 * d.dot(sp.ns) * sp.ns;
-            let r = if r.dot(sp.n) <= 0.0 {
-                d - 2.0 * d.dot(sp.n) * sp.n
-            } else {
-                r
-            };
-            let refl = sp.spawn_ray(r);
+            let refl = sp.spawn_ray(reflect(ray.dir.normalize(), &sp));
             count.reflection += 1;
-            color = (1.0 - mat.reflect) * color + mat.reflect * self.trace(&refl, depth + 1, count);
+            color = (1.0 - mat.reflect) * color
+                + mat.reflect * self.trace(&refl, depth + 1, seed, count);
         }
         color
+    }
+
+    /// Lambert + Blinn-Phong from one point light seen along the unit
+    /// `to_light` at distance `dist`, zero where it is shadowed.
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    fn direct(
+        &self,
+        sp: &Interaction,
+        mat: &Material,
+        albedo: DVec3,
+        view: DVec3,
+        to_light: DVec3,
+        dist: f64,
+        radiance: DVec3,
+        count: &mut RayCount,
+    ) -> DVec3 {
+        let cos = sp.ns.dot(to_light);
+        if cos <= 0.0 || sp.n.dot(to_light) <= 0.0 {
+            return DVec3::ZERO;
+        }
+        let shadow = sp.spawn_ray(to_light);
+        count.shadow += 1;
+        // The light itself is no geometry: everything short of it occludes.
+        if self.accel.occluded(&shadow, 0.0, dist) {
+            return DVec3::ZERO;
+        }
+        let diffuse = mat.diffuse * cos * albedo;
+        // A lobe of no weight is exactly 0 (its cosine power is finite).
+        let spec = if mat.specular > 0.0 {
+            let half = (to_light + view).normalize_or_zero();
+            mat.specular * highlight(sp.ns.dot(half).max(0.0), mat.shininess)
+        } else {
+            0.0
+        };
+        radiance * (diffuse + DVec3::splat(spec))
+    }
+
+    /// An area light as `samples` point lights of `1 / samples` of its
+    /// intensity each, one per stratum of its surface.
+    #[allow(clippy::too_many_arguments)]
+    fn area(
+        &self,
+        light: &AreaLight,
+        sp: &Interaction,
+        mat: &Material,
+        albedo: DVec3,
+        view: DVec3,
+        seed: u64,
+        count: &mut RayCount,
+    ) -> DVec3 {
+        let k = light.grid();
+        let n = k * k;
+        let share = light.color / n as f64;
+        let mut sum = DVec3::ZERO;
+        for j in 0..n {
+            let (a, b) = stratified(seed, 0, j, k);
+            let q = light.point(sp.p, a, b);
+            if q == sp.p {
+                continue;
+            }
+            let (to_light, dist, radiance) = point_toward(sp.p, q, share, light.falloff);
+            sum += self.direct(sp, mat, albedo, view, to_light, dist, radiance, count);
+        }
+        sum
+    }
+
+    /// The pigment's colour at the hit: at the hit point in the instance's
+    /// object space, with the shape's surface coordinates on demand.
+    fn pigment_at(&self, pigment: &Pigment, ray: &Ray, hit: &Hit) -> DVec3 {
+        let world = &self.scene.world;
+        let p = world.object_ray(hit.prim.instance, ray).at(hit.t());
+        pigment.at(p, || match &world.geometry(hit.prim).kind {
+            crate::world::GeometryKind::Shape(s) => s.uv(p),
+            crate::world::GeometryKind::Mesh(_) => None,
+        })
+    }
+
+    /// The surface of a dielectric: its local shading `local`, plus the
+    /// reflected and refracted rays weighted by the exact Fresnel
+    /// reflectance; a ray that arrived from inside has crossed the medium
+    /// and is attenuated by Beer–Lambert over its length. Which side is
+    /// inside comes from the shape's outward normal ([`Interaction::front`]).
+    #[allow(clippy::too_many_arguments)]
+    fn dielectric(
+        &self,
+        d: &Dielectric,
+        ray: &Ray,
+        hit: &Hit,
+        sp: &Interaction,
+        wi: DVec3,
+        local: DVec3,
+        depth: u32,
+        seed: u64,
+        count: &mut RayCount,
+    ) -> DVec3 {
+        let mut color = local;
+        if depth < self.scene.options.max_depth {
+            // Relative index of the far side over the near one.
+            let eta = if sp.front { d.ior } else { 1.0 / d.ior };
+            // The shading normal, unless it faces away from the viewer.
+            let n = if sp.ns.dot(wi) > 0.0 { sp.ns } else { sp.n };
+            let f = fresnel_dielectric(n.dot(wi), eta);
+            if f > 0.0 {
+                let refl = sp.spawn_ray(reflect(-wi, sp));
+                count.reflection += 1;
+                color += f * self.trace(&refl, depth + 1, seed, count);
+            }
+            if let Some(t) = refract(wi, n, eta).filter(|t| t.dot(sp.n) < 0.0) {
+                let refr = sp.spawn_ray(t);
+                count.refraction += 1;
+                color += (1.0 - f) * self.trace(&refr, depth + 1, seed, count);
+            }
+        }
+        if sp.front {
+            color
+        } else {
+            color * d.transmittance(hit.t() * ray.dir.length())
+        }
+    }
+}
+
+/// Unit direction, distance and radiance of a point light at `q` seen
+/// from `p`.
+#[inline]
+fn point_toward(p: DVec3, q: DVec3, color: DVec3, falloff: bool) -> (DVec3, f64, DVec3) {
+    let d = q - p;
+    let dist = d.length();
+    let k = if falloff {
+        1.0 / (dist * dist).max(1e-300)
+    } else {
+        1.0
+    };
+    (d / dist, dist, color * k)
+}
+
+/// The mirror direction of the unit `d` about the shading normal, or about
+/// the geometric normal where the shading normal would send it under the
+/// surface.
+#[inline]
+fn reflect(d: DVec3, sp: &Interaction) -> DVec3 {
+    let r = d - 2.0 * d.dot(sp.ns) * sp.ns;
+    if r.dot(sp.n) <= 0.0 {
+        d - 2.0 * d.dot(sp.n) * sp.n
+    } else {
+        r
     }
 }
 

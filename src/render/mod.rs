@@ -8,6 +8,7 @@ pub mod driver;
 pub mod film;
 pub mod gbuffer;
 pub mod integrator;
+pub mod light_sample;
 pub mod output;
 pub mod sampler;
 

@@ -1,4 +1,5 @@
-//! Pinhole camera.
+//! Pinhole camera, or a thin lens for depth of field (pbrt-v4's
+//! `PerspectiveCamera` with a lens radius and a focal distance).
 
 use crate::math::{DVec3, Ray};
 
@@ -16,6 +17,11 @@ pub struct Camera {
     /// Full field of view in degrees along `fov_axis`.
     pub fov: f64,
     pub fov_axis: FovAxis,
+    /// Diameter of the lens; 0 is a pinhole (every point in focus).
+    pub aperture: f64,
+    /// Distance along the view direction of the plane in focus; `None`:
+    /// the distance to `look_at`.
+    pub focus_distance: Option<f64>,
 }
 
 impl Default for Camera {
@@ -26,6 +32,8 @@ impl Default for Camera {
             up: DVec3::Y,
             fov: 40.0,
             fov_axis: FovAxis::Vertical,
+            aperture: 0.0,
+            focus_distance: None,
         }
     }
 }
@@ -39,6 +47,17 @@ pub struct CameraFrame {
     up: DVec3,
     width: f64,
     height: f64,
+    lens: Option<Lens>,
+}
+
+/// A thin lens: unit axes of the lens plane, its radius, and the focal
+/// distance along the view direction.
+#[derive(Clone, Copy, Debug)]
+struct Lens {
+    right: DVec3,
+    up: DVec3,
+    radius: f64,
+    focus: f64,
 }
 
 impl Camera {
@@ -53,6 +72,14 @@ impl Camera {
             FovAxis::Vertical => (half * aspect, half),
             FovAxis::Horizontal => (half, half / aspect),
         };
+        let lens = (self.aperture > 0.0).then(|| Lens {
+            right,
+            up,
+            radius: 0.5 * self.aperture,
+            focus: self
+                .focus_distance
+                .unwrap_or_else(|| (self.look_at - self.position).dot(forward)),
+        });
         Some(CameraFrame {
             origin: self.position,
             forward,
@@ -60,6 +87,7 @@ impl Camera {
             up: up * half_h,
             width: width as f64,
             height: height as f64,
+            lens,
         })
     }
 }
@@ -72,5 +100,30 @@ impl CameraFrame {
         let sy = 1.0 - 2.0 * y / self.height;
         let dir = (self.forward + sx * self.right + sy * self.up).normalize();
         Ray::new(self.origin, dir).rounded_to_f32()
+    }
+
+    /// Whether the camera has a lens (an aperture): then primary rays come
+    /// from [`CameraFrame::lens_ray`].
+    pub fn has_lens(&self) -> bool {
+        self.lens.is_some()
+    }
+
+    /// The primary ray through image position (x, y) leaving the lens at
+    /// the point for `(a, b)` in `[0, 1)²` (concentric disk mapping): it
+    /// passes through the point the pinhole ray meets on the plane in
+    /// focus, so that plane stays sharp. The pinhole ray without a lens.
+    pub fn lens_ray(&self, x: f64, y: f64, a: f64, b: f64) -> Ray {
+        let Some(lens) = self.lens else {
+            return self.ray(x, y);
+        };
+        let sx = 2.0 * x / self.width - 1.0;
+        let sy = 1.0 - 2.0 * y / self.height;
+        // Its component along `forward` is 1: at `focus` it is on the plane.
+        let d = self.forward + sx * self.right + sy * self.up;
+        let focus = self.origin + lens.focus * d;
+        let (lx, ly) = crate::scene::light::concentric_disk(a, b);
+        let origin = self.origin + lens.radius * (lx * lens.right + ly * lens.up);
+        let dir = (focus - origin).normalize();
+        Ray::new(origin, dir).rounded_to_f32()
     }
 }

@@ -12,6 +12,7 @@ pub mod kdl;
 pub mod light;
 pub mod material;
 pub mod overrides;
+pub mod pigment;
 
 use std::path::PathBuf;
 use std::sync::Arc;

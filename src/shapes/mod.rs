@@ -135,6 +135,13 @@ pub trait Shape: Send + Sync + Debug {
         None
     }
 
+    /// Surface coordinates in [0, 1]² of the object-space point `p` on
+    /// the surface, for shapes with a natural parametrisation (image
+    /// pigments). Computed on demand, never during intersection.
+    fn uv(&self, _p: DVec3) -> Option<[f64; 2]> {
+        None
+    }
+
     /// How many parts [`SurfaceHit::part`] can name (CSG leaves).
     fn part_count(&self) -> u32 {
         1
@@ -204,6 +211,11 @@ pub trait RootSurface: Send + Sync + Debug {
     fn memory_bytes(&self) -> usize {
         std::mem::size_of_val(self)
     }
+
+    /// See [`Shape::uv`].
+    fn uv(&self, _p: DVec3) -> Option<[f64; 2]> {
+        None
+    }
 }
 
 impl<S: RootSurface> Shape for S {
@@ -251,5 +263,9 @@ impl<S: RootSurface> Shape for S {
 
     fn memory_bytes(&self) -> usize {
         RootSurface::memory_bytes(self)
+    }
+
+    fn uv(&self, p: DVec3) -> Option<[f64; 2]> {
+        RootSurface::uv(self, p)
     }
 }

@@ -77,6 +77,10 @@ impl Shape for Placed {
         self.shape.contains(self.transform.inv.transform_point3(p))
     }
 
+    fn uv(&self, p: DVec3) -> Option<[f64; 2]> {
+        self.shape.uv(self.transform.inv.transform_point3(p))
+    }
+
     fn part_count(&self) -> u32 {
         self.shape.part_count()
     }

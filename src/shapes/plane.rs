@@ -64,4 +64,11 @@ impl Shape for Plane {
             part: 0,
         })
     }
+
+    /// The square's own axes, `[0, 1]²` across its edge.
+    fn uv(&self, p: DVec3) -> Option<[f64; 2]> {
+        let d = p - self.point;
+        let s = 0.5 / self.half_size;
+        Some([0.5 + d.dot(self.u) * s, 0.5 + d.dot(self.v) * s])
+    }
 }

@@ -100,4 +100,13 @@ impl RootSurface for Sphere {
     fn contains(&self, p: DVec3) -> bool {
         (p - self.center).length_squared() <= self.radius * self.radius
     }
+
+    /// Longitude about +y (`u`, 0 at -z, increasing toward +x) and
+    /// latitude (`v`, 0 at the south pole -y, 1 at the north pole).
+    fn uv(&self, p: DVec3) -> Option<[f64; 2]> {
+        let d = (p - self.center).try_normalize()?;
+        let u = 0.5 + d.x.atan2(-d.z) / std::f64::consts::TAU;
+        let v = 0.5 + d.y.clamp(-1.0, 1.0).asin() / std::f64::consts::PI;
+        Some([u, v])
+    }
 }

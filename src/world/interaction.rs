@@ -20,6 +20,10 @@ pub struct Interaction {
     pub ns: DVec3,
     /// Bound on the absolute error of `p` (per component).
     pub error: f64,
+    /// Whether the ray arrived on the side the shape's normal points to:
+    /// from outside, for a solid (whose normals point outward, CSG results
+    /// and closed meshes wound counter-clockwise included).
+    pub front: bool,
 }
 
 impl Interaction {
@@ -29,7 +33,8 @@ impl Interaction {
         let s = hit.surface.to_outer_space(xf, ray);
         let mut n = s.normal.normalize_or_zero();
         let mut ns = s.shading_normal.normalize_or_zero();
-        if n.dot(ray.dir) > 0.0 {
+        let front = n.dot(ray.dir) <= 0.0;
+        if !front {
             n = -n;
         }
         if ns.dot(n) < 0.0 {
@@ -40,6 +45,7 @@ impl Interaction {
             n,
             ns,
             error: s.error,
+            front,
         }
     }
 

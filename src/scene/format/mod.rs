@@ -24,6 +24,7 @@ mod instance_file;
 mod materials;
 pub mod memory;
 mod meshes;
+mod pigments;
 mod primitives;
 mod scatter;
 mod settings;
@@ -246,6 +247,7 @@ const TOP_LEVEL: &[&str] = &[
     "camera",
     "point-light",
     "directional-light",
+    "area-light",
     "material",
     "object",
     "instance",
@@ -459,6 +461,7 @@ impl<'a> Loader<'a> {
             }
             "point-light" => self.lights.push(settings::point_light(src, node)?),
             "directional-light" => self.lights.push(settings::directional_light(src, node)?),
+            "area-light" => self.lights.push(settings::area_light(src, node)?),
             "material" => {
                 let (name, m) = settings::material(src, node)?;
                 // `default` is preset at index 0 and may be redefined once.

@@ -7,8 +7,8 @@ use super::Result;
 use crate::math::DVec3;
 use crate::scene::camera::{Camera, FovAxis};
 use crate::scene::kdl::Node;
-use crate::scene::light::Light;
-use crate::scene::material::Material;
+use crate::scene::light::{AreaLight, AreaShape, Light};
+use crate::scene::material::{Dielectric, Material};
 use crate::scene::RenderOptions;
 
 /// At most 2^28 pixels (16k x 16k): beyond that the film alone would take
@@ -63,6 +63,14 @@ pub fn camera(src: &Source, node: &Node) -> Result<Camera> {
             up: f.direction("up")?.unwrap_or(d.up),
             fov: fov(f, d.fov)?,
             fov_axis: fov_axis(f, d.fov_axis)?,
+            aperture: f.non_negative("aperture", d.aperture)?,
+            focus_distance: match f.number("focus-distance")? {
+                Some(v) => {
+                    f.check("focus-distance", v > 0.0, "positive")?;
+                    Some(v)
+                }
+                None => None,
+            },
         })
     })?;
     if cam.frame(1, 1).is_none() {
@@ -122,6 +130,55 @@ pub fn directional_light(src: &Source, node: &Node) -> Result<Light> {
     })
 }
 
+/// Most shadow rays per area light and shaded point.
+pub const MAX_LIGHT_SAMPLES: u32 = 1024;
+
+pub fn area_light(src: &Source, node: &Node) -> Result<Light> {
+    Fields::decode(src, node, |f| {
+        let center = f.required("center", f.vec3("center")?)?;
+        let shape = match f.string("shape")?.unwrap_or("sphere") {
+            "sphere" => {
+                let radius = f.number("radius")?.unwrap_or(0.5);
+                f.check("radius", radius > 0.0, "positive")?;
+                AreaShape::Sphere { center, radius }
+            }
+            "rect" => {
+                let edge_u = f.required("edge-u", f.direction("edge-u")?)?;
+                let edge_v = f.required("edge-v", f.direction("edge-v")?)?;
+                f.check(
+                    "edge-v",
+                    edge_u.cross(edge_v).try_normalize().is_some(),
+                    "not parallel to `edge-u`",
+                )?;
+                AreaShape::Rect {
+                    center,
+                    edge_u,
+                    edge_v,
+                }
+            }
+            other => {
+                return Err(f.error(
+                    "shape",
+                    format!("`shape` must be \"sphere\" or \"rect\", found \"{other}\""),
+                ))
+            }
+        };
+        let samples = f.integer("samples", 1, MAX_LIGHT_SAMPLES)?.unwrap_or(16);
+        let k = (samples as f64).sqrt().round() as u32;
+        f.check(
+            "samples",
+            k * k == samples,
+            "a square number (1, 4, 9, 16, ...): the samples are a k x k grid",
+        )?;
+        Ok(Light::Area(AreaLight {
+            shape,
+            color: light_color(f)?,
+            falloff: f.boolean("falloff")?.unwrap_or(false),
+            samples,
+        }))
+    })
+}
+
 /// `material "name" { ... }`: the name and the material.
 pub fn material<'a>(src: &'a Source, node: &'a Node<'a>) -> Result<(&'a str, Material)> {
     Fields::decode(src, node, |f| {
@@ -133,8 +190,46 @@ pub fn material<'a>(src: &'a Source, node: &'a Node<'a>) -> Result<(&'a str, Mat
             specular: f.non_negative("specular", d.specular)?,
             shininess: f.non_negative("shininess", d.shininess)?,
             reflect: f.non_negative("reflect", d.reflect)?,
+            pigment: match f.field("pigment")? {
+                Some(p) => Some(super::pigments::decode(src, p.node(src)?)?),
+                None => None,
+            },
+            dielectric: dielectric(f)?,
         };
         f.check("reflect", m.reflect <= 1.0, "in [0, 1]")?;
+        f.check(
+            "reflect",
+            m.reflect == 0.0 || m.dielectric.is_none(),
+            "0 with `ior`: a dielectric reflects by its Fresnel term",
+        )?;
         Ok((f.argument(0, "name")?, m))
     })
+}
+
+/// `ior` with optional `absorption r g b` (the colour light keeps after
+/// `absorption-distance` inside, default 1).
+fn dielectric(f: &Fields) -> Result<Option<Dielectric>> {
+    let Some(ior) = f.number("ior")? else {
+        for key in ["absorption", "absorption-distance"] {
+            if f.has(key)? {
+                return Err(f.error(key, format!("`{key}` needs `ior` (a dielectric)")));
+            }
+        }
+        return Ok(None);
+    };
+    f.check("ior", (1e-3..=100.0).contains(&ior), "in [0.001, 100]")?;
+    let color = f.color("absorption")?.unwrap_or(DVec3::ONE);
+    f.check(
+        "absorption",
+        color.max_element() <= 1.0 && color.min_element() > 0.0,
+        "a color in (0, 1]: what light keeps after `absorption-distance`",
+    )?;
+    let distance = f.number("absorption-distance")?.unwrap_or(1.0);
+    f.check("absorption-distance", distance > 0.0, "positive")?;
+    // exp(-sigma d) = color at d = distance.
+    let sigma = -DVec3::new(color.x.ln(), color.y.ln(), color.z.ln()) / distance;
+    Ok(Some(Dielectric {
+        ior,
+        sigma: sigma.max(DVec3::ZERO),
+    }))
 }
