@@ -107,6 +107,18 @@ fn compare(path: &Path) -> usize {
                 let (dir, t_max) = match light {
                     Light::Point { position, .. } => (*position - sp.p, 1.0),
                     Light::Directional { direction, .. } => (-*direction, f64::INFINITY),
+                    // Toward the middle of the light and one corner stratum.
+                    Light::Area(a) => {
+                        let (middle, corner) = (a.point(sp.p, 0.5, 0.5), a.point(sp.p, 0.1, 0.9));
+                        let d = corner - sp.p;
+                        let shadow = Ray::new(sp.spawn_origin(d), d).rounded_to_f32();
+                        assert_eq!(
+                            embree.occluded(&shadow, 0.0, 1.0),
+                            bvh.occluded(&shadow, 0.0, 1.0),
+                            "{what}: area light shadow ray"
+                        );
+                        (middle - sp.p, 1.0)
+                    }
                 };
                 if dir == DVec3::ZERO {
                     continue;

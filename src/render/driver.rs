@@ -103,6 +103,9 @@ pub fn render_with_progress(
         .collect();
     let done = AtomicUsize::new(0);
     let integrator = Integrator { scene, accel };
+    // Without area lights or a lens no sample needs a seed: the loop of a
+    // pinhole camera and point lights.
+    let plain = !integrator.uses_seed() && !frame.has_lens();
     let start = Instant::now();
     let spp = req.spp.max(1);
     let results: Vec<(Vec<DVec3>, RayCount)> = pool.install(|| {
@@ -117,17 +120,25 @@ pub fn render_with_progress(
                     for x in x0..x1 {
                         let value = if req.aov == Aov::Color {
                             let mut sum = DVec3::ZERO;
-                            for i in 0..spp {
-                                let (dx, dy) = pixel_sample(x, y, i, spp);
-                                let (px, py) = (x as f64 + dx, y as f64 + dy);
-                                let seed = pixel_seed(x, y, i);
-                                let ray = if frame.has_lens() {
-                                    let (a, b) = lens_sample(seed, i, spp);
-                                    frame.lens_ray(px, py, a, b)
-                                } else {
-                                    frame.ray(px, py)
-                                };
-                                sum += integrator.li_seeded(&ray, seed, &mut count);
+                            if plain {
+                                for i in 0..spp {
+                                    let (dx, dy) = pixel_sample(x, y, i, spp);
+                                    let ray = frame.ray(x as f64 + dx, y as f64 + dy);
+                                    sum += integrator.li(&ray, &mut count);
+                                }
+                            } else {
+                                for i in 0..spp {
+                                    let (dx, dy) = pixel_sample(x, y, i, spp);
+                                    let (px, py) = (x as f64 + dx, y as f64 + dy);
+                                    let seed = pixel_seed(x, y, i);
+                                    let ray = if frame.has_lens() {
+                                        let (a, b) = lens_sample(seed, i, spp);
+                                        frame.lens_ray(px, py, a, b)
+                                    } else {
+                                        frame.ray(px, py)
+                                    };
+                                    sum += integrator.li_seeded(&ray, seed, &mut count);
+                                }
                             }
                             sum / spp as f64
                         } else {

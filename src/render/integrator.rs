@@ -46,6 +46,15 @@ impl RayCount {
 }
 
 impl Integrator<'_> {
+    /// Whether [`Integrator::li_seeded`] uses its seed (the scene has area
+    /// lights); otherwise any seed gives the same radiance.
+    pub fn uses_seed(&self) -> bool {
+        self.scene
+            .lights
+            .iter()
+            .any(|l| matches!(l, Light::Area(_)))
+    }
+
     /// Radiance along a primary ray, sampling area lights with seed 0.
     pub fn li(&self, ray: &Ray, count: &mut RayCount) -> DVec3 {
         self.li_seeded(ray, 0, count)
@@ -87,7 +96,9 @@ impl Integrator<'_> {
                     continue;
                 }
             };
-            color += self.direct(&sp, mat, albedo, view, to_light, dist, radiance, count);
+            if let Some(c) = self.direct(&sp, mat, albedo, view, to_light, dist, radiance, count) {
+                color += c;
+            }
         }
         if let Some(d) = &mat.dielectric {
             return self.dielectric(d, ray, &hit, &sp, view, color, depth, seed, count);
@@ -102,9 +113,10 @@ impl Integrator<'_> {
     }
 
     /// Lambert + Blinn-Phong from one point light seen along the unit
-    /// `to_light` at distance `dist`, zero where it is shadowed.
+    /// `to_light` at distance `dist`; `None` where it is shadowed or behind
+    /// the surface.
     #[allow(clippy::too_many_arguments)]
-    #[inline]
+    #[inline(always)]
     fn direct(
         &self,
         sp: &Interaction,
@@ -115,16 +127,16 @@ impl Integrator<'_> {
         dist: f64,
         radiance: DVec3,
         count: &mut RayCount,
-    ) -> DVec3 {
+    ) -> Option<DVec3> {
         let cos = sp.ns.dot(to_light);
         if cos <= 0.0 || sp.n.dot(to_light) <= 0.0 {
-            return DVec3::ZERO;
+            return None;
         }
         let shadow = sp.spawn_ray(to_light);
         count.shadow += 1;
         // The light itself is no geometry: everything short of it occludes.
         if self.accel.occluded(&shadow, 0.0, dist) {
-            return DVec3::ZERO;
+            return None;
         }
         let diffuse = mat.diffuse * cos * albedo;
         // A lobe of no weight is exactly 0 (its cosine power is finite).
@@ -134,12 +146,15 @@ impl Integrator<'_> {
         } else {
             0.0
         };
-        radiance * (diffuse + DVec3::splat(spec))
+        Some(radiance * (diffuse + DVec3::splat(spec)))
     }
 
     /// An area light as `samples` point lights of `1 / samples` of its
     /// intensity each, one per stratum of its surface.
+    // Kept out of `trace` (as are the pigment and dielectric paths), so
+    // that scenes without them run the same small `trace` frame.
     #[allow(clippy::too_many_arguments)]
+    #[inline(never)]
     fn area(
         &self,
         light: &AreaLight,
@@ -161,13 +176,16 @@ impl Integrator<'_> {
                 continue;
             }
             let (to_light, dist, radiance) = point_toward(sp.p, q, share, light.falloff);
-            sum += self.direct(sp, mat, albedo, view, to_light, dist, radiance, count);
+            if let Some(c) = self.direct(sp, mat, albedo, view, to_light, dist, radiance, count) {
+                sum += c;
+            }
         }
         sum
     }
 
     /// The pigment's colour at the hit: at the hit point in the instance's
     /// object space, with the shape's surface coordinates on demand.
+    #[inline(never)]
     fn pigment_at(&self, pigment: &Pigment, ray: &Ray, hit: &Hit) -> DVec3 {
         let world = &self.scene.world;
         let p = world.object_ray(hit.prim.instance, ray).at(hit.t());
@@ -183,6 +201,7 @@ impl Integrator<'_> {
     /// and is attenuated by Beer–Lambert over its length. Which side is
     /// inside comes from the shape's outward normal ([`Interaction::front`]).
     #[allow(clippy::too_many_arguments)]
+    #[inline(never)]
     fn dielectric(
         &self,
         d: &Dielectric,
@@ -223,7 +242,7 @@ impl Integrator<'_> {
 
 /// Unit direction, distance and radiance of a point light at `q` seen
 /// from `p`.
-#[inline]
+#[inline(always)]
 fn point_toward(p: DVec3, q: DVec3, color: DVec3, falloff: bool) -> (DVec3, f64, DVec3) {
     let d = q - p;
     let dist = d.length();

@@ -48,12 +48,14 @@ pub fn decode<'a>(src: &'a Source<'a>, node: &'a Node<'a>) -> Result<Arc<Pigment
                     "uv" => ImageMap::Uv,
                     "planar" => ImageMap::Planar,
                     "spherical" => ImageMap::Spherical,
-                    other => return Err(f.error(
-                        "map",
-                        format!(
+                    other => {
+                        return Err(f.error(
+                            "map",
+                            format!(
                             "`map` must be \"uv\", \"planar\" or \"spherical\", found \"{other}\""
                         ),
-                    )),
+                        ))
+                    }
                 };
                 Pattern::Image { image, map }
             }
