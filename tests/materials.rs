@@ -337,3 +337,27 @@ fn pigments_colour_by_position_and_surface_coordinates() {
     assert!(e.to_string().contains("`file`"), "{e}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn the_glass_scene_renders_the_same_on_both_backends_and_any_thread_count() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/glass.kdl");
+    let scene = rootray::scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
+    let req = |threads| RenderRequest {
+        width: 64,
+        height: 48,
+        spp: 4,
+        aov: Aov::Color,
+        threads,
+    };
+    let mut images = Vec::new();
+    for a in accels(&scene) {
+        for threads in [1, 3] {
+            let (film, stats) = render(&scene, a.as_ref(), &req(threads)).unwrap();
+            assert!(stats.rays.refraction > 0 && stats.rays.shadow > 0);
+            images.push(film.pixels);
+        }
+    }
+    for img in &images[1..] {
+        assert!(img == &images[0], "backends or thread counts disagree");
+    }
+}
