@@ -39,6 +39,7 @@ fn terrain(n: u32) -> TriangleMesh {
         positions,
         indices,
         normals: None,
+        texcoords: None,
     }
 }
 

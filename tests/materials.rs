@@ -331,6 +331,29 @@ fn pigments_colour_by_position_and_surface_coordinates() {
     assert!((left - DVec3::X).length() < 1e-6, "{left:?}");
     let right = albedo(image, sphere, from(1.0), &dir);
     assert!((right - DVec3::Y).length() < 1e-6, "{right:?}");
+    // On a mesh by its texture coordinates: an OBJ quad in the x-z plane
+    // whose `vt` put the red texel under x < 0 and the green under x > 0;
+    // the same quad mirrored in u swaps them.
+    for (name, u0, u1, left_is_red) in [("quad.obj", 0.0, 1.0, true), ("flip.obj", 1.0, 0.0, false)]
+    {
+        std::fs::write(
+            dir.join(name),
+            format!(
+                "v -1 0 1\nv 1 0 1\nv 1 0 -1\nv -1 0 -1\nvt {u0} 0\nvt {u1} 0\nvt {u1} 1\nvt {u0} 1\nf 1/1 2/2 3/3\nf 1/1 3/3 4/4\n"
+            ),
+        )
+        .unwrap();
+        let mesh = format!(r#"mesh "{name}" material="p""#);
+        let (red, green) = if left_is_red {
+            (DVec3::X, DVec3::Y)
+        } else {
+            (DVec3::Y, DVec3::X)
+        };
+        let l = albedo(image, &mesh, down(-0.5, 0.2), &dir);
+        assert!((l - red).length() < 1e-6, "{name}: {l:?}");
+        let r = albedo(image, &mesh, down(0.5, -0.3), &dir);
+        assert!((r - green).length() < 1e-6, "{name}: {r:?}");
+    }
     // A missing image is an error naming the key.
     let text = r#"material "p" { pigment "image" { file "nope.png" } }"#;
     let e = rootray::scene::format::load_str(text, &dir.join("t.kdl")).unwrap_err();

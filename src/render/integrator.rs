@@ -191,7 +191,7 @@ impl Integrator<'_> {
         let p = world.object_ray(hit.prim.instance, ray).at(hit.t());
         pigment.at(p, || match &world.geometry(hit.prim).kind {
             crate::world::GeometryKind::Shape(s) => s.uv(p),
-            crate::world::GeometryKind::Mesh(_) => None,
+            crate::world::GeometryKind::Mesh(m) => m.uv(hit.prim.prim as usize, p),
         })
     }
 

@@ -18,6 +18,9 @@ pub struct TriangleMesh {
     pub indices: Vec<[u32; 3]>,
     /// Per-vertex normals for smooth shading, if the file had them.
     pub normals: Option<Vec<[f32; 3]>>,
+    /// Per-vertex texture coordinates (`v` up, as OBJ writes them), if the
+    /// file had them: read only by image pigments, after the hit.
+    pub texcoords: Option<Vec<[f32; 2]>>,
 }
 
 /// Why a mesh was refused.
@@ -35,6 +38,8 @@ pub enum MeshError {
     },
     #[error("{0} normals for {1} vertices")]
     NormalCount(usize, usize),
+    #[error("{0} texture coordinates for {1} vertices")]
+    TexcoordCount(usize, usize),
     #[error("mesh is too large: {0} triangles (limit {1})")]
     TooLarge(usize, usize),
 }
@@ -71,6 +76,14 @@ impl TriangleMesh {
         if let Some(n) = &self.normals {
             if n.len() != count {
                 return Err(MeshError::NormalCount(n.len(), count));
+            }
+        }
+        if let Some(t) = &self.texcoords {
+            if t.len() != count {
+                return Err(MeshError::TexcoordCount(t.len(), count));
+            }
+            if let Some(i) = t.iter().position(|c| !c.iter().all(|v| v.is_finite())) {
+                return Err(MeshError::NonFinite(i));
             }
         }
         let before = self.indices.len();
@@ -114,6 +127,32 @@ impl TriangleMesh {
         self.positions.len() * 12
             + self.indices.len() * 12
             + self.normals.as_ref().map_or(0, |n| n.len() * 12)
+            + self.texcoords.as_ref().map_or(0, |t| t.len() * 8)
+    }
+
+    /// The texture coordinates at the point `p` of triangle `tri`,
+    /// interpolated by its barycentric coordinates (of `p` projected onto
+    /// the triangle's plane, solved from the normal equations of
+    /// `p - p0 = b1 e1 + b2 e2`); `None` without texture coordinates.
+    pub fn uv(&self, tri: usize, p: DVec3) -> Option<[f64; 2]> {
+        let t = self.texcoords.as_ref()?;
+        let [p0, p1, p2] = self.vertices(tri);
+        let (e1, e2, d) = (p1 - p0, p2 - p0, p - p0);
+        let (a, b, c) = (e1.dot(e1), e1.dot(e2), e2.dot(e2));
+        let (r1, r2) = (d.dot(e1), d.dot(e2));
+        let det = a * c - b * b;
+        if det <= 0.0 {
+            return None;
+        }
+        let b1 = (c * r1 - b * r2) / det;
+        let b2 = (a * r2 - b * r1) / det;
+        let b0 = 1.0 - b1 - b2;
+        let idx = self.indices[tri];
+        let [t0, t1, t2] = idx.map(|i| t[i as usize].map(f64::from));
+        Some([
+            b0 * t0[0] + b1 * t1[0] + b2 * t2[0],
+            b0 * t0[1] + b1 * t1[1] + b2 * t2[1],
+        ])
     }
 
     /// Watertight ray-triangle test in f64 (see module docs).

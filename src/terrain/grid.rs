@@ -146,6 +146,7 @@ impl HeightGrid {
             positions,
             indices,
             normals: Some(normals),
+            texcoords: None,
         }
     }
 

@@ -65,6 +65,7 @@ pub fn icosahedron() -> TriangleMesh {
         positions,
         indices,
         normals: None,
+        texcoords: None,
     };
     m.validate().unwrap();
     m

@@ -347,6 +347,15 @@ impl Walk<'_> {
             self.check(n, &[DataType::F32], Dimensions::Vec3)
                 .map_err(&err)?;
         }
+        let texcoords = prim.get(&::gltf::Semantic::TexCoords(0));
+        if let Some(t) = &texcoords {
+            self.check(
+                t,
+                &[DataType::F32, DataType::U8, DataType::U16],
+                Dimensions::Vec2,
+            )
+            .map_err(&err)?;
+        }
         if let Some(ix) = prim.indices() {
             self.check(
                 &ix,
@@ -365,6 +374,14 @@ impl Walk<'_> {
             None => None,
         }
         .filter(|n| n.len() == positions.len());
+        // glTF's v runs down the image; ours (OBJ's) up.
+        let texcoords = match texcoords {
+            Some(_) => reader
+                .read_tex_coords(0)
+                .map(|t| t.into_f32().map(|[u, v]| [u, 1.0 - v]).collect::<Vec<_>>()),
+            None => None,
+        }
+        .filter(|t| t.len() == positions.len());
         let flat: Vec<u32> = match reader.read_indices() {
             Some(ix) => ix.into_u32().collect(),
             None => (0..positions.len() as u32).collect(),
@@ -377,6 +394,7 @@ impl Walk<'_> {
             positions,
             indices: flat.chunks_exact(3).map(|t| [t[0], t[1], t[2]]).collect(),
             normals,
+            texcoords,
         })
     }
 

@@ -104,12 +104,17 @@ pub fn load(path: &Path) -> Result<Imported, ImportError> {
         // Normals given for only some faces cannot be shared per vertex; the
         // mesh then shades flat.
         let normals = (m.normals.len() == m.positions.len()).then(|| triples_f32(&m.normals));
+        let texcoords = (m.texcoords.len() / 2 == m.positions.len() / 3
+            && m.texcoords.len().is_multiple_of(2)
+            && !m.texcoords.is_empty())
+        .then(|| m.texcoords.chunks_exact(2).map(|c| [c[0], c[1]]).collect());
         meshes.push(ImportedMesh {
             mesh: TriangleMesh {
                 name: model.name,
                 positions,
                 indices,
                 normals,
+                texcoords,
             },
             material: m.material_id.filter(|&i| i < materials.len()),
         });
