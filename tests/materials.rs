@@ -354,6 +354,27 @@ fn pigments_colour_by_position_and_surface_coordinates() {
         let r = albedo(image, &mesh, down(0.5, -0.3), &dir);
         assert!((r - green).length() < 1e-6, "{name}: {r:?}");
     }
+    // A glTF triangle's TEXCOORD_0: u = (x + 2) / 4 over the triangle.
+    let mut bin = Vec::new();
+    for v in [[-2f32, 0.0, 2.0], [2.0, 0.0, 2.0], [0.0, 0.0, -2.0]] {
+        bin.extend(v.iter().flat_map(|c| c.to_le_bytes()));
+    }
+    for t in [[0f32, 0.0], [1.0, 0.0], [0.5, 1.0]] {
+        bin.extend(t.iter().flat_map(|c| c.to_le_bytes()));
+    }
+    std::fs::write(dir.join("tri.bin"), &bin).unwrap();
+    let gltf = r#"{"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],
+        "meshes":[{"primitives":[{"attributes":{"POSITION":0,"TEXCOORD_0":1}}]}],
+        "buffers":[{"uri":"tri.bin","byteLength":60}],
+        "bufferViews":[{"buffer":0,"byteOffset":0,"byteLength":36},{"buffer":0,"byteOffset":36,"byteLength":24}],
+        "accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[-2,0,-2],"max":[2,0,2]},
+                     {"bufferView":1,"componentType":5126,"count":3,"type":"VEC2"}]}"#;
+    std::fs::write(dir.join("tri.gltf"), gltf).unwrap();
+    let mesh = r#"mesh "tri.gltf" material="p""#;
+    let l = albedo(image, mesh, down(-1.0, 0.2), &dir);
+    assert!((l - DVec3::X).length() < 1e-6, "glTF: {l:?}");
+    let r = albedo(image, mesh, down(1.0, 0.2), &dir);
+    assert!((r - DVec3::Y).length() < 1e-6, "glTF: {r:?}");
     // A missing image is an error naming the key.
     let text = r#"material "p" { pigment "image" { file "nope.png" } }"#;
     let e = rootray::scene::format::load_str(text, &dir.join("t.kdl")).unwrap_err();
