@@ -115,3 +115,55 @@ fn a_box_left_within_1e_4_of_the_origin_is_visited() {
         }
     }
 }
+
+/// Rays exactly parallel to an axis (direction components of +0 and -0):
+/// both backends hit a sphere straight ahead, alone in the scene and among
+/// others, placed directly and through an instance.
+#[test]
+fn axis_parallel_rays_hit_on_both_backends() {
+    let ball = |c: DVec3| -> Geometry {
+        Geometry {
+            kind: GeometryKind::Shape(Arc::new(Sphere::new(c, 0.5))),
+            material: 0,
+        }
+    };
+    let scenes = [
+        vec![ball(DVec3::new(0.0, -4.0, 0.0))],
+        vec![
+            ball(DVec3::new(0.0, -4.0, 0.0)),
+            ball(DVec3::new(2.0, 1.0, -3.0)),
+            ball(DVec3::new(-2.0, 0.5, 1.0)),
+        ],
+    ];
+    for geometries in scenes {
+        for transform in [Transform::IDENTITY, Transform::translate(DVec3::new(0.0, 0.0, 1e-3))] {
+            let world = Arc::new(World {
+                prototypes: vec![Prototype {
+                    name: "balls".into(),
+                    geometries: geometries.clone(),
+                }],
+                instances: vec![Instance {
+                    prototype: 0,
+                    transform,
+                    material: None,
+                }]
+                .into(),
+            });
+            for &backend in Backend::available() {
+                let a = accel::build(world.clone(), backend).unwrap();
+                for (origin, dir) in [
+                    (DVec3::new(0.0, 3.0, 0.0), DVec3::new(0.0, -1.0, 0.0)),
+                    (DVec3::new(0.0, 3.0, 0.0), DVec3::new(-0.0, -1.0, -0.0)),
+                    (DVec3::new(0.0, 3.0, 0.0), DVec3::new(0.0, -2.5, 0.0)),
+                    (DVec3::new(0.0, -4.0, 6.0), DVec3::new(0.0, 0.0, -1.0)),
+                    (DVec3::new(5.0, -4.0, 0.0), DVec3::new(-1.0, 0.0, 0.0)),
+                ] {
+                    let ray = Ray::new(origin, dir);
+                    let h = a.intersect(&ray, 0.0, f64::INFINITY);
+                    assert!(h.is_some(), "{backend}: {origin} + t {dir} misses the ball ahead");
+                    assert!(a.occluded(&ray, 0.0, f64::INFINITY), "{backend}: {origin} {dir}");
+                }
+            }
+        }
+    }
+}

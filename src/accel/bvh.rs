@@ -16,7 +16,7 @@ use crate::accel::tlas::{to_bvh_aabb, Leaf, Tlas};
 use crate::accel::tree::Tree;
 use crate::accel::{Accel, Backend};
 use crate::math::float::next_up_f32;
-use crate::math::Ray;
+use crate::math::{DVec3, Ray};
 use crate::world::{ClosestHit, Hit, PrimRef, World};
 
 struct Blas<T> {
@@ -54,6 +54,18 @@ struct BvhParam {
 /// obvhs's node-test floor on t (`cwbvh::node::EPSILON`).
 const OBVHS_T_FLOOR: f64 = 1e-4;
 
+/// `dir` in f32 for an obvhs ray, with every `-0.0` component made `+0.0`.
+///
+/// obvhs 0.4 takes a ray's octant from `d < 0.0` (false for `-0.0`) but its
+/// `safe_inverse` from the sign bit (`-1 / EPSILON` for `-0.0`), so a
+/// component of `-0.0` swaps that axis's near and far planes and the ray
+/// misses every box: an axis-parallel ray such as `(-0, -1, -0)` saw
+/// nothing on this backend. Adding `+0.0` turns `-0.0` into `+0.0` and
+/// leaves every other value alone.
+pub(crate) fn obvhs_direction(dir: DVec3) -> Vec3A {
+    Vec3A::from(dir.as_vec3()) + Vec3A::ZERO
+}
+
 fn to_bvh_ray(ray: &Ray, t_min: f64, t_max: f64) -> (BvhRay, BvhParam) {
     let len = ray.dir.length();
     let unit = ray.dir / len;
@@ -61,7 +73,7 @@ fn to_bvh_ray(ray: &Ray, t_min: f64, t_max: f64) -> (BvhRay, BvhParam) {
     let p = BvhParam { len, shift };
     let bvh_ray = BvhRay::new(
         Vec3A::from((ray.origin - shift * unit).as_vec3()),
-        Vec3A::from(unit.as_vec3()),
+        obvhs_direction(unit),
         crate::math::float::next_down_f32(t_min * len + shift).max(0.0),
         cull_bound(t_max, p),
     );

@@ -6,6 +6,7 @@ use obvhs::ray::{Ray as BvhRay, RayHit};
 use obvhs::triangle::Triangle;
 use obvhs::BvhBuildParams;
 
+use crate::accel::bvh::obvhs_direction;
 use crate::accel::tree::Tree;
 use crate::bench::bvh::raw::{f32_range, triangles, RawTracer, WorldMesh};
 use crate::bench::bvh::rays::Query;
@@ -28,7 +29,7 @@ impl<T: Tree> RawObvhs<T> {
         let (t0, t1) = f32_range(q);
         BvhRay::new(
             Vec3A::from(q.ray.origin.as_vec3()),
-            Vec3A::from(q.ray.dir.as_vec3()),
+            obvhs_direction(q.ray.dir),
             t0,
             t1,
         )
