@@ -858,6 +858,7 @@ mod tests {
     fn surfel(t: f64, n: DVec3, id: u32) -> Option<Surfel> {
         Some(Surfel {
             t,
+            position: DVec3::new(0.0, 0.0, t),
             normal: n,
             id: (0, id),
         })

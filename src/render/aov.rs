@@ -13,18 +13,27 @@ pub enum Aov {
     Color,
     Depth,
     Normal,
+    Position,
     Id,
     Hit,
 }
 
 impl Aov {
-    pub const ALL: [Aov; 5] = [Aov::Color, Aov::Depth, Aov::Normal, Aov::Id, Aov::Hit];
+    pub const ALL: [Aov; 6] = [
+        Aov::Color,
+        Aov::Depth,
+        Aov::Normal,
+        Aov::Position,
+        Aov::Id,
+        Aov::Hit,
+    ];
 
     pub fn name(self) -> &'static str {
         match self {
             Aov::Color => "color",
             Aov::Depth => "depth",
             Aov::Normal => "normal",
+            Aov::Position => "position",
             Aov::Id => "id",
             Aov::Hit => "hit",
         }
@@ -34,8 +43,11 @@ impl Aov {
     pub fn description(self) -> &'static str {
         match self {
             Aov::Color => "shaded image (the default)",
-            Aov::Depth => "primary-hit distance, near = white, far = black",
+            Aov::Depth => {
+                "primary-hit distance (in EXR: scene units; in PNG: near = white, far = black)"
+            }
             Aov::Normal => "world-space unit normal facing the camera, mapped to n * 0.5 + 0.5",
+            Aov::Position => "world-space hit point (EXR only)",
             Aov::Id => "a color per object (instance and geometry)",
             Aov::Hit => "white where a primary ray hits, black elsewhere",
         }
@@ -54,7 +66,7 @@ impl std::str::FromStr for Aov {
         Aov::ALL
             .into_iter()
             .find(|a| a.name() == s)
-            .ok_or_else(|| format!("unknown AOV `{s}` (color, depth, normal, id or hit)"))
+            .ok_or_else(|| format!("unknown AOV `{s}` (color, depth, normal, position, id or hit)"))
     }
 }
 
@@ -75,7 +87,9 @@ pub fn id_color(instance: u32, geometry: u32) -> DVec3 {
 }
 
 /// The display value of a non-color AOV for a pixel. Depth is returned raw
-/// (t, or infinity on a miss) and normalised over the image afterwards.
+/// (t, or infinity on a miss) and normalised over the image afterwards;
+/// position is returned raw (it has no display mapping: the command line
+/// writes it to EXR only).
 pub fn aov_value(
     aov: Aov,
     scene: &Scene,
@@ -91,6 +105,7 @@ pub fn aov_value(
         (Aov::Depth, Some(h)) => DVec3::splat(h.t()),
         (Aov::Depth, None) => DVec3::splat(f64::INFINITY),
         (Aov::Normal, Some(h)) => scene.world.interaction(&ray, &h).n * 0.5 + 0.5,
+        (Aov::Position, Some(h)) => scene.world.interaction(&ray, &h).p,
         (Aov::Id, Some(h)) => id_color(h.prim.instance, h.prim.geometry),
         (_, None) => DVec3::ZERO,
         (Aov::Color, Some(_)) => unreachable!("color is shaded by the integrator"),

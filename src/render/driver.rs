@@ -15,6 +15,8 @@ use crate::render::aov::{aov_value, normalize_depth, Aov};
 use crate::render::film::Film;
 use crate::render::integrator::{Integrator, RayCount};
 use crate::render::sampler::pixel_sample;
+use crate::render::tiles::PixelBounds;
+use crate::scene::camera::CameraFrame;
 use crate::scene::Scene;
 
 pub const TILE: u32 = 16;
@@ -82,51 +84,112 @@ pub fn render(
     render_with_progress(scene, accel, req, &|_, _| {})
 }
 
-/// Renders, calling `progress(tiles done, tiles in all)` from the render
-/// threads after every finished tile.
+/// Renders the whole image, calling `progress(tiles done, tiles in all)`
+/// from the render threads after every finished tile.
 pub fn render_with_progress(
     scene: &Scene,
     accel: &dyn Accel,
     req: &RenderRequest,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<(Film, RenderStats), RenderError> {
-    let frame = scene
+    render_window(
+        scene,
+        accel,
+        req,
+        PixelBounds::full(req.width, req.height),
+        progress,
+    )
+}
+
+/// Renders the pixels of `window` (inside the `req.width` x `req.height`
+/// image) to a film of the window's size: each pixel bit for bit that of
+/// the whole image, except depth, which is normalised over the window.
+pub fn render_window(
+    scene: &Scene,
+    accel: &dyn Accel,
+    req: &RenderRequest,
+    window: PixelBounds,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<(Film, RenderStats), RenderError> {
+    let frame = camera_frame(scene, req)?;
+    let integrator = Integrator { scene, accel };
+    let spp = req.spp.max(1);
+    let (pixels, stats) = trace_window(req.threads, window, progress, &|x, y, count| {
+        if req.aov == Aov::Color {
+            shade(&integrator, &frame, x, y, spp, count)
+        } else {
+            count.primary += 1;
+            aov_value(req.aov, scene, accel, &frame, x, y)
+        }
+    })?;
+    let mut film = Film::new(window.width(), window.height(), req.aov == Aov::Color);
+    film.pixels = pixels;
+    if req.aov == Aov::Depth {
+        normalize_depth(&mut film.pixels);
+    }
+    Ok((film, stats))
+}
+
+pub(crate) fn camera_frame(scene: &Scene, req: &RenderRequest) -> Result<CameraFrame, RenderError> {
+    scene
         .camera
         .frame(req.width, req.height)
-        .ok_or(RenderError::DegenerateCamera)?;
-    let pool = thread_pool(req.threads)?;
-    let tiles_x = req.width.div_ceil(TILE);
-    let tiles_y = req.height.div_ceil(TILE);
+        .ok_or(RenderError::DegenerateCamera)
+}
+
+/// The mean radiance of `spp` samples of pixel (x, y).
+pub(crate) fn shade(
+    integrator: &Integrator,
+    frame: &CameraFrame,
+    x: u32,
+    y: u32,
+    spp: u32,
+    count: &mut RayCount,
+) -> DVec3 {
+    let mut sum = DVec3::ZERO;
+    for i in 0..spp {
+        let (dx, dy) = pixel_sample(x, y, i, spp);
+        let ray = frame.ray(x as f64 + dx, y as f64 + dy);
+        sum += integrator.li(&ray, count);
+    }
+    sum / spp as f64
+}
+
+/// `pixel(x, y, rays)` for every pixel of `window`, row-major, on a pool of
+/// `threads` (0: all cores) that takes [`TILE`]-sized squares in any order.
+pub(crate) fn trace_window<T: Send>(
+    threads: usize,
+    window: PixelBounds,
+    progress: &(dyn Fn(usize, usize) + Sync),
+    pixel: &(dyn Fn(u32, u32, &mut RayCount) -> T + Sync),
+) -> Result<(Vec<T>, RenderStats), RenderError> {
+    let pool = thread_pool(threads)?;
+    let tiles_x = window.width().div_ceil(TILE);
+    let tiles_y = window.height().div_ceil(TILE);
     let tiles: Vec<(u32, u32)> = (0..tiles_y)
         .flat_map(|ty| (0..tiles_x).map(move |tx| (tx, ty)))
         .collect();
     let done = AtomicUsize::new(0);
-    let integrator = Integrator { scene, accel };
     let start = Instant::now();
-    let spp = req.spp.max(1);
-    let results: Vec<(Vec<DVec3>, RayCount)> = pool.install(|| {
+    let corner = |tx: u32, ty: u32| {
+        let (x0, y0) = (window.x0 + tx * TILE, window.y0 + ty * TILE);
+        (
+            x0,
+            y0,
+            (x0 + TILE).min(window.x1),
+            (y0 + TILE).min(window.y1),
+        )
+    };
+    let results: Vec<(Vec<T>, RayCount)> = pool.install(|| {
         tiles
             .par_iter()
             .map(|&(tx, ty)| {
                 let mut count = RayCount::default();
-                let (x0, y0) = (tx * TILE, ty * TILE);
-                let (x1, y1) = ((x0 + TILE).min(req.width), (y0 + TILE).min(req.height));
+                let (x0, y0, x1, y1) = corner(tx, ty);
                 let mut out = Vec::with_capacity(((x1 - x0) * (y1 - y0)) as usize);
                 for y in y0..y1 {
                     for x in x0..x1 {
-                        let value = if req.aov == Aov::Color {
-                            let mut sum = DVec3::ZERO;
-                            for i in 0..spp {
-                                let (dx, dy) = pixel_sample(x, y, i, spp);
-                                let ray = frame.ray(x as f64 + dx, y as f64 + dy);
-                                sum += integrator.li(&ray, &mut count);
-                            }
-                            sum / spp as f64
-                        } else {
-                            count.primary += 1;
-                            aov_value(req.aov, scene, accel, &frame, x, y)
-                        };
-                        out.push(value);
+                        out.push(pixel(x, y, &mut count));
                     }
                 }
                 progress(done.fetch_add(1, Ordering::Relaxed) + 1, tiles.len());
@@ -135,22 +198,25 @@ pub fn render_with_progress(
             .collect()
     });
     let elapsed = start.elapsed();
-    let mut film = Film::new(req.width, req.height, req.aov == Aov::Color);
+    let mut slots: Vec<Option<T>> = std::iter::repeat_with(|| None)
+        .take(window.area() as usize)
+        .collect();
     let mut rays = RayCount::default();
-    for (&(tx, ty), (pixels, count)) in tiles.iter().zip(&results) {
-        rays.add(count);
-        let (x0, y0) = (tx * TILE, ty * TILE);
-        let w = (x0 + TILE).min(req.width) - x0;
-        for (i, p) in pixels.iter().enumerate() {
-            let (x, y) = (x0 + i as u32 % w, y0 + i as u32 / w);
-            film.pixels[(y * req.width + x) as usize] = *p;
+    for (&(tx, ty), (pixels, count)) in tiles.iter().zip(results) {
+        rays.add(&count);
+        let (x0, y0, x1, _) = corner(tx, ty);
+        let w = x1 - x0;
+        for (i, p) in pixels.into_iter().enumerate() {
+            let (x, y) = (x0 - window.x0 + i as u32 % w, y0 - window.y0 + i as u32 / w);
+            slots[(y * window.width() + x) as usize] = Some(p);
         }
     }
-    if req.aov == Aov::Depth {
-        normalize_depth(&mut film.pixels);
-    }
+    let pixels = slots
+        .into_iter()
+        .map(|p| p.expect("the tiles cover the window"))
+        .collect();
     Ok((
-        film,
+        pixels,
         RenderStats {
             elapsed,
             rays,

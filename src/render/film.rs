@@ -1,14 +1,16 @@
-//! The film: a linear-RGB pixel buffer, its 8-bit sRGB encoding and its PNG
-//! file, written through [`crate::render::output`] (atomic, and only over a
-//! regular file).
+//! The film: a linear-RGB pixel buffer, its 8- and 16-bit sRGB encodings and
+//! its PNG and JPEG files, written through [`crate::render::output`]
+//! (atomic, and only over a regular file).
 
 use std::path::Path;
 
-use image::codecs::png::PngEncoder;
+use image::codecs::jpeg::JpegEncoder;
 use image::{ExtendedColorType, ImageEncoder};
 
 use crate::math::DVec3;
+use crate::render::metadata::ImageInfo;
 use crate::render::output::{write_atomic, OutputError};
+use crate::render::png::{PngError, PngImage};
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Film {
@@ -72,10 +74,19 @@ fn srgb8(v: f64) -> u8 {
 pub enum FilmError {
     #[error(transparent)]
     Output(#[from] OutputError),
+    #[error(transparent)]
+    Format(#[from] crate::render::format::FormatError),
     #[error("cannot encode {path}: {source}")]
     Encode {
         path: String,
         source: image::ImageError,
+    },
+    #[error("cannot encode {path}: {source}")]
+    Png { path: String, source: PngError },
+    #[error("cannot encode {path}: {source}")]
+    Exr {
+        path: String,
+        source: exr::error::Error,
     },
 }
 
@@ -108,11 +119,63 @@ impl Film {
             .collect()
     }
 
-    /// Writes a PNG: encoded in memory first, so the temporary file beside
-    /// the target lives only for the write (see [`write_atomic`]).
-    pub fn write_png(&self, path: &Path) -> Result<(), FilmError> {
-        let mut png = Vec::new();
-        PngEncoder::new(&mut png)
+    /// 16-bit RGB samples, big-endian as PNG stores them, sRGB-encoded if
+    /// the film is linear.
+    pub fn to_rgb16_be(&self) -> Vec<u8> {
+        let encode = |v: f64| -> [u8; 2] {
+            let v = if self.linear {
+                linear_to_srgb(v)
+            } else {
+                v.clamp(0.0, 1.0)
+            };
+            ((v * 65535.0 + 0.5) as u16).to_be_bytes()
+        };
+        self.pixels
+            .iter()
+            .flat_map(|p| [encode(p.x), encode(p.y), encode(p.z)])
+            .flatten()
+            .collect()
+    }
+
+    /// The PNG of the film at 8 or 16 `bits`, with `info` as text chunks.
+    pub fn png_image(&self, bits: u8, info: Option<&ImageInfo>) -> PngImage {
+        PngImage {
+            width: self.width,
+            height: self.height,
+            bits,
+            data: if bits == 16 {
+                self.to_rgb16_be()
+            } else {
+                self.to_rgb8()
+            },
+            text: info.map_or_else(Vec::new, |i| {
+                i.entries()
+                    .into_iter()
+                    .map(|(k, v)| (k.to_string(), v))
+                    .collect()
+            }),
+        }
+    }
+
+    /// The PNG file's bytes; `path` names the target in errors.
+    pub fn encode_png(
+        &self,
+        bits: u8,
+        info: Option<&ImageInfo>,
+        path: &Path,
+    ) -> Result<Vec<u8>, FilmError> {
+        self.png_image(bits, info)
+            .encode()
+            .map_err(|source| FilmError::Png {
+                path: path.display().to_string(),
+                source,
+            })
+    }
+
+    /// An 8-bit JPEG file's bytes at quality 95.
+    pub fn encode_jpeg(&self, path: &Path) -> Result<Vec<u8>, FilmError> {
+        let mut out = Vec::new();
+        JpegEncoder::new_with_quality(&mut out, 95)
             .write_image(
                 &self.to_rgb8(),
                 self.width,
@@ -123,7 +186,14 @@ impl Film {
                 path: path.display().to_string(),
                 source,
             })?;
-        write_atomic(path, &png)?;
+        Ok(out)
+    }
+
+    /// Writes an 8-bit PNG without metadata: encoded in memory first, so the
+    /// temporary file beside the target lives only for the write (see
+    /// [`write_atomic`]).
+    pub fn write_png(&self, path: &Path) -> Result<(), FilmError> {
+        write_atomic(path, &self.encode_png(8, None, path)?)?;
         Ok(())
     }
 }

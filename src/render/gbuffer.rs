@@ -1,7 +1,8 @@
-//! The primary hit of every pixel as raw numbers: distance, world-space
-//! normal and object id from one ray through each pixel center, the values
-//! the depth, normal, id and hit AOVs display, unmapped, for comparing two
-//! renders of a scene (`bench::accuracy`).
+//! The primary hit of every pixel as raw numbers: distance, position,
+//! world-space normal and object id from one ray through each pixel center,
+//! the values the depth, normal, id and hit AOVs display, unmapped, for
+//! comparing two renders of a scene (`bench::accuracy`) and for the layers of
+//! an EXR file (`render::layers`).
 
 use rayon::prelude::*;
 
@@ -9,6 +10,7 @@ use crate::accel::Accel;
 use crate::math::DVec3;
 use crate::render::aov::primary_hit;
 use crate::render::driver::{thread_pool, RenderError};
+use crate::scene::camera::CameraFrame;
 use crate::scene::Scene;
 
 /// What a pixel's primary ray hit.
@@ -17,6 +19,8 @@ pub struct Surfel {
     /// Distance from the camera to the hit (the ray parameter times the
     /// length of the camera ray's direction).
     pub t: f64,
+    /// World-space hit point.
+    pub position: DVec3,
     /// Unit geometric normal facing the camera.
     pub normal: DVec3,
     /// The object: `(instance, geometry)`, as the id AOV colours it.
@@ -50,14 +54,7 @@ pub fn gbuffer(
             .into_par_iter()
             .map(|i| {
                 let (x, y) = (i % width, i / width);
-                primary_hit(accel, &frame, x, y).map(|h| {
-                    let ray = frame.ray(x as f64 + 0.5, y as f64 + 0.5);
-                    Surfel {
-                        t: h.t() * ray.dir.length(),
-                        normal: scene.world.interaction(&ray, &h).n,
-                        id: (h.prim.instance, h.prim.geometry),
-                    }
-                })
+                surfel(scene, accel, &frame, x, y)
             })
             .collect()
     });
@@ -65,5 +62,25 @@ pub fn gbuffer(
         width,
         height,
         pixels,
+    })
+}
+
+/// What the ray through the center of pixel (x, y) hits.
+pub fn surfel(
+    scene: &Scene,
+    accel: &dyn Accel,
+    frame: &CameraFrame,
+    x: u32,
+    y: u32,
+) -> Option<Surfel> {
+    primary_hit(accel, frame, x, y).map(|h| {
+        let ray = frame.ray(x as f64 + 0.5, y as f64 + 0.5);
+        let si = scene.world.interaction(&ray, &h);
+        Surfel {
+            t: h.t() * ray.dir.length(),
+            position: si.p,
+            normal: si.n,
+            id: (h.prim.instance, h.prim.geometry),
+        }
     })
 }

@@ -5,10 +5,17 @@
 
 pub mod aov;
 pub mod driver;
+pub mod exr;
 pub mod film;
+pub mod format;
 pub mod gbuffer;
 pub mod integrator;
+pub mod layers;
+pub mod merge;
+pub mod metadata;
 pub mod output;
+pub mod png;
 pub mod sampler;
+pub mod tiles;
 
 pub use driver::{render, render_with_progress, RenderRequest, RenderStats};
