@@ -7,6 +7,7 @@ mod bvh;
 mod check;
 mod generate;
 mod info;
+mod merge;
 mod plot;
 mod render;
 mod roots;
@@ -24,6 +25,7 @@ use rootray::bench::accuracy::AccuracyError;
 use rootray::render::aov::Aov;
 use rootray::render::driver::RenderError;
 use rootray::render::film::FilmError;
+use rootray::render::merge::MergeError;
 use rootray::render::output::OutputError;
 use rootray::scene::SceneError;
 
@@ -40,8 +42,11 @@ pub struct Cli {
 
 #[derive(Subcommand, Debug)]
 pub enum Command {
-    /// Render a scene to a PNG.
+    /// Render a scene to a PNG, OpenEXR or JPEG file.
     Render(RenderArgs),
+    /// Put tiles rendered apart (`render --tile I/N`, `--crop`) back into one
+    /// image, checking that they fit together.
+    Merge(merge::MergeArgs),
     /// Print primitive, mesh, triangle and instance counts, bounds, and the
     /// memory the scene takes, measured by building it.
     Info {
@@ -88,7 +93,9 @@ pub enum BenchCommand {
 #[derive(clap::Args, Debug, Clone)]
 pub struct RenderArgs {
     pub scene: PathBuf,
-    /// Output PNG.
+    /// Output image, its format by extension: .png, .exr (linear beauty and
+    /// AOV layers) or .jpg; `-` writes a PNG to standard output. With
+    /// --frames, a run of `#` in the name is replaced by the frame number.
     #[arg(short, long)]
     pub output: PathBuf,
     #[arg(long)]
@@ -103,15 +110,28 @@ pub struct RenderArgs {
     /// Render threads (0 = all cores).
     #[arg(long, default_value_t = 0)]
     pub threads: usize,
-    /// What the image shows.
-    #[arg(long, default_value_t = Aov::Color, value_parser = aov_parser())]
-    pub aov: Aov,
+    /// What the image shows: one AOV in a PNG or JPEG (default color), a
+    /// comma-separated list of layers in an EXR (default all).
+    #[arg(long, value_delimiter = ',', value_parser = aov_parser())]
+    pub aov: Vec<Aov>,
+    /// Bits per PNG sample.
+    #[arg(long, default_value_t = 8, value_parser = clap::builder::PossibleValuesParser::new(["8", "16"]).map(|s| s.parse::<u8>().unwrap_or(8)))]
+    pub bit_depth: u8,
+    /// Render only pixels X0..X1 x Y0..Y1 (half-open, like pbrt's
+    /// --pixelbounds); the file holds the window (an EXR data window).
+    #[arg(long, num_args = 4, value_names = ["X0", "Y0", "X1", "Y1"])]
+    pub crop: Option<Vec<u32>>,
+    /// Render tile I of N (0 <= I < N; N bands of rows of the image or of the
+    /// crop window), for `rootray merge`.
+    #[arg(long, value_name = "I/N")]
+    pub tile: Option<String>,
     /// No progress bar and no closing line.
     #[arg(short, long)]
     pub quiet: bool,
-    /// Render frames A..B (inclusive) of an animation: frame n is the scene
-    /// at time n / fps (settings `fps`), written to OUT_nnnn.png.
-    #[arg(long, value_name = "A..B")]
+    /// Render frames A..B (inclusive) of an animation, every STEP-th: frame
+    /// n is the scene at time n / fps (settings `fps`), written to OUT with
+    /// its `####` replaced by n (else to OUT_nnnn.EXT).
+    #[arg(long, value_name = "A..B[:STEP]")]
     pub frames: Option<String>,
     /// Refuse a scene whose estimated memory passes this many bytes (a
     /// number with an optional K, M, G or T suffix, powers of 1024);
@@ -176,6 +196,8 @@ pub enum CliError {
     #[error("{0}")]
     Accuracy(#[from] AccuracyError),
     #[error("{0}")]
+    Merge(#[from] MergeError),
+    #[error("{0}")]
     BadInput(String),
     #[error("{0}")]
     Io(String),
@@ -192,10 +214,12 @@ impl CliError {
                 AccuracyError::Scene(_) | AccuracyError::NoScenes | AccuracyError::Size(..),
             )
             | CliError::BadInput(_)
-            | CliError::Film(FilmError::Output(
-                OutputError::NotAFile { .. } | OutputError::DanglingLink { .. },
-            ))
+            | CliError::Film(
+                FilmError::Output(OutputError::NotAFile { .. } | OutputError::DanglingLink { .. })
+                | FilmError::Format(_),
+            )
             | CliError::Render(RenderError::DegenerateCamera) => 2,
+            CliError::Merge(e) if e.is_bad_input() => 2,
             _ => 1,
         }
     }
@@ -204,6 +228,7 @@ impl CliError {
 pub fn run(cli: Cli) -> Result<(), CliError> {
     match cli.command {
         Command::Render(args) => render::run(&args),
+        Command::Merge(args) => merge::run(&args),
         Command::Info { scene, backend } => info::run(&scene, backend),
         Command::Check { scene } => check::run(&scene),
         Command::Roots(args) => roots::run(&args),

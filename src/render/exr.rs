@@ -88,14 +88,21 @@ pub fn decode(bytes: &[u8]) -> Result<(Layers, ImageInfo), ExrError> {
         .all_layers()
         .all_attributes()
         .from_buffered(Cursor::new(bytes))?;
-    let text = match image.attributes.other.get(&Text::from(INFO_ATTRIBUTE)) {
+    let [layer] = &image.layer_data[..] else {
+        return Err(ExrError::Parts(image.layer_data.len()));
+    };
+    // A reader may file a custom attribute with the image or with the part.
+    let key = Text::from(INFO_ATTRIBUTE);
+    let found = image
+        .attributes
+        .other
+        .get(&key)
+        .or_else(|| layer.attributes.other.get(&key));
+    let text = match found {
         Some(AttributeValue::Text(t)) => t.to_string(),
         _ => return Err(ExrError::NoInfo),
     };
     let info = ImageInfo::from_text(&text)?;
-    let [layer] = &image.layer_data[..] else {
-        return Err(ExrError::Parts(image.layer_data.len()));
-    };
     let p = layer.attributes.layer_position;
     let window = PixelBounds {
         x0: p.0.max(0) as u32,

@@ -86,7 +86,7 @@ pub enum FilmError {
     #[error("cannot encode {path}: {source}")]
     Exr {
         path: String,
-        source: exr::error::Error,
+        source: crate::render::exr::ExrError,
     },
 }
 
