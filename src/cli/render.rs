@@ -81,8 +81,14 @@ impl Target {
         if path.as_os_str() == "-" {
             return Ok(Target::Stdout);
         }
-        let format = ImageFormat::of_path(path).map_err(FilmError::from)?;
-        Ok(Target::File(path.to_path_buf(), format))
+        match ImageFormat::of_path(path) {
+            Ok(format) => Ok(Target::File(path.to_path_buf(), format)),
+            Err(e) => {
+                // A directory or a FIFO is the better message.
+                rootray::render::output::check(path).map_err(FilmError::from)?;
+                Err(FilmError::from(e).into())
+            }
+        }
     }
 
     fn format(&self) -> ImageFormat {
