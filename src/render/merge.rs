@@ -140,6 +140,17 @@ pub fn merge(tiles: &[TileFile]) -> Result<Merged, MergeError> {
         let infos: Vec<_> = images.iter().map(|(_, i)| i).collect();
         let info = check_fit(tiles, &infos)?;
         let (img0, _) = &images[0];
+        for (t, (img, _)) in tiles.iter().zip(&images) {
+            if img.bits != img0.bits {
+                return Err(MergeError::Mismatch {
+                    name: t.name.to_string(),
+                    first: first.name.to_string(),
+                    what: "bit depth",
+                    found: img.bits.to_string(),
+                    expected: img0.bits.to_string(),
+                });
+            }
+        }
         let bpp = img0.pixel_bytes();
         let parts: Vec<_> = images
             .iter()
@@ -171,10 +182,18 @@ pub fn merge(tiles: &[TileFile]) -> Result<Merged, MergeError> {
         .collect::<Result<Vec<_>, _>>()?;
     let infos: Vec<_> = layers.iter().map(|(_, i)| i).collect();
     let info = check_fit(tiles, &infos)?;
+    // Names and sample types: equal lists give every channel a part from
+    // every tile.
     let names = |l: &Layers| {
         l.channels
             .iter()
-            .map(|c| c.name.clone())
+            .map(|c| {
+                let kind = match c.samples {
+                    Samples::F32(_) => "f32",
+                    Samples::U32(_) => "u32",
+                };
+                format!("{}:{kind}", c.name)
+            })
             .collect::<Vec<_>>()
             .join(",")
     };
@@ -234,9 +253,8 @@ pub fn merge(tiles: &[TileFile]) -> Result<Merged, MergeError> {
     })
 }
 
-/// Channel `k` of every tile, where its samples are of the type `pick`
-/// takes (a tile of another type contributes nothing and leaves a gap
-/// that [`check_fit`] has already excluded by the settings check).
+/// Channel `k` of every tile whose samples are of the type `pick` takes
+/// (all of them, once the channel lists are checked equal).
 fn parts_of<'a, T>(
     layers: &'a [(Layers, ImageInfo)],
     k: usize,
