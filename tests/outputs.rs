@@ -154,6 +154,7 @@ fn an_exr_holds_the_beauty_and_every_aov_in_scene_units() {
             "G",
             "R",
             "depth.Z",
+            "error.Y",
             "hit.Y",
             "id.geometry",
             "id.instance",
@@ -188,6 +189,9 @@ fn an_exr_holds_the_beauty_and_every_aov_in_scene_units() {
     assert!(f("position.X", 16, 16).abs() < 1e-5);
     assert!((f("normal.Z", 16, 16) - 1.0).abs() < 1e-5);
     assert_eq!(f("hit.Y", 16, 16), 1.0);
+    let err = f("error.Y", 16, 16);
+    assert!(err > 0.0 && err < 1e-9, "error bound {err}");
+    assert_eq!(f("error.Y", 0, 0), 0.0);
     assert_eq!((u("id.instance", 16, 16), u("id.geometry", 16, 16)), (0, 0));
     assert!(f("R", 16, 16) > 0.0, "the lit sphere has radiance");
     // The corner misses.
@@ -210,7 +214,7 @@ fn an_exr_holds_the_beauty_and_every_aov_in_scene_units() {
     let names: Vec<String> = exr_channels(&out).0.into_iter().map(|(n, _)| n).collect();
     assert_eq!(names, ["depth.Z", "normal.X", "normal.Y", "normal.Z"]);
     // A PNG holds one, and not position.
-    for aov in ["depth,normal", "position"] {
+    for aov in ["depth,normal", "position", "error"] {
         let o = rootray(&[
             "render",
             &s,

@@ -859,6 +859,7 @@ mod tests {
         Some(Surfel {
             t,
             position: DVec3::new(0.0, 0.0, t),
+            error: 0.0,
             normal: n,
             id: (0, id),
         })

@@ -237,9 +237,9 @@ fn outputs(args: &RenderArgs, format: ImageFormat, partial: bool) -> Result<Vec<
             )))
         }
     };
-    if aov == Aov::Position {
+    if matches!(aov, Aov::Position | Aov::Error) {
         return Err(CliError::BadInput(format!(
-            "--aov position has no display mapping for a {}: write an .exr",
+            "--aov {aov} has no display mapping for a {}: write an .exr",
             format.name()
         )));
     }

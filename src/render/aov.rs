@@ -14,16 +14,18 @@ pub enum Aov {
     Depth,
     Normal,
     Position,
+    Error,
     Id,
     Hit,
 }
 
 impl Aov {
-    pub const ALL: [Aov; 6] = [
+    pub const ALL: [Aov; 7] = [
         Aov::Color,
         Aov::Depth,
         Aov::Normal,
         Aov::Position,
+        Aov::Error,
         Aov::Id,
         Aov::Hit,
     ];
@@ -34,6 +36,7 @@ impl Aov {
             Aov::Depth => "depth",
             Aov::Normal => "normal",
             Aov::Position => "position",
+            Aov::Error => "error",
             Aov::Id => "id",
             Aov::Hit => "hit",
         }
@@ -48,6 +51,9 @@ impl Aov {
             }
             Aov::Normal => "world-space unit normal facing the camera, mapped to n * 0.5 + 0.5",
             Aov::Position => "world-space hit point (EXR only)",
+            Aov::Error => {
+                "bound on the absolute error of the hit point per component, scene units (EXR only)"
+            }
             Aov::Id => "a color per object (instance and geometry)",
             Aov::Hit => "white where a primary ray hits, black elsewhere",
         }
@@ -63,10 +69,9 @@ impl std::fmt::Display for Aov {
 impl std::str::FromStr for Aov {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {
-        Aov::ALL
-            .into_iter()
-            .find(|a| a.name() == s)
-            .ok_or_else(|| format!("unknown AOV `{s}` (color, depth, normal, position, id or hit)"))
+        Aov::ALL.into_iter().find(|a| a.name() == s).ok_or_else(|| {
+            format!("unknown AOV `{s}` (color, depth, normal, position, error, id or hit)")
+        })
     }
 }
 
@@ -88,8 +93,8 @@ pub fn id_color(instance: u32, geometry: u32) -> DVec3 {
 
 /// The display value of a non-color AOV for a pixel. Depth is returned raw
 /// (t, or infinity on a miss) and normalised over the image afterwards;
-/// position is returned raw (it has no display mapping: the command line
-/// writes it to EXR only).
+/// position and error are returned raw (they have no display mapping: the
+/// command line writes them to EXR only).
 pub fn aov_value(
     aov: Aov,
     scene: &Scene,
@@ -106,6 +111,7 @@ pub fn aov_value(
         (Aov::Depth, None) => DVec3::splat(f64::INFINITY),
         (Aov::Normal, Some(h)) => scene.world.interaction(&ray, &h).n * 0.5 + 0.5,
         (Aov::Position, Some(h)) => scene.world.interaction(&ray, &h).p,
+        (Aov::Error, Some(h)) => DVec3::splat(scene.world.interaction(&ray, &h).error),
         (Aov::Id, Some(h)) => id_color(h.prim.instance, h.prim.geometry),
         (_, None) => DVec3::ZERO,
         (Aov::Color, Some(_)) => unreachable!("color is shaded by the integrator"),

@@ -21,6 +21,8 @@ pub struct Surfel {
     pub t: f64,
     /// World-space hit point.
     pub position: DVec3,
+    /// Bound on the absolute error of `position`, per component.
+    pub error: f64,
     /// Unit geometric normal facing the camera.
     pub normal: DVec3,
     /// The object: `(instance, geometry)`, as the id AOV colours it.
@@ -79,6 +81,7 @@ pub fn surfel(
         Surfel {
             t: h.t() * ray.dir.length(),
             position: si.p,
+            error: si.error,
             normal: si.n,
             id: (h.prim.instance, h.prim.geometry),
         }

@@ -9,6 +9,7 @@
 //! | depth | `depth.Z` | distance from the camera in scene units, +inf on a miss (f32) |
 //! | normal | `normal.X` `.Y` `.Z` | unit world-space geometric normal facing the camera, 0 on a miss (f32) |
 //! | position | `position.X` `.Y` `.Z` | world-space hit point, 0 on a miss (f32) |
+//! | error | `error.Y` | bound on the absolute error of the hit point per component (the root finder's and the transforms'), 0 on a miss (f32) |
 //! | id | `id.instance` `id.geometry` | the object, `u32::MAX` on a miss (u32) |
 //! | hit | `hit.Y` | 1 where the ray hits, 0 elsewhere (f32) |
 //!
@@ -133,6 +134,7 @@ pub fn render_layers(
                 channels.push(f32s("position.Y", &on_hit(|s| s.position.y, 0.0)));
                 channels.push(f32s("position.Z", &on_hit(|s| s.position.z, 0.0)));
             }
+            Aov::Error => channels.push(f32s("error.Y", &on_hit(|s| s.error, 0.0))),
             Aov::Id => {
                 channels.push(u32s("id.instance", &|p| {
                     p.surfel.map_or(u32::MAX, |s| s.id.0)
