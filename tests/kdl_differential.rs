@@ -90,6 +90,7 @@ fn as_ours(n: &kdl::KdlNode) -> ours::Node<'static> {
                 name: e.name().map(|k| k.value().to_string().into()),
                 value: value(e.value()),
                 span: span_of(e.span().offset(), e.span().len()),
+                scope: 0,
             })
             .collect(),
         children: n

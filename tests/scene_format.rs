@@ -520,12 +520,20 @@ fn bad_values() {
     assert_error("sphere { center 0 1e31 0 }", 1, 19, "center", "too large");
     assert_error("sphere { radius -1 }", 1, 10, "radius", "must be positive");
     assert_error("sphere { radius 0 }", 1, 10, "radius", "must be positive");
+    // A string where a number goes is an expression; the error points into it.
     assert_error(
-        "sphere { radius \"one\" }",
+        "sphere { radius \"2*one\" }",
+        1,
+        20,
+        "radius",
+        "unknown name `one`",
+    );
+    assert_error(
+        "sphere { radius #true }",
         1,
         17,
         "radius",
-        "must be a number, found a string",
+        "must be a number, found a boolean",
     );
     assert_error(
         "sphere { center 0 0 }",

@@ -14,6 +14,12 @@
 //! functions abs sqrt cbrt exp ln sin cos tan atan2 min max clamp hypot pow
 //! floor sign. Errors carry the byte offset of the offending token.
 //!
+//! [`parse_value`] reads the same grammar as a constant (a scene value such
+//! as `r*2` or `sin(clock*pi)`): there `x`, `y`, `z` are ordinary names, every
+//! name is resolved by the caller, and `rand(n)` / `rand(n, seed)` is a
+//! uniform number in `[0, 1)` hashed from its arguments
+//! ([`crate::math::hash::unit_hash`]).
+//!
 //! The tree is only as deep as the nesting, which the parser bounds
 //! ([`MAX_NESTING`](crate::shapes::nesting::MAX_NESTING)): a sum or product of any length is one flat
 //! [`Expr::Chain`], so emitting, comparing and dropping a tree recurse at
@@ -73,10 +79,22 @@ const FUNCTIONS: &[(&str, usize)] = &[
     ("clamp", 3),
 ];
 
+/// A name's value for [`parse_value`], or why it has none.
+pub type Resolve<'a> = &'a dyn Fn(&str) -> Result<f64, String>;
+
+/// How the parser reads names that are not functions.
+#[derive(Clone, Copy)]
+enum Names<'a> {
+    /// An equation: `x`, `y`, `z` are its variables, parameters constants.
+    Equation(&'a HashMap<String, f64>),
+    /// A constant value: every name is resolved by the caller.
+    Value(Resolve<'a>),
+}
+
 struct Parser<'a> {
     s: &'a [u8],
     pos: usize,
-    params: &'a HashMap<String, f64>,
+    names: Names<'a>,
     nesting: Nesting,
 }
 
@@ -246,7 +264,48 @@ impl Parser<'_> {
         }
     }
 
+    /// `(expr, expr, ...)` after a function's name.
+    fn arguments(&mut self, f: &str) -> Res<Vec<Expr>> {
+        if !self.eat(b'(') {
+            return self.err(self.pos, format!("expected `(` after `{f}`"));
+        }
+        let mut args = vec![self.expr()?];
+        while self.eat(b',') {
+            args.push(self.expr()?);
+        }
+        if !self.eat(b')') {
+            return self.err(self.pos, "expected `,` or `)`");
+        }
+        Ok(args)
+    }
+
+    /// A call of the function `f` taking `arity` arguments (0: at least 2).
+    fn call(&mut self, f: &'static str, arity: usize, start: usize) -> Res<Expr> {
+        let args = self.arguments(f)?;
+        let ok = if arity == 0 {
+            args.len() >= 2
+        } else {
+            args.len() == arity
+        };
+        if !ok {
+            let want = if arity == 0 {
+                "at least 2".to_string()
+            } else {
+                arity.to_string()
+            };
+            return self.err(
+                start,
+                format!("`{f}` takes {want} arguments, got {}", args.len()),
+            );
+        }
+        Ok(Expr::Call(f, args))
+    }
+
     fn name(&mut self, name: &str, start: usize) -> Res<Expr> {
+        let params = match self.names {
+            Names::Equation(params) => params,
+            Names::Value(resolve) => return self.value_name(name, start, resolve),
+        };
         match name {
             "x" => return Ok(Expr::Var(0)),
             "y" => return Ok(Expr::Var(1)),
@@ -254,42 +313,16 @@ impl Parser<'_> {
             _ => {}
         }
         if let Some(&(f, arity)) = FUNCTIONS.iter().find(|(f, _)| *f == name) {
-            if !self.eat(b'(') {
-                return self.err(self.pos, format!("expected `(` after `{f}`"));
-            }
-            let mut args = vec![self.expr()?];
-            while self.eat(b',') {
-                args.push(self.expr()?);
-            }
-            if !self.eat(b')') {
-                return self.err(self.pos, "expected `,` or `)`");
-            }
-            let ok = if arity == 0 {
-                args.len() >= 2
-            } else {
-                args.len() == arity
-            };
-            if !ok {
-                let want = if arity == 0 {
-                    "at least 2".to_string()
-                } else {
-                    arity.to_string()
-                };
-                return self.err(
-                    start,
-                    format!("`{f}` takes {want} arguments, got {}", args.len()),
-                );
-            }
-            return Ok(Expr::Call(f, args));
+            return self.call(f, arity, start);
         }
-        if let Some(&v) = self.params.get(name) {
+        if let Some(&v) = params.get(name) {
             return Ok(Expr::Num(v));
         }
         match name {
             "pi" => Ok(Expr::Num(std::f64::consts::PI)),
             "e" => Ok(Expr::Num(std::f64::consts::E)),
             _ => {
-                let mut known: Vec<&str> = self.params.keys().map(String::as_str).collect();
+                let mut known: Vec<&str> = params.keys().map(String::as_str).collect();
                 known.sort_unstable();
                 self.err(
                     start,
@@ -307,6 +340,60 @@ impl Parser<'_> {
     }
 }
 
+impl Parser<'_> {
+    /// A name in a constant value: a function (folded to its value, so the
+    /// whole tree is a constant), `pi`, `e`, or what `resolve` says.
+    fn value_name(&mut self, name: &str, start: usize, resolve: Resolve) -> Res<Expr> {
+        if name == "rand" {
+            let args = self.arguments(name)?;
+            if args.len() > 2 {
+                return self.err(
+                    start,
+                    format!("`rand` takes 1 or 2 arguments, got {}", args.len()),
+                );
+            }
+            let v: Vec<f64> = args.iter().filter_map(constant_value).collect();
+            return match v[..] {
+                [n] => Ok(Expr::Num(crate::math::hash::unit_hash(n, 0.0))),
+                [n, seed] => Ok(Expr::Num(crate::math::hash::unit_hash(n, seed))),
+                _ => self.err(start, "an argument of `rand` is undefined"),
+            };
+        }
+        if let Some(&(f, arity)) = FUNCTIONS.iter().find(|(f, _)| *f == name) {
+            return self.call(f, arity, start);
+        }
+        match name {
+            "pi" => Ok(Expr::Num(std::f64::consts::PI)),
+            "e" => Ok(Expr::Num(std::f64::consts::E)),
+            _ => match resolve(name) {
+                Ok(v) => Ok(Expr::Num(v)),
+                Err(m) => self.err(start, m),
+            },
+        }
+    }
+}
+
+/// Parses a constant value (no variables: every name is resolved by
+/// `resolve`, `x`, `y`, `z` included) and computes it as the tape's constant
+/// folding would. An undefined result (`sqrt(-1)`) is NaN; the caller
+/// decides what a non-finite value means.
+pub fn parse_value(text: &str, resolve: Resolve) -> Result<f64, ParseError> {
+    let mut p = Parser {
+        s: text.as_bytes(),
+        pos: 0,
+        names: Names::Value(resolve),
+        nesting: Nesting::default(),
+    };
+    let e = p.equation()?;
+    if text.contains('=') {
+        return Err(ParseError {
+            pos: text.find('=').unwrap_or(0),
+            message: "a value is an expression, not an equation".to_string(),
+        });
+    }
+    Ok(constant_value(&e).unwrap_or(f64::NAN))
+}
+
 /// Parses an expression or equation; parameters are substituted as
 /// constants.
 pub fn parse(text: &str, params: &HashMap<String, f64>) -> Result<Expr, ParseError> {
@@ -321,7 +408,7 @@ pub fn parse(text: &str, params: &HashMap<String, f64>) -> Result<Expr, ParseErr
     let mut p = Parser {
         s: text.as_bytes(),
         pos: 0,
-        params,
+        names: Names::Equation(params),
         nesting: Nesting::default(),
     };
     p.equation()
@@ -443,4 +530,10 @@ pub fn factors(e: &Expr) -> Vec<Expr> {
         }
         _ => vec![e.clone()],
     }
+}
+
+/// Whether `name` is a function of the expression language (`rand` of
+/// constant values included).
+pub fn is_function(name: &str) -> bool {
+    name == "rand" || FUNCTIONS.iter().any(|(f, _)| *f == name)
 }

@@ -26,3 +26,14 @@ pub fn signed_unit(h: u64) -> f64 {
     const TO_UNIT: f64 = 1.0 / (1u64 << 53) as f64;
     2.0 * ((h >> 11) as f64 * TO_UNIT) - 1.0
 }
+
+/// A uniform number in `[0, 1)` hashed from two numbers (the scene
+/// language's `rand(n, seed)`): a fixed function of their bits, `-0` taken
+/// as `0`, so the same arguments give the same value on every machine and
+/// neighbouring `n` give independent values.
+#[inline]
+pub fn unit_hash(n: f64, seed: f64) -> f64 {
+    let bits = |v: f64| (v + 0.0).to_bits();
+    let h = splitmix64(bits(n) ^ mix64(bits(seed).wrapping_add(0x632B_E59B_D9B4_E019)));
+    0.5 * (signed_unit(h) + 1.0)
+}

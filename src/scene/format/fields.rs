@@ -87,33 +87,28 @@ impl<'a> Field<'a> {
         }
     }
 
-    /// Any count of numbers, each finite and within [`MAX_COORD`].
+    /// Any count of numbers, each finite and within [`MAX_COORD`]; an
+    /// expression entry gives one, a named vector its numbers.
     pub fn numbers(&self, src: &Source, key: &str) -> Result<Vec<f64>> {
-        self.entries(src, key)?
-            .iter()
-            .map(|e| number(src, e, key))
-            .collect()
+        let mut out = Vec::new();
+        for e in self.entries(src, key)? {
+            out.extend(numbers(src, e, key)?);
+        }
+        Ok(out)
     }
 
     /// Exactly `N` numbers (each checked as by [`Field::numbers`] before the
     /// count).
     pub fn array<const N: usize>(&self, src: &Source, key: &str) -> Result<[f64; N]> {
-        let entries = self.entries(src, key)?;
-        let mut out = [0.0; N];
-        for (i, e) in entries.iter().enumerate() {
-            let v = number(src, e, key)?;
-            if let Some(slot) = out.get_mut(i) {
-                *slot = v;
-            }
-        }
-        if entries.len() != N {
+        let v = self.numbers(src, key)?;
+        let out: [f64; N] = v.as_slice().try_into().map_err(|_| {
             let noun = if N == 1 { "number" } else { "numbers" };
-            return Err(src.error(
+            src.error(
                 self.offset(),
                 key,
-                format!("`{key}` takes {N} {noun}, found {}", entries.len()),
-            ));
-        }
+                format!("`{key}` takes {N} {noun}, found {}", v.len()),
+            )
+        })?;
         Ok(out)
     }
 
@@ -143,13 +138,17 @@ impl<'a> Field<'a> {
             .ok_or_else(|| type_error(src, e, key, "#true or #false"))
     }
 
-    /// An integer in `lo..=hi`.
+    /// An integer in `lo..=hi` (an expression must give a whole number).
     pub fn integer(&self, src: &Source, key: &str, lo: u32, hi: u32) -> Result<u32> {
         let e = self.single(src, key)?;
-        let v = e
-            .value
-            .as_integer()
-            .ok_or_else(|| type_error(src, e, key, "an integer"))?;
+        let v = match &e.value {
+            Value::Integer(i) => *i,
+            Value::String(_) => match numbers(src, e, key)?[..] {
+                [v] if v.fract() == 0.0 => v as i128,
+                _ => return Err(type_error(src, e, key, "an integer")),
+            },
+            _ => return Err(type_error(src, e, key, "an integer")),
+        };
         if v < lo as i128 || v > hi as i128 {
             return Err(src.error(
                 e.span.start,
@@ -178,26 +177,27 @@ fn type_error(src: &Source, e: &Entry, key: &str, expected: &str) -> crate::scen
     )
 }
 
-/// A finite number of magnitude at most [`MAX_COORD`].
-fn number(src: &Source, e: &Entry, key: &str) -> Result<f64> {
-    let v = match &e.value {
-        Value::Integer(i) => *i as f64,
-        Value::Float(f) => *f,
-        _ => return Err(type_error(src, e, key, "a number")),
+/// The numbers of an entry (one, or a named vector's), each finite and of
+/// magnitude at most [`MAX_COORD`].
+fn numbers(src: &Source, e: &Entry, key: &str) -> Result<super::names::Numbers> {
+    let Some(v) = src.scopes.numbers(&src.files, e, key)? else {
+        return Err(type_error(src, e, key, "a number"));
     };
-    if !v.is_finite() {
-        return Err(src.error(
-            e.span.start,
-            key,
-            format!("`{key}` must be finite, found {v}"),
-        ));
-    }
-    if v.abs() > MAX_COORD {
-        return Err(src.error(
-            e.span.start,
-            key,
-            format!("`{key}` is too large: |{v:e}| > {MAX_COORD:e}"),
-        ));
+    for &v in &v {
+        if !v.is_finite() {
+            return Err(src.error(
+                e.span.start,
+                key,
+                format!("`{key}` must be finite, found {v}"),
+            ));
+        }
+        if v.abs() > MAX_COORD {
+            return Err(src.error(
+                e.span.start,
+                key,
+                format!("`{key}` is too large: |{v:e}| > {MAX_COORD:e}"),
+            ));
+        }
     }
     Ok(v)
 }
@@ -537,9 +537,8 @@ impl<'a> Fields<'a> {
                     format!("`{name}` cannot be a parameter name"),
                 ));
             }
-            let v = match &e.value {
-                Value::Integer(i) => *i as f64,
-                Value::Float(v) => *v,
+            let v = match f.src.scopes.numbers(&f.src.files, e, "params")?.as_deref() {
+                Some(&[v]) => v,
                 _ => {
                     return Err(f.src.error(
                         at,
@@ -581,12 +580,7 @@ impl<'a> Fields<'a> {
         let Some(e) = entry else {
             return field.offset();
         };
-        let start = e.span.start;
-        let text = f.src.text.get(start..e.span.end).unwrap_or("");
-        match text.find(value) {
-            Some(i) if !value.is_empty() => start + i,
-            _ => start,
-        }
+        super::names::string_start(&f.src.files, e, value)
     }
 
     /// `key x0 y0 z0 x1 y1 z1`: a box with min < max on every axis.

@@ -20,7 +20,7 @@ pub fn decode<'a>(
 ) -> Result<ArrayDesc<'a>> {
     decode_bulk(src, materials, node, |f, base| {
         let rel = f.required("file", f.string("file")?)?;
-        let dir = src.path.parent().unwrap_or(std::path::Path::new(""));
+        let dir = src.dir_at(node.span.start);
         let path = dir.join(rel);
         let format = match f.string("format")? {
             Some(name) => TransformFormat::from_name(name).ok_or_else(|| {

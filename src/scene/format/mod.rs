@@ -21,9 +21,11 @@ mod fractals;
 mod implicits;
 mod instance;
 mod instance_file;
+pub mod language;
 mod materials;
 pub mod memory;
 mod meshes;
+pub mod names;
 mod primitives;
 mod scatter;
 mod settings;
@@ -75,6 +77,8 @@ pub const MAX_INSTANCES: usize = 1 << 31;
 pub struct SceneFile {
     path: PathBuf,
     text: String,
+    /// The files the scene includes (read on the first decode).
+    included: Option<Vec<(PathBuf, String)>>,
     meshes: MeshCache,
     /// The last decode and its time, while the scene has no keyframes.
     still: Option<Scene>,
@@ -135,6 +139,7 @@ impl SceneFile {
         Self {
             path: path.to_path_buf(),
             text,
+            included: None,
             meshes: HashMap::new(),
             still: None,
             overrides: Overrides::default(),
@@ -183,7 +188,8 @@ impl SceneFile {
     }
 
     /// The scene at scene time `time` seconds (an animation frame is at
-    /// `frame / fps`), keyframed values (blobs) sampled there.
+    /// `frame / fps`): keyframed values (blobs) sampled there, and `clock`
+    /// bound to it in expressions. Mesh files are not read again.
     pub fn at(&mut self, time: f64) -> Result<Scene> {
         self.times = DecodeTimes::default();
         if let Some(scene) = &self.still {
@@ -191,8 +197,18 @@ impl SceneFile {
         }
         let start = std::time::Instant::now();
         let clock = SceneClock::at(time);
-        let src = Source::new(&self.path, &self.text);
-        let doc = src.parse()?;
+        if self.included.is_none() {
+            self.included = Some(language::gather(&self.path, &self.text)?);
+        }
+        let mut files = source::Files::one(&self.path, &self.text);
+        for (path, text) in self.included.iter().flatten() {
+            files.add(path, text);
+        }
+        let docs = (0..files.texts().len())
+            .map(|i| files.parse(i))
+            .collect::<Result<Vec<_>>>()?;
+        let (doc, scopes) = language::expand(&files, docs, time)?;
+        let src = Source::with(files, scopes);
         let parsed = std::time::Instant::now();
         let mut l = Loader::new(
             &src,
@@ -210,7 +226,7 @@ impl SceneFile {
             parse: parsed - start,
             load: parsed.elapsed(),
         };
-        if !clock.sampled() {
+        if !clock.sampled() && !src.scopes.clock_read() {
             self.still = Some(scene.clone());
         }
         Ok(scene)

@@ -188,7 +188,7 @@ fn plane(f: &Fields, _: &Context) -> Result<ShapeDesc> {
 
 fn mesh(f: &Fields, cx: &Context) -> Result<ShapeDesc> {
     let rel = f.argument(0, "path")?;
-    let dir = cx.src.path.parent().unwrap_or(std::path::Path::new(""));
+    let dir = cx.src.dir_at(f.node.span.start);
     Ok(ShapeDesc::Mesh {
         path: dir.join(rel),
     })

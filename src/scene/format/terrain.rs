@@ -20,7 +20,7 @@ pub fn terrain(f: &Fields, cx: &Context) -> Result<ShapeDesc> {
     let height = f.non_negative("height", 1.0)?;
     let source = match f.string("image")? {
         Some(rel) => {
-            let dir = cx.src.path.parent().unwrap_or(std::path::Path::new(""));
+            let dir = cx.src.dir_at(f.node.span.start);
             HeightSource::Png(dir.join(rel))
         }
         None => generator(f)?,

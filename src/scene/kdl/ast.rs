@@ -15,12 +15,12 @@ pub struct Span {
     pub end: usize,
 }
 
-#[derive(Debug, Default)]
+#[derive(Debug, Default, Clone)]
 pub struct Document<'a> {
     pub nodes: Vec<Node<'a>>,
 }
 
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 pub struct Node<'a> {
     pub name: Cow<'a, str>,
     /// From the type annotation or name to the last entry or `}`.
@@ -32,13 +32,17 @@ pub struct Node<'a> {
 }
 
 /// An argument (`name` is `None`) or a property `name=value`.
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 pub struct Entry<'a> {
     pub name: Option<Cow<'a, str>>,
     pub value: Value<'a>,
     /// From the key (a property), type annotation or value to the value's
     /// end.
     pub span: Span,
+    /// The name scope the entry is read in: the scene language
+    /// (`scene::format::language`) numbers the scopes of its named values
+    /// and loop variables; the reader leaves 0, the document's own.
+    pub scope: u32,
 }
 
 #[derive(Debug, Clone, PartialEq)]

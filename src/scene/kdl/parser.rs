@@ -206,6 +206,7 @@ impl<'a> Parser<'a> {
             name,
             value,
             span: Span { start, end },
+            scope: 0,
         }
     }
 
