@@ -485,9 +485,71 @@ fn constant_value(e: &Expr) -> Option<f64> {
     if has_variable(e) {
         return None;
     }
-    let mut b = TapeBuilder::new();
-    let n = emit(&mut b, e);
-    b.constant(n)
+    fold(e)
+}
+
+/// [`emit`] and the builder's constant folding in one walk, without a
+/// tape: each node is the same `Num for f64` operation the folded op
+/// would be, and, as in the builder, a NaN anywhere leaves the whole
+/// expression unfolded (`None`). Scene values are computed this way, tens
+/// of thousands per loop (`tests::folding_matches_the_tape`).
+fn fold(e: &Expr) -> Option<f64> {
+    use crate::implicit::dual::Num;
+    let defined = |v: f64| (!v.is_nan()).then_some(v);
+    // `a ^ p` as `TapeBuilder::pow`: 1 and 2 are exact special cases.
+    let pow = |a: f64, p: f64| {
+        defined(if p == 1.0 {
+            a
+        } else if p == 2.0 {
+            a.sqr()
+        } else {
+            Num::powf(a, p)
+        })
+    };
+    let binary = |op: char, l: f64, r: f64| match op {
+        '+' => defined(l + r),
+        '-' => defined(l - r),
+        '*' => defined(l * r),
+        '/' => defined(l / r),
+        _ => pow(l, r),
+    };
+    match e {
+        Expr::Num(v) => defined(*v),
+        Expr::Var(_) => None,
+        Expr::Neg(a) => defined(-fold(a)?),
+        Expr::Bin(op, l, r) => binary(*op, fold(l)?, fold(r)?),
+        Expr::Chain(first, rest) => rest
+            .iter()
+            .try_fold(fold(first)?, |acc, (op, e)| binary(*op, acc, fold(e)?)),
+        Expr::Call(f, args) => {
+            let a: Vec<f64> = args.iter().map(fold).collect::<Option<_>>()?;
+            defined(match *f {
+                "abs" => Num::abs(a[0]),
+                "sqrt" => Num::sqrt(a[0]),
+                "cbrt" => Num::cbrt(a[0]),
+                "exp" => Num::exp(a[0]),
+                "ln" => Num::ln(a[0]),
+                "sin" => Num::sin(a[0]),
+                "cos" => Num::cos(a[0]),
+                "tan" => Num::tan(a[0]),
+                "floor" => Num::floor(a[0]),
+                "sign" => Num::sign(a[0]),
+                "atan2" => Num::atan2(a[0], a[1]),
+                "hypot" => {
+                    let s = defined(a[0].sqr())? + defined(a[1].sqr())?;
+                    Num::sqrt(defined(s)?)
+                }
+                "pow" => pow(a[0], a[1])?,
+                "min" => a[1..]
+                    .iter()
+                    .try_fold(a[0], |m, &n| defined(Num::min(m, n)))?,
+                "max" => a[1..]
+                    .iter()
+                    .try_fold(a[0], |m, &n| defined(Num::max(m, n)))?,
+                _ => Num::min(defined(Num::max(a[0], a[1]))?, a[2]),
+            })
+        }
+    }
 }
 
 fn binary(b: &mut TapeBuilder, op: char, l: Node, r: Node) -> Node {
@@ -536,4 +598,42 @@ pub fn factors(e: &Expr) -> Vec<Expr> {
 /// constant values included).
 pub fn is_function(name: &str) -> bool {
     name == "rand" || FUNCTIONS.iter().any(|(f, _)| *f == name)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The tape builder's folding of a constant expression.
+    fn tape_fold(e: &Expr) -> Option<f64> {
+        let mut b = TapeBuilder::new();
+        let n = emit(&mut b, e);
+        b.constant(n)
+    }
+
+    #[test]
+    fn folding_matches_the_tape() {
+        let none = HashMap::new();
+        for text in [
+            "1 + 2 * 3 - 4 / 5",
+            "-2^2 + 2^0.5 + 3^1 + (-8)^(1/3)",
+            "sqrt(2) * sin(pi / 3) + cos(1) - tan(0.3) + exp(1.5) + ln(3)",
+            "abs(-3) + cbrt(-27) + floor(-2.5) + sign(-4) + atan2(1, -2)",
+            "hypot(3, 4) + pow(2, 10) + min(3, 1, 2) + max(3, 1, 2) + clamp(5, 0, 1)",
+            "sqrt(-1)",
+            "max(sqrt(-1), 2)",
+            "ln(0)",
+            "abs(-2) / -2",
+            "sqrt(abs(-2) / 2)",
+            "1e300 * 1e300 - 1e300 * 1e300",
+        ] {
+            let e = parse(text, &none).unwrap();
+            let (a, b) = (fold(&e), tape_fold(&e));
+            assert_eq!(
+                a.map(f64::to_bits),
+                b.map(f64::to_bits),
+                "{text}: {a:?} {b:?}"
+            );
+        }
+    }
 }
