@@ -113,6 +113,15 @@ pub struct RenderArgs {
     /// at time n / fps (settings `fps`), written to OUT_nnnn.png.
     #[arg(long, value_name = "A..B")]
     pub frames: Option<String>,
+    /// Render the scene at scene time T seconds: `clock` in its expressions
+    /// and keyframed values take that time (default 0).
+    #[arg(
+        long,
+        value_name = "T",
+        conflicts_with = "frames",
+        allow_hyphen_values = true
+    )]
+    pub clock: Option<f64>,
     /// Refuse a scene whose estimated memory passes this many bytes (a
     /// number with an optional K, M, G or T suffix, powers of 1024);
     /// default three quarters of the machine's memory.

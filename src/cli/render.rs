@@ -24,7 +24,13 @@ pub fn run(args: &RenderArgs) -> Result<(), CliError> {
         file = file.with_memory_limit(limit);
     }
     let read = start.elapsed();
-    let first = file.at(0.0)?;
+    let clock = args.clock.unwrap_or(0.0);
+    if !clock.is_finite() || clock.abs() > rootray::scene::format::MAX_COORD {
+        return Err(CliError::BadInput(format!(
+            "--clock {clock}: must be a finite time in seconds"
+        )));
+    }
+    let first = file.at(clock)?;
     let Some(frames) = &args.frames else {
         let times = LoadTimes {
             read,

@@ -118,6 +118,13 @@ impl Num for Centred {
             seg: self.seg.jump_deriv(jumps),
         }
     }
+    #[inline]
+    fn noise(x: Self, y: Self, z: Self, n: &crate::implicit::noise::Noise) -> Self {
+        Self {
+            mid: Num::noise(x.mid, y.mid, z.mid, n),
+            seg: Num::noise(x.seg, y.seg, z.seg, n),
+        }
+    }
     /// Only the element types of a dual are asked which side a `min` takes;
     /// the segment part decides here.
     #[inline]

@@ -12,6 +12,7 @@
 //! monotone.
 
 use super::interval::Interval;
+use super::noise::Noise;
 
 /// The operations the tape needs from a number type.
 pub trait Num: Copy + std::fmt::Debug {
@@ -63,6 +64,35 @@ pub trait Num: Copy + std::fmt::Debug {
     /// Which argument `min(self, o)` takes: -1 self, 1 o, 0 either.
     fn min_side(self, o: Self) -> i8;
     fn hull(self, o: Self) -> Self;
+    /// Gradient noise at `(x, y, z)` ([`super::noise`]).
+    fn noise(x: Self, y: Self, z: Self, n: &Noise) -> Self;
+}
+
+/// What a dual's noise needs of its element type: the value and an
+/// enclosure of the gradient (at a point for `f64`, over the box for
+/// [`Interval`], from the noise's slope bound).
+pub trait NoiseGradient: Num {
+    fn noise_gradient(x: Self, y: Self, z: Self, n: &Noise) -> (Self, [Self; 3]);
+}
+
+impl NoiseGradient for f64 {
+    #[inline]
+    fn noise_gradient(x: f64, y: f64, z: f64, n: &Noise) -> (f64, [f64; 3]) {
+        n.eval([x, y, z])
+    }
+}
+
+impl NoiseGradient for Interval {
+    #[inline]
+    fn noise_gradient(x: Self, y: Self, z: Self, n: &Noise) -> (Self, [Self; 3]) {
+        let v = n.interval(x, y, z);
+        let g = if v.is_empty() {
+            Interval::EMPTY
+        } else {
+            n.slope_interval()
+        };
+        (v, [g; 3])
+    }
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -214,6 +244,10 @@ impl Num for f64 {
     #[inline]
     fn hull(self, _: Self) -> Self {
         self
+    }
+    #[inline]
+    fn noise(x: Self, y: Self, z: Self, n: &Noise) -> Self {
+        n.eval([x, y, z]).0
     }
 }
 
@@ -380,6 +414,10 @@ impl Num for Interval {
     fn hull(self, o: Self) -> Self {
         Interval::hull(self, o)
     }
+    #[inline]
+    fn noise(x: Self, y: Self, z: Self, n: &Noise) -> Self {
+        n.interval(x, y, z)
+    }
 }
 
 /// `[f(0), .., f(N - 1)]`. `std::array::from_fn` leaves a closure call per
@@ -419,7 +457,7 @@ impl<T: Num, const N: usize> Dual<T, N> {
     }
 }
 
-impl<T: Num, const N: usize> Num for Dual<T, N> {
+impl<T: NoiseGradient, const N: usize> Num for Dual<T, N> {
     #[inline]
     fn konst(c: f64) -> Self {
         Self {
@@ -612,6 +650,15 @@ impl<T: Num, const N: usize> Num for Dual<T, N> {
         Self {
             v: self.v.hull(o.v),
             d: each(|i| self.d[i].hull(o.d[i])),
+        }
+    }
+    #[inline]
+    fn noise(x: Self, y: Self, z: Self, n: &Noise) -> Self {
+        // The chain rule: d noise = Σ_k ∂noise/∂p_k dp_k.
+        let (v, g) = T::noise_gradient(x.v, y.v, z.v, n);
+        Self {
+            v,
+            d: each(|i| g[0].mul(x.d[i]).add(g[1].mul(y.d[i])).add(g[2].mul(z.d[i]))),
         }
     }
 }

@@ -48,7 +48,7 @@ fn live(ops: &[Op], out: u32) -> Vec<bool> {
     live[out as usize] = true;
     for i in (0..ops.len()).rev() {
         if live[i] {
-            let mut args = [0u32; 2];
+            let mut args = [0u32; 3];
             let n = operands(&ops[i], &mut args);
             for &a in &args[..n] {
                 live[a as usize] = true;
@@ -88,6 +88,7 @@ fn renamed(op: Op, slot: impl Fn(u32) -> u32) -> Op {
         MulC(a, c) => MulC(slot(a), c),
         AddC(a, c) => AddC(slot(a), c),
         SinCos(a) => SinCos(slot(a)),
+        Noise(a, b, c, n) => Noise(slot(a), slot(b), slot(c), n),
         o @ (Const(_) | X | Y | Z) => o,
     }
 }

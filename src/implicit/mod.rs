@@ -6,6 +6,8 @@
 //!   it: constant operands inside the instruction, sin/cos pairs fused);
 //! - [`interval`]: outward-rounded interval arithmetic, domain-aware;
 //!   `trig` its sine and cosine (both from one evaluation at the midpoint);
+//! - [`noise`]: gradient noise, fBm and turbulence with certified
+//!   interval and derivative bounds;
 //! - [`dual`]: forward-mode AD over f64 and over intervals (`centred` both
 //!   at once: a ray segment's enclosure and its midpoint's values);
 //! - [`solve`]: root isolation along a ray (interval bisection + safeguarded
@@ -26,6 +28,7 @@ pub mod dual;
 pub mod extrude;
 pub mod interval;
 mod lower;
+pub mod noise;
 pub mod parse;
 pub mod power;
 pub mod solve;

@@ -12,7 +12,9 @@
 //!
 //! Names: `x`, `y`, `z`, `pi`, `e`, the caller's parameters, and the
 //! functions abs sqrt cbrt exp ln sin cos tan atan2 min max clamp hypot pow
-//! floor sign. Errors carry the byte offset of the offending token.
+//! floor sign, and the gradient noises `noise(x, y, z)`, `fbm(x, y, z,
+//! octaves)`, `turbulence(x, y, z, octaves)` ([`super::noise`]). Errors
+//! carry the byte offset of the offending token.
 //!
 //! [`parse_value`] reads the same grammar as a constant (a scene value such
 //! as `r*2` or `sin(clock*pi)`): there `x`, `y`, `z` are ordinary names, every
@@ -28,6 +30,7 @@
 use std::collections::HashMap;
 use std::fmt;
 
+use super::noise::{Noise, NoiseKind, MAX_OCTAVES};
 use super::tape::{Node, Op, Tape, TapeBuilder};
 use crate::shapes::nesting::Nesting;
 
@@ -77,7 +80,36 @@ const FUNCTIONS: &[(&str, usize)] = &[
     ("min", 0),
     ("max", 0),
     ("clamp", 3),
+    ("noise", 3),
+    ("fbm", 4),
+    ("turbulence", 4),
 ];
+
+/// The noise function a call names, its octave count checked: `noise` is
+/// one octave of fBm; `fbm` and `turbulence` take the octaves as a constant
+/// fourth argument.
+fn noise_of(f: &str, args: &[Expr]) -> Result<Option<Noise>, String> {
+    let kind = match f {
+        "noise" => {
+            return Ok(Some(Noise {
+                kind: NoiseKind::Fbm,
+                octaves: 1,
+            }))
+        }
+        "fbm" => NoiseKind::Fbm,
+        "turbulence" => NoiseKind::Turbulence,
+        _ => return Ok(None),
+    };
+    match args.get(3).and_then(constant_value) {
+        Some(o) if o >= 1.0 && o <= MAX_OCTAVES as f64 && o.fract() == 0.0 => Ok(Some(Noise {
+            kind,
+            octaves: o as u8,
+        })),
+        _ => Err(format!(
+            "the octaves of `{f}` (its fourth argument) must be a whole number in 1..={MAX_OCTAVES}, without x, y or z"
+        )),
+    }
+}
 
 /// A name's value for [`parse_value`], or why it has none.
 pub type Resolve<'a> = &'a dyn Fn(&str) -> Result<f64, String>;
@@ -298,6 +330,9 @@ impl Parser<'_> {
                 format!("`{f}` takes {want} arguments, got {}", args.len()),
             );
         }
+        if let Err(m) = noise_of(f, &args) {
+            return self.err(start, m);
+        }
         Ok(Expr::Call(f, args))
     }
 
@@ -435,6 +470,9 @@ pub fn emit(b: &mut TapeBuilder, e: &Expr) -> Node {
         }),
         Expr::Call(f, args) => {
             let a: Vec<Node> = args.iter().map(|x| emit(b, x)).collect();
+            if let Ok(Some(n)) = noise_of(f, args) {
+                return b.noise(a[0], a[1], a[2], n);
+            }
             match *f {
                 "abs" => b.abs(a[0]),
                 "sqrt" => b.sqrt(a[0]),
@@ -523,6 +561,9 @@ fn fold(e: &Expr) -> Option<f64> {
             .try_fold(fold(first)?, |acc, (op, e)| binary(*op, acc, fold(e)?)),
         Expr::Call(f, args) => {
             let a: Vec<f64> = args.iter().map(fold).collect::<Option<_>>()?;
+            if let Ok(Some(n)) = noise_of(f, args) {
+                return defined(Num::noise(a[0], a[1], a[2], &n));
+            }
             defined(match *f {
                 "abs" => Num::abs(a[0]),
                 "sqrt" => Num::sqrt(a[0]),
@@ -626,6 +667,7 @@ mod tests {
             "abs(-2) / -2",
             "sqrt(abs(-2) / 2)",
             "1e300 * 1e300 - 1e300 * 1e300",
+            "noise(0.3, 0.2, 0.1) + fbm(1.5, -2.25, 3.1, 6) - turbulence(0.1, 0.2, 0.3, 4)",
         ] {
             let e = parse(text, &none).unwrap();
             let (a, b) = (fold(&e), tape_fold(&e));

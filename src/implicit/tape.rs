@@ -8,6 +8,7 @@
 use std::collections::HashMap;
 
 use super::dual::Num;
+use super::noise::{Noise, NoiseKind};
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Op {
@@ -50,11 +51,22 @@ pub enum Op {
     /// `sin u` and `cos u` into two consecutive slots (only in a finished
     /// tape).
     SinCos(u32),
+    /// Gradient noise of the three operands (`super::noise`).
+    Noise(u32, u32, u32, Noise),
 }
 
 /// Hashable key of an op (f64 by bits) for hash-consing.
 #[derive(Clone, Copy, PartialEq, Eq, Hash)]
 struct Key(u8, u32, u32, u64);
+
+/// The key of a noise op: its third operand and its kind and octaves.
+fn noise_key(c: u32, n: Noise) -> u64 {
+    let kind = match n.kind {
+        NoiseKind::Fbm => 0,
+        NoiseKind::Turbulence => 1,
+    };
+    (c as u64) << 16 | (kind as u64) << 8 | n.octaves as u64
+}
 
 fn key(op: &Op) -> Key {
     use Op::*;
@@ -89,6 +101,7 @@ fn key(op: &Op) -> Key {
         MulC(a, c) => Key(27, a, 0, c.to_bits()),
         AddC(a, c) => Key(28, a, 0, c.to_bits()),
         SinCos(a) => Key(29, a, 0, 0),
+        Noise(a, b, c, n) => Key(30, a, b, noise_key(c, n)),
     }
 }
 
@@ -201,7 +214,7 @@ impl TapeBuilder {
 
     fn fold(&self, op: &Op) -> Option<f64> {
         let c = |i: u32| self.constant_of(Node(i));
-        let mut args = [0u32; 2];
+        let mut args = [0u32; 3];
         let n = operands(op, &mut args);
         if n == 0 {
             return None;
@@ -266,6 +279,10 @@ impl TapeBuilder {
             self.push(Op::PowC(a.0, p))
         }
     }
+    /// Noise of `x`, `y`, `z` (`super::noise`).
+    pub fn noise(&mut self, x: Node, y: Node, z: Node, n: Noise) -> Node {
+        self.push(Op::Noise(x.0, y.0, z.0, n))
+    }
     /// `a^b`, with a constant exponent compiled to `PowC`.
     pub fn pow(&mut self, a: Node, b: Node) -> Node {
         match self.constant_of(b) {
@@ -280,10 +297,14 @@ impl TapeBuilder {
     }
 }
 
-pub(super) fn operands(op: &Op, out: &mut [u32; 2]) -> usize {
+pub(super) fn operands(op: &Op, out: &mut [u32; 3]) -> usize {
     use Op::*;
     match *op {
         Const(_) | X | Y | Z => 0,
+        Noise(a, b, c, _) => {
+            *out = [a, b, c];
+            3
+        }
         Add(a, b)
         | Sub(a, b)
         | Mul(a, b)
@@ -292,7 +313,7 @@ pub(super) fn operands(op: &Op, out: &mut [u32; 2]) -> usize {
         | Atan2(a, b)
         | Min(a, b)
         | Max(a, b) => {
-            *out = [a, b];
+            out[..2].copy_from_slice(&[a, b]);
             2
         }
         Neg(a)
@@ -355,6 +376,7 @@ fn eval_op<T: Num>(op: &Op, s: &[T], xyz: [T; 3]) -> T {
         AddC(a, c) => g(a).add_c(c),
         // Two results: `Tape::eval` handles it.
         SinCos(a) => g(a).sin(),
+        Noise(a, b, c, n) => T::noise(g(a), g(b), g(c), &n),
     }
 }
 
@@ -365,7 +387,8 @@ fn continuous_everywhere(op: &Op) -> bool {
     use Op::*;
     match *op {
         Const(_) | X | Y | Z | Add(..) | Sub(..) | Mul(..) | Neg(_) | Sqr(_) | Abs(_) | Cbrt(_)
-        | Exp(_) | Sin(_) | Cos(_) | SinCos(_) | Min(..) | Max(..) | MulC(..) | AddC(..) => true,
+        | Exp(_) | Sin(_) | Cos(_) | SinCos(_) | Min(..) | Max(..) | MulC(..) | AddC(..)
+        | Noise(..) => true,
         PowC(_, p) => p >= 0.0 && p.fract() == 0.0,
         Div(..) | Sqrt(_) | Ln(_) | Tan(_) | Floor(_) | Sign(_) | Pow(..) | Atan2(..) | Unit(_)
         | Mask(_) => false,
