@@ -56,9 +56,13 @@ fn fetch_assets() -> Result<(), String> {
     }
 }
 
-/// Scenes written to fail (documented bad inputs) live under scenes/bad/.
+/// Scenes written to fail (documented bad inputs) live under scenes/bad/,
+/// and files other scenes `include` (materials, named values, no geometry
+/// of their own) under scenes/include/: the scenes including them are
+/// compared instead.
 fn is_bad_example(p: &Path) -> bool {
-    p.components().any(|c| c.as_os_str() == "bad")
+    p.components()
+        .any(|c| c.as_os_str() == "bad" || c.as_os_str() == "include")
 }
 
 fn assert_inside_bounds(scene: &Scene, ray: &Ray, hit: &Hit, what: &str) {

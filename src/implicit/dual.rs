@@ -85,13 +85,7 @@ impl NoiseGradient for f64 {
 impl NoiseGradient for Interval {
     #[inline]
     fn noise_gradient(x: Self, y: Self, z: Self, n: &Noise) -> (Self, [Self; 3]) {
-        let v = n.interval(x, y, z);
-        let g = if v.is_empty() {
-            Interval::EMPTY
-        } else {
-            n.slope_interval()
-        };
-        (v, [g; 3])
+        (n.interval(x, y, z), n.gradient_interval(x, y, z))
     }
 }
 

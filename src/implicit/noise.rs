@@ -23,13 +23,21 @@
 //!   convex combination of `|g_x| <= 1`: `|∂n/∂x_k| <= 8.5` ([`SLOPE`]) on
 //!   each axis.
 //!
+//! - curvature: `∂²n/∂x² = Σ ∂²w_c/∂x² a_c + 2 Σ ∂w_c/∂x g_cx` with
+//!   `Σ |∂²w_c/∂x²| = 2 |f''| <= 2 · 10/√3` (`|f''| = 60 t(1-t)|1-2t|` peaks
+//!   at `10/√3 ≈ 5.77`): at most `23.1 + 7.5`; mixed, `∂²n/∂x∂y = Σ
+//!   ∂²w_c/∂x∂y a_c + Σ ∂w_c/∂x g_cy + Σ ∂w_c/∂y g_cx` with `Σ |∂²w_c/∂x∂y|
+//!   = 4 f'(u) f'(v) <= 4 (15/8)²`: at most `28.2 + 3.75 + 3.75`. So every
+//!   second derivative is within `36` ([`CURVATURE`]).
+//!
 //! So over a box with centre `c` and half-widths `r`, `n(box) ⊆ n(c) ± 8.5
 //! (r_x + r_y + r_z)`, clamped to `[-2, 2]`: a Lipschitz enclosure per
 //! octave (octave `o`: centre `2^o c`, half-widths `2^o r`, weight `2^-o`),
-//! summed over the octaves. Every component of the gradient over a box lies
-//! in `±8.5` per octave (times `2^o · 2^-o = 1`), so `∂fbm/∂x_k` is within
-//! `±8.5 · octaves`. These are loose (the noise's true range is about
-//! `±1.04`) but certain, which is what the interval solver needs.
+//! summed over the octaves; and each gradient component lies in `∂_k n(c) ±
+//! 36 (r_x + r_y + r_z)`, clamped to `±8.5` (per octave the frequency `2^o`
+//! and the weight `2^-o` of a first derivative cancel). These are loose (the
+//! noise's true range is about `±1.04`) but certain, which is what the
+//! interval solver needs; the centred forms make them tight on small boxes.
 
 use super::interval::Interval;
 
@@ -38,6 +46,9 @@ pub const RANGE: f64 = 2.0;
 
 /// Bound on `|∂noise/∂x_k|` on every axis (module docs).
 pub const SLOPE: f64 = 8.5;
+
+/// Bound on every second derivative of one octave (module docs).
+pub const CURVATURE: f64 = 36.0;
 
 /// Most octaves of `fbm` and `turbulence`: beyond 2^-24 of the first, an
 /// octave changes nothing visible and its frequency passes the f64 lattice.
@@ -215,9 +226,52 @@ impl Noise {
         Interval::new((sum_lo - eps).max(whole.lo), (sum_hi + eps).min(whole.hi))
     }
 
-    /// An enclosure of every gradient component over any box.
-    pub fn slope_interval(&self) -> Interval {
-        Interval::new(-self.slope(), self.slope())
+    /// Enclosures of the gradient's components over the box `x × y × z`.
+    pub fn gradient_interval(&self, x: Interval, y: Interval, z: Interval) -> [Interval; 3] {
+        let b = [x, y, z];
+        if b.iter().any(Interval::is_empty) {
+            return [Interval::EMPTY; 3];
+        }
+        let whole = Interval::new(-self.slope(), self.slope());
+        if b.iter().any(|i| !(i.lo.is_finite() && i.hi.is_finite())) {
+            return [whole; 3];
+        }
+        let c = b.map(|i| i.mid());
+        let r: f64 = b
+            .iter()
+            .zip(c)
+            .map(|(i, c)| (i.hi - c).max(c - i.lo))
+            .sum::<f64>()
+            * (1.0 + 4.0 * f64::EPSILON);
+        let mut sum = [(0.0, 0.0); 3];
+        for o in 0..self.octaves {
+            let (s, _) = scales(o);
+            let (n, g) = perlin(c.map(|v| v * s), o);
+            let pad = CURVATURE * s * r + 1e-11;
+            // The octave's sign over the box, for turbulence's |n|.
+            let value_pad = SLOPE * s * r + 1e-12;
+            let sign = match self.kind {
+                NoiseKind::Fbm => 1.0,
+                NoiseKind::Turbulence if n - value_pad > 0.0 => 1.0,
+                NoiseKind::Turbulence if n + value_pad < 0.0 => -1.0,
+                NoiseKind::Turbulence => 0.0,
+            };
+            for k in 0..3 {
+                let (a, b) = ((g[k] - pad).max(-SLOPE), (g[k] + pad).min(SLOPE));
+                let (a, b) = if sign == 0.0 {
+                    let m = a.abs().max(b.abs());
+                    (-m, m)
+                } else if sign < 0.0 {
+                    (-b, -a)
+                } else {
+                    (a, b)
+                };
+                sum[k].0 += a;
+                sum[k].1 += b;
+            }
+        }
+        let eps = 64.0 * f64::EPSILON * self.slope();
+        sum.map(|(a, b)| Interval::new((a - eps).max(whole.lo), (b + eps).min(whole.hi)))
     }
 }
 
