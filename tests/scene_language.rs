@@ -313,3 +313,42 @@ instance "o" {{ translate {:?} 0 0 }}
     still.at(1.0).unwrap();
     assert_eq!(still.times().load, std::time::Duration::ZERO);
 }
+
+/// `render --clock T` renders the scene at time T: the same PNG bytes as
+/// the scene with T written in, and another image at another time.
+#[cfg(feature = "cli")]
+#[test]
+fn render_clock_option_sets_the_scene_time() {
+    let d = dir("clock-cli");
+    let scene = |clock: &str| {
+        format!(
+            "settings width=40 height=30\n\
+             camera {{ position \"2 * sin({clock})\" 1 5; look-at 0 0 0 }}\n\
+             point-light {{ position 3 5 5 }}\n\
+             sphere {{ center \"{clock} / 2\" 0 0; radius \"0.5 + {clock} / 4\" }}\n"
+        )
+    };
+    let animated = write(&d, "animated.kdl", &scene("clock"));
+    let fixed = write(&d, "fixed.kdl", &scene("1.5"));
+    let render = |scene: &Path, out: &str, extra: &[&str]| {
+        let out = d.join(out);
+        let status = std::process::Command::new(env!("CARGO_BIN_EXE_rootray"))
+            .arg("render")
+            .arg(scene)
+            .arg("-o")
+            .arg(&out)
+            .args(["--quiet"])
+            .args(extra)
+            .status()
+            .unwrap();
+        assert!(status.success());
+        std::fs::read(out).unwrap()
+    };
+    let at = render(&animated, "at.png", &["--clock", "1.5"]);
+    assert_eq!(at, render(&fixed, "fixed.png", &[]));
+    assert_ne!(at, render(&animated, "zero.png", &[]));
+    assert_eq!(
+        render(&animated, "zero-explicit.png", &["--clock", "0"]),
+        render(&animated, "zero-again.png", &[])
+    );
+}
