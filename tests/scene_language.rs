@@ -302,6 +302,28 @@ instance "o" {{ translate {:?} 0 0 }}
         );
         same_scene(&s, &load_str(&written, p).unwrap());
     }
+    // Keyframes: linear between keys, the end values held outside.
+    for (t, want) in [
+        (-1.0, 1.0),
+        (0.0, 1.0),
+        (0.5, 2.0),
+        (2.0, 5.0),
+        (3.0, 4.0),
+        (9.0, 3.0),
+    ] {
+        let s = load_str_at("sphere radius=\"keys(clock, 0, 1, 2, 5, 4, 3)\"", p, t).unwrap();
+        let b = s.world.bounds();
+        assert!((b.max.x - want).abs() < 1e-12, "t = {t}: {b:?}");
+    }
+    for (text, what) in [
+        ("sphere radius=\"keys(clock, 1, 2, 0, 3)\"", "must increase"),
+        ("sphere radius=\"keys(clock, 1)\"", "pairs"),
+    ] {
+        assert!(
+            load_str(text, p).unwrap_err().message.contains(what),
+            "{text}"
+        );
+    }
     // One SceneFile decodes every frame; a scene without `clock` is decoded
     // once for all times.
     let mut file = SceneFile::from_text(text.to_string(), p);

@@ -20,7 +20,8 @@
 //! as `r*2` or `sin(clock*pi)`): there `x`, `y`, `z` are ordinary names, every
 //! name is resolved by the caller, and `rand(n)` / `rand(n, seed)` is a
 //! uniform number in `[0, 1)` hashed from its arguments
-//! ([`crate::math::hash::unit_hash`]).
+//! ([`crate::math::hash::unit_hash`]); `keys(t, t0, v0, t1, v1, ...)` is
+//! linear keyframe interpolation.
 //!
 //! The tree is only as deep as the nesting, which the parser bounds
 //! ([`MAX_NESTING`](crate::shapes::nesting::MAX_NESTING)): a sum or product of any length is one flat
@@ -394,6 +395,14 @@ impl Parser<'_> {
                 _ => self.err(start, "an argument of `rand` is undefined"),
             };
         }
+        if name == "keys" {
+            let args = self.arguments(name)?;
+            let v: Vec<f64> = args.iter().filter_map(constant_value).collect();
+            return match keys(&v, args.len()) {
+                Ok(v) => Ok(Expr::Num(v)),
+                Err(m) => self.err(start, m),
+            };
+        }
         if let Some(&(f, arity)) = FUNCTIONS.iter().find(|(f, _)| *f == name) {
             return self.call(f, arity, start);
         }
@@ -406,6 +415,39 @@ impl Parser<'_> {
             },
         }
     }
+}
+
+/// `keys(t, t0, v0, t1, v1, ...)`: the piecewise-linear function through
+/// the keys `(t_k, v_k)` (times strictly increasing) at `t`, the end values
+/// held before the first key and after the last. `v` holds the arguments'
+/// values, `n` how many were written (an undefined one is missing from `v`).
+fn keys(v: &[f64], n: usize) -> Result<f64, String> {
+    if v.len() != n {
+        return Err("an argument of `keys` is undefined".to_string());
+    }
+    let Some((&t, pairs)) = v
+        .split_first()
+        .filter(|(_, p)| p.len() >= 2 && p.len() % 2 == 0)
+    else {
+        return Err(format!(
+            "`keys` takes a time and pairs `time, value`: `keys(clock, 0, 1, 2, 3)`, got {n} arguments"
+        ));
+    };
+    let k: Vec<(f64, f64)> = pairs.chunks(2).map(|p| (p[0], p[1])).collect();
+    if k.windows(2).any(|w| !(w[0].0 < w[1].0)) {
+        return Err("the key times of `keys` must increase".to_string());
+    }
+    let last = k.len() - 1;
+    if t <= k[0].0 {
+        return Ok(k[0].1);
+    }
+    if t >= k[last].0 {
+        return Ok(k[last].1);
+    }
+    let i = k.partition_point(|(kt, _)| *kt <= t) - 1;
+    let ((t0, v0), (t1, v1)) = (k[i], k[i + 1]);
+    let u = (t - t0) / (t1 - t0);
+    Ok(v0 + u * (v1 - v0))
 }
 
 /// Parses a constant value (no variables: every name is resolved by
@@ -638,7 +680,7 @@ pub fn factors(e: &Expr) -> Vec<Expr> {
 /// Whether `name` is a function of the expression language (`rand` of
 /// constant values included).
 pub fn is_function(name: &str) -> bool {
-    name == "rand" || FUNCTIONS.iter().any(|(f, _)| *f == name)
+    name == "rand" || name == "keys" || FUNCTIONS.iter().any(|(f, _)| *f == name)
 }
 
 #[cfg(test)]

@@ -29,7 +29,7 @@ use super::source::Files;
 pub type Numbers = SmallVec<[f64; 4]>;
 
 /// Names the scene language keeps for itself.
-pub const RESERVED: &[&str] = &["clock", "pi", "e", "rand"];
+pub const RESERVED: &[&str] = &["clock", "pi", "e", "rand", "keys"];
 
 struct Frame<'a> {
     parent: u32,
