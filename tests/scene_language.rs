@@ -165,10 +165,32 @@ fn errors_in_included_files_name_that_file() {
     let e = load(&main).unwrap_err();
     assert_eq!(e.file, d.join("part.kdl"));
     assert!(e.message.contains("KDL syntax error"), "{e}");
+    // Blocks of included files count where they are included.
+    let deep = |n: usize| format!("{}sphere{}", "transform { ".repeat(n), " }".repeat(n));
+    write(&d, "deep.kdl", &deep(200));
+    load(&write(&d, "wrap1.kdl", "include \"deep.kdl\"")).unwrap();
+    let wrap = write(
+        &d,
+        "wrap2.kdl",
+        &format!(
+            "{}include \"deep.kdl\"{}",
+            "union { ".repeat(100),
+            " }".repeat(100)
+        ),
+    );
+    assert!(load(&wrap)
+        .unwrap_err()
+        .message
+        .contains("nesting deeper than 256"));
+    // A directory is no scene file.
+    std::fs::create_dir_all(d.join("dir.kdl")).unwrap();
+    let m = write(&d, "dir-include.kdl", "include \"dir.kdl\"\n");
+    assert!(load(&m).unwrap_err().message.contains("is not a file"));
     // A missing include is an error at the include.
     let m = write(&d, "missing.kdl", "\n\ninclude \"nowhere.kdl\"\n");
     let e = load(&m).unwrap_err();
     assert_eq!((e.file.clone(), e.line, e.col), (m.clone(), 3, 1), "{e}");
+    assert!(e.message.contains("cannot read"), "{e}");
 }
 
 #[test]

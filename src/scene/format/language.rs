@@ -27,7 +27,7 @@ use crate::scene::kdl::{Document, Entry, Node};
 use crate::scene::SceneError;
 
 use super::names::{Numbers, Scopes, RESERVED};
-use super::source::Files;
+use super::source::{Files, MAX_NESTING};
 
 type Result<T> = std::result::Result<T, SceneError>;
 
@@ -118,6 +118,9 @@ pub fn gather(root: &Path, text: &str) -> Result<Vec<(PathBuf, String)>> {
             if seen.contains(&id) {
                 continue;
             }
+            if p.exists() && !p.is_file() {
+                return Err(files.error(at, "include", format!("`{}` is not a file", p.display())));
+            }
             let bytes = std::fs::read(&p).map_err(|e| {
                 files.error(at, "include", format!("cannot read `{}`: {e}", p.display()))
             })?;
@@ -153,6 +156,7 @@ pub fn expand<'a>(
         scopes,
         chain: vec![0],
         produced: 0,
+        depth: 0,
     };
     let mut nodes = Vec::new();
     x.block(&docs[0].nodes, 0, &mut nodes)?;
@@ -168,6 +172,8 @@ struct Expander<'a, 'd> {
     /// The files being expanded, outermost first (the include chain).
     chain: Vec<usize>,
     produced: usize,
+    /// Blocks open around the node being copied.
+    depth: usize,
 }
 
 impl<'a> Expander<'a, '_> {
@@ -220,8 +226,19 @@ impl<'a> Expander<'a, '_> {
         let children = match &n.children {
             None => None,
             Some(c) => {
+                // Blocks of included files nest inside the including block:
+                // the expanded tree must stay within the decoder's depth.
+                self.depth += 1;
+                if self.depth > MAX_NESTING {
+                    return Err(self.error(
+                        n,
+                        format!("nesting deeper than {MAX_NESTING} levels (included files count where they are included)"),
+                    ));
+                }
                 let mut out = Vec::with_capacity(c.len());
-                self.block(c, scope, &mut out)?;
+                let done = self.block(c, scope, &mut out);
+                self.depth -= 1;
+                done?;
                 Some(out)
             }
         };
