@@ -12,7 +12,16 @@
 //!
 //! Names: `x`, `y`, `z`, `pi`, `e`, the caller's parameters, and the
 //! functions abs sqrt cbrt exp ln sin cos tan atan2 min max clamp hypot pow
-//! floor sign. Errors carry the byte offset of the offending token.
+//! floor sign, and the gradient noises `noise(x, y, z)`, `fbm(x, y, z,
+//! octaves)`, `turbulence(x, y, z, octaves)` ([`super::noise`]). Errors
+//! carry the byte offset of the offending token.
+//!
+//! [`parse_value`] reads the same grammar as a constant (a scene value such
+//! as `r*2` or `sin(clock*pi)`): there `x`, `y`, `z` are ordinary names, every
+//! name is resolved by the caller, and `rand(n)` / `rand(n, seed)` is a
+//! uniform number in `[0, 1)` hashed from its arguments
+//! ([`crate::math::hash::unit_hash`]); `keys(t, t0, v0, t1, v1, ...)` is
+//! linear keyframe interpolation.
 //!
 //! The tree is only as deep as the nesting, which the parser bounds
 //! ([`MAX_NESTING`](crate::shapes::nesting::MAX_NESTING)): a sum or product of any length is one flat
@@ -22,6 +31,7 @@
 use std::collections::HashMap;
 use std::fmt;
 
+use super::noise::{Noise, NoiseKind, MAX_OCTAVES};
 use super::tape::{Node, Op, Tape, TapeBuilder};
 use crate::shapes::nesting::Nesting;
 
@@ -71,12 +81,53 @@ const FUNCTIONS: &[(&str, usize)] = &[
     ("min", 0),
     ("max", 0),
     ("clamp", 3),
+    ("noise", 3),
+    ("fbm", 4),
+    ("turbulence", 4),
 ];
+
+/// The noise function a call names, its octave count checked: `noise` is
+/// one octave of fBm; `fbm` and `turbulence` take the octaves as a constant
+/// fourth argument.
+fn noise_of(f: &str, args: &[Expr]) -> Result<Option<Noise>, String> {
+    let kind = match f {
+        "noise" => {
+            return Ok(Some(Noise {
+                kind: NoiseKind::Fbm,
+                octaves: 1,
+            }))
+        }
+        "fbm" => NoiseKind::Fbm,
+        "turbulence" => NoiseKind::Turbulence,
+        _ => return Ok(None),
+    };
+    match args.get(3).and_then(constant_value) {
+        Some(o) if o >= 1.0 && o <= MAX_OCTAVES as f64 && o.fract() == 0.0 => Ok(Some(Noise {
+            kind,
+            octaves: o as u8,
+        })),
+        _ => Err(format!(
+            "the octaves of `{f}` (its fourth argument) must be a whole number in 1..={MAX_OCTAVES}, without x, y or z"
+        )),
+    }
+}
+
+/// A name's value for [`parse_value`], or why it has none.
+pub type Resolve<'a> = &'a dyn Fn(&str) -> Result<f64, String>;
+
+/// How the parser reads names that are not functions.
+#[derive(Clone, Copy)]
+enum Names<'a> {
+    /// An equation: `x`, `y`, `z` are its variables, parameters constants.
+    Equation(&'a HashMap<String, f64>),
+    /// A constant value: every name is resolved by the caller.
+    Value(Resolve<'a>),
+}
 
 struct Parser<'a> {
     s: &'a [u8],
     pos: usize,
-    params: &'a HashMap<String, f64>,
+    names: Names<'a>,
     nesting: Nesting,
 }
 
@@ -246,7 +297,51 @@ impl Parser<'_> {
         }
     }
 
+    /// `(expr, expr, ...)` after a function's name.
+    fn arguments(&mut self, f: &str) -> Res<Vec<Expr>> {
+        if !self.eat(b'(') {
+            return self.err(self.pos, format!("expected `(` after `{f}`"));
+        }
+        let mut args = vec![self.expr()?];
+        while self.eat(b',') {
+            args.push(self.expr()?);
+        }
+        if !self.eat(b')') {
+            return self.err(self.pos, "expected `,` or `)`");
+        }
+        Ok(args)
+    }
+
+    /// A call of the function `f` taking `arity` arguments (0: at least 2).
+    fn call(&mut self, f: &'static str, arity: usize, start: usize) -> Res<Expr> {
+        let args = self.arguments(f)?;
+        let ok = if arity == 0 {
+            args.len() >= 2
+        } else {
+            args.len() == arity
+        };
+        if !ok {
+            let want = if arity == 0 {
+                "at least 2".to_string()
+            } else {
+                arity.to_string()
+            };
+            return self.err(
+                start,
+                format!("`{f}` takes {want} arguments, got {}", args.len()),
+            );
+        }
+        if let Err(m) = noise_of(f, &args) {
+            return self.err(start, m);
+        }
+        Ok(Expr::Call(f, args))
+    }
+
     fn name(&mut self, name: &str, start: usize) -> Res<Expr> {
+        let params = match self.names {
+            Names::Equation(params) => params,
+            Names::Value(resolve) => return self.value_name(name, start, resolve),
+        };
         match name {
             "x" => return Ok(Expr::Var(0)),
             "y" => return Ok(Expr::Var(1)),
@@ -254,42 +349,16 @@ impl Parser<'_> {
             _ => {}
         }
         if let Some(&(f, arity)) = FUNCTIONS.iter().find(|(f, _)| *f == name) {
-            if !self.eat(b'(') {
-                return self.err(self.pos, format!("expected `(` after `{f}`"));
-            }
-            let mut args = vec![self.expr()?];
-            while self.eat(b',') {
-                args.push(self.expr()?);
-            }
-            if !self.eat(b')') {
-                return self.err(self.pos, "expected `,` or `)`");
-            }
-            let ok = if arity == 0 {
-                args.len() >= 2
-            } else {
-                args.len() == arity
-            };
-            if !ok {
-                let want = if arity == 0 {
-                    "at least 2".to_string()
-                } else {
-                    arity.to_string()
-                };
-                return self.err(
-                    start,
-                    format!("`{f}` takes {want} arguments, got {}", args.len()),
-                );
-            }
-            return Ok(Expr::Call(f, args));
+            return self.call(f, arity, start);
         }
-        if let Some(&v) = self.params.get(name) {
+        if let Some(&v) = params.get(name) {
             return Ok(Expr::Num(v));
         }
         match name {
             "pi" => Ok(Expr::Num(std::f64::consts::PI)),
             "e" => Ok(Expr::Num(std::f64::consts::E)),
             _ => {
-                let mut known: Vec<&str> = self.params.keys().map(String::as_str).collect();
+                let mut known: Vec<&str> = params.keys().map(String::as_str).collect();
                 known.sort_unstable();
                 self.err(
                     start,
@@ -307,6 +376,101 @@ impl Parser<'_> {
     }
 }
 
+impl Parser<'_> {
+    /// A name in a constant value: a function (folded to its value, so the
+    /// whole tree is a constant), `pi`, `e`, or what `resolve` says.
+    fn value_name(&mut self, name: &str, start: usize, resolve: Resolve) -> Res<Expr> {
+        if name == "rand" {
+            let args = self.arguments(name)?;
+            if args.len() > 2 {
+                return self.err(
+                    start,
+                    format!("`rand` takes 1 or 2 arguments, got {}", args.len()),
+                );
+            }
+            let v: Vec<f64> = args.iter().filter_map(constant_value).collect();
+            return match v[..] {
+                [n] => Ok(Expr::Num(crate::math::hash::unit_hash(n, 0.0))),
+                [n, seed] => Ok(Expr::Num(crate::math::hash::unit_hash(n, seed))),
+                _ => self.err(start, "an argument of `rand` is undefined"),
+            };
+        }
+        if name == "keys" {
+            let args = self.arguments(name)?;
+            let v: Vec<f64> = args.iter().filter_map(constant_value).collect();
+            return match keys(&v, args.len()) {
+                Ok(v) => Ok(Expr::Num(v)),
+                Err(m) => self.err(start, m),
+            };
+        }
+        if let Some(&(f, arity)) = FUNCTIONS.iter().find(|(f, _)| *f == name) {
+            return self.call(f, arity, start);
+        }
+        match name {
+            "pi" => Ok(Expr::Num(std::f64::consts::PI)),
+            "e" => Ok(Expr::Num(std::f64::consts::E)),
+            _ => match resolve(name) {
+                Ok(v) => Ok(Expr::Num(v)),
+                Err(m) => self.err(start, m),
+            },
+        }
+    }
+}
+
+/// `keys(t, t0, v0, t1, v1, ...)`: the piecewise-linear function through
+/// the keys `(t_k, v_k)` (times strictly increasing) at `t`, the end values
+/// held before the first key and after the last. `v` holds the arguments'
+/// values, `n` how many were written (an undefined one is missing from `v`).
+fn keys(v: &[f64], n: usize) -> Result<f64, String> {
+    if v.len() != n {
+        return Err("an argument of `keys` is undefined".to_string());
+    }
+    let Some((&t, pairs)) = v
+        .split_first()
+        .filter(|(_, p)| p.len() >= 2 && p.len() % 2 == 0)
+    else {
+        return Err(format!(
+            "`keys` takes a time and pairs `time, value`: `keys(clock, 0, 1, 2, 3)`, got {n} arguments"
+        ));
+    };
+    let k: Vec<(f64, f64)> = pairs.chunks(2).map(|p| (p[0], p[1])).collect();
+    if k.windows(2).any(|w| !(w[0].0 < w[1].0)) {
+        return Err("the key times of `keys` must increase".to_string());
+    }
+    let last = k.len() - 1;
+    if t <= k[0].0 {
+        return Ok(k[0].1);
+    }
+    if t >= k[last].0 {
+        return Ok(k[last].1);
+    }
+    let i = k.partition_point(|(kt, _)| *kt <= t) - 1;
+    let ((t0, v0), (t1, v1)) = (k[i], k[i + 1]);
+    let u = (t - t0) / (t1 - t0);
+    Ok(v0 + u * (v1 - v0))
+}
+
+/// Parses a constant value (no variables: every name is resolved by
+/// `resolve`, `x`, `y`, `z` included) and computes it as the tape's constant
+/// folding would. An undefined result (`sqrt(-1)`) is NaN; the caller
+/// decides what a non-finite value means.
+pub fn parse_value(text: &str, resolve: Resolve) -> Result<f64, ParseError> {
+    let mut p = Parser {
+        s: text.as_bytes(),
+        pos: 0,
+        names: Names::Value(resolve),
+        nesting: Nesting::default(),
+    };
+    let e = p.equation()?;
+    if text.contains('=') {
+        return Err(ParseError {
+            pos: text.find('=').unwrap_or(0),
+            message: "a value is an expression, not an equation".to_string(),
+        });
+    }
+    Ok(constant_value(&e).unwrap_or(f64::NAN))
+}
+
 /// Parses an expression or equation; parameters are substituted as
 /// constants.
 pub fn parse(text: &str, params: &HashMap<String, f64>) -> Result<Expr, ParseError> {
@@ -321,7 +485,7 @@ pub fn parse(text: &str, params: &HashMap<String, f64>) -> Result<Expr, ParseErr
     let mut p = Parser {
         s: text.as_bytes(),
         pos: 0,
-        params,
+        names: Names::Equation(params),
         nesting: Nesting::default(),
     };
     p.equation()
@@ -348,6 +512,9 @@ pub fn emit(b: &mut TapeBuilder, e: &Expr) -> Node {
         }),
         Expr::Call(f, args) => {
             let a: Vec<Node> = args.iter().map(|x| emit(b, x)).collect();
+            if let Ok(Some(n)) = noise_of(f, args) {
+                return b.noise(a[0], a[1], a[2], n);
+            }
             match *f {
                 "abs" => b.abs(a[0]),
                 "sqrt" => b.sqrt(a[0]),
@@ -398,9 +565,74 @@ fn constant_value(e: &Expr) -> Option<f64> {
     if has_variable(e) {
         return None;
     }
-    let mut b = TapeBuilder::new();
-    let n = emit(&mut b, e);
-    b.constant(n)
+    fold(e)
+}
+
+/// [`emit`] and the builder's constant folding in one walk, without a
+/// tape: each node is the same `Num for f64` operation the folded op
+/// would be, and, as in the builder, a NaN anywhere leaves the whole
+/// expression unfolded (`None`). Scene values are computed this way, tens
+/// of thousands per loop (`tests::folding_matches_the_tape`).
+fn fold(e: &Expr) -> Option<f64> {
+    use crate::implicit::dual::Num;
+    let defined = |v: f64| (!v.is_nan()).then_some(v);
+    // `a ^ p` as `TapeBuilder::pow`: 1 and 2 are exact special cases.
+    let pow = |a: f64, p: f64| {
+        defined(if p == 1.0 {
+            a
+        } else if p == 2.0 {
+            a.sqr()
+        } else {
+            Num::powf(a, p)
+        })
+    };
+    let binary = |op: char, l: f64, r: f64| match op {
+        '+' => defined(l + r),
+        '-' => defined(l - r),
+        '*' => defined(l * r),
+        '/' => defined(l / r),
+        _ => pow(l, r),
+    };
+    match e {
+        Expr::Num(v) => defined(*v),
+        Expr::Var(_) => None,
+        Expr::Neg(a) => defined(-fold(a)?),
+        Expr::Bin(op, l, r) => binary(*op, fold(l)?, fold(r)?),
+        Expr::Chain(first, rest) => rest
+            .iter()
+            .try_fold(fold(first)?, |acc, (op, e)| binary(*op, acc, fold(e)?)),
+        Expr::Call(f, args) => {
+            let a: Vec<f64> = args.iter().map(fold).collect::<Option<_>>()?;
+            if let Ok(Some(n)) = noise_of(f, args) {
+                return defined(Num::noise(a[0], a[1], a[2], &n));
+            }
+            defined(match *f {
+                "abs" => Num::abs(a[0]),
+                "sqrt" => Num::sqrt(a[0]),
+                "cbrt" => Num::cbrt(a[0]),
+                "exp" => Num::exp(a[0]),
+                "ln" => Num::ln(a[0]),
+                "sin" => Num::sin(a[0]),
+                "cos" => Num::cos(a[0]),
+                "tan" => Num::tan(a[0]),
+                "floor" => Num::floor(a[0]),
+                "sign" => Num::sign(a[0]),
+                "atan2" => Num::atan2(a[0], a[1]),
+                "hypot" => {
+                    let s = defined(a[0].sqr())? + defined(a[1].sqr())?;
+                    Num::sqrt(defined(s)?)
+                }
+                "pow" => pow(a[0], a[1])?,
+                "min" => a[1..]
+                    .iter()
+                    .try_fold(a[0], |m, &n| defined(Num::min(m, n)))?,
+                "max" => a[1..]
+                    .iter()
+                    .try_fold(a[0], |m, &n| defined(Num::max(m, n)))?,
+                _ => Num::min(defined(Num::max(a[0], a[1]))?, a[2]),
+            })
+        }
+    }
 }
 
 fn binary(b: &mut TapeBuilder, op: char, l: Node, r: Node) -> Node {
@@ -442,5 +674,50 @@ pub fn factors(e: &Expr) -> Vec<Expr> {
             v
         }
         _ => vec![e.clone()],
+    }
+}
+
+/// Whether `name` is a function of the expression language (`rand` of
+/// constant values included).
+pub fn is_function(name: &str) -> bool {
+    name == "rand" || name == "keys" || FUNCTIONS.iter().any(|(f, _)| *f == name)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The tape builder's folding of a constant expression.
+    fn tape_fold(e: &Expr) -> Option<f64> {
+        let mut b = TapeBuilder::new();
+        let n = emit(&mut b, e);
+        b.constant(n)
+    }
+
+    #[test]
+    fn folding_matches_the_tape() {
+        let none = HashMap::new();
+        for text in [
+            "1 + 2 * 3 - 4 / 5",
+            "-2^2 + 2^0.5 + 3^1 + (-8)^(1/3)",
+            "sqrt(2) * sin(pi / 3) + cos(1) - tan(0.3) + exp(1.5) + ln(3)",
+            "abs(-3) + cbrt(-27) + floor(-2.5) + sign(-4) + atan2(1, -2)",
+            "hypot(3, 4) + pow(2, 10) + min(3, 1, 2) + max(3, 1, 2) + clamp(5, 0, 1)",
+            "sqrt(-1)",
+            "max(sqrt(-1), 2)",
+            "ln(0)",
+            "abs(-2) / -2",
+            "sqrt(abs(-2) / 2)",
+            "1e300 * 1e300 - 1e300 * 1e300",
+            "noise(0.3, 0.2, 0.1) + fbm(1.5, -2.25, 3.1, 6) - turbulence(0.1, 0.2, 0.3, 4)",
+        ] {
+            let e = parse(text, &none).unwrap();
+            let (a, b) = (fold(&e), tape_fold(&e));
+            assert_eq!(
+                a.map(f64::to_bits),
+                b.map(f64::to_bits),
+                "{text}: {a:?} {b:?}"
+            );
+        }
     }
 }
