@@ -367,16 +367,7 @@ impl Metrics {
 /// Peak signal-to-noise ratio of two 8-bit images of the same length, in
 /// dB: `10 log10(255² / MSE)`, infinite when they are equal.
 pub fn psnr(a: &[u8], b: &[u8]) -> f64 {
-    let se: f64 = a
-        .iter()
-        .zip(b)
-        .map(|(&x, &y)| (x as f64 - y as f64).powi(2))
-        .sum();
-    if se == 0.0 {
-        return f64::INFINITY;
-    }
-    let mse = se / a.len().max(1) as f64;
-    10.0 * (255.0 * 255.0 / mse).log10()
+    crate::render::compare::from_bytes(a.len(), 1, 1, a, b, 0.0).psnr_db
 }
 
 /// RMS error in 8-bit levels of a PSNR (0 for an infinite one).

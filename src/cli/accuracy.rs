@@ -21,18 +21,25 @@ pub struct BenchAccuracyArgs {
     /// accuracy.svg (created if missing).
     #[arg(short, long, default_value = "target/accuracy")]
     pub output: PathBuf,
+    /// Image width of every render, in pixels.
     #[arg(long, default_value_t = 160)]
     pub width: u32,
+    /// Image height of every render, in pixels.
     #[arg(long, default_value_t = 120)]
     pub height: u32,
     /// Timed renders per setting; the least CPU time is kept.
     #[arg(long, default_value_t = 3)]
     pub repeats: usize,
+    /// The acceleration backend the renders run on.
     #[arg(long, default_value_t = Backend::default_available(), value_parser = backend_parser())]
     pub backend: Backend,
     /// No progress lines.
     #[arg(short, long)]
     pub quiet: bool,
+    /// Print the results on stdout as JSON (the rows of accuracy-summary.csv
+    /// and accuracy.csv) instead of the markdown summary.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// `scenes/*.kdl` in the working directory, sorted.
@@ -87,6 +94,18 @@ pub fn run_bench(args: &BenchAccuracyArgs) -> Result<(), CliError> {
     let svg = dir.join("accuracy.svg");
     write_svg(&report, &svg).map_err(|e| io(&svg, &e))?;
     let mut out = std::io::stdout().lock();
+    if args.json {
+        let v = serde_json::json!({
+            "width": args.width,
+            "height": args.height,
+            "repeats": args.repeats,
+            "backend": args.backend.to_string(),
+            "summary": super::json::table(&report.summary_table()),
+            "rows": super::json::table(&report.rows_table()),
+            "written": dir.display().to_string(),
+        });
+        return writeln!(out, "{v}").map_err(|e| CliError::Io(e.to_string()));
+    }
     writeln!(out, "{}", report.summary_table().markdown())
         .and_then(|_| {
             writeln!(

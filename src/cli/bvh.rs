@@ -26,6 +26,7 @@ pub struct BenchBvhArgs {
     /// Primary rays: one per pixel of this image.
     #[arg(long, default_value_t = 320)]
     pub width: u32,
+    /// Height of that image, in pixels.
     #[arg(long, default_value_t = 240)]
     pub height: u32,
     /// Timed passes over each ray set; the fastest is kept.
@@ -40,11 +41,15 @@ pub struct BenchBvhArgs {
     /// No progress lines.
     #[arg(short, long)]
     pub quiet: bool,
+    /// Print the results on stdout as JSON (the rows of bvh.csv and
+    /// bvh-raw.csv) instead of markdown; the files are written as ever.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// Creates `dir` and writes and removes a probe file in it, so an
 /// unwritable directory fails before minutes of measuring.
-fn check_writable(dir: &Path) -> Result<(), CliError> {
+pub(super) fn check_writable(dir: &Path) -> Result<(), CliError> {
     let fail = |e: std::io::Error| {
         CliError::Io(format!(
             "{}: cannot write the results here: {e}",
@@ -146,8 +151,26 @@ pub fn run(args: &BenchBvhArgs) -> Result<(), CliError> {
         write_svg(s, &svg).map_err(|e| io(&svg, &e))?;
     }
     let mut out = std::io::stdout().lock();
-    writeln!(out, "{markdown}")
+    let text = if args.json {
+        serde_json::json!({
+            "threads": report.threads,
+            "width": args.width,
+            "height": args.height,
+            "repeats": args.repeats,
+            "cross_check_passed": report.cross_check_passed(),
+            "settings": super::json::table(&report.table()),
+            "raw": super::json::table(&report.raw_table()),
+            "written": dir.display().to_string(),
+        })
+        .to_string()
+    } else {
+        markdown
+    };
+    writeln!(out, "{text}")
         .and_then(|_| {
+            if args.json {
+                return Ok(());
+            }
             writeln!(
                 out,
                 "written: {}/bvh.{{md,csv}}, bvh-raw.csv, bvh-*.svg",

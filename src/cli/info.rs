@@ -3,15 +3,18 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 use std::sync::Arc;
+use std::time::Instant;
 
 use super::usage::{peak_memory_bytes, resident_memory_bytes};
 use super::CliError;
 use rootray::accel::Backend;
 use rootray::world::{GeometryKind, Instance, Prototype, World};
 
-pub fn run(path: &Path, backend: Backend) -> Result<(), CliError> {
+pub fn run(path: &Path, backend: Backend, json: bool) -> Result<(), CliError> {
     let before_load = resident_memory_bytes();
+    let start = Instant::now();
     let scene = rootray::scene::load(path)?;
+    let load_seconds = start.elapsed().as_secs_f64();
     let world = &scene.world;
     let mut kinds: BTreeMap<&str, usize> = BTreeMap::new();
     let mut meshes = 0;
@@ -34,6 +37,42 @@ pub fn run(path: &Path, backend: Backend) -> Result<(), CliError> {
     let instance_bytes = world.instances.memory_bytes();
     let proto_bytes = world.prototypes.len() * std::mem::size_of::<Prototype>();
     let b = world.bounds();
+    let measured = measure_instances(world, backend, before_load)?;
+    let n = world.instances.len() as f64;
+    let per_instance = measured.as_ref().map(|m| {
+        (
+            (instance_bytes as f64 + m.held as f64) / n,
+            (instance_bytes as f64 + m.peak as f64) / n,
+        )
+    });
+    if json {
+        super::json::print(&serde_json::json!({
+            "scene": path.display().to_string(),
+            "backend": backend.to_string(),
+            "objects": world.prototypes.len(),
+            "instances": world.instances.len(),
+            "primitives": kinds,
+            "meshes": meshes,
+            "triangles": { "unique": unique_tris, "instanced": instanced_tris },
+            "lights": scene.lights.len(),
+            "materials": scene.materials.len(),
+            "bounds": (!b.is_empty()).then(|| serde_json::json!({
+                "min": [b.min.x, b.min.y, b.min.z],
+                "max": [b.max.x, b.max.y, b.max.z],
+            })),
+            "memory_bytes": {
+                "geometry": geometry_bytes,
+                "objects": proto_bytes,
+                "instance_records": instance_bytes,
+            },
+            "bytes_per_instance": per_instance.map(|(held, peak)| serde_json::json!({
+                "held": held, "peak": peak,
+            })),
+            "seconds": { "load": load_seconds },
+            "peak_memory_bytes": peak_memory_bytes(),
+        }));
+        return Ok(());
+    }
     println!("scene      {}", path.display());
     println!(
         "objects    {} defined, {} instances",
@@ -66,12 +105,9 @@ pub fn run(path: &Path, backend: Backend) -> Result<(), CliError> {
         human(proto_bytes),
         human(instance_bytes)
     );
-    if let Some(m) = measure_instances(world, backend, before_load)? {
-        let n = world.instances.len() as f64;
+    if let Some((held, peak)) = per_instance {
         println!(
-            "instances  {:.0} B/instance held, {:.0} B/instance at peak ({backend} backend; measured: records plus the resident memory the instances' acceleration structure adds)",
-            (instance_bytes as f64 + m.held as f64) / n,
-            (instance_bytes as f64 + m.peak as f64) / n,
+            "instances  {held:.0} B/instance held, {peak:.0} B/instance at peak ({backend} backend; measured: records plus the resident memory the instances' acceleration structure adds)",
         );
     }
     Ok(())

@@ -5,8 +5,10 @@
 mod accuracy;
 mod bvh;
 mod check;
+mod diff;
 mod generate;
 mod info;
+mod json;
 mod plot;
 mod render;
 mod roots;
@@ -45,18 +47,33 @@ pub enum Command {
     /// Print primitive, mesh, triangle and instance counts, bounds, and the
     /// memory the scene takes, measured by building it.
     Info {
+        /// The scene file (KDL, docs/scene-format.md).
         scene: PathBuf,
         /// The backend whose acceleration structure is built and measured.
         #[arg(long, default_value_t = Backend::default_available(), value_parser = backend_parser())]
         backend: Backend,
+        /// Print the figures as one JSON object on stdout.
+        #[arg(long)]
+        json: bool,
     },
     /// Parse and validate a scene only.
-    Check { scene: PathBuf },
+    Check {
+        /// The scene file (KDL, docs/scene-format.md).
+        scene: PathBuf,
+        /// Print the result as one JSON object on stdout (errors still go
+        /// to stderr with exit code 2).
+        #[arg(long)]
+        json: bool,
+    },
     /// Real roots of polynomials read one per line (coefficients, constant term first).
     Roots(roots::RootsArgs),
     /// Benchmarks with accuracy: run time against error.
     #[command(subcommand)]
     Bench(BenchCommand),
+    /// Compare two images (PNG or EXR): RMSE, PSNR, largest error, pixels
+    /// beyond a tolerance, a false-colour difference image. Exit 0 when
+    /// within the tolerance, 1 beyond it, 2 when they cannot be compared.
+    Diff(diff::DiffArgs),
     /// Write a procedural scene and its meshes.
     #[command(subcommand)]
     Generate(GenerateCommand),
@@ -87,17 +104,21 @@ pub enum BenchCommand {
 
 #[derive(clap::Args, Debug, Clone)]
 pub struct RenderArgs {
+    /// The scene file (KDL, docs/scene-format.md).
     pub scene: PathBuf,
     /// Output PNG.
     #[arg(short, long)]
     pub output: PathBuf,
+    /// Image width in pixels (default: the scene's `settings`, else 640).
     #[arg(long)]
     pub width: Option<u32>,
+    /// Image height in pixels (default: the scene's `settings`, else 480).
     #[arg(long)]
     pub height: Option<u32>,
     /// Samples per pixel (stratified, fixed seed).
     #[arg(long)]
     pub spp: Option<u32>,
+    /// The acceleration backend (both give the same pixels).
     #[arg(long, default_value_t = Backend::default_available(), value_parser = backend_parser())]
     pub backend: Backend,
     /// Render threads (0 = all cores).
@@ -118,6 +139,10 @@ pub struct RenderArgs {
     /// default three quarters of the machine's memory.
     #[arg(long, value_name = "BYTES", value_parser = parse_bytes)]
     pub memory_limit: Option<u64>,
+    /// Print a JSON summary of each image on stdout (one object per line):
+    /// settings, times per stage, rays by kind, peak memory, warnings.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// `512M`, `8G`, `1000000`: bytes, with binary suffixes.
@@ -176,7 +201,12 @@ pub enum CliError {
     #[error("{0}")]
     Accuracy(#[from] AccuracyError),
     #[error("{0}")]
+    Compare(rootray::render::compare::CompareError),
+    #[error("{0}")]
     BadInput(String),
+    /// `diff`: the images differ beyond the tolerance (reported already).
+    #[error("the images differ beyond the tolerance")]
+    Differ,
     #[error("{0}")]
     Io(String),
 }
@@ -192,6 +222,7 @@ impl CliError {
                 AccuracyError::Scene(_) | AccuracyError::NoScenes | AccuracyError::Size(..),
             )
             | CliError::BadInput(_)
+            | CliError::Compare(_)
             | CliError::Film(FilmError::Output(
                 OutputError::NotAFile { .. } | OutputError::DanglingLink { .. },
             ))
@@ -204,11 +235,19 @@ impl CliError {
 pub fn run(cli: Cli) -> Result<(), CliError> {
     match cli.command {
         Command::Render(args) => render::run(&args),
-        Command::Info { scene, backend } => info::run(&scene, backend),
-        Command::Check { scene } => check::run(&scene),
+        Command::Info {
+            scene,
+            backend,
+            json,
+        } => info::run(&scene, backend, json),
+        Command::Check { scene, json } => check::run(&scene, json),
         Command::Roots(args) => roots::run(&args),
         Command::Bench(BenchCommand::Roots(args)) => roots::bench(&args),
         Command::Bench(BenchCommand::Accuracy(args)) => accuracy::run_bench(&args),
+        Command::Diff(args) => match diff::run(&args)? {
+            true => Ok(()),
+            false => Err(CliError::Differ),
+        },
         Command::Generate(GenerateCommand::Forest(args)) => generate::forest(&args),
         Command::Bench(BenchCommand::Bvh(args)) => bvh::run(&args),
     }
@@ -227,9 +266,63 @@ pub fn main() -> ExitCode {
     };
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
+        Err(CliError::Differ) => ExitCode::from(1),
         Err(e) => {
             eprintln!("error: {e}");
             ExitCode::from(e.exit_code())
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::CommandFactory;
+
+    /// Every argument of every subcommand says what it is in `--help`.
+    #[test]
+    fn every_argument_is_described() {
+        fn walk(cmd: &clap::Command, path: &str, missing: &mut Vec<String>) {
+            for a in cmd.get_arguments() {
+                let id = a.get_id().as_str();
+                if id == "help" || id == "version" {
+                    continue;
+                }
+                if a.get_help().is_none() && a.get_long_help().is_none() {
+                    missing.push(format!("{path} {id}"));
+                }
+            }
+            for sub in cmd.get_subcommands() {
+                if sub.get_about().is_none() {
+                    missing.push(format!("{path} {} (no about)", sub.get_name()));
+                }
+                walk(sub, &format!("{path} {}", sub.get_name()), missing);
+            }
+        }
+        let mut missing = Vec::new();
+        walk(&Cli::command(), "rootray", &mut missing);
+        assert!(missing.is_empty(), "undescribed: {missing:?}");
+    }
+
+    /// The root finders and modes are listed in `roots --help`.
+    #[test]
+    fn roots_help_lists_solvers_modes_and_an_example() {
+        let mut cmd = Cli::command();
+        let help = cmd
+            .find_subcommand_mut("roots")
+            .unwrap()
+            .render_long_help()
+            .to_string();
+        for v in [
+            "auto",
+            "analytic",
+            "laguerre",
+            "sturm",
+            "yuksel",
+            "first",
+            "-6 11 -6 1",
+        ] {
+            assert!(help.contains(v), "`{v}` missing from:\n{help}");
         }
     }
 }

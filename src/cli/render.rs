@@ -141,6 +141,34 @@ fn render_scene(
             stats.rays_per_second() / 1e6
         );
     }
+    if args.json {
+        super::json::print(&serde_json::json!({
+            "scene": args.scene.display().to_string(),
+            "output": output.display().to_string(),
+            "width": width,
+            "height": height,
+            "spp": spp,
+            "aov": args.aov.name(),
+            "backend": args.backend.to_string(),
+            "threads": stats.threads,
+            "seconds": {
+                "parse": (load.read + load.decode.parse).as_secs_f64(),
+                "mesh_load": load.decode.load.as_secs_f64(),
+                "bvh_build": build.as_secs_f64(),
+                "render": stats.elapsed.as_secs_f64(),
+                "render_cpu": render_cpu,
+            },
+            "rays": {
+                "total": stats.rays.total(),
+                "primary": stats.rays.primary,
+                "shadow": stats.rays.shadow,
+                "reflection": stats.rays.reflection,
+                "per_second": stats.rays_per_second(),
+            },
+            "peak_memory_bytes": peak_memory_bytes(),
+            "implicit_budget_exhausted": gave_up,
+        }));
+    }
     // A search that gave up is a possible hole nobody sees: always say so.
     if gave_up > 0 {
         eprintln!(

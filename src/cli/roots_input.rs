@@ -16,13 +16,16 @@ pub enum RootsInputError {
 /// Reads one polynomial per line (coefficients, constant term first,
 /// whitespace-separated; blank lines and `#` comments skipped) and writes
 /// the roots in `interval` of each as one space-separated line (empty if
-/// none). Stops at the first malformed line with its 1-based number.
+/// none), or with `json` one JSON object per polynomial: its line number,
+/// coefficients and roots. Stops at the first malformed line with its
+/// 1-based number.
 pub fn run_roots_cli(
     input: impl BufRead,
     mut out: impl Write,
     solver: Solver,
     interval: (f64, f64),
     mode: SolveMode,
+    json: bool,
 ) -> Result<(), RootsInputError> {
     let mut coeffs = Vec::with_capacity(MAX_DEGREE + 1);
     for (i, line) in input.lines().enumerate() {
@@ -47,6 +50,16 @@ pub fn run_roots_cli(
         })?;
         let (t0, t1) = finite_interval(&p, interval);
         let roots = solver.solve(&p, t0, t1, mode);
+        if json {
+            let v = serde_json::json!({
+                "line": i + 1,
+                "coefficients": coeffs,
+                "solver": solver.name(),
+                "roots": roots.iter().copied().collect::<Vec<f64>>(),
+            });
+            writeln!(out, "{v}")?;
+            continue;
+        }
         let strs: Vec<String> = roots.iter().map(|r| r.to_string()).collect();
         writeln!(out, "{}", strs.join(" "))?;
     }
@@ -82,6 +95,7 @@ mod tests {
             Solver::Auto,
             (-10.0, 10.0),
             SolveMode::All,
+            false,
         )?;
         Ok(String::from_utf8(out).unwrap())
     }
@@ -113,6 +127,7 @@ mod tests {
             Solver::Auto,
             (f64::NEG_INFINITY, f64::INFINITY),
             SolveMode::All,
+            false,
         )
         .unwrap();
         let roots: Vec<f64> = String::from_utf8(out)

@@ -4,6 +4,7 @@
 //! (camera, lights, materials, geometry) is the scene model, [`crate::scene`].
 
 pub mod aov;
+pub mod compare;
 pub mod driver;
 pub mod film;
 pub mod gbuffer;

@@ -127,15 +127,9 @@ pub fn implicit(f: &Fields, cx: &Context) -> Result<ShapeDesc> {
             ))
         }
     };
-    let normals = match f.string("normal")?.unwrap_or("autodiff") {
-        "autodiff" => NormalMode::AutoDiff,
-        "central" => NormalMode::Central,
-        other => {
-            return Err(f.error(
-                "normal",
-                format!("unknown normal `{other}` (autodiff|central)"),
-            ))
-        }
+    let normals = match super::surfaces::normal_kind(f)? {
+        super::surfaces::NormalKind::Gradient => NormalMode::AutoDiff,
+        super::surfaces::NormalKind::CentralDifference => NormalMode::Central,
     };
     let budget = f.integer("budget", 1, MAX_BUDGET)?.unwrap_or(MAX_EVALS);
     let o = cx.overrides;

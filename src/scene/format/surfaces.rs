@@ -149,8 +149,8 @@ pub fn algebraic(f: &Fields, cx: &Context) -> Result<ShapeDesc> {
             "large enough to meet `bounds`",
         )?;
     }
-    let normals = match f.string("normal")?.unwrap_or("gradient") {
-        "gradient" => {
+    let normals = match normal_kind(f)? {
+        NormalKind::Gradient => {
             if f.has("normal-step")? {
                 return Err(f.error(
                     "normal-step",
@@ -159,18 +159,12 @@ pub fn algebraic(f: &Fields, cx: &Context) -> Result<ShapeDesc> {
             }
             NormalMethod::Gradient
         }
-        "central-difference" => {
+        NormalKind::CentralDifference => {
             let h = f
                 .number("normal-step")?
                 .unwrap_or_else(|| NormalMethod::default_step(&bounds));
             f.check("normal-step", h > 0.0, "positive")?;
             NormalMethod::CentralDifference { h }
-        }
-        other => {
-            return Err(f.error(
-                "normal",
-                format!("unknown normal `{other}`; expected gradient or central-difference"),
-            ))
         }
     };
     let normals = match (cx.overrides.algebraic_normal, normals) {
@@ -190,4 +184,31 @@ pub fn algebraic(f: &Fields, cx: &Context) -> Result<ShapeDesc> {
         solver(f, cx.overrides.algebraic_solver)?,
         normals,
     ))))
+}
+
+/// How a surface's normal is taken, as the `normal` key of `algebraic` and
+/// `implicit` spells it: one vocabulary for both.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum NormalKind {
+    /// `"gradient"` (alias `"autodiff"`): the exact gradient, of the
+    /// expanded polynomial or by forward-mode AD on the tape.
+    Gradient,
+    /// `"central-difference"` (alias `"central"`): the lecture's central
+    /// differences.
+    CentralDifference,
+}
+
+/// The `normal` key, `gradient` when absent.
+pub(super) fn normal_kind(f: &Fields) -> Result<NormalKind> {
+    match f.string("normal")?.unwrap_or("gradient") {
+        "gradient" | "autodiff" => Ok(NormalKind::Gradient),
+        "central-difference" | "central" => Ok(NormalKind::CentralDifference),
+        other => Err(f.error(
+            "normal",
+            format!(
+                "unknown normal `{other}`; expected gradient or central-difference \
+                 (autodiff and central are accepted for them)"
+            ),
+        )),
+    }
 }
