@@ -31,7 +31,13 @@ const FLOORS: &[(&str, u32)] = &[
 ];
 
 /// Crates only the command line may use.
-const CLI_CRATES: &[&str] = &["clap", "indicatif", "plotters"];
+const CLI_CRATES: &[&str] = &[
+    "clap",
+    "clap_complete",
+    "clap_mangen",
+    "indicatif",
+    "plotters",
+];
 
 fn floor(module: &str) -> Option<u32> {
     FLOORS.iter().find(|(m, _)| *m == module).map(|&(_, f)| f)

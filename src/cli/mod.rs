@@ -5,10 +5,12 @@
 mod accuracy;
 mod bvh;
 mod check;
+mod completions;
 mod diff;
 mod generate;
 mod info;
 mod json;
+mod man;
 mod plot;
 mod render;
 mod roots;
@@ -74,6 +76,11 @@ pub enum Command {
     /// beyond a tolerance, a false-colour difference image. Exit 0 when
     /// within the tolerance, 1 beyond it, 2 when they cannot be compared.
     Diff(diff::DiffArgs),
+    /// Print the completion script of a shell (bash, zsh, fish, elvish,
+    /// powershell).
+    Completions(completions::CompletionsArgs),
+    /// Print the manual page (roff), or write one per subcommand.
+    Man(man::ManArgs),
     /// Write a procedural scene and its meshes.
     #[command(subcommand)]
     Generate(GenerateCommand),
@@ -248,6 +255,8 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
             true => Ok(()),
             false => Err(CliError::Differ),
         },
+        Command::Completions(args) => completions::run(&args),
+        Command::Man(args) => man::run(&args),
         Command::Generate(GenerateCommand::Forest(args)) => generate::forest(&args),
         Command::Bench(BenchCommand::Bvh(args)) => bvh::run(&args),
     }
