@@ -1,5 +1,5 @@
 //! The command line: exit codes, messages and outputs of `render`, `info`,
-//! `check`. Bad input exits with 2 and one line naming file:line:col and the
+//! `check`. Bad input exits with 2 and a line naming file:line:col and the
 //! key; never a panic or a backtrace.
 #![cfg(feature = "cli")]
 
@@ -181,7 +181,15 @@ fn bad_scene_exits_2_naming_file_line_col_and_key() {
             !err.contains("panicked") && !err.contains("backtrace"),
             "{err}"
         );
-        assert_eq!(err.trim().lines().count(), 1, "one line: {err}");
+        // The error line, then the scene's line with a caret under the
+        // column.
+        let lines: Vec<&str> = err.trim_end().lines().collect();
+        assert_eq!(lines.len(), 4, "error and snippet: {err}");
+        assert_eq!(lines[2], "2 | sphere { radius -1 }", "{err}");
+        assert!(
+            lines[3].starts_with("  |") && lines[3].ends_with('^'),
+            "{err}"
+        );
     }
     assert!(!out.exists(), "no output on failure");
 }

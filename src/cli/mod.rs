@@ -276,6 +276,16 @@ pub fn main() -> ExitCode {
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(CliError::Differ) => ExitCode::from(1),
+        Err(CliError::Scene(e)) => {
+            // The file is read again for the snippet: the error carries its
+            // position, not the text.
+            let report = match std::fs::read_to_string(&e.file) {
+                Ok(text) => e.with_snippet(&text),
+                Err(_) => e.to_string(),
+            };
+            eprintln!("error: {report}");
+            ExitCode::from(CliError::Scene(e).exit_code())
+        }
         Err(e) => {
             eprintln!("error: {e}");
             ExitCode::from(e.exit_code())

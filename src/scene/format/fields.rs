@@ -392,7 +392,9 @@ impl<'a> Fields<'a> {
         let expected = if asked.is_empty() {
             format!("`{kind}` takes no keys")
         } else {
-            format!("expected one of: {}", asked.join(", "))
+            let hint = crate::scene::error::did_you_mean(key, &asked)
+                .map_or(String::new(), |k| format!("; did you mean `{k}`?"));
+            format!("expected one of: {}{hint}", asked.join(", "))
         };
         Err(self.src.error(
             unknown.offset(),
@@ -408,13 +410,29 @@ impl<'a> Fields<'a> {
     }
 
     /// `Some(value)` or the "missing key" error.
+    /// A written key that is a misspelling of the missing one is named
+    /// (and pointed at): the missing key is reported before unknown keys.
     pub fn required<T>(&self, key: &str, v: Option<T>) -> Result<T> {
         v.ok_or_else(|| {
-            self.src.error(
-                self.node.span.start,
-                key,
-                format!("`{}` needs `{key}`", self.kind()),
-            )
+            let near = self
+                .written()
+                .find(|f| crate::scene::error::did_you_mean(f.key(), &[key]).is_some());
+            match near {
+                Some(f) => self.src.error(
+                    f.offset(),
+                    f.key(),
+                    format!(
+                        "`{}` needs `{key}`; found `{}`: did you mean `{key}`?",
+                        self.kind(),
+                        f.key()
+                    ),
+                ),
+                None => self.src.error(
+                    self.node.span.start,
+                    key,
+                    format!("`{}` needs `{key}`", self.kind()),
+                ),
+            }
         })
     }
 

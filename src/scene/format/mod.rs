@@ -475,10 +475,12 @@ impl<'a> Loader<'a> {
                     .copied()
                     .chain(primitives::names())
                     .collect();
+                let hint = crate::scene::error::did_you_mean(name, &expected)
+                    .map_or(String::new(), |k| format!("; did you mean `{k}`?"));
                 return Err(self.error(
                     node,
                     format!(
-                        "unknown key `{name}` at the top level; expected one of: {}",
+                        "unknown key `{name}` at the top level; expected one of: {}{hint}",
                         expected.join(", ")
                     ),
                 ));

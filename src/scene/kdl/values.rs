@@ -87,7 +87,7 @@ impl<'a> Cursor<'a> {
             )),
             _ if RESERVED.contains(&token) => Err(self.error_at(
                 start,
-                format!("`{token}` is reserved: write the keyword `#{token}`, or quote it as a string"),
+                format!("`{token}` is reserved: write the keyword `#{token}` (scenes are KDL v2, where v1's bare `{token}` is `#{token}`), or quote it as a string"),
             )),
             _ => Ok(Value::String(Cow::Borrowed(token))),
         }
