@@ -113,6 +113,21 @@ pub enum AccelError {
 }
 
 /// Builds the chosen backend over the world with the default options.
+///
+/// ```
+/// use rootray::accel::{build, Backend};
+/// use rootray::math::{DVec3, Ray};
+/// use rootray::scene::SceneBuilder;
+/// use rootray::shapes::sphere::Sphere;
+///
+/// let mut b = SceneBuilder::new();
+/// b.shape(Sphere::new(DVec3::ZERO, 1.0), SceneBuilder::DEFAULT_MATERIAL);
+/// let accel = build(b.build().world, Backend::Bvh).unwrap();
+/// let ray = Ray::new(DVec3::new(0.0, 0.0, 5.0), DVec3::new(0.0, 0.0, -1.0));
+/// let hit = accel.intersect(&ray, 0.0, f64::INFINITY).unwrap();
+/// assert!((hit.t() - 4.0).abs() < 1e-12);
+/// assert!(!accel.occluded(&ray, 0.0, 3.9));
+/// ```
 pub fn build(world: Arc<World>, backend: Backend) -> Result<Box<dyn Accel>, AccelError> {
     build_with(world, backend, &BuildOptions::default())
 }

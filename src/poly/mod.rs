@@ -162,6 +162,18 @@ impl Solver {
 
     /// The distinct real roots of `p` in `[t0, t1]`, increasing; in `First`
     /// mode at most the smallest one. Never panics.
+    ///
+    /// ```
+    /// use rootray::poly::{Poly, SolveMode, Solver};
+    ///
+    /// // (t - 1)(t - 2)(t - 3), coefficients constant term first.
+    /// let p = Poly::new(&[-6.0, 11.0, -6.0, 1.0]);
+    /// let roots = Solver::Auto.solve(&p, -10.0, 10.0, SolveMode::All);
+    /// assert_eq!(roots.len(), 3);
+    /// assert!((roots[1] - 2.0).abs() < 1e-12);
+    /// let first = Solver::Sturm.solve(&p, 1.5, 10.0, SolveMode::First);
+    /// assert!((first[0] - 2.0).abs() < 1e-12);
+    /// ```
     #[inline]
     pub fn solve(&self, p: &Poly, t0: f64, t1: f64, mode: SolveMode) -> Roots {
         let mut r = Roots::new();

@@ -74,6 +74,27 @@ pub fn thread_pool(threads: usize) -> Result<rayon::ThreadPool, RenderError> {
 }
 
 /// Renders without progress reports.
+///
+/// ```
+/// use rootray::accel::{build, Backend};
+/// use rootray::math::DVec3;
+/// use rootray::render::{render, RenderRequest};
+/// use rootray::render::aov::Aov;
+/// use rootray::scene::SceneBuilder;
+/// use rootray::shapes::sphere::Sphere;
+///
+/// let mut b = SceneBuilder::new();
+/// b.point_light(DVec3::new(2.0, 4.0, 6.0), DVec3::splat(40.0))
+///     .shape(Sphere::new(DVec3::ZERO, 1.0), SceneBuilder::DEFAULT_MATERIAL);
+/// let scene = b.build();
+/// let accel = build(scene.world.clone(), Backend::Bvh).unwrap();
+/// let req = RenderRequest { width: 32, height: 24, spp: 1, aov: Aov::Color, threads: 1 };
+/// let (film, stats) = render(&scene, accel.as_ref(), &req).unwrap();
+/// assert_eq!(stats.rays.primary, 32 * 24);
+/// // The sphere fills the centre; the corner sees the black background.
+/// assert!(film.get(16, 12).x > 0.0);
+/// assert_eq!(film.get(0, 0), DVec3::ZERO);
+/// ```
 pub fn render(
     scene: &Scene,
     accel: &dyn Accel,

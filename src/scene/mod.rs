@@ -4,6 +4,7 @@
 //! and the geometry, a [`World`] of prototypes and instances; [`overrides`]
 //! replaces key values on every primitive of a kind while a scene loads.
 
+pub mod builder;
 pub mod camera;
 pub mod error;
 pub mod format;
@@ -19,6 +20,7 @@ use std::sync::Arc;
 use crate::math::DVec3;
 use crate::world::World;
 
+pub use builder::{MaterialId, ObjectId, SceneBuilder};
 pub use camera::Camera;
 pub use light::Light;
 pub use material::Material;

@@ -229,6 +229,16 @@ pub fn load(path: &Path) -> Result<Scene> {
 
 /// Decodes scene text at scene time 0; `path` names the file in errors and
 /// is the base of relative mesh paths.
+///
+/// ```
+/// use std::path::Path;
+/// use rootray::scene::format::load_str;
+///
+/// let scene = load_str("camera { position 0 0 5 }\nsphere { radius 1 }\n", Path::new("s.kdl")).unwrap();
+/// assert_eq!(scene.world.instances.len(), 1);
+/// let e = load_str("sphere { raduis 1 }\n", Path::new("s.kdl")).unwrap_err();
+/// assert_eq!((e.line, e.col, e.key.as_deref()), (1, 10, Some("raduis")));
+/// ```
 pub fn load_str(text: &str, path: &Path) -> Result<Scene> {
     load_str_at(text, path, 0.0)
 }
