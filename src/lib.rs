@@ -14,7 +14,7 @@
 //! | 4 | [`blob`], [`accel`] | metaballs and BlobTrees; the Embree and obvhs backends |
 //! | 5 | [`scene`], [`generate`] | the scene model and its KDL format; scene generators (a procedural forest) |
 //! | 6 | [`render`] | shading, AOVs, film, the parallel driver |
-//! | 7 | [`bench`] | run time against error: root finders, whole renders |
+//! | 7 | [`bench`](mod@bench) | run time against error: root finders, whole renders |
 //!
 //! The `rootray` command (`src/main.rs`, `src/cli/`, cargo feature `cli`) is a
 //! thin layer on top; the library knows nothing of it.

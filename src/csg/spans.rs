@@ -1,6 +1,6 @@
 //! Interval lists along a ray and their boolean algebra.
 //!
-//! A [`SpanList`] is a sorted list of disjoint `[enter, exit]` intervals where
+//! A span list ([`Spans`]) is a sorted list of disjoint `[enter, exit]` intervals where
 //! the ray is inside a solid. Lists may be non-contiguous (a ray through a
 //! torus, or through `A ∪ B` with a gap). Combining two lists is one merge
 //! sweep over their boundaries with the inside-state of each operand.

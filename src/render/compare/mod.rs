@@ -1,7 +1,7 @@
 //! Image comparison: RMSE, PSNR, the largest error and the pixels that
 //! differ beyond a tolerance, per layer, and a false-colour picture of where
 //! they differ ([`heat`]). Pictures are read from PNG (8 or 16 bit) and EXR
-//! (every layer, every channel) by [`load`].
+//! (every layer, every channel) by [`load`](fn@load).
 //!
 //! Errors are measured in units of full scale: a PNG's codes are divided by
 //! their largest value (255 or 65535), so an 8-bit and a 16-bit PNG of the
