@@ -116,7 +116,7 @@ mod tests {
     fn the_built_row_and_a_shipped_scene_agree_on_every_backend() {
         super::run(&[]).unwrap();
         let scene = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/quadrics.kdl").to_string();
-        super::run(&[scene.clone()]).unwrap();
+        super::run(std::slice::from_ref(&scene)).unwrap();
         super::run(&[scene, "bvh".into()]).unwrap();
         assert!(super::run(&["no-such.kdl".into()]).is_err());
     }

@@ -61,7 +61,7 @@ fn an_unknown_normal_names_both_spellings() {
     let text = format!(
         "{SCENE}implicit {{ equation \"x^2 + y^2 + z^2 - 1\"; bounds -1 -1 -1 1 1 1; normal \"exact\" }}\n"
     );
-    let e = load_str(&text, Path::new("n.kdl")).err().expect("refused");
+    let e = load_str(&text, Path::new("n.kdl")).expect_err("refused");
     assert_eq!(e.key.as_deref(), Some("normal"));
     assert!(e.message.contains("gradient or central-difference"), "{e}");
 }

@@ -3,8 +3,9 @@
 //! [`World::intersect_primitive`], so they agree on every hit:
 //!
 //! - `embree` (feature `embree`): triangle meshes as native Embree
-//!   triangles, every other shape as Embree user geometry, prototypes as Embree scenes placed by Embree
-//!   instances (one instance level, which is all this Embree build allows).
+//!   triangles, every other shape as Embree user geometry, prototypes as
+//!   Embree scenes placed by Embree instances (one instance level, which is
+//!   all this Embree build allows).
 //! - [`bvh`]: a two-level obvhs BVH (a BLAS per prototype, a TLAS over
 //!   instances) that transforms the ray per instance itself, in either of
 //!   obvhs's layouts ([`tree`]).
