@@ -136,7 +136,10 @@ fn axis_parallel_rays_hit_on_both_backends() {
         ],
     ];
     for geometries in scenes {
-        for transform in [Transform::IDENTITY, Transform::translate(DVec3::new(0.0, 0.0, 1e-3))] {
+        for transform in [
+            Transform::IDENTITY,
+            Transform::translate(DVec3::new(0.0, 0.0, 1e-3)),
+        ] {
             let world = Arc::new(World {
                 prototypes: vec![Prototype {
                     name: "balls".into(),
@@ -160,8 +163,14 @@ fn axis_parallel_rays_hit_on_both_backends() {
                 ] {
                     let ray = Ray::new(origin, dir);
                     let h = a.intersect(&ray, 0.0, f64::INFINITY);
-                    assert!(h.is_some(), "{backend}: {origin} + t {dir} misses the ball ahead");
-                    assert!(a.occluded(&ray, 0.0, f64::INFINITY), "{backend}: {origin} {dir}");
+                    assert!(
+                        h.is_some(),
+                        "{backend}: {origin} + t {dir} misses the ball ahead"
+                    );
+                    assert!(
+                        a.occluded(&ray, 0.0, f64::INFINITY),
+                        "{backend}: {origin} {dir}"
+                    );
                 }
             }
         }

@@ -1056,7 +1056,8 @@ fn a_gltf_position_naming_a_missing_accessor_is_refused() {
     std::fs::write(&scene, "mesh \"broken.gltf\"\n").unwrap();
     let e = rootray::scene::load(&scene).unwrap_err();
     assert!(
-        e.message.contains("POSITION names accessor 7, but the file has 0"),
+        e.message
+            .contains("POSITION names accessor 7, but the file has 0"),
         "{e}"
     );
     assert!(!e.message.contains("crashed"), "{e}");

@@ -366,7 +366,7 @@ fn render_scene(
             format!(" (pixels {window})")
         };
         eprintln!(
-            "{}: {width}x{height}{part}, {spp} spp, {} backend, {} threads: parse {:.3} s, load {:.3} s, build {:.3} s, render {:.3} s{cpu}, {} rays ({} primary, {} shadow, {} reflection), {:.2} Mrays/s{peak}",
+            "{}: {width}x{height}{part}, {spp} spp, {} backend, {} threads: parse {:.3} s, load {:.3} s, build {:.3} s, render {:.3} s{cpu}, {} rays ({} primary, {} shadow, {} reflection, {} refraction), {:.2} Mrays/s{peak}",
             target.shown(),
             args.backend,
             stats.threads,
@@ -378,8 +378,38 @@ fn render_scene(
             stats.rays.primary,
             stats.rays.shadow,
             stats.rays.reflection,
+            stats.rays.refraction,
             stats.rays_per_second() / 1e6
         );
+    }
+    if args.json {
+        super::json::print(&serde_json::json!({
+            "scene": args.scene.display().to_string(),
+            "output": target.shown(),
+            "width": width,
+            "height": height,
+            "spp": spp,
+            "aov": aovs.iter().map(|a| a.name()).collect::<Vec<_>>(),
+            "backend": args.backend.to_string(),
+            "threads": stats.threads,
+            "seconds": {
+                "parse": (load.read + load.decode.parse).as_secs_f64(),
+                "mesh_load": load.decode.load.as_secs_f64(),
+                "bvh_build": build.as_secs_f64(),
+                "render": stats.elapsed.as_secs_f64(),
+                "render_cpu": render_cpu,
+            },
+            "rays": {
+                "total": stats.rays.total(),
+                "primary": stats.rays.primary,
+                "shadow": stats.rays.shadow,
+                "reflection": stats.rays.reflection,
+                "refraction": stats.rays.refraction,
+                "per_second": stats.rays_per_second(),
+            },
+            "peak_memory_bytes": peak_memory_bytes(),
+            "implicit_budget_exhausted": gave_up,
+        }));
     }
     // A search that gave up is a possible hole nobody sees: always say so.
     if gave_up > 0 {
