@@ -6,15 +6,9 @@
 #![cfg(feature = "cli")]
 
 use std::path::Path;
-use std::process::{Command, Output};
 
-fn rootray(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_rootray"))
-        .args(args)
-        .env_remove("RUST_BACKTRACE")
-        .output()
-        .expect("run rootray")
-}
+mod common;
+use common::rootray;
 
 /// A bumpy 6 x 6 grid of quads as OBJ.
 fn grid_obj(path: &Path) {

@@ -4,15 +4,10 @@
 #![cfg(feature = "cli")]
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
-fn rootray(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_rootray"))
-        .args(args)
-        .env_remove("RUST_BACKTRACE")
-        .output()
-        .expect("run rootray")
-}
+mod common;
+use common::rootray;
 
 fn s(p: &Path) -> &str {
     p.to_str().unwrap()

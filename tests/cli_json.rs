@@ -3,24 +3,10 @@
 //! figures the text output shows.
 #![cfg(feature = "cli")]
 
-use std::path::Path;
 use std::process::{Command, Output, Stdio};
 
-fn rootray(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_rootray"))
-        .args(args)
-        .env_remove("RUST_BACKTRACE")
-        .output()
-        .expect("run rootray")
-}
-
-fn scene(name: &str) -> String {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("scenes")
-        .join(name)
-        .display()
-        .to_string()
-}
+mod common;
+use common::{rootray, shipped_scene as scene};
 
 fn json(o: &Output) -> serde_json::Value {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));

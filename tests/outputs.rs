@@ -9,13 +9,8 @@ use std::process::{Command, Output};
 
 use exr::prelude::{read, FlatSamples, ReadChannels, ReadLayers};
 
-fn rootray(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_rootray"))
-        .args(args)
-        .env_remove("RUST_BACKTRACE")
-        .output()
-        .expect("run rootray")
-}
+mod common;
+use common::rootray;
 
 fn ok(args: &[&str]) -> Output {
     let o = rootray(args);

@@ -193,14 +193,7 @@ impl Noise {
         if b.iter().any(|i| !(i.lo.is_finite() && i.hi.is_finite())) {
             return whole;
         }
-        let c = b.map(|i| i.mid());
-        // Half-widths rounded up, so the box stays inside centre ± r.
-        let r: f64 = b
-            .iter()
-            .zip(c)
-            .map(|(i, c)| (i.hi - c).max(c - i.lo))
-            .sum::<f64>()
-            * (1.0 + 4.0 * f64::EPSILON);
+        let (c, r) = centre_and_radius(&b);
         let (mut sum_lo, mut sum_hi) = (0.0, 0.0);
         for o in 0..self.octaves {
             let (s, w) = scales(o);
@@ -236,13 +229,7 @@ impl Noise {
         if b.iter().any(|i| !(i.lo.is_finite() && i.hi.is_finite())) {
             return [whole; 3];
         }
-        let c = b.map(|i| i.mid());
-        let r: f64 = b
-            .iter()
-            .zip(c)
-            .map(|(i, c)| (i.hi - c).max(c - i.lo))
-            .sum::<f64>()
-            * (1.0 + 4.0 * f64::EPSILON);
+        let (c, r) = centre_and_radius(&b);
         let mut sum = [(0.0, 0.0); 3];
         for o in 0..self.octaves {
             let (s, _) = scales(o);
@@ -273,6 +260,20 @@ impl Noise {
         let eps = 64.0 * f64::EPSILON * self.slope();
         sum.map(|(a, b)| Interval::new((a - eps).max(whole.lo), (b + eps).min(whole.hi)))
     }
+}
+
+/// The centre of the box `b` and the sum of its half-widths (the L1 radius
+/// the per-octave slope bounds multiply), rounded up so the box stays
+/// inside centre ± r.
+fn centre_and_radius(b: &[Interval; 3]) -> ([f64; 3], f64) {
+    let c = b.map(|i| i.mid());
+    let r = b
+        .iter()
+        .zip(c)
+        .map(|(i, c)| (i.hi - c).max(c - i.lo))
+        .sum::<f64>()
+        * (1.0 + 4.0 * f64::EPSILON);
+    (c, r)
 }
 
 #[cfg(test)]

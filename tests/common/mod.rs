@@ -181,3 +181,24 @@ pub fn files_with_extension(dir: &Path, ext: &str) -> Vec<PathBuf> {
     out.sort();
     out
 }
+
+#[cfg(feature = "cli")]
+/// Runs the `rootray` binary with `args` (no backtrace variable, so a panic
+/// would show as one, not as a test-harness setting).
+pub fn rootray(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_rootray"))
+        .args(args)
+        .env_remove("RUST_BACKTRACE")
+        .output()
+        .expect("run rootray")
+}
+
+#[cfg(feature = "cli")]
+/// The path of a shipped scene, as a string for [`rootray`]'s arguments.
+pub fn shipped_scene(name: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scenes")
+        .join(name)
+        .display()
+        .to_string()
+}
