@@ -217,6 +217,12 @@ fn window(
 }
 
 /// The AOVs the image holds, checked against its format.
+/// What a render made, before it is encoded.
+enum Picture {
+    Layers(rootray::render::layers::Layers),
+    Film(rootray::render::film::Film),
+}
+
 fn outputs(args: &RenderArgs, format: ImageFormat, partial: bool) -> Result<Vec<Aov>, CliError> {
     let mut aovs: Vec<Aov> = Aov::ALL
         .into_iter()
@@ -327,34 +333,31 @@ fn render_scene(
         bar.set_length(all as u64);
         bar.set_position(done as u64);
     };
-    let result = if format == ImageFormat::Exr {
-        render_layers(scene, accel.as_ref(), &req, window, &aovs, &progress).map(
-            |(layers, stats)| {
-                (
-                    rootray::render::exr::encode(&layers, &info).map_err(|source| FilmError::Exr {
-                        path: target.shown(),
-                        source,
-                    }),
-                    stats,
-                )
-            },
-        )
+    let rendered = if format == ImageFormat::Exr {
+        render_layers(scene, accel.as_ref(), &req, window, &aovs, &progress)
+            .map(|(layers, stats)| (Picture::Layers(layers), stats))
     } else {
-        render_window(scene, accel.as_ref(), &req, window, &progress).map(|(film, stats)| {
-            (
-                match format {
-                    ImageFormat::Jpeg => film.encode_jpeg(target.path()),
-                    _ => film.encode_png(args.bit_depth, Some(&info), target.path()),
-                },
-                stats,
-            )
-        })
+        render_window(scene, accel.as_ref(), &req, window, &progress)
+            .map(|(film, stats)| (Picture::Film(film), stats))
     };
+    // The render's CPU time ends here: encoding the file is not rendering.
     let render_cpu = cpu_before.zip(process_cpu_seconds()).map(|(a, b)| b - a);
     let gave_up = rootray::implicit::solve::budget_exhausted() - gave_up_before;
     bar.finish_and_clear();
-    let (bytes, stats) = result?;
-    target.write(&bytes?)?;
+    let (picture, stats) = rendered?;
+    let bytes = match picture {
+        Picture::Layers(layers) => {
+            rootray::render::exr::encode(&layers, &info).map_err(|source| FilmError::Exr {
+                path: target.shown(),
+                source,
+            })?
+        }
+        Picture::Film(film) => match format {
+            ImageFormat::Jpeg => film.encode_jpeg(target.path())?,
+            _ => film.encode_png(args.bit_depth, Some(&info), target.path())?,
+        },
+    };
+    target.write(&bytes)?;
     if !args.quiet {
         let cpu = render_cpu.map_or(String::new(), |c| format!(" ({c:.3} CPU-s)"));
         let peak = peak_memory_bytes().map_or(String::new(), |b| {
