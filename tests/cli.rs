@@ -205,6 +205,27 @@ fn absurd_sizes_and_missing_files_exit_2() {
         "0",
     ]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    // One set of limits for the command line and the scene format: a side
+    // of at most 65,536 even where the pixel count would pass, and at most
+    // 1,024 threads (a million used to spawn threads without end).
+    for args in [
+        &["--width", "268435456", "--height", "1"][..],
+        &["--threads", "1000000"][..],
+    ] {
+        let o = rootray(
+            &[
+                &["render", &scene("spheres.kdl"), "-o", out.to_str().unwrap()][..],
+                args,
+            ]
+            .concat(),
+        );
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(
+            stderr(&o).contains("65536") || stderr(&o).contains("1024"),
+            "{}",
+            stderr(&o)
+        );
+    }
     let o = rootray(&["check", "/nonexistent/scene.kdl"]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("/nonexistent/scene.kdl"));

@@ -135,8 +135,8 @@ pub struct RenderArgs {
     /// The acceleration backend (both give the same pixels).
     #[arg(long, default_value_t = Backend::default_available(), value_parser = backend_parser())]
     pub backend: Backend,
-    /// Render threads (0 = all cores).
-    #[arg(long, default_value_t = 0)]
+    /// Render threads (0 = all cores; at most 1024).
+    #[arg(long, default_value_t = 0, value_parser = clap::value_parser!(u16).range(0..=rootray::render::driver::MAX_THREADS as i64).map(usize::from))]
     pub threads: usize,
     /// What the image shows: one AOV in a PNG or JPEG (default color), a
     /// comma-separated list of layers in an EXR (default all).
@@ -265,7 +265,7 @@ impl CliError {
                 FilmError::Output(OutputError::NotAFile { .. } | OutputError::DanglingLink { .. })
                 | FilmError::Format(_),
             )
-            | CliError::Render(RenderError::DegenerateCamera) => 2,
+            | CliError::Render(RenderError::DegenerateCamera | RenderError::TooManyThreads(_)) => 2,
             CliError::Merge(e) if e.is_bad_input() => 2,
             _ => 1,
         }

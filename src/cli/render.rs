@@ -16,7 +16,7 @@ use rootray::render::layers::render_layers;
 use rootray::render::metadata::{scene_hash, software, ImageInfo};
 use rootray::render::tiles::{BoundsError, PixelBounds};
 use rootray::render::RenderRequest;
-use rootray::scene::format::{DecodeTimes, SceneFile, MAX_PIXELS, MAX_SPP};
+use rootray::scene::format::{DecodeTimes, SceneFile, MAX_PIXELS, MAX_SIDE, MAX_SPP};
 
 /// The time before tracing: reading the file, parsing it, decoding it into
 /// a world (mesh files imported).
@@ -286,9 +286,14 @@ fn render_scene(
     let width = args.width.unwrap_or(scene.options.width);
     let height = args.height.unwrap_or(scene.options.height);
     let spp = args.spp.unwrap_or(scene.options.spp);
-    if width == 0 || height == 0 || width as u64 * height as u64 > MAX_PIXELS {
+    if width == 0
+        || height == 0
+        || width > MAX_SIDE
+        || height > MAX_SIDE
+        || width as u64 * height as u64 > MAX_PIXELS
+    {
         return Err(CliError::BadInput(format!(
-            "image size {width}x{height}: width and height must be positive and at most {MAX_PIXELS} pixels in all"
+            "image size {width}x{height}: width and height must be 1..={MAX_SIDE} and at most {MAX_PIXELS} pixels in all (the limits of the scene format's `settings`)"
         )));
     }
     if spp == 0 || spp > MAX_SPP {

@@ -51,7 +51,14 @@ pub enum RenderError {
     DegenerateCamera,
     #[error("cannot start {0} render threads: {1}")]
     Threads(usize, String),
+    #[error("{0} render threads asked for; at most {MAX_THREADS}")]
+    TooManyThreads(usize),
 }
+
+/// The most render threads a pool may have. Each reserves [`RENDER_STACK`]
+/// of address space, so the cap keeps a mistyped count (a million) from
+/// spawning threads without end, far above any machine's cores.
+pub const MAX_THREADS: usize = 1024;
 
 /// Stack bytes a render thread may use per composite-shape level, five
 /// times what a level takes in a release build (about 410 bytes), for
@@ -69,6 +76,9 @@ pub const RENDER_STACK: usize = STACK_BASE + STACK_PER_LEVEL * MAX_DEPTH as usiz
 /// A pool of `threads` render threads (0: one per core), each with
 /// [`RENDER_STACK`].
 pub fn thread_pool(threads: usize) -> Result<rayon::ThreadPool, RenderError> {
+    if threads > MAX_THREADS {
+        return Err(RenderError::TooManyThreads(threads));
+    }
     rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .stack_size(RENDER_STACK)

@@ -63,7 +63,7 @@ use crate::world::{
 
 pub use self::fields::MAX_COORD;
 pub use self::primitives::DEFAULT_PLANE_SIZE;
-pub use self::settings::{MAX_PIXELS, MAX_SPP};
+pub use self::settings::{MAX_PIXELS, MAX_SIDE, MAX_SPP};
 pub use self::source::MAX_NESTING;
 
 type Result<T> = std::result::Result<T, SceneError>;
