@@ -153,7 +153,8 @@ fn nodes_reusing_a_mesh_become_instances_of_one_prototype() {
             }
         }
     }
-    assert!(hit > 100, "{hit} hits");
+    // (The row fills about 80 of the 64x48 pixels, per backend compared.)
+    assert!(hit > 50 * a.len(), "{hit} hits over {} backends", a.len());
 
     // Inside an object placed by an instance array: one level, N x 3.
     let s = load(&format!(
