@@ -133,7 +133,7 @@ fn csg_trees_at_the_depth_limit_render_and_deeper_ones_are_refused() {
     // 2 MiB thread has: the render threads overflowed on both backends.
     let max = rootray::csg::MAX_DEPTH as usize;
     let s = load(&flat_union(max + 1)).unwrap_or_else(|e| panic!("{e}"));
-    for backend in [Backend::Embree, Backend::Bvh] {
+    for &backend in Backend::available() {
         let img = image(&s, backend, 8, 6);
         assert!(img.iter().any(|&v| v > 0), "{backend:?}: nothing seen");
     }
@@ -156,11 +156,17 @@ fn huge_bounds_reach_both_builders_finite_and_render_alike() {
             "camera {{ position 0 1 5; look-at 0 0 0 }}\npoint-light {{ position 3 3 5 }}\n{body}"
         );
         let s = load(&text).unwrap_or_else(|e| panic!("{e}"));
-        let embree = image(&s, Backend::Embree, 16, 12);
-        let bvh = image(&s, Backend::Bvh, 16, 12);
-        assert!(embree == bvh, "{body}: the backends differ");
+        let images: Vec<_> = Backend::available()
+            .iter()
+            .map(|&b| image(&s, b, 16, 12))
+            .collect();
+        assert!(
+            images.iter().all(|i| *i == images[0]),
+            "{body}: the backends differ"
+        );
         // The bottom row sees the plane or the blob, not the background.
-        assert!(embree[embree.len() - 48..].iter().all(|&v| v > 0), "{body}");
+        let img = &images[0];
+        assert!(img[img.len() - 48..].iter().all(|&v| v > 0), "{body}");
     }
     // Embree gets instance transforms in f32: 1e60 would be infinite.
     let e = fails(&format!(
@@ -197,7 +203,7 @@ fn algebraic_expansion_is_paid_before_it_is_spent() {
 #[track_caller]
 fn renders_within(text: &str, w: u32, h: u32, limit: Duration) {
     let s = load(text).unwrap_or_else(|e| panic!("{e}"));
-    for backend in [Backend::Embree, Backend::Bvh] {
+    for &backend in Backend::available() {
         let start = Instant::now();
         image(&s, backend, w, h);
         let elapsed = start.elapsed();
