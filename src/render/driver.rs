@@ -146,9 +146,10 @@ pub fn render_window(
     let frame = camera_frame(scene, req)?;
     let integrator = Integrator { scene, accel };
     let spp = req.spp.max(1);
+    let seeded = needs_seeds(&integrator, &frame);
     let (pixels, stats) = trace_window(req.threads, window, progress, &|x, y, count| {
         if req.aov == Aov::Color {
-            shade(&integrator, &frame, x, y, spp, count)
+            shade(&integrator, &frame, seeded, (x, y), spp, count)
         } else {
             count.primary += 1;
             aov_value(req.aov, scene, accel, &frame, x, y)
@@ -169,19 +170,27 @@ pub(crate) fn camera_frame(scene: &Scene, req: &RenderRequest) -> Result<CameraF
         .ok_or(RenderError::DegenerateCamera)
 }
 
-/// The mean radiance of `spp` samples of pixel (x, y).
+/// Whether a render's samples need seeds ([`shade`]'s `seeded`): only area
+/// lights and a lens sample anything beyond the pixel. Decided once per
+/// render, not per pixel (it scans the lights).
+pub(crate) fn needs_seeds(integrator: &Integrator, frame: &CameraFrame) -> bool {
+    integrator.uses_seed() || frame.has_lens()
+}
+
+/// The mean radiance of `spp` samples of pixel (x, y); `seeded` is
+/// [`needs_seeds`] of the render.
 pub(crate) fn shade(
     integrator: &Integrator,
     frame: &CameraFrame,
-    x: u32,
-    y: u32,
+    seeded: bool,
+    (x, y): (u32, u32),
     spp: u32,
     count: &mut RayCount,
 ) -> DVec3 {
     let mut sum = DVec3::ZERO;
     // Without area lights or a lens no sample needs a seed: the loop of a
     // pinhole camera and point lights.
-    if !integrator.uses_seed() && !frame.has_lens() {
+    if !seeded {
         for i in 0..spp {
             let (dx, dy) = pixel_sample(x, y, i, spp);
             let ray = frame.ray(x as f64 + dx, y as f64 + dy);

@@ -21,7 +21,7 @@ use crate::accel::Accel;
 use crate::math::DVec3;
 use crate::render::aov::Aov;
 use crate::render::driver::{
-    camera_frame, shade, trace_window, RenderError, RenderRequest, RenderStats,
+    camera_frame, needs_seeds, shade, trace_window, RenderError, RenderRequest, RenderStats,
 };
 use crate::render::gbuffer::{surfel, Surfel};
 use crate::render::integrator::Integrator;
@@ -91,10 +91,11 @@ pub fn render_layers(
     let spp = req.spp.max(1);
     let color = aovs.contains(&Aov::Color);
     let hits = aovs.iter().any(|&a| a != Aov::Color);
+    let seeded = needs_seeds(&integrator, &frame);
     let (pixels, stats) =
         trace_window(req.threads, window, progress, &|x, y, count| PixelLayers {
             color: if color {
-                shade(&integrator, &frame, x, y, spp, count)
+                shade(&integrator, &frame, seeded, (x, y), spp, count)
             } else {
                 DVec3::ZERO
             },
