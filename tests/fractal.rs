@@ -319,3 +319,43 @@ fn distance_estimated_hits_lie_on_the_escape_boundary() {
         slice: 0.0,
     });
 }
+
+/// The escape test the final bisection uses stops at the escape; it must
+/// say "inside" exactly where the distance estimate says so, near the
+/// boundary too (points along rays through the set, where both answers
+/// occur).
+#[test]
+fn escape_test_agrees_with_the_distance_estimate() {
+    use rootray::fractal::escape::{EscapeSet, Mandelbulb, QuaternionJulia};
+    fn check<S: EscapeSet>(set: S) {
+        let mut g = Rng::new(29);
+        let (mut inside, mut outside) = (0, 0);
+        for ray in rays(&mut g, 300, 1.0) {
+            for i in 0..=400 {
+                let p = ray.at(0.5 + i as f64 * 0.02);
+                let by_distance = set.distance(p).is_none();
+                assert_eq!(set.contains(p), by_distance, "{} at {p:?}", set.name());
+                if by_distance {
+                    inside += 1;
+                } else {
+                    outside += 1;
+                }
+            }
+        }
+        assert!(inside > 300 && outside > 1000, "{inside} {outside}");
+    }
+    check(Mandelbulb {
+        power: 8.0,
+        iterations: 6,
+    });
+    check(QuaternionJulia {
+        c: [-0.083, 0.0, 0.83, -0.025],
+        iterations: 8,
+        slice: 0.0,
+    });
+    check(QuaternionJulia {
+        c: [-0.2, 0.8, 0.0, 0.0],
+        iterations: 10,
+        slice: 0.0,
+    });
+}

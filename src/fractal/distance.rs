@@ -64,10 +64,6 @@ impl<S: EscapeSet> DistanceEstimated<S> {
         footprint.max(self.tolerance)
     }
 
-    fn inside(&self, p: DVec3) -> bool {
-        self.set.distance(p).is_none()
-    }
-
     /// The `t` range of the set's ball within `[t_min, t_max]`.
     fn ball_range(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<(f64, f64)> {
         let a = ray.dir.length_squared();
@@ -85,22 +81,17 @@ impl<S: EscapeSet> DistanceEstimated<S> {
         (t0 <= t1).then_some((t0, t1))
     }
 
-    /// The first surface point along the ray: `(t_outside, t_inside)`, the
-    /// final bracket.
-    fn march(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<(f64, f64)> {
+    /// The first sample in the set along the ray and the sample before it
+    /// (`None` if the segment starts in the set): the bracket of the first
+    /// surface point.
+    fn march(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<(Option<f64>, f64)> {
         let (t0, t1) = self.ball_range(ray, t_min, t_max)?;
         let len = ray.dir.length();
         let mut t = t0;
         let mut prev = None;
         for _ in 0..MAX_STEPS {
             match self.set.distance(ray.at(t)) {
-                None => {
-                    let Some(a) = prev else {
-                        // The segment starts in the set.
-                        return Some((t, t));
-                    };
-                    return Some(self.bisect(ray, a, t));
-                }
+                None => return Some((prev, t)),
                 Some(de) => {
                     let step = (0.95 * de).max(0.5 * self.tolerance_at(t, len)) / len;
                     prev = Some(t);
@@ -114,14 +105,29 @@ impl<S: EscapeSet> DistanceEstimated<S> {
         None
     }
 
+    /// The first surface point along the ray: `(t_outside, t_inside)`, the
+    /// final bracket.
+    fn first_surface(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<(f64, f64)> {
+        match self.march(ray, t_min, t_max)? {
+            (Some(a), b) => Some(self.bisect(ray, a, b)),
+            (None, t) => Some((t, t)),
+        }
+    }
+
     /// Shrinks `[a, b]` (`a` outside, `b` inside) to adjacent floats.
+    ///
+    /// Plain bisection, on purpose: where a thin sheet of the set lies
+    /// within the bracket the escape test changes more than once, and a
+    /// faster bracketing method (regula falsi on `ln |q_n|`, tried) then
+    /// picks another crossing than bisection does, so renders would change
+    /// without becoming more right.
     fn bisect(&self, ray: &Ray, mut a: f64, mut b: f64) -> (f64, f64) {
         for _ in 0..BISECTION_STEPS {
             let m = 0.5 * (a + b);
             if !(m > a && m < b) {
                 break;
             }
-            if self.inside(ray.at(m)) {
+            if self.set.contains(ray.at(m)) {
                 b = m;
             } else {
                 a = m;
@@ -142,7 +148,7 @@ impl<S: EscapeSet> Shape for DistanceEstimated<S> {
     }
 
     fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<SurfaceHit> {
-        let (a, b) = self.march(ray, t_min, t_max)?;
+        let (a, b) = self.first_surface(ray, t_min, t_max)?;
         let p = ray.at(a);
         let g = self.set.gradient(p);
         let n = if g.is_finite() && g != DVec3::ZERO {
@@ -157,6 +163,8 @@ impl<S: EscapeSet> Shape for DistanceEstimated<S> {
         Some(SurfaceHit::new(a, n, error))
     }
 
+    /// A sample in the set within the segment proves occlusion: the
+    /// bisection that would place the surface before it is not needed.
     fn occluded(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
         self.march(ray, t_min, t_max).is_some()
     }

@@ -35,6 +35,12 @@ pub trait EscapeSet: Send + Sync + std::fmt::Debug {
     /// `None` if the orbit of `p` stays bounded (in the set), else a lower
     /// estimate of the distance from `p` to the set.
     fn distance(&self, p: DVec3) -> Option<f64>;
+    /// Whether the orbit of `p` stays bounded: `distance(p).is_none()`,
+    /// but it stops at the escape instead of following the orbit to
+    /// [`BAILOUT2`] and forming the estimate.
+    fn contains(&self, p: DVec3) -> bool {
+        self.distance(p).is_none()
+    }
     /// The gradient at `p` of `|z_k|²` at escape (or after the last
     /// iteration): the direction of the potential's gradient, the normal.
     fn gradient(&self, p: DVec3) -> DVec3;
@@ -120,6 +126,20 @@ impl EscapeSet for Mandelbulb {
         })
     }
 
+    fn contains(&self, p: DVec3) -> bool {
+        let c = p.to_array();
+        let mut z = c;
+        for k in 0..=self.iterations {
+            if z[0] * z[0] + z[1] * z[1] + z[2] * z[2] > ESCAPE2 {
+                return false;
+            }
+            if k < self.iterations {
+                z = self.step(z, c);
+            }
+        }
+        true
+    }
+
     fn gradient(&self, p: DVec3) -> DVec3 {
         let c = seed(p);
         let mut z = c;
@@ -196,6 +216,19 @@ impl EscapeSet for QuaternionJulia {
             let r = r2.sqrt();
             0.5 * r * r.ln() / dq
         })
+    }
+
+    fn contains(&self, p: DVec3) -> bool {
+        let mut q = [p.x, p.y, p.z, self.slice];
+        for k in 0..=self.iterations {
+            if q.iter().map(|v| v * v).sum::<f64>() > ESCAPE2 {
+                return false;
+            }
+            if k < self.iterations {
+                q = self.step(q);
+            }
+        }
+        true
     }
 
     fn gradient(&self, p: DVec3) -> DVec3 {
