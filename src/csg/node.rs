@@ -77,18 +77,21 @@ impl Csg {
 
     /// Appends the spans of one operand along the whole line within its
     /// box to `out`, its parts renumbered into this node's part range.
+    #[allow(clippy::too_many_arguments)]
     fn child_spans(
         &self,
         child: &dyn Shape,
         part_offset: u32,
         ray: &Ray,
+        inv_dir: DVec3,
         crossings: &mut Vec<Crossing>,
         out: &mut Vec<Span>,
         hits: &mut Vec<SurfaceHit>,
     ) {
-        let Some((lo, hi)) = child
-            .bounds()
-            .ray_range(ray, f64::NEG_INFINITY, f64::INFINITY)
+        let Some((lo, hi)) =
+            child
+                .bounds()
+                .ray_range_inv(ray, inv_dir, f64::NEG_INFINITY, f64::INFINITY)
         else {
             return;
         };
@@ -110,10 +113,13 @@ impl Csg {
         s.result.clear();
         s.left.clear();
         s.right.clear();
+        // One reciprocal for the three box tests (the same bits as each
+        // test dividing on its own).
+        let inv_dir = DVec3::ONE / ray.dir;
         if self.bounds.is_empty()
             || self
                 .bounds
-                .ray_range(ray, f64::NEG_INFINITY, f64::INFINITY)
+                .ray_range_inv(ray, inv_dir, f64::NEG_INFINITY, f64::INFINITY)
                 .is_none()
         {
             return;
@@ -123,6 +129,7 @@ impl Csg {
             self.left.as_ref(),
             0,
             ray,
+            inv_dir,
             &mut s.crossings,
             &mut s.left,
             hits,
@@ -136,6 +143,7 @@ impl Csg {
             self.right.as_ref(),
             right_parts,
             ray,
+            inv_dir,
             &mut s.crossings,
             &mut s.right,
             hits,
