@@ -143,16 +143,13 @@ pub fn render_window(
     window: PixelBounds,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<(Film, RenderStats), RenderError> {
-    let frame = camera_frame(scene, req)?;
-    let integrator = Integrator { scene, accel };
-    let spp = req.spp.max(1);
-    let seeded = needs_seeds(&integrator, &frame);
+    let shader = PixelShader::new(scene, accel, req)?;
     let (pixels, stats) = trace_window(req.threads, window, progress, &|x, y, count| {
         if req.aov == Aov::Color {
-            shade(&integrator, &frame, seeded, (x, y), spp, count)
+            shader.color((x, y), count)
         } else {
             count.primary += 1;
-            aov_value(req.aov, scene, accel, &frame, x, y)
+            aov_value(req.aov, scene, accel, &shader.frame, x, y)
         }
     })?;
     let mut film = Film::new(window.width(), window.height(), req.aov == Aov::Color);
@@ -163,54 +160,66 @@ pub fn render_window(
     Ok((film, stats))
 }
 
-pub(crate) fn camera_frame(scene: &Scene, req: &RenderRequest) -> Result<CameraFrame, RenderError> {
-    scene
-        .camera
-        .frame(req.width, req.height)
-        .ok_or(RenderError::DegenerateCamera)
-}
-
-/// Whether a render's samples need seeds ([`shade`]'s `seeded`): only area
-/// lights and a lens sample anything beyond the pixel. Decided once per
-/// render, not per pixel (it scans the lights).
-pub(crate) fn needs_seeds(integrator: &Integrator, frame: &CameraFrame) -> bool {
-    integrator.uses_seed() || frame.has_lens()
-}
-
-/// The mean radiance of `spp` samples of pixel (x, y); `seeded` is
-/// [`needs_seeds`] of the render.
-pub(crate) fn shade(
-    integrator: &Integrator,
-    frame: &CameraFrame,
-    seeded: bool,
-    (x, y): (u32, u32),
+/// What every pixel of one render shares: the integrator, the camera's
+/// frame for the image size, the sample count, and whether the samples
+/// need seeds (decided once per render, not per pixel: it scans the
+/// lights).
+pub(crate) struct PixelShader<'a> {
+    integrator: Integrator<'a>,
+    pub(crate) frame: CameraFrame,
     spp: u32,
-    count: &mut RayCount,
-) -> DVec3 {
-    let mut sum = DVec3::ZERO;
-    // Without area lights or a lens no sample needs a seed: the loop of a
-    // pinhole camera and point lights.
-    if !seeded {
-        for i in 0..spp {
-            let (dx, dy) = pixel_sample(x, y, i, spp);
-            let ray = frame.ray(x as f64 + dx, y as f64 + dy);
-            sum += integrator.li(&ray, count);
-        }
-    } else {
-        for i in 0..spp {
-            let (dx, dy) = pixel_sample(x, y, i, spp);
-            let (px, py) = (x as f64 + dx, y as f64 + dy);
-            let seed = pixel_seed(x, y, i);
-            let ray = if frame.has_lens() {
-                let (a, b) = lens_sample(seed, i, spp);
-                frame.lens_ray(px, py, a, b)
-            } else {
-                frame.ray(px, py)
-            };
-            sum += integrator.li_seeded(&ray, seed, count);
-        }
+    /// Only area lights and a lens sample anything beyond the pixel.
+    seeded: bool,
+}
+
+impl<'a> PixelShader<'a> {
+    pub(crate) fn new(
+        scene: &'a Scene,
+        accel: &'a dyn Accel,
+        req: &RenderRequest,
+    ) -> Result<Self, RenderError> {
+        let frame = scene
+            .camera
+            .frame(req.width, req.height)
+            .ok_or(RenderError::DegenerateCamera)?;
+        let integrator = Integrator { scene, accel };
+        let seeded = integrator.uses_seed() || frame.has_lens();
+        Ok(Self {
+            integrator,
+            frame,
+            spp: req.spp.max(1),
+            seeded,
+        })
     }
-    sum / spp as f64
+
+    /// The mean radiance of the `spp` samples of pixel (x, y).
+    pub(crate) fn color(&self, (x, y): (u32, u32), count: &mut RayCount) -> DVec3 {
+        let (frame, spp) = (&self.frame, self.spp);
+        let mut sum = DVec3::ZERO;
+        // Without area lights or a lens no sample needs a seed: the loop of
+        // a pinhole camera and point lights.
+        if !self.seeded {
+            for i in 0..spp {
+                let (dx, dy) = pixel_sample(x, y, i, spp);
+                let ray = frame.ray(x as f64 + dx, y as f64 + dy);
+                sum += self.integrator.li(&ray, count);
+            }
+        } else {
+            for i in 0..spp {
+                let (dx, dy) = pixel_sample(x, y, i, spp);
+                let (px, py) = (x as f64 + dx, y as f64 + dy);
+                let seed = pixel_seed(x, y, i);
+                let ray = if frame.has_lens() {
+                    let (a, b) = lens_sample(seed, i, spp);
+                    frame.lens_ray(px, py, a, b)
+                } else {
+                    frame.ray(px, py)
+                };
+                sum += self.integrator.li_seeded(&ray, seed, count);
+            }
+        }
+        sum / spp as f64
+    }
 }
 
 /// `pixel(x, y, rays)` for every pixel of `window`, row-major, on a pool of

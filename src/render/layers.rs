@@ -20,11 +20,8 @@
 use crate::accel::Accel;
 use crate::math::DVec3;
 use crate::render::aov::Aov;
-use crate::render::driver::{
-    camera_frame, needs_seeds, shade, trace_window, RenderError, RenderRequest, RenderStats,
-};
+use crate::render::driver::{trace_window, PixelShader, RenderError, RenderRequest, RenderStats};
 use crate::render::gbuffer::{surfel, Surfel};
-use crate::render::integrator::Integrator;
 use crate::render::tiles::PixelBounds;
 use crate::scene::Scene;
 
@@ -86,22 +83,19 @@ pub fn render_layers(
     aovs: &[Aov],
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<(Layers, RenderStats), RenderError> {
-    let frame = camera_frame(scene, req)?;
-    let integrator = Integrator { scene, accel };
-    let spp = req.spp.max(1);
+    let shader = PixelShader::new(scene, accel, req)?;
     let color = aovs.contains(&Aov::Color);
     let hits = aovs.iter().any(|&a| a != Aov::Color);
-    let seeded = needs_seeds(&integrator, &frame);
     let (pixels, stats) =
         trace_window(req.threads, window, progress, &|x, y, count| PixelLayers {
             color: if color {
-                shade(&integrator, &frame, seeded, (x, y), spp, count)
+                shader.color((x, y), count)
             } else {
                 DVec3::ZERO
             },
             surfel: if hits {
                 count.primary += 1;
-                surfel(scene, accel, &frame, x, y)
+                surfel(scene, accel, &shader.frame, x, y)
             } else {
                 None
             },
