@@ -181,6 +181,24 @@ impl<T: Tree> BvhAccel<T> {
     }
 }
 
+impl<T: Tree> BvhAccel<T> {
+    /// Calls `visit(prim, object ray)` for every primitive whose boxes the
+    /// ray reaches in `[t_min, t_max]`, nothing culled: the candidates of
+    /// an all-hits query, whatever the primitives report.
+    pub fn for_each_candidate(
+        &self,
+        ray: &Ray,
+        t_min: f64,
+        t_max: f64,
+        mut visit: impl FnMut(PrimRef, &Ray),
+    ) {
+        self.traverse(ray, t_min, t_max, |prim, object_ray| {
+            visit(prim, object_ray);
+            None
+        });
+    }
+}
+
 impl<T: Tree> Accel for BvhAccel<T> {
     fn backend(&self) -> Backend {
         Backend::Bvh

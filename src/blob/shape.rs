@@ -41,7 +41,7 @@ use crate::blob::spans::{self, Scratch, Support, Walk};
 use crate::blob::tree::{BlendOp, Tree};
 use crate::implicit::solve::note_budget_exhausted;
 use crate::math::float::gamma;
-use crate::math::{Aabb, DVec3, Ray};
+use crate::math::{cost, Aabb, DVec3, Ray};
 use crate::poly::bernstein::sign_on_unit_interval;
 use crate::poly::{Poly, RayConditioning, SolveMode, Solver};
 use crate::shapes::{Crossing, NotSolid, Shape, SurfaceHit};
@@ -409,16 +409,19 @@ impl Blob {
         mut gb: f64,
     ) -> f64 {
         let mut side = 0i8;
+        let mut steps = 0u64;
         for _ in 0..MAX_ILLINOIS {
             if b - a <= 4.0 * f64::EPSILON * a.abs().max(b.abs()) {
                 break;
             }
+            steps += 1;
             let mut t = (a * gb - b * ga) / (gb - ga);
             if !(t > a && t < b) {
                 t = 0.5 * (a + b);
             }
             let gt = self.g(active, ray, t);
             if gt == 0.0 {
+                cost::add(steps);
                 return t;
             }
             if (gt > 0.0) == (ga > 0.0) {
@@ -437,6 +440,7 @@ impl Blob {
                 side = 1;
             }
         }
+        cost::add(steps);
         0.5 * (a + b)
     }
 
@@ -480,6 +484,9 @@ impl Blob {
         any: Option<AnyBefore>,
         out: &mut SpanResult,
     ) -> Option<bool> {
+        // A span is a unit of the ray's work, and so is each enclosure and
+        // regula-falsi step spent on it.
+        cost::add(1);
         let tau = self.tree.tau;
         // Below τ even at every component's peak: outside, nothing to do.
         if self.tree.linear && walk.peak_sum() < tau {
@@ -506,12 +513,14 @@ impl Blob {
             }) if state != inside => {}
             Some(AnyBefore { t_max, .. }) => {
                 let evals = &mut 0;
-                self.isolate::<true>(active, ray, dir_len, t0, t1, ga, gb, 0, t_max, evals, roots)
+                self.isolate::<true>(active, ray, dir_len, t0, t1, ga, gb, 0, t_max, evals, roots);
+                cost::add(*evals as u64);
             }
             None => {
                 let t_max = f64::INFINITY;
                 let evals = &mut 0;
-                self.isolate::<false>(active, ray, dir_len, t0, t1, ga, gb, 0, t_max, evals, roots)
+                self.isolate::<false>(active, ray, dir_len, t0, t1, ga, gb, 0, t_max, evals, roots);
+                cost::add(*evals as u64);
             }
         }
         out.states.push(inside);

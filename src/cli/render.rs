@@ -230,7 +230,7 @@ fn outputs(args: &RenderArgs, format: ImageFormat, partial: bool) -> Result<Vec<
         .collect();
     if format == ImageFormat::Exr {
         if aovs.is_empty() {
-            aovs = Aov::ALL.to_vec();
+            aovs = Aov::ALL.into_iter().filter(|a| a.in_default_exr()).collect();
         }
         return Ok(aovs);
     }
@@ -255,10 +255,11 @@ fn outputs(args: &RenderArgs, format: ImageFormat, partial: bool) -> Result<Vec<
             format.name()
         )));
     }
-    if aov == Aov::Depth && partial {
+    if matches!(aov, Aov::Depth | Aov::Cost) && partial {
         return Err(CliError::BadInput(format!(
-            "--aov depth in a {} is normalised over the image, so a tile or crop would not match the whole render: write an .exr (depth in scene units)",
-            format.name()
+            "--aov {aov} in a {} is normalised over the image, so a tile or crop would not match the whole render: write an .exr ({})",
+            format.name(),
+            if aov == Aov::Depth { "depth in scene units" } else { "cost in work units" }
         )));
     }
     if format == ImageFormat::Jpeg && args.tile.is_some() {
@@ -390,8 +391,21 @@ fn render_scene(
             stats.rays_per_second() / 1e6
         );
     }
+    if let (Some(cost), false) = (stats.cost, args.quiet) {
+        let scale = if format == ImageFormat::Exr {
+            String::new()
+        } else {
+            format!("; heat scale: black = 0, white = {} units", cost.max)
+        };
+        eprintln!(
+            "cost: {} work units in all, {} at most per pixel, {:.1} per pixel on average{scale}",
+            cost.total,
+            cost.max,
+            cost.total as f64 / window.area().max(1) as f64
+        );
+    }
     if args.json {
-        super::json::print(&serde_json::json!({
+        let mut summary = serde_json::json!({
             "scene": args.scene.display().to_string(),
             "output": target.shown(),
             "width": width,
@@ -417,7 +431,15 @@ fn render_scene(
             },
             "peak_memory_bytes": peak_memory_bytes(),
             "implicit_budget_exhausted": gave_up,
-        }));
+        });
+        if let Some(c) = stats.cost {
+            summary["cost"] = serde_json::json!({
+                "unit": "primitive tests plus search steps along the pixel's centre ray",
+                "total": c.total,
+                "max_per_pixel": c.max,
+            });
+        }
+        super::json::print(&summary);
     }
     // A search that gave up is a possible hole nobody sees: always say so.
     if gave_up > 0 {

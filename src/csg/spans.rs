@@ -10,6 +10,7 @@
 //! coincident faces); [`remove_slivers`] drops it. The bound comes from the
 //! hits' own error estimates, not from a constant.
 
+use crate::math::cost;
 use crate::shapes::{Crossing, SurfaceHit};
 
 /// The `hit` of a boundary that is no surface (a clip end of the ray range).
@@ -170,6 +171,8 @@ pub fn combine(op: Op, a: &[Span], b: &[Span], events: &mut Vec<Event>, out: &mu
             .then(x.1.cmp(&y.1)) // exits (false) first
             .then(x.2.cmp(&y.2))
     });
+    // A merged span end is the unit of a combine's work.
+    cost::add(events.len() as u64);
     let (mut in_a, mut in_b) = (false, false);
     let mut inside = false;
     let mut open: Option<Boundary> = None;

@@ -17,6 +17,7 @@
 //! The normal is the gradient of `|z_k|²` by forward-mode AD through the
 //! iteration ([`super::escape`]).
 
+use crate::math::cost;
 use crate::math::float::gamma;
 use crate::math::{Aabb, DVec3, Ray};
 use crate::shapes::{Shape, SurfaceHit};
@@ -86,47 +87,60 @@ impl<S: EscapeSet> DistanceEstimated<S> {
     }
 
     /// The first surface point along the ray: `(t_outside, t_inside)`, the
-    /// final bracket.
+    /// final bracket. Its march and bisection steps are the ray's work
+    /// ([`cost`]).
     fn march(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<(f64, f64)> {
-        let (t0, t1) = self.ball_range(ray, t_min, t_max)?;
+        let (found, steps) = self.march_steps(ray, t_min, t_max);
+        cost::add(steps as u64);
+        found
+    }
+
+    /// [`Self::march`] and the march steps it took.
+    fn march_steps(&self, ray: &Ray, t_min: f64, t_max: f64) -> (Option<(f64, f64)>, u32) {
+        let Some((t0, t1)) = self.ball_range(ray, t_min, t_max) else {
+            return (None, 0);
+        };
         let len = ray.dir.length();
         let mut t = t0;
         let mut prev = None;
-        for _ in 0..MAX_STEPS {
+        for n in 1..=MAX_STEPS {
             match self.set.distance(ray.at(t)) {
                 None => {
                     let Some(a) = prev else {
                         // The segment starts in the set.
-                        return Some((t, t));
+                        return (Some((t, t)), n);
                     };
-                    return Some(self.bisect(ray, a, t));
+                    return (Some(self.bisect(ray, a, t)), n);
                 }
                 Some(de) => {
                     let step = (0.95 * de).max(0.5 * self.tolerance_at(t, len)) / len;
                     prev = Some(t);
                     t += step;
                     if t.is_nan() || t > t1 {
-                        return None;
+                        return (None, n);
                     }
                 }
             }
         }
-        None
+        (None, MAX_STEPS)
     }
 
     /// Shrinks `[a, b]` (`a` outside, `b` inside) to adjacent floats.
     fn bisect(&self, ray: &Ray, mut a: f64, mut b: f64) -> (f64, f64) {
+        let mut steps = 0u64;
         for _ in 0..BISECTION_STEPS {
             let m = 0.5 * (a + b);
             if !(m > a && m < b) {
                 break;
             }
+            steps += 1;
             if self.inside(ray.at(m)) {
                 b = m;
             } else {
                 a = m;
             }
         }
+        cost::add(steps);
         (a, b)
     }
 }

@@ -31,7 +31,7 @@
 
 use smallvec::SmallVec;
 
-use crate::math::{Aabb, DMat3, DVec3, Ray};
+use crate::math::{cost, Aabb, DMat3, DVec3, Ray};
 use crate::shapes::cuboid::Cuboid;
 use crate::shapes::sphere::Sphere;
 use crate::shapes::tetrahedron::Tetrahedron;
@@ -238,6 +238,8 @@ impl RecursiveFractal {
         best: &mut Option<SurfaceHit>,
         any: bool,
     ) -> bool {
+        // A node is the unit of this search's work.
+        cost::add(1);
         let leaf = self.is_leaf(&n, ray, t_entry);
         if leaf || self.rule.draws_inner_nodes() {
             if let Some(mut h) = self.primitive(&n).intersect(ray, t_min, *far) {

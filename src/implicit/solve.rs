@@ -26,10 +26,14 @@
 //! Both honour a budget of tape evaluations per ray (the surface's, by
 //! default [`MAX_EVALS`]) so a pathological function (sin(1/x)) cannot hang
 //! a render; hitting it is counted in [`budget_exhausted`].
+//!
+//! Each search adds its segment evaluations, march steps and Newton
+//! steps to the ray's work count ([`crate::math::cost`]) once, at its end.
 
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use super::interval::Interval;
+use crate::math::cost;
 use crate::math::float::UNIT_ROUNDOFF;
 
 /// Per-ray cap on segment evaluations unless a surface sets its own
@@ -153,11 +157,14 @@ fn refine(
     // The best estimate: the last Newton point.
     let mut best = x;
     let (mut step, mut step_old) = (b - a, b - a);
+    let mut steps = 0;
     for i in 0..MAX_REFINE_STEPS {
+        steps = i + 1;
         if i > 0 {
             (v, dv) = g.value_deriv(x);
         }
         if v == 0.0 {
+            cost::add(steps as u64);
             return (x, 0.0);
         }
         // Undefined (NaN) is not inside: the bracket keeps its defined end.
@@ -193,6 +200,7 @@ fn refine(
         }
         step_old = last;
     }
+    cost::add(steps as u64);
     let t = if best >= a && best <= b {
         best
     } else {
@@ -245,7 +253,8 @@ pub fn find_roots_from(
 ) {
     let mut stack = STACK.with(|s| std::mem::take(&mut *s.borrow_mut()));
     stack.clear();
-    search(g, ends, dt_min, want, budget, out, &mut stack);
+    let evals = search(g, ends, dt_min, want, budget, out, &mut stack);
+    cost::add(evals as u64);
     STACK.with(|s| *s.borrow_mut() = stack);
 }
 
@@ -257,9 +266,9 @@ fn search(
     budget: u32,
     out: &mut Vec<Root>,
     stack: &mut Vec<Segment>,
-) {
+) -> u32 {
     if !(t0 <= t1) {
-        return;
+        return 0;
     }
     let sign_change_proves_root = want == Want::Any && g.continuous();
     let crossing = |a: f64, b: f64, ga: f64, width: f64, t: f64| Root {
@@ -280,12 +289,12 @@ fn search(
         let defined = !ga.is_nan() && !gb.is_nan();
         if sign_change_proves_root && defined && inside(ga) != inside(gb) {
             out.push(crossing(a, b, ga, b - a, 0.5 * (a + b)));
-            return;
+            return evals;
         }
         evals += 1;
         if evals > budget {
             EXHAUSTED.fetch_add(1, Ordering::Relaxed);
-            return;
+            return evals;
         }
         let m = 0.5 * (a + b);
         let e = g.enclose(Interval::new(a, b), m);
@@ -298,12 +307,12 @@ fn search(
             if inside(ga) != inside(gb) {
                 if want == Want::Any {
                     out.push(crossing(a, b, ga, b - a, m));
-                    return;
+                    return evals;
                 }
                 let (t, width) = refine(g, (a, b), ga, (m, gm, e.dgm), dt_min);
                 out.push(crossing(a, b, ga, width, t));
                 if want != Want::All {
-                    return;
+                    return evals;
                 }
                 continue;
             }
@@ -330,7 +339,7 @@ fn search(
                     width: b - a,
                 });
                 if want != Want::All {
-                    return;
+                    return evals;
                 }
             }
             continue;
@@ -348,6 +357,7 @@ fn search(
             gb: gm,
         });
     }
+    evals
 }
 
 /// Sphere tracing with interval-derived Lipschitz bounds, at most `budget`
@@ -361,9 +371,23 @@ pub fn find_roots_lipschitz(
     budget: u32,
     out: &mut Vec<Root>,
 ) {
+    let steps = lipschitz_search(g, t0, t1, dt_min, want, budget, out);
+    cost::add(steps as u64);
+}
+
+/// [`find_roots_lipschitz`]'s march; returns its steps.
+fn lipschitz_search(
+    g: &mut impl RayFunction,
+    t0: f64,
+    t1: f64,
+    dt_min: f64,
+    want: Want,
+    budget: u32,
+    out: &mut Vec<Root>,
+) -> u32 {
     let first_only = want != Want::All;
     if !(t0 <= t1) {
-        return;
+        return 0;
     }
     let mut t = t0;
     let mut gt = g.value(t);
@@ -374,7 +398,7 @@ pub fn find_roots_lipschitz(
         evals += 1;
         if evals > budget {
             EXHAUSTED.fetch_add(1, Ordering::Relaxed);
-            return;
+            return evals;
         }
         // A step that rounding carried just past a crossing: refine it in
         // the bracket behind.
@@ -389,7 +413,7 @@ pub fn find_roots_lipschitz(
                 width,
             });
             if first_only {
-                return;
+                return evals;
             }
         }
         (tp, gp) = (t, gt);
@@ -413,7 +437,7 @@ pub fn find_roots_lipschitz(
             let stop = first_only && !sub.is_empty();
             out.extend(sub);
             if stop {
-                return;
+                return evals;
             }
             t += w;
             gt = g.value(t.min(t1));
@@ -468,7 +492,7 @@ pub fn find_roots_lipschitz(
             if let Some(r) = root {
                 out.push(r);
                 if first_only {
-                    return;
+                    return evals;
                 }
             }
             // Step past it.
@@ -484,4 +508,5 @@ pub fn find_roots_lipschitz(
         // the next bound is tighter.
         window = (8.0 * step).min(w);
     }
+    evals
 }

@@ -7,6 +7,7 @@
 //! [`float::next_up_f32`]).
 
 pub mod bounds;
+pub mod cost;
 pub mod float;
 pub mod hash;
 pub mod ray;

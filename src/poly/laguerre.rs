@@ -28,6 +28,7 @@ use super::polynomial::touches_zero_plain;
 use super::touch::{push_extremum, zero_within_rounding};
 use super::yuksel;
 use super::{Accepted, Poly, Roots, SolveMode, MAX_DEGREE};
+use crate::math::cost;
 use crate::math::float::gamma;
 use crate::math::float::UNIT_ROUNDOFF;
 
@@ -122,10 +123,12 @@ fn laguerre_converged(c: &[f64], mut z: Complex, iters: usize, restart: bool) ->
     let mut best = (f64::INFINITY, z);
     let mut since_best = 0;
     let mut kick = 0u32;
-    for _ in 0..iters {
+    // Each iteration is a unit of the ray's work ([`cost`]).
+    for k in 0..iters {
         let (p, d, f, bound) = eval2(c, z);
         let ap = p.abs();
         if ap <= bound {
+            cost::add(k as u64 + 1);
             return (z, true);
         }
         if ap < best.0 {
@@ -154,10 +157,12 @@ fn laguerre_converged(c: &[f64], mut z: Complex, iters: usize, restart: bool) ->
         let step = Complex::new(n, 0.0).div(den);
         let zn = z.sub(step);
         if zn == z || step.abs() <= UNIT_ROUNDOFF * z.abs() {
+            cost::add(k as u64 + 1);
             return (zn, true);
         }
         z = zn;
     }
+    cost::add(iters as u64);
     (best.1, false)
 }
 

@@ -184,6 +184,9 @@ impl Solver {
     /// [`Solver::solve`] into a caller's `Roots` (cleared first): a hot loop
     /// that reuses one buffer saves the copy of the 136-byte result.
     pub fn solve_into(&self, p: &Poly, t0: f64, t1: f64, mode: SolveMode, r: &mut Roots) {
+        // A solve is a unit of the ray's work ([`crate::math::cost`]); the
+        // iterative solvers add their steps.
+        crate::math::cost::add(1);
         r.clear();
         if matches!(self, Solver::Auto | Solver::Analytic)
             && fast_path::solve_into(p.coeffs(), t0, t1, mode, r)

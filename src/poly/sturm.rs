@@ -45,6 +45,7 @@ use super::polynomial::{
 };
 use super::touch::{push_extremum, resolve_extremum, Extremum};
 use super::{Accepted, DoubleDouble, Poly, Roots, SolveMode};
+use crate::math::cost;
 use crate::math::float::{pow2, round_log2, UNIT_ROUNDOFF};
 use workspace::{with_workspace, SequenceStore};
 
@@ -213,10 +214,17 @@ fn solve_unit(
     out: &mut Roots,
 ) {
     let s = sequence.build(p);
-    let count = |x| s.sign_changes(x);
+    // The ray's work ([`cost`]): a unit per member built and per
+    // evaluation of the whole sequence, added once.
+    let evaluations = std::cell::Cell::new(0u64);
+    let count = |x| {
+        evaluations.set(evaluations.get() + 1);
+        s.sign_changes(x)
+    };
     let Accepted { lo: a, hi: b } = Accepted::new(t0, t1);
     let (na, nb) = (count(a), count(b));
     isolate(&count, p, s.derivative, a, b, na, nb, 0, mode, out);
+    cost::add(s.len() as u64 + evaluations.get());
 }
 
 /// Bisects `(a, b]`, holding `na - nb` roots of `p` (derivative `d`) by
@@ -315,7 +323,14 @@ fn single_root(p: &[f64], d: &[f64], a: f64, b: f64) -> Option<f64> {
 /// value), which keeps superlinear convergence on convex pieces, plus a
 /// bisection safeguard: when two steps have not halved the bracket (e.g. an
 /// end value is tiny because another root sits just outside), bisect.
-fn illinois(p: &[f64], mut a: f64, mut b: f64, mut fa: f64, mut fb: f64) -> f64 {
+fn illinois(p: &[f64], a: f64, b: f64, fa: f64, fb: f64) -> f64 {
+    let (x, steps) = illinois_steps(p, a, b, fa, fb);
+    cost::add(steps);
+    x
+}
+
+/// [`illinois`] and the steps it took.
+fn illinois_steps(p: &[f64], mut a: f64, mut b: f64, mut fa: f64, mut fb: f64) -> (f64, u64) {
     let mut side = 0i8;
     let mut width = b - a;
     // No previous iterate yet: a first step that falls back to the
@@ -334,12 +349,12 @@ fn illinois(p: &[f64], mut a: f64, mut b: f64, mut fa: f64, mut fb: f64) -> f64 
             xn = 0.5 * (a + b);
         }
         if xn == x || b - a <= 2.0 * UNIT_ROUNDOFF * xn.abs() {
-            return xn;
+            return (xn, i + 1);
         }
         x = xn;
         let fx = horner(p, x);
         if fx == 0.0 {
-            return x;
+            return (x, i + 1);
         }
         if (fx < 0.0) == (fb < 0.0) {
             b = x;
@@ -357,7 +372,7 @@ fn illinois(p: &[f64], mut a: f64, mut b: f64, mut fa: f64, mut fb: f64) -> f64 
             side = 1;
         }
     }
-    x
+    (x, 200)
 }
 
 #[cfg(test)]

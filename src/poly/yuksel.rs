@@ -47,6 +47,7 @@ use super::dispatch::cpu_dispatch;
 use super::polynomial::touches_zero_plain;
 use super::touch::{resolve_extremum, Extremum};
 use super::{analytic, Poly, Roots, SolveMode, MAX_DEGREE};
+use crate::math::cost;
 use crate::math::float::gamma;
 use crate::math::float::UNIT_ROUNDOFF;
 
@@ -532,7 +533,10 @@ fn newton_lanes<const FMA: bool>(q: &Poly, tasks: &[Task], precise: bool, res: &
         next += 1;
         active += 1;
     }
+    // A lane's step is a unit of the ray's work ([`cost`]), added once.
+    let mut steps = 0u64;
     while active > 0 {
+        steps += active as u64;
         let mut x = [lanes[0].x; LANES];
         for l in 1..active {
             x[l] = lanes[l].x;
@@ -560,6 +564,7 @@ fn newton_lanes<const FMA: bool>(q: &Poly, tasks: &[Task], precise: bool, res: &
             }
         }
     }
+    cost::add(steps);
 }
 
 /// One step of Laguerre's method (Newton's once the values are

@@ -1,5 +1,6 @@
 //! Arbitrary output variables for comparisons and tests: primary-hit depth,
-//! normal, object id and hit mask, from one ray through each pixel center.
+//! normal, object id, hit mask and work done, from one ray through each
+//! pixel center.
 
 use crate::accel::Accel;
 use crate::math::DVec3;
@@ -17,10 +18,11 @@ pub enum Aov {
     Error,
     Id,
     Hit,
+    Cost,
 }
 
 impl Aov {
-    pub const ALL: [Aov; 7] = [
+    pub const ALL: [Aov; 8] = [
         Aov::Color,
         Aov::Depth,
         Aov::Normal,
@@ -28,7 +30,15 @@ impl Aov {
         Aov::Error,
         Aov::Id,
         Aov::Hit,
+        Aov::Cost,
     ];
+
+    /// Whether an EXR without `--aov` holds it: every AOV but cost, which
+    /// traces each pixel's ray a second time, uncull'd
+    /// ([`crate::render::cost`]).
+    pub fn in_default_exr(self) -> bool {
+        self != Aov::Cost
+    }
 
     pub fn name(self) -> &'static str {
         match self {
@@ -39,6 +49,7 @@ impl Aov {
             Aov::Error => "error",
             Aov::Id => "id",
             Aov::Hit => "hit",
+            Aov::Cost => "cost",
         }
     }
 
@@ -56,6 +67,9 @@ impl Aov {
             }
             Aov::Id => "a color per object (instance and geometry)",
             Aov::Hit => "white where a primary ray hits, black elsewhere",
+            Aov::Cost => {
+                "work along the ray: one unit per primitive whose box it enters plus its root-finder, interval, march and span steps (in EXR: the count; in PNG: heat, black = 0, white = the image's maximum)"
+            }
         }
     }
 }
@@ -70,7 +84,7 @@ impl std::str::FromStr for Aov {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {
         Aov::ALL.into_iter().find(|a| a.name() == s).ok_or_else(|| {
-            format!("unknown AOV `{s}` (color, depth, normal, position, error, id or hit)")
+            format!("unknown AOV `{s}` (color, depth, normal, position, error, id, hit or cost)")
         })
     }
 }
@@ -115,6 +129,7 @@ pub fn aov_value(
         (Aov::Id, Some(h)) => id_color(h.prim.instance, h.prim.geometry),
         (_, None) => DVec3::ZERO,
         (Aov::Color, Some(_)) => unreachable!("color is shaded by the integrator"),
+        (Aov::Cost, Some(_)) => unreachable!("cost is counted by render::cost"),
     }
 }
 

@@ -12,6 +12,7 @@ use crate::accel::Accel;
 use crate::csg::MAX_DEPTH;
 use crate::math::DVec3;
 use crate::render::aov::{aov_value, normalize_depth, Aov};
+use crate::render::cost::{heat_color, CostProbe, CostTotals};
 use crate::render::film::Film;
 use crate::render::integrator::{Integrator, RayCount};
 use crate::render::light_sample::{lens_sample, pixel_seed};
@@ -37,6 +38,8 @@ pub struct RenderStats {
     pub elapsed: Duration,
     pub rays: RayCount,
     pub threads: usize,
+    /// The totals of the cost AOV, when it was rendered.
+    pub cost: Option<CostTotals>,
 }
 
 impl RenderStats {
@@ -135,7 +138,8 @@ pub fn render_with_progress(
 
 /// Renders the pixels of `window` (inside the `req.width` x `req.height`
 /// image) to a film of the window's size: each pixel bit for bit that of
-/// the whole image, except depth, which is normalised over the window.
+/// the whole image, except depth and cost, which are normalised over the
+/// window.
 pub fn render_window(
     scene: &Scene,
     accel: &dyn Accel,
@@ -144,6 +148,9 @@ pub fn render_window(
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<(Film, RenderStats), RenderError> {
     let frame = camera_frame(scene, req)?;
+    if req.aov == Aov::Cost {
+        return render_cost_heat(scene, req, &frame, window, progress);
+    }
     let integrator = Integrator { scene, accel };
     let spp = req.spp.max(1);
     let seeded = needs_seeds(&integrator, &frame);
@@ -161,6 +168,32 @@ pub fn render_window(
         normalize_depth(&mut film.pixels);
     }
     Ok((film, stats))
+}
+
+/// The cost AOV as a heat map over `window`, normalised to its maximum
+/// (in the stats).
+fn render_cost_heat(
+    scene: &Scene,
+    req: &RenderRequest,
+    frame: &CameraFrame,
+    window: PixelBounds,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<(Film, RenderStats), RenderError> {
+    let probe = CostProbe::new(scene.world.clone());
+    let (costs, mut stats) = trace_window(req.threads, window, progress, &|x, y, count| {
+        count.primary += 1;
+        pixel_cost(&probe, frame, x, y)
+    })?;
+    let totals = CostTotals::of(costs.iter().copied());
+    stats.cost = Some(totals);
+    let mut film = Film::new(window.width(), window.height(), false);
+    film.pixels = costs.iter().map(|&c| heat_color(c, totals.max)).collect();
+    Ok((film, stats))
+}
+
+/// The cost of the ray through the center of pixel (x, y).
+pub(crate) fn pixel_cost(probe: &CostProbe, frame: &CameraFrame, x: u32, y: u32) -> u64 {
+    probe.ray_cost(&frame.ray(x as f64 + 0.5, y as f64 + 0.5))
 }
 
 pub(crate) fn camera_frame(scene: &Scene, req: &RenderRequest) -> Result<CameraFrame, RenderError> {
@@ -279,6 +312,7 @@ pub(crate) fn trace_window<T: Send>(
             elapsed,
             rays,
             threads: pool.current_num_threads(),
+            cost: None,
         },
     ))
 }

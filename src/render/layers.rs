@@ -12,6 +12,7 @@
 //! | error | `error.Y` | bound on the absolute error of the hit point per component (the root finder's and the transforms'), 0 on a miss (f32) |
 //! | id | `id.instance` `id.geometry` | the object, `u32::MAX` on a miss (u32) |
 //! | hit | `hit.Y` | 1 where the ray hits, 0 elsewhere (f32) |
+//! | cost | `cost.Y` | units of work along the ray ([`crate::render::cost`]), 0 where it enters no primitive's box (u32, saturating) |
 //!
 //! The AOVs come from the ray through the pixel center (as
 //! [`crate::render::gbuffer`] traces it); the beauty from the pixel's
@@ -20,8 +21,10 @@
 use crate::accel::Accel;
 use crate::math::DVec3;
 use crate::render::aov::Aov;
+use crate::render::cost::{CostProbe, CostTotals};
 use crate::render::driver::{
-    camera_frame, needs_seeds, shade, trace_window, RenderError, RenderRequest, RenderStats,
+    camera_frame, needs_seeds, pixel_cost, shade, trace_window, RenderError, RenderRequest,
+    RenderStats,
 };
 use crate::render::gbuffer::{surfel, Surfel};
 use crate::render::integrator::Integrator;
@@ -74,6 +77,7 @@ impl Layers {
 struct PixelLayers {
     color: DVec3,
     surfel: Option<Surfel>,
+    cost: u64,
 }
 
 /// Renders `aovs` (color among them for the beauty) over `window` of the
@@ -90,9 +94,12 @@ pub fn render_layers(
     let integrator = Integrator { scene, accel };
     let spp = req.spp.max(1);
     let color = aovs.contains(&Aov::Color);
-    let hits = aovs.iter().any(|&a| a != Aov::Color);
+    let hits = aovs.iter().any(|&a| a != Aov::Color && a != Aov::Cost);
+    let probe = aovs
+        .contains(&Aov::Cost)
+        .then(|| CostProbe::new(scene.world.clone()));
     let seeded = needs_seeds(&integrator, &frame);
-    let (pixels, stats) =
+    let (pixels, mut stats) =
         trace_window(req.threads, window, progress, &|x, y, count| PixelLayers {
             color: if color {
                 shade(&integrator, &frame, seeded, (x, y), spp, count)
@@ -105,7 +112,16 @@ pub fn render_layers(
             } else {
                 None
             },
+            cost: probe.as_ref().map_or(0, |probe| {
+                if !hits && !color {
+                    count.primary += 1;
+                }
+                pixel_cost(probe, &frame, x, y)
+            }),
         })?;
+    if probe.is_some() {
+        stats.cost = Some(CostTotals::of(pixels.iter().map(|p| p.cost)));
+    }
     let f32s = |name: &str, f: &dyn Fn(&PixelLayers) -> f64| Channel {
         name: name.to_string(),
         samples: Samples::F32(pixels.iter().map(|p| f(p) as f32).collect()),
@@ -145,6 +161,9 @@ pub fn render_layers(
                 }));
             }
             Aov::Hit => channels.push(f32s("hit.Y", &on_hit(|_| 1.0, 0.0))),
+            Aov::Cost => channels.push(u32s("cost.Y", &|p| {
+                u32::try_from(p.cost).unwrap_or(u32::MAX)
+            })),
         }
     }
     channels.sort_by(|a, b| a.name.cmp(&b.name));

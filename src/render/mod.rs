@@ -5,6 +5,7 @@
 
 pub mod aov;
 pub mod compare;
+pub mod cost;
 pub mod driver;
 pub mod exr;
 pub mod film;

@@ -40,6 +40,11 @@ pub(super) struct Sequence<'a> {
 }
 
 impl Sequence<'_> {
+    /// The number of members.
+    pub fn len(&self) -> usize {
+        self.ends.len()
+    }
+
     /// Sign changes of the sequence at `x`.
     #[inline]
     pub fn sign_changes(&self, x: f64) -> usize {

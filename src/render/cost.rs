@@ -1,0 +1,123 @@
+//! The cost AOV: how much work the shapes along a pixel's centre ray do.
+//!
+//! **Unit.** One unit per primitive test plus the steps the shape's own
+//! search counts ([`crate::math::cost`]): root-finder iterations, interval
+//! enclosures of an implicit surface, march and bisection steps of a
+//! distance-estimated fractal, blob span solves, CSG span merges.
+//!
+//! **Which work.** Every primitive whose own f64 box the ray `[0, ∞)`
+//! enters is tested over the whole ray, nothing culled. A render's closest-
+//! hit query does less (it shrinks its far bound as it finds hits, and which
+//! primitive comes first is the accelerator's order), and that order is
+//! exactly what differs between Embree and the BVH backend and between their
+//! build settings. Counting the uncull'd candidates makes the value a
+//! function of the scene and the ray alone: the same for any thread count
+//! and either `--backend`, and on a ray that meets a single primitive equal
+//! to the work of the render's own query. The candidates come from a BVH of
+//! this module's own (the pure-Rust backend's traversal), built only when
+//! the AOV is asked for; the f64 box test decides, so the tree's leaf
+//! grouping does not matter. Shadow rays are not counted: the value
+//! describes the geometry a pixel looks at, not the lights.
+//!
+//! A ray that enters no primitive's box costs 0; one that crosses a box
+//! and misses the shape costs at least 1.
+
+use std::sync::Arc;
+
+use obvhs::bvh2::Bvh2;
+
+use crate::accel::bvh::BvhAccel;
+use crate::math::{cost, DVec3, Ray};
+use crate::world::World;
+
+/// The candidates of every ray and the shapes to test them with.
+pub struct CostProbe {
+    world: Arc<World>,
+    bvh: BvhAccel<Bvh2>,
+}
+
+impl CostProbe {
+    pub fn new(world: Arc<World>) -> Self {
+        let bvh = BvhAccel::build(world.clone());
+        Self { world, bvh }
+    }
+
+    /// The units of work along `ray` (see the [module docs](self)).
+    pub fn ray_cost(&self, ray: &Ray) -> u64 {
+        let mut total = 0u64;
+        self.bvh
+            .for_each_candidate(ray, 0.0, f64::INFINITY, |prim, object_ray| {
+                let geometry = self.world.geometry(prim);
+                let p = prim.prim as usize;
+                if geometry
+                    .prim_bounds(p)
+                    .ray_range(object_ray, 0.0, f64::INFINITY)
+                    .is_none()
+                {
+                    return;
+                }
+                let (_, work) = cost::measure(|| {
+                    geometry.intersect_before(p, object_ray, 0.0, f64::INFINITY, f64::INFINITY)
+                });
+                total = total.saturating_add(1).saturating_add(work);
+            });
+        total
+    }
+}
+
+/// Per-image totals of a cost AOV.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct CostTotals {
+    /// The sum over the pixels.
+    pub total: u64,
+    /// The largest pixel's: the top of the false-colour scale.
+    pub max: u64,
+}
+
+impl CostTotals {
+    pub fn of(costs: impl IntoIterator<Item = u64>) -> Self {
+        costs.into_iter().fold(Self::default(), |a, c| Self {
+            total: a.total.saturating_add(c),
+            max: a.max.max(c),
+        })
+    }
+}
+
+/// The false-colour ramp of a cost: black at 0, then blue, magenta, red,
+/// yellow and white at `max` (linear in the cost, so twice the colour
+/// distance is twice the work).
+pub fn heat_color(cost: u64, max: u64) -> DVec3 {
+    const STOPS: [DVec3; 6] = [
+        DVec3::new(0.0, 0.0, 0.0),
+        DVec3::new(0.0, 0.0, 1.0),
+        DVec3::new(1.0, 0.0, 1.0),
+        DVec3::new(1.0, 0.0, 0.0),
+        DVec3::new(1.0, 1.0, 0.0),
+        DVec3::new(1.0, 1.0, 1.0),
+    ];
+    if max == 0 || cost == 0 {
+        return STOPS[0];
+    }
+    let s = (cost.min(max) as f64 / max as f64) * (STOPS.len() - 1) as f64;
+    let i = (s.floor() as usize).min(STOPS.len() - 2);
+    STOPS[i].lerp(STOPS[i + 1], s - i as f64)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn heat_ramp_ends() {
+        assert_eq!(heat_color(0, 10), DVec3::ZERO);
+        assert_eq!(heat_color(10, 10), DVec3::ONE);
+        assert_eq!(heat_color(5, 0), DVec3::ZERO);
+        assert_eq!(heat_color(2, 10), DVec3::new(0.0, 0.0, 1.0));
+    }
+
+    #[test]
+    fn totals() {
+        let t = CostTotals::of([0, 3, 7, 2]);
+        assert_eq!(t, CostTotals { total: 12, max: 7 });
+    }
+}
