@@ -75,7 +75,11 @@ fn the_cost_layer_is_zero_off_every_box_and_higher_on_the_fractal() {
     let l = layers(&out);
     let names: Vec<&str> = l.channels.iter().map(|c| c.name.as_str()).collect();
     assert_eq!(names, ["cost.Y", "hit.Y", "id.geometry", "id.instance"]);
-    let (cost, hit, geom) = (u32s(&l, "cost.Y"), f32s(&l, "hit.Y"), u32s(&l, "id.geometry"));
+    let (cost, hit, geom) = (
+        u32s(&l, "cost.Y"),
+        f32s(&l, "hit.Y"),
+        u32s(&l, "id.geometry"),
+    );
     assert_eq!(cost.len(), 64 * 32);
     // The corners' rays enter no box: no work.
     for i in [0, 63, 64 * 31, 64 * 32 - 1] {
@@ -113,7 +117,9 @@ fn json_reports_the_layer_totals_and_the_png_is_a_normalised_heat_map() {
     let d = tempfile::tempdir().unwrap();
     let s = scene(d.path());
     let exr = path(d.path(), "c.exr");
-    let o = ok(&["render", &s, "-o", &exr, "--aov", "cost", "--json", "--quiet"]);
+    let o = ok(&[
+        "render", &s, "-o", &exr, "--aov", "cost", "--json", "--quiet",
+    ]);
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let l = layers(&exr);
     let cost = u32s(&l, "cost.Y");
@@ -124,7 +130,14 @@ fn json_reports_the_layer_totals_and_the_png_is_a_normalised_heat_map() {
     assert!(total > max && max > 0);
 
     // Without the cost AOV the summary has no cost.
-    let o = ok(&["render", &s, "-o", &path(d.path(), "n.png"), "--json", "--quiet"]);
+    let o = ok(&[
+        "render",
+        &s,
+        "-o",
+        &path(d.path(), "n.png"),
+        "--json",
+        "--quiet",
+    ]);
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert!(v.get("cost").is_none(), "{v}");
 

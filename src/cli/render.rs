@@ -230,7 +230,10 @@ fn outputs(args: &RenderArgs, format: ImageFormat, partial: bool) -> Result<Vec<
         .collect();
     if format == ImageFormat::Exr {
         if aovs.is_empty() {
-            aovs = Aov::ALL.into_iter().filter(|a| a.in_default_exr()).collect();
+            aovs = Aov::ALL
+                .into_iter()
+                .filter(|a| a.in_default_exr())
+                .collect();
         }
         return Ok(aovs);
     }

@@ -34,7 +34,7 @@ impl Aov {
     ];
 
     /// Whether an EXR without `--aov` holds it: every AOV but cost, which
-    /// traces each pixel's ray a second time, uncull'd
+    /// traces each pixel's ray a second time, unculled
     /// ([`crate::render::cost`]).
     pub fn in_default_exr(self) -> bool {
         self != Aov::Cost

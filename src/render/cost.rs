@@ -1,23 +1,29 @@
 //! The cost AOV: how much work the shapes along a pixel's centre ray do.
 //!
-//! **Unit.** One unit per primitive test plus the steps the shape's own
-//! search counts ([`crate::math::cost`]): root-finder iterations, interval
-//! enclosures of an implicit surface, march and bisection steps of a
-//! distance-estimated fractal, blob span solves, CSG span merges.
+//! **Unit.** One unit per primitive tested plus the steps its search counts
+//! ([`crate::math::cost`]): polynomial solves and the iterative solvers'
+//! steps (Laguerre iterations, Sturm sequence members and evaluations,
+//! regula-falsi steps), interval enclosures and Newton steps of an implicit
+//! surface, march and bisection steps of a distance-estimated fractal, nodes
+//! of a recursive fractal, blob spans and their enclosures, CSG span ends
+//! merged.
 //!
 //! **Which work.** Every primitive whose own f64 box the ray `[0, ∞)`
-//! enters is tested over the whole ray, nothing culled. A render's closest-
-//! hit query does less (it shrinks its far bound as it finds hits, and which
-//! primitive comes first is the accelerator's order), and that order is
-//! exactly what differs between Embree and the BVH backend and between their
-//! build settings. Counting the uncull'd candidates makes the value a
-//! function of the scene and the ray alone: the same for any thread count
-//! and either `--backend`, and on a ray that meets a single primitive equal
-//! to the work of the render's own query. The candidates come from a BVH of
-//! this module's own (the pure-Rust backend's traversal), built only when
-//! the AOV is asked for; the f64 box test decides, so the tree's leaf
-//! grouping does not matter. Shadow rays are not counted: the value
-//! describes the geometry a pixel looks at, not the lights.
+//! enters is tested over the whole ray, nothing culled. A render's
+//! closest-hit query does less: it shrinks its far bound as it finds hits,
+//! and which primitive comes first is the accelerator's order, exactly what
+//! differs between Embree and the BVH backend (and between their build
+//! settings; Embree's triangles are not even offered to the shape code
+//! unless its f32 test hits). Counting the unculled candidates makes the
+//! value a function of the scene and the ray alone: the same for any thread
+//! count and either `--backend`. On a ray that enters a single primitive's
+//! box it is the work of the render's own query plus one.
+//!
+//! The candidates come from a BVH of this module's own (the pure-Rust
+//! backend's traversal), built only when the AOV is asked for; the f64 box
+//! test decides, so the tree's leaf grouping does not matter. Shadow rays
+//! are not counted: the value describes the geometry a pixel looks at, not
+//! the lights.
 //!
 //! A ray that enters no primitive's box costs 0; one that crosses a box
 //! and misses the shape costs at least 1.
@@ -106,6 +112,57 @@ pub fn heat_color(cost: u64, max: u64) -> DVec3 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::accel::{build, Backend};
+    use crate::poly::Solver;
+    use crate::scene::SceneBuilder;
+    use crate::shapes::sphere::Sphere;
+    use crate::shapes::torus::Torus;
+
+    /// Rays that enter the torus's box: hit, through the hole, grazing.
+    #[test]
+    fn a_lone_primitive_costs_what_the_render_query_does() {
+        let mut b = SceneBuilder::new();
+        b.shape(
+            Torus::new(1.0, 0.3, Solver::Auto),
+            SceneBuilder::DEFAULT_MATERIAL,
+        );
+        let world = b.build().world;
+        let probe = CostProbe::new(world.clone());
+        let accel = build(world, Backend::Bvh).unwrap();
+        let from = DVec3::new(0.3, 4.0, 2.5);
+        for target in [
+            DVec3::new(1.0, 0.0, 0.0),
+            DVec3::new(0.0, 0.9, 0.25),
+            DVec3::new(0.0, 0.0, 0.0),
+            DVec3::new(1.31, 0.0, 0.2),
+        ] {
+            let ray = Ray::new(from, target - from);
+            let (_, render) = cost::measure(|| accel.intersect(&ray, 0.0, f64::INFINITY));
+            // The probe adds the primitive test itself.
+            assert_eq!(probe.ray_cost(&ray), render + 1, "toward {target}");
+            assert!(render >= 1, "a solve is counted");
+        }
+        // Nothing in the way: no work.
+        let away = Ray::new(from, DVec3::new(0.0, 1.0, 0.0));
+        assert_eq!(probe.ray_cost(&away), 0);
+    }
+
+    #[test]
+    fn every_box_on_the_ray_counts_not_only_the_nearest() {
+        let mut b = SceneBuilder::new();
+        for z in [0.0, -3.0, -6.0] {
+            b.shape(
+                Sphere::new(DVec3::new(0.0, 0.0, z), 1.0),
+                SceneBuilder::DEFAULT_MATERIAL,
+            );
+        }
+        let probe = CostProbe::new(b.build().world);
+        let down = Ray::new(DVec3::new(0.0, 0.0, 5.0), DVec3::new(0.0, 0.0, -1.0));
+        assert_eq!(probe.ray_cost(&down), 3);
+        // Inside the boxes' corners, outside the spheres: tested, missed.
+        let corner = Ray::new(DVec3::new(0.9, 0.9, 5.0), DVec3::new(0.0, 0.0, -1.0));
+        assert_eq!(probe.ray_cost(&corner), 3);
+    }
 
     #[test]
     fn heat_ramp_ends() {
