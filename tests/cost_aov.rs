@@ -177,6 +177,16 @@ fn cost_of(dir: &Path, name: &str, extra: &[&str]) -> Vec<u32> {
     u32s(&layers(&out), "cost.Y").to_vec()
 }
 
+/// Fails with the number of pixels whose counts differ.
+fn same(a: &[u32], b: &[u32], name: &str, what: &str) {
+    let differ = a.iter().zip(b).filter(|(x, y)| x != y).count();
+    assert!(
+        a.len() == b.len() && differ == 0,
+        "{name}: {what}: {differ} of {} pixels differ",
+        a.len()
+    );
+}
+
 #[test]
 fn the_counts_do_not_depend_on_threads_or_backend() {
     let d = tempfile::tempdir().unwrap();
@@ -186,10 +196,10 @@ fn the_counts_do_not_depend_on_threads_or_backend() {
         let one = cost_of(d.path(), name, &["--threads", "1", "--backend", "bvh"]);
         let two = cost_of(d.path(), name, &["--threads", "2", "--backend", "bvh"]);
         assert!(one.iter().any(|&c| c > 1), "{name}: no work counted");
-        assert_eq!(one, two, "{name}: threads");
+        same(&one, &two, name, "threads 1 and 2");
         if rootray::accel::Backend::available().contains(&rootray::accel::Backend::Embree) {
             let embree = cost_of(d.path(), name, &["--threads", "2", "--backend", "embree"]);
-            assert_eq!(one, embree, "{name}: backends");
+            same(&one, &embree, name, "bvh and embree");
         }
     }
 }
