@@ -401,10 +401,11 @@ fn render_scene(
             format!("; heat scale: black = 0, white = {} units", cost.max)
         };
         eprintln!(
-            "cost: {} work units in all, {} at most per pixel, {:.1} per pixel on average{scale}",
+            "cost: {} work units in all, {} at most per pixel, {:.1} per pixel on average (probe BVH built in {:.3} s){scale}",
             cost.total,
             cost.max,
-            cost.total as f64 / window.area().max(1) as f64
+            cost.total as f64 / window.area().max(1) as f64,
+            cost.probe_build.as_secs_f64()
         );
     }
     if args.json {
@@ -440,6 +441,7 @@ fn render_scene(
                 "unit": "primitive tests plus search steps along the pixel's centre ray",
                 "total": c.total,
                 "max_per_pixel": c.max,
+                "probe_build_seconds": c.probe_build.as_secs_f64(),
             });
         }
         super::json::print(&summary);

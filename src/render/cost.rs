@@ -29,6 +29,7 @@
 //! and misses the shape costs at least 1.
 
 use std::sync::Arc;
+use std::time::{Duration, Instant};
 
 use obvhs::bvh2::Bvh2;
 
@@ -40,12 +41,24 @@ use crate::world::World;
 pub struct CostProbe {
     world: Arc<World>,
     bvh: BvhAccel<Bvh2>,
+    build_time: Duration,
 }
 
 impl CostProbe {
     pub fn new(world: Arc<World>) -> Self {
+        let start = Instant::now();
         let bvh = BvhAccel::build(world.clone());
-        Self { world, bvh }
+        Self {
+            world,
+            bvh,
+            build_time: start.elapsed(),
+        }
+    }
+
+    /// The time its BVH took to build (a stage of its own: the render's
+    /// time covers the tracing only).
+    pub fn build_time(&self) -> Duration {
+        self.build_time
     }
 
     /// The units of work along `ray` (see the [module docs](self)).
@@ -78,14 +91,21 @@ pub struct CostTotals {
     pub total: u64,
     /// The largest pixel's: the top of the false-colour scale.
     pub max: u64,
+    /// [`CostProbe::build_time`].
+    pub probe_build: Duration,
 }
 
 impl CostTotals {
-    pub fn of(costs: impl IntoIterator<Item = u64>) -> Self {
-        costs.into_iter().fold(Self::default(), |a, c| Self {
-            total: a.total.saturating_add(c),
-            max: a.max.max(c),
-        })
+    /// The totals of `costs`, counted with `probe`.
+    pub fn of(probe: &CostProbe, costs: impl IntoIterator<Item = u64>) -> Self {
+        let (total, max) = costs
+            .into_iter()
+            .fold((0u64, 0u64), |(t, m), c| (t.saturating_add(c), m.max(c)));
+        Self {
+            total,
+            max,
+            probe_build: probe.build_time(),
+        }
     }
 }
 
@@ -174,7 +194,9 @@ mod tests {
 
     #[test]
     fn totals() {
-        let t = CostTotals::of([0, 3, 7, 2]);
-        assert_eq!(t, CostTotals { total: 12, max: 7 });
+        let probe = CostProbe::new(SceneBuilder::new().build().world);
+        let t = CostTotals::of(&probe, [0, 3, 7, 2]);
+        assert_eq!((t.total, t.max), (12, 7));
+        assert_eq!(t.probe_build, probe.build_time());
     }
 }

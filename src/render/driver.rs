@@ -184,7 +184,7 @@ fn render_cost_heat(
         count.primary += 1;
         pixel_cost(&probe, frame, x, y)
     })?;
-    let totals = CostTotals::of(costs.iter().copied());
+    let totals = CostTotals::of(&probe, costs.iter().copied());
     stats.cost = Some(totals);
     let mut film = Film::new(window.width(), window.height(), false);
     film.pixels = costs.iter().map(|&c| heat_color(c, totals.max)).collect();

@@ -119,8 +119,8 @@ pub fn render_layers(
                 pixel_cost(probe, &frame, x, y)
             }),
         })?;
-    if probe.is_some() {
-        stats.cost = Some(CostTotals::of(pixels.iter().map(|p| p.cost)));
+    if let Some(probe) = &probe {
+        stats.cost = Some(CostTotals::of(probe, pixels.iter().map(|p| p.cost)));
     }
     let f32s = |name: &str, f: &dyn Fn(&PixelLayers) -> f64| Channel {
         name: name.to_string(),
