@@ -190,9 +190,10 @@ fn same(a: &[u32], b: &[u32], name: &str, what: &str) {
 #[test]
 fn the_counts_do_not_depend_on_threads_or_backend() {
     let d = tempfile::tempdir().unwrap();
-    // Overlapping boxes (CSG operands, instances, blob components): the
-    // scenes where a backend's traversal order would show.
-    for name in ["csg.kdl", "instances.kdl", "blob-1000.kdl"] {
+    // Overlapping boxes (CSG operands, instances, blob components) and
+    // triangle meshes (Embree tests its triangles natively): the scenes
+    // where a backend's own traversal would show.
+    for name in ["csg.kdl", "instances.kdl", "blob-1000.kdl", "meshes.kdl"] {
         let one = cost_of(d.path(), name, &["--threads", "1", "--backend", "bvh"]);
         let two = cost_of(d.path(), name, &["--threads", "2", "--backend", "bvh"]);
         assert!(one.iter().any(|&c| c > 1), "{name}: no work counted");

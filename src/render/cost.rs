@@ -5,8 +5,9 @@
 //! steps (Laguerre iterations, Sturm sequence members and evaluations,
 //! regula-falsi steps), interval enclosures and Newton steps of an implicit
 //! surface, march and bisection steps of a distance-estimated fractal, nodes
-//! of a recursive fractal, blob spans and their enclosures, CSG span ends
-//! merged.
+//! of a recursive fractal, mipmap blocks of a terrain, blob spans and their
+//! enclosures, CSG span ends merged. A sphere, plane or triangle test is the
+//! primitive's one unit.
 //!
 //! **Which work.** Every primitive whose own f64 box the ray `[0, ∞)`
 //! enters is tested over the whole ray, nothing culled. A render's

@@ -15,7 +15,7 @@
 
 use smallvec::SmallVec;
 
-use crate::math::{Aabb, DVec3, Ray};
+use crate::math::{cost, Aabb, DVec3, Ray};
 use crate::shapes::mesh::{v3, watertight_triangle, TriangleCrossing};
 use crate::shapes::{Shape, SurfaceHit};
 
@@ -110,10 +110,13 @@ impl Terrain {
         stack.push((top, 0, 0, t0));
         let mut best: Option<CellHit> = None;
         let mut t_best = t_max;
+        // A block visited is a unit of the ray's work ([`cost`]), added once.
+        let mut visited = 0u64;
         while let Some((level, a, b, t_enter)) = stack.pop() {
             if t_enter > t_best {
                 continue;
             }
+            visited += 1;
             if level == 0 {
                 for tri in HeightGrid::cell_triangles(a, b) {
                     let p = tri.map(|(i, j)| v3(self.grid.vertex(i, j)));
@@ -121,6 +124,7 @@ impl Terrain {
                         t_best = c.t;
                         best = Some((c, tri));
                         if any {
+                            cost::add(visited);
                             return best;
                         }
                     }
@@ -152,6 +156,7 @@ impl Terrain {
                     .map(|(ca, cb, t)| (level - 1, ca, cb, t)),
             );
         }
+        cost::add(visited);
         best
     }
 }
