@@ -108,7 +108,9 @@ pub fn id_color(instance: u32, geometry: u32) -> DVec3 {
 /// The display value of a non-color AOV for a pixel. Depth is returned raw
 /// (t, or infinity on a miss) and normalised over the image afterwards;
 /// position and error are returned raw (they have no display mapping: the
-/// command line writes them to EXR only).
+/// command line writes them to EXR only). Color and cost are not values of
+/// one hit: the integrator shades the one, [`crate::render::cost`] counts
+/// the other (both through [`crate::render::driver::render_window`]).
 pub fn aov_value(
     aov: Aov,
     scene: &Scene,
