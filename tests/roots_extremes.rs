@@ -5,7 +5,7 @@
 //! roots of the f64 polynomial (`rootray::bench::extremes`). Set
 //! `ROOTRAY_STRESS=1` for 20x more cases.
 
-use rootray::bench::suites::{generate, Case, SuiteKind};
+use rootray::bench::suites::{generate, reference_roots_dd, root_condition, Case, SuiteKind};
 use rootray::poly::{DoubleDouble, Poly, SolveMode, Solver};
 
 fn count(base: usize) -> usize {
@@ -229,4 +229,109 @@ fn grazing_degree_ten_on_both_sides_of_the_line() {
             );
         }
     }
+}
+
+/// Every solver in both modes finds exactly the real roots `want` of `p`
+/// on `[t0, t1]` (the double-double reference, checked here), each to
+/// `max(1e-12, 16 u cond)` relative as the suites judge it.
+fn assert_near_double_roots(p: &[f64], t0: f64, t1: f64, want: &[f64]) {
+    let dd: Vec<DoubleDouble> = p.iter().map(|&v| DoubleDouble::new(v)).collect();
+    let mut reference = reference_roots_dd(&dd, t0, t1);
+    reference.sort_by(f64::total_cmp);
+    assert_eq!(reference, want, "the double-double reference");
+    let poly = Poly::new(p);
+    let u = f64::EPSILON / 2.0;
+    for (s, mode, r) in solve_all(p, t0, t1) {
+        let want = match mode {
+            SolveMode::All => want,
+            SolveMode::First => &want[..1],
+        };
+        assert_eq!(r.len(), want.len(), "{s} {mode:?} {r:?}");
+        for (x, w) in r.iter().zip(want) {
+            let tol = (16.0 * u * root_condition(&poly, *w)).max(1e-12);
+            assert!(
+                (x - w).abs() <= tol * w.abs(),
+                "{s} {mode:?} {r:?}, tolerance {tol:e}"
+            );
+        }
+    }
+}
+
+/// A quartic from the `near-double` family (stress run) with a real pair
+/// `7.3e-6` apart at 4.48: its factorisation was accepted with a backward
+/// error that put the pair `3.2e-6` apart, and the polish could not move
+/// seeds from inside the pair (each Newton step overshoots to a larger
+/// residual); the pair is now seeded from the compensated local model.
+#[test]
+fn quartic_near_double_pair_from_an_inexact_factor() {
+    assert_near_double_roots(
+        &[
+            541.5985895561704,
+            -435.38380884176496,
+            133.4856036642019,
+            -18.606486587036294,
+            1.0,
+        ],
+        0.0,
+        8.0,
+        &[4.4813152342343265, 4.481322565493931],
+    );
+}
+
+/// Degree 12 (`near-double` stress case): a real pair `3.7e-6` apart at
+/// 2.61 where Laguerre stopped at the pair's midpoint off the axis
+/// (`2.6138792 + 5.3e-6 i`, inside its convergence disc) and deflated it
+/// as a conjugate pair: both roots were lost.
+#[test]
+fn laguerre_near_double_pair_degree_twelve() {
+    assert_near_double_roots(
+        &[
+            -10740480.322634699,
+            -6000058.527622003,
+            20588606.60617305,
+            -16875482.068913303,
+            8491654.563016566,
+            -3093185.5366717223,
+            858152.4366864992,
+            -188354.90200595092,
+            32567.490305234493,
+            -4396.208611436071,
+            445.1886939404117,
+            -30.108568549573913,
+            1.0,
+        ],
+        0.0,
+        8.0,
+        &[2.6138773358744563, 2.613881034987032, 7.624517776630153],
+    );
+}
+
+/// Degree 16 (`near-double` stress case): a real pair `2.1e-5` apart at
+/// 0.669, the same Laguerre stop between the pair (`0.6693652 - 5.5e-6 i`).
+#[test]
+fn laguerre_near_double_pair_degree_sixteen() {
+    assert_near_double_roots(
+        &[
+            0.052759350731365805,
+            -0.6859457026592032,
+            4.399662371930474,
+            -18.549205106275693,
+            57.677008712128426,
+            -140.42310716777808,
+            276.8951953266019,
+            -450.5003378781699,
+            609.7392513832569,
+            -686.7018936623986,
+            639.1475573793663,
+            -484.69202498939205,
+            292.5219667040008,
+            -135.3425700269009,
+            45.12428644726677,
+            -9.661439703152318,
+            1.0,
+        ],
+        0.0,
+        1.0,
+        &[0.6693547830310047, 0.6693756357470203],
+    );
 }

@@ -496,31 +496,40 @@ pub(crate) fn binary_exponent(x: f64) -> Option<i32> {
 }
 
 /// Decides a near-double pair of `p` at the vertex `m` of a factor with
-/// discriminant `disc`. Candidates: `m ± sqrt(disc)` from the factor, or,
-/// when the factor says complex, the roots of the local model
-/// `p(m) + p'(m) s + p''(m)/2 s²` (compensated value and slope). After the
-/// polish they are kept if compensated Horner, with its error bound, shows
-/// `p` with opposite signs between them and beyond them. Otherwise `m` is a
-/// tangent root if [`Poly::touches_zero`] holds there, like every other
-/// tangent. Inlined into the closed forms' FMA-compiled callers, whose
-/// compensated evaluations it shares (compiled on its own it called libm's
-/// `fma` and the feature dispatch on every evaluation).
+/// discriminant `disc`. Candidates: the roots of the local model
+/// `p(m) + p'(m) s + p''(m)/2 s²` (compensated value, slope), or, when
+/// that model has no real roots, `m ± sqrt(disc)` from the factor. After
+/// the polish they are kept if compensated Horner, with its error bound,
+/// shows `p` with opposite signs between them and beyond them. Otherwise
+/// `m` is a tangent root if [`Poly::touches_zero`] holds there, like every
+/// other tangent. Inlined into the closed forms' FMA-compiled callers,
+/// whose compensated evaluations it shares (compiled on its own it called
+/// libm's `fma` and the feature dispatch on every evaluation).
+///
+/// The local model comes first because the factor's discriminant is only
+/// as good as the factorisation's backward error, which [`quartic`]
+/// accepts up to `1e-12` of the coefficients: for a pair `2δ` apart that
+/// is an error of order `1e-12 / δ²` relative in `δ²` (a pair `7.3e-6`
+/// apart came out `3.2e-6` apart). The polish cannot repair such a seed
+/// from inside the pair: there Newton's step overshoots past the root to a
+/// larger residual, which the polish refuses (it reads that as a point
+/// outside Newton's basin). The model's value is compensated (error about
+/// `u² Σ|c_i||m|^i`) and its cubic term is `δ/|m|` relative below the
+/// others: a seed within a small fraction of `δ` of each root, from which
+/// the polish converges.
 #[inline(always)]
 pub(crate) fn near_pair(p: &[f64], m: f64, disc: f64, accepted: Accepted, out: &mut Roots) {
-    let (s1, s2) = if disc >= 0.0 {
-        (-disc.sqrt(), disc.sqrt())
-    } else {
-        let (v, d, _) = compensated_body(p, m);
-        // p''(m)/2 by Horner on the coefficients c_j C(j, 2).
-        let half_second = (2..p.len())
-            .rev()
-            .fold(0.0, |acc, j| acc * m + p[j] * BINOM[j][2]);
-        let mut local = Found::default();
-        quadratic(half_second, d, v, 1.0, &mut local);
-        match *local.roots {
-            [a, b] => (a.min(b), a.max(b)),
-            _ => (0.0, 0.0),
-        }
+    let (v, d, _) = compensated_body(p, m);
+    // p''(m)/2 by Horner on the coefficients c_j C(j, 2).
+    let half_second = (2..p.len())
+        .rev()
+        .fold(0.0, |acc, j| acc * m + p[j] * BINOM[j][2]);
+    let mut local = Found::default();
+    quadratic(half_second, d, v, 1.0, &mut local);
+    let (s1, s2) = match *local.roots {
+        [a, b] => (a.min(b), a.max(b)),
+        _ if disc >= 0.0 => (-disc.sqrt(), disc.sqrt()),
+        _ => (0.0, 0.0),
     };
     // A near-double pair lies within ~1e-6 of `m` (relative); a local model
     // that says otherwise (a triple root flattens `p''`) is not one.

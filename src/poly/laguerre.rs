@@ -23,7 +23,7 @@
 //! `|Im z| <= 1e-4 |z|` the real part is polished and reported if
 //! [`Poly::touches_zero`] holds there.
 
-use super::compensated::{horner_compensated, polish_root};
+use super::compensated::{horner_compensated, polish_root, polish_root_coeffs};
 use super::polynomial::touches_zero_plain;
 use super::touch::{push_extremum, zero_within_rounding};
 use super::yuksel;
@@ -190,15 +190,25 @@ pub fn solve_into(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) 
         // deflated polynomial is zero to within its rounding bound at the
         // real part refined by Newton along the real axis.
         let mut real = None;
+        let mut real_pair = None;
         if z.im.abs() <= 1e-3 * z.abs() {
             let wp = Poly::new(&w[..=deg]);
             let x = real_newton(&wp, z.re);
             let (v, bound) = wp.eval_with_bound(x);
             if v.abs() <= 2.0 * bound {
                 real = Some(x);
+            } else {
+                real_pair = verified_real_pair(orig, z.re, 1e-3 * z.abs());
             }
         }
-        if let Some(r) = real {
+        if let Some((a, b)) = real_pair {
+            // Two real roots where Laguerre stopped between them, off the
+            // axis: deflated as the real factor (x - a)(x - b).
+            deflate_quadratic(&mut w, deg, -(a + b), a * b);
+            deg -= 2;
+            out.push(a);
+            out.push(b);
+        } else if let Some(r) = real {
             // Synthetic division by (x - r).
             let mut carry = w[deg];
             for i in (0..deg).rev() {
@@ -219,17 +229,7 @@ pub fn solve_into(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) 
             }
             out.push(x);
         } else {
-            // Division by x^2 - 2 re x + |z|^2, from the top.
-            let (b, cq) = (-2.0 * z.re, z.re * z.re + z.im * z.im);
-            let mut q = [0.0; MAX_DEGREE + 1];
-            let mut rem = w;
-            for k in (2..=deg).rev() {
-                let qk = rem[k];
-                q[k - 2] = qk;
-                rem[k - 1] -= qk * b;
-                rem[k - 2] -= qk * cq;
-            }
-            w = q;
+            deflate_quadratic(&mut w, deg, -2.0 * z.re, z.re * z.re + z.im * z.im);
             deg -= 2;
             pairs[npairs] = z;
             npairs += 1;
@@ -253,6 +253,65 @@ pub fn solve_into(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) 
         }
     }
     merge_unverified_pairs(orig, start, out);
+}
+
+/// `w[..=deg]` divided by `x^2 + b x + c`, from the top (the remainder
+/// dropped): the quotient in `w[..=deg - 2]`, zeros above.
+fn deflate_quadratic(w: &mut [f64; MAX_DEGREE + 1], deg: usize, b: f64, c: f64) {
+    let mut q = [0.0; MAX_DEGREE + 1];
+    let mut rem = *w;
+    for k in (2..=deg).rev() {
+        let qk = rem[k];
+        q[k - 2] = qk;
+        rem[k - 1] -= qk * b;
+        rem[k - 2] -= qk * c;
+    }
+    *w = q;
+}
+
+/// The two real roots of `p` about `x` (within `near`) when `x` lies
+/// between a near-double real pair, verified by sign changes of `p`, or
+/// `None`.
+///
+/// Laguerre's convergence test (the residual within plain complex
+/// Horner's bound) is met anywhere in the disc where rounding hides `p`'s
+/// value, and about a pair `2δ` apart that disc holds the pair's midpoint
+/// off the axis too: Laguerre may stop there, at `x + iε`. Newton on the
+/// real axis from that midpoint, an extremum, goes nowhere, so the real
+/// test above fails, and deflating a conjugate pair there would lose both
+/// roots. The local model `p(x) + p'(x) s + p''(x)/2 s²` (compensated
+/// value) gives seeds for the pair, which are polished on `p` and kept if
+/// compensated Horner certifies the sign of `p` between them opposite to
+/// its sign beyond both ([`sign_change_verified`]): then `p` has an odd
+/// number of roots on each side of the midpoint.
+fn verified_real_pair(c: &[f64], x: f64, near: f64) -> Option<(f64, f64)> {
+    let (v, _) = horner_compensated(c, x);
+    let n = c.len() - 1;
+    let (mut d, mut dd) = (0.0, 0.0);
+    let mut s = c[n];
+    for &a in c[..n].iter().rev() {
+        dd = dd * x + d;
+        d = d * x + s;
+        s = s * x + a;
+    }
+    // The model's roots, x + (-d ± sqrt(d² - 4 dd v)) / (2 dd) with
+    // dd = p''/2, are real only when `v` and `p''` differ in sign.
+    let disc = d * d - 4.0 * dd * v;
+    if !(disc >= 0.0) || dd == 0.0 {
+        return None;
+    }
+    let q = -0.5 * (d + disc.sqrt().copysign(d));
+    if q == 0.0 {
+        return None;
+    }
+    let (s1, s2) = (q / dd, v / q);
+    let (s1, s2) = (s1.min(s2), s1.max(s2));
+    if !(s1.abs() <= near && s2.abs() <= near) {
+        return None;
+    }
+    let (a, b) = (polish_root_coeffs(c, x + s1), polish_root_coeffs(c, x + s2));
+    (a < b && (a - x).abs() <= near && (b - x).abs() <= near && sign_change_verified(c, a, b))
+        .then_some((a, b))
 }
 
 /// Two real roots closer than `1e-4` (relative) without a verified sign
