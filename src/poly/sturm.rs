@@ -36,6 +36,7 @@
 #[cfg(test)]
 mod reference;
 mod sequence;
+mod touch_free;
 mod workspace;
 
 use super::compensated::polish_root_coeffs;
@@ -97,6 +98,9 @@ fn solve_level(
     let Some(end) = tangent_range_end(n, t0, t1, mode, out) else {
         return;
     };
+    if touch_free::no_touch_possible(p, t0, end) {
+        return;
+    }
     let (d, chain) = chain.split_at_mut(n);
     derivative_into(p, d);
     normalize_coeffs(d);
