@@ -67,7 +67,17 @@ pub fn count_roots(p: &Poly, t0: f64, t1: f64) -> usize {
 pub fn solve_into(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) {
     with_workspace(p.degree(), |w| {
         let (sequence, scaled) = (&mut w.sequence, &mut *w.scaled);
-        solve_level(sequence, scaled, w.chain, p.coeffs(), t0, t1, mode, out);
+        solve_level(
+            sequence,
+            scaled,
+            w.chain,
+            p.coeffs(),
+            t0,
+            t1,
+            mode,
+            true,
+            out,
+        );
     });
 }
 
@@ -82,6 +92,13 @@ pub fn solve_into(p: &Poly, t0: f64, t1: f64, mode: SolveMode, out: &mut Roots) 
 /// place from `chain` and hands the rest down; the sequence and scaled
 /// arrays are free again once a level's count is done, so all levels
 /// share them.
+///
+/// The top level, if it found few roots, first tries to prove that its
+/// pass would add nothing ([`touch_free`]) and skips it then. The levels
+/// below never try: they run only where that proof failed or was not
+/// attempted, their polynomials (derivatives of this one) have as many
+/// critical points, and failed attempts at every level cost more than the
+/// successes saved (degree 10, `All` mode: a third more instructions).
 #[allow(clippy::too_many_arguments)]
 fn solve_level(
     sequence: &mut SequenceStore<'_>,
@@ -91,6 +108,7 @@ fn solve_level(
     t0: f64,
     t1: f64,
     mode: SolveMode,
+    try_skip: bool,
     out: &mut Roots,
 ) {
     solve_counted(sequence, scaled, p, t0, t1, mode, out);
@@ -98,7 +116,7 @@ fn solve_level(
     let Some(end) = tangent_range_end(n, t0, t1, mode, out) else {
         return;
     };
-    if touch_free::no_touch_possible(p, t0, end) {
+    if try_skip && out.len() <= touch_free::MAX_ROOTS && touch_free::no_touch_possible(p, t0, end) {
         return;
     }
     let (d, chain) = chain.split_at_mut(n);
@@ -113,6 +131,7 @@ fn solve_level(
         t0,
         end,
         SolveMode::All,
+        false,
         &mut critical,
     );
     add_touches(p, &critical, t0, t1, out);

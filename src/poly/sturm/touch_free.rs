@@ -40,6 +40,13 @@ use crate::math::float::{gamma, UNIT_ROUNDOFF};
 /// failed certificate costs a small part of the pass.
 const MAX_PIECES: u32 = 24;
 
+/// The most roots a level may have found for the attempt to be worth it:
+/// each simple root needs a few pieces of (A) about it, and with more the
+/// budget runs out, the pass runs anyway and the attempt was wasted. (At
+/// 2 instead of 4 the `deg6` suites in `All` mode cost 2 % fewer
+/// instructions per solve, the tangle's ray quartics 8 % more.)
+pub(super) const MAX_ROOTS: usize = 4;
+
 /// True only if the tangent pass on `p` (constant term first, degree at
 /// least 2) over `[t0, t1]` provably adds no root (module docs).
 pub(super) fn no_touch_possible(p: &[f64], t0: f64, t1: f64) -> bool {
