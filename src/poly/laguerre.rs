@@ -297,7 +297,7 @@ fn verified_real_pair(c: &[f64], x: f64, near: f64) -> Option<(f64, f64)> {
     // The model's roots, x + (-d ± sqrt(d² - 4 dd v)) / (2 dd) with
     // dd = p''/2, are real only when `v` and `p''` differ in sign.
     let disc = d * d - 4.0 * dd * v;
-    if !(disc >= 0.0) || dd == 0.0 {
+    if disc.is_nan() || disc < 0.0 || dd == 0.0 {
         return None;
     }
     let q = -0.5 * (d + disc.sqrt().copysign(d));

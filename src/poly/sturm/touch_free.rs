@@ -51,7 +51,8 @@ pub(super) const MAX_ROOTS: usize = 4;
 /// least 2) over `[t0, t1]` provably adds no root (module docs).
 pub(super) fn no_touch_possible(p: &[f64], t0: f64, t1: f64) -> bool {
     let n = p.len() - 1;
-    if n < 2 || n > MAX_DEGREE || !(t0 <= t1) || !p.iter().all(|c| c.is_finite()) {
+    let ordered = t0.partial_cmp(&t1).is_some_and(|o| o.is_le());
+    if !(2..=MAX_DEGREE).contains(&n) || !ordered || !p.iter().all(|c| c.is_finite()) {
         return false;
     }
     let x = t0.abs().max(t1.abs());
