@@ -22,6 +22,9 @@
 //! root that the rounding of the coefficients turned into a complex pair
 //! (imaginary part ~1e-8) has count 0 and is *not* reported by `Sturm`;
 //! use `Yuksel`/`Auto` where grazing hits matter.
+//! The search over the derivative chain (the tangent pass, see
+//! [`solve_level`]) is skipped where [`touch_free`] proves that it would
+//! add nothing, as on a miss or a clean crossing.
 //! Clusters that bisection cannot separate within 60 halvings (or down to a
 //! few ulps) are reported once, at the interval midpoint.
 //!
