@@ -128,7 +128,7 @@ impl<S: EscapeSet> DistanceEstimated<S> {
     ///
     /// Plain bisection, on purpose: where a thin sheet of the set lies
     /// within the bracket the escape test changes more than once, and a
-    /// faster bracketing method (regula falsi on `ln |q_n|`, tried) then
+    /// faster bracketing method (such as regula falsi on `ln |q_n|`) then
     /// picks another crossing than bisection does, so renders would change
     /// without becoming more right.
     fn bisect(&self, ray: &Ray, mut a: f64, mut b: f64) -> (f64, f64) {

@@ -42,9 +42,9 @@ const MAX_PIECES: u32 = 24;
 
 /// The most roots a level may have found for the attempt to be worth it:
 /// each simple root needs a few pieces of (A) about it, and with more the
-/// budget runs out, the pass runs anyway and the attempt was wasted. (At
-/// 2 instead of 4 the `deg6` suites in `All` mode cost 2 % fewer
-/// instructions per solve, the tangle's ray quartics 8 % more.)
+/// budget runs out, the pass runs anyway and the attempt was wasted (the
+/// trade-off between suites is measured in docs/benchmarks.md, "Sturm
+/// built in place").
 pub(super) const MAX_ROOTS: usize = 4;
 
 /// True only if the tangent pass on `p` (constant term first, degree at
