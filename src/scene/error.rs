@@ -42,6 +42,11 @@ impl SceneError {
     ///
     /// `source` is the text of [`SceneError::file`]; without a position, or
     /// when the line is not in it, the error alone.
+    ///
+    /// Written here rather than through `miette`: that crate reaches this
+    /// tree only as a dependency of the `kdl` crate the differential tests
+    /// use, and its graphical handler would bring textwrap's Unicode
+    /// line-breaking stack into the command line for these few lines.
     pub fn with_snippet(&self, source: &str) -> String {
         let mut out = self.to_string();
         let Some(line) = (self.line > 0)
