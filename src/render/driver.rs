@@ -159,8 +159,12 @@ pub fn render_window(
             aov_value(req.aov, scene, accel, &shader.frame, x, y)
         }
     })?;
-    let mut film = Film::new(window.width(), window.height(), req.aov == Aov::Color);
-    film.pixels = pixels;
+    let mut film = Film::from_pixels(
+        window.width(),
+        window.height(),
+        req.aov == Aov::Color,
+        pixels,
+    );
     if req.aov == Aov::Depth {
         normalize_depth(&mut film.pixels);
     }
@@ -183,8 +187,8 @@ fn render_cost_heat(
     })?;
     let totals = CostTotals::of(&probe, costs.iter().copied());
     stats.cost = Some(totals);
-    let mut film = Film::new(window.width(), window.height(), false);
-    film.pixels = costs.iter().map(|&c| heat_color(c, totals.max)).collect();
+    let heat = costs.iter().map(|&c| heat_color(c, totals.max)).collect();
+    let film = Film::from_pixels(window.width(), window.height(), false, heat);
     Ok((film, stats))
 }
 
@@ -257,64 +261,65 @@ impl<'a> PixelShader<'a> {
 
 /// `pixel(x, y, rays)` for every pixel of `window`, row-major, on a pool of
 /// `threads` (0: all cores) that takes [`TILE`]-sized squares in any order.
-pub(crate) fn trace_window<T: Send>(
+///
+/// Each square writes its pixels straight into the image: the image is cut
+/// into bands of [`TILE`] rows and each band's rows into the squares'
+/// column segments, so no square's result is gathered and moved afterwards
+/// by one thread.
+pub(crate) fn trace_window<T: Send + Default>(
     threads: usize,
     window: PixelBounds,
     progress: &(dyn Fn(usize, usize) + Sync),
     pixel: &(dyn Fn(u32, u32, &mut RayCount) -> T + Sync),
 ) -> Result<(Vec<T>, RenderStats), RenderError> {
     let pool = thread_pool(threads)?;
-    let tiles_x = window.width().div_ceil(TILE);
-    let tiles_y = window.height().div_ceil(TILE);
-    let tiles: Vec<(u32, u32)> = (0..tiles_y)
-        .flat_map(|ty| (0..tiles_x).map(move |tx| (tx, ty)))
-        .collect();
+    let width = (window.width() as usize).max(1);
+    let tiles_x = window.width().div_ceil(TILE) as usize;
+    let tiles = tiles_x * window.height().div_ceil(TILE) as usize;
     let done = AtomicUsize::new(0);
-    let start = Instant::now();
-    let corner = |tx: u32, ty: u32| {
-        let (x0, y0) = (window.x0 + tx * TILE, window.y0 + ty * TILE);
-        (
-            x0,
-            y0,
-            (x0 + TILE).min(window.x1),
-            (y0 + TILE).min(window.y1),
-        )
+    let sum = |mut a: RayCount, b: RayCount| {
+        a.add(&b);
+        a
     };
-    let results: Vec<(Vec<T>, RayCount)> = pool.install(|| {
-        tiles
-            .par_iter()
-            .map(|&(tx, ty)| {
-                let mut count = RayCount::default();
-                let (x0, y0, x1, y1) = corner(tx, ty);
-                let mut out = Vec::with_capacity(((x1 - x0) * (y1 - y0)) as usize);
-                for y in y0..y1 {
-                    for x in x0..x1 {
-                        out.push(pixel(x, y, &mut count));
+    let start = Instant::now();
+    let (pixels, rays) = pool.install(|| {
+        let mut pixels: Vec<T> = (0..window.area() as usize)
+            .into_par_iter()
+            .map(|_| T::default())
+            .collect();
+        let rays = pixels
+            .par_chunks_mut(TILE as usize * width)
+            .enumerate()
+            .map(|(ty, band)| {
+                let y0 = window.y0 + ty as u32 * TILE;
+                let mut squares: Vec<Vec<&mut [T]>> = (0..tiles_x)
+                    .map(|_| Vec::with_capacity(TILE as usize))
+                    .collect();
+                for row in band.chunks_mut(width) {
+                    for (square, segment) in squares.iter_mut().zip(row.chunks_mut(TILE as usize)) {
+                        square.push(segment);
                     }
                 }
-                progress(done.fetch_add(1, Ordering::Relaxed) + 1, tiles.len());
-                (out, count)
+                squares
+                    .into_par_iter()
+                    .enumerate()
+                    .map(|(tx, rows)| {
+                        let mut count = RayCount::default();
+                        let x0 = window.x0 + tx as u32 * TILE;
+                        for (dy, row) in rows.into_iter().enumerate() {
+                            for (dx, out) in row.iter_mut().enumerate() {
+                                *out = pixel(x0 + dx as u32, y0 + dy as u32, &mut count);
+                            }
+                        }
+                        progress(done.fetch_add(1, Ordering::Relaxed) + 1, tiles);
+                        count
+                    })
+                    .reduce(RayCount::default, sum)
             })
-            .collect()
+            .reduce(RayCount::default, sum);
+        (pixels, rays)
     });
     let elapsed = start.elapsed();
-    let mut slots: Vec<Option<T>> = std::iter::repeat_with(|| None)
-        .take(window.area() as usize)
-        .collect();
-    let mut rays = RayCount::default();
-    for (&(tx, ty), (pixels, count)) in tiles.iter().zip(results) {
-        rays.add(&count);
-        let (x0, y0, x1, _) = corner(tx, ty);
-        let w = x1 - x0;
-        for (i, p) in pixels.into_iter().enumerate() {
-            let (x, y) = (x0 - window.x0 + i as u32 % w, y0 - window.y0 + i as u32 / w);
-            slots[(y * window.width() + x) as usize] = Some(p);
-        }
-    }
-    let pixels = slots
-        .into_iter()
-        .map(|p| p.expect("the tiles cover the window"))
-        .collect();
     Ok((
         pixels,
         RenderStats {

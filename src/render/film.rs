@@ -100,6 +100,17 @@ impl Film {
         }
     }
 
+    /// A film of the given row-major pixels (`width * height` of them).
+    pub fn from_pixels(width: u32, height: u32, linear: bool, pixels: Vec<DVec3>) -> Self {
+        assert_eq!(pixels.len(), width as usize * height as usize);
+        Self {
+            width,
+            height,
+            pixels,
+            linear,
+        }
+    }
+
     pub fn get(&self, x: u32, y: u32) -> DVec3 {
         self.pixels[(y * self.width + x) as usize]
     }

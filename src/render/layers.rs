@@ -72,6 +72,7 @@ impl Layers {
 }
 
 /// What [`render_layers`] computes for one pixel.
+#[derive(Default)]
 struct PixelLayers {
     color: DVec3,
     surfel: Option<Surfel>,
