@@ -86,33 +86,29 @@ impl<S: EscapeSet> DistanceEstimated<S> {
     /// (`None` if the segment starts in the set): the bracket of the first
     /// surface point. Its march steps are the ray's work ([`cost`]).
     fn march(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<(Option<f64>, f64)> {
-        let (found, steps) = self.march_steps(ray, t_min, t_max);
-        cost::add(steps as u64);
-        found
-    }
-
-    /// [`Self::march`] and the march steps it took.
-    fn march_steps(&self, ray: &Ray, t_min: f64, t_max: f64) -> (Option<(Option<f64>, f64)>, u32) {
-        let Some((t0, t1)) = self.ball_range(ray, t_min, t_max) else {
-            return (None, 0);
-        };
+        let (t0, t1) = self.ball_range(ray, t_min, t_max)?;
         let len = ray.dir.length();
         let mut t = t0;
         let mut prev = None;
         for n in 1..=MAX_STEPS {
             match self.set.distance(ray.at(t)) {
-                None => return (Some((prev, t)), n),
+                None => {
+                    cost::add(n as u64);
+                    return Some((prev, t));
+                }
                 Some(de) => {
                     let step = (0.95 * de).max(0.5 * self.tolerance_at(t, len)) / len;
                     prev = Some(t);
                     t += step;
                     if t.is_nan() || t > t1 {
-                        return (None, n);
+                        cost::add(n as u64);
+                        return None;
                     }
                 }
             }
         }
-        (None, MAX_STEPS)
+        cost::add(MAX_STEPS as u64);
+        None
     }
 
     /// The first surface point along the ray: `(t_outside, t_inside)`, the
