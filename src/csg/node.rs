@@ -7,6 +7,7 @@
 //! difference: the left box), so a ray that misses them costs one box test,
 //! and an operand whose result cannot matter is not intersected at all.
 
+use std::any::Any;
 use std::cell::RefCell;
 use std::sync::Arc;
 
@@ -95,6 +96,15 @@ impl Csg {
         else {
             return;
         };
+        // A CSG operand's spans are taken as they are (the box test its
+        // own `crossings` would repeat is the one just done).
+        if let Some(csg) = (child as &dyn Any).downcast_ref::<Csg>() {
+            let mut s = SCRATCH.with(|p| p.borrow_mut().pop()).unwrap_or_default();
+            csg.spans_in_box(ray, inv_dir, &mut s);
+            spans::from_spans(&s.result, part_offset, lo, hi, ray.dir.length(), out, hits);
+            SCRATCH.with(|p| p.borrow_mut().push(s));
+            return;
+        }
         crossings.clear();
         if child.crossings(ray, lo, hi, crossings).is_err() {
             return;
@@ -110,9 +120,6 @@ impl Csg {
     /// The result's spans along the ray into `s.result` (empty when the ray
     /// misses the box).
     fn spans_into(&self, ray: &Ray, s: &mut Scratch) {
-        s.result.clear();
-        s.left.clear();
-        s.right.clear();
         // One reciprocal for the three box tests (the same bits as each
         // test dividing on its own).
         let inv_dir = DVec3::ONE / ray.dir;
@@ -122,8 +129,18 @@ impl Csg {
                 .ray_range_inv(ray, inv_dir, f64::NEG_INFINITY, f64::INFINITY)
                 .is_none()
         {
+            s.result.clear();
             return;
         }
+        self.spans_in_box(ray, inv_dir, s);
+    }
+
+    /// [`Csg::spans_into`] for a ray known to meet the node's box
+    /// (`inv_dir` = `1 / ray.dir`).
+    fn spans_in_box(&self, ray: &Ray, inv_dir: DVec3, s: &mut Scratch) {
+        s.result.clear();
+        s.left.clear();
+        s.right.clear();
         let hits = &mut s.result.hits;
         self.child_spans(
             self.left.as_ref(),

@@ -91,24 +91,79 @@ pub fn from_crossings(
     out: &mut Vec<Span>,
     hits: &mut Vec<SurfaceHit>,
 ) {
-    let first = out.len();
-    let mut open: Option<Boundary> = None;
+    let mut builder = SpanBuilder::new(t_lo, dir_len, out, hits);
     for c in crossings {
+        builder.push(c.hit, c.entering);
+    }
+    builder.finish(t_hi);
+}
+
+/// [`from_crossings`] of the crossings another solid's spans `inner` report
+/// in `[t_lo, t_hi]` (as [`crate::csg::Csg`]'s `crossings` lists them:
+/// every surface boundary in range, its normal outward, its part moved up
+/// by `part_offset`), without listing them first.
+pub fn from_spans(
+    inner: &Spans,
+    part_offset: u32,
+    t_lo: f64,
+    t_hi: f64,
+    dir_len: f64,
+    out: &mut Vec<Span>,
+    hits: &mut Vec<SurfaceHit>,
+) {
+    let mut builder = SpanBuilder::new(t_lo, dir_len, out, hits);
+    for sp in &inner.list {
+        for (b, entering) in [(&sp.enter, true), (&sp.exit, false)] {
+            if let Some(mut hit) = inner.outward_hit(b) {
+                if b.t >= t_lo && b.t <= t_hi {
+                    hit.part += part_offset;
+                    builder.push(hit, entering);
+                }
+            }
+        }
+    }
+    builder.finish(t_hi);
+}
+
+/// The inside-state machine of [`from_crossings`]: crossings in, spans out.
+struct SpanBuilder<'a> {
+    t_lo: f64,
+    dir_len: f64,
+    first: usize,
+    open: Option<Boundary>,
+    out: &'a mut Vec<Span>,
+    hits: &'a mut Vec<SurfaceHit>,
+}
+
+impl<'a> SpanBuilder<'a> {
+    fn new(t_lo: f64, dir_len: f64, out: &'a mut Vec<Span>, hits: &'a mut Vec<SurfaceHit>) -> Self {
+        Self {
+            t_lo,
+            dir_len,
+            first: out.len(),
+            open: None,
+            out,
+            hits,
+        }
+    }
+
+    #[inline]
+    fn push(&mut self, hit: SurfaceHit, entering: bool) {
         let b = Boundary {
-            t: c.hit.t,
-            t_error: c.hit.error / dir_len.max(f64::MIN_POSITIVE),
-            hit: hits.len() as u32,
+            t: hit.t,
+            t_error: hit.error / self.dir_len.max(f64::MIN_POSITIVE),
+            hit: self.hits.len() as u32,
             flip: false,
         };
-        hits.push(c.hit);
-        match (c.entering, open) {
-            (true, None) => open = Some(b),
+        self.hits.push(hit);
+        match (entering, self.open) {
+            (true, None) => self.open = Some(b),
             (false, Some(enter)) => {
-                out.push(Span { enter, exit: b });
-                open = None;
+                self.out.push(Span { enter, exit: b });
+                self.open = None;
             }
-            (false, None) if out.len() == first => out.push(Span {
-                enter: Boundary::clip(t_lo),
+            (false, None) if self.out.len() == self.first => self.out.push(Span {
+                enter: Boundary::clip(self.t_lo),
                 exit: b,
             }),
             // A repeated entry or exit (a tangent touch reported once):
@@ -116,11 +171,14 @@ pub fn from_crossings(
             _ => {}
         }
     }
-    if let Some(enter) = open {
-        out.push(Span {
-            enter,
-            exit: Boundary::clip(t_hi),
-        });
+
+    fn finish(self, t_hi: f64) {
+        if let Some(enter) = self.open {
+            self.out.push(Span {
+                enter,
+                exit: Boundary::clip(t_hi),
+            });
+        }
     }
 }
 

@@ -146,7 +146,7 @@ impl<S: EscapeSet> DistanceEstimated<S> {
     }
 }
 
-impl<S: EscapeSet> Shape for DistanceEstimated<S> {
+impl<S: EscapeSet + 'static> Shape for DistanceEstimated<S> {
     fn kind(&self) -> &'static str {
         self.set.name()
     }

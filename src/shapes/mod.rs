@@ -91,7 +91,9 @@ pub struct Crossing {
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct NotSolid;
 
-pub trait Shape: Send + Sync + Debug {
+/// (`Any`: a CSG node recognises CSG operands, whose spans it takes as they
+/// are instead of through their crossings.)
+pub trait Shape: Send + Sync + Debug + std::any::Any {
     /// A short name for `info` and error messages ("sphere", "torus", ...).
     fn kind(&self) -> &'static str;
 
@@ -218,7 +220,7 @@ pub trait RootSurface: Send + Sync + Debug {
     }
 }
 
-impl<S: RootSurface> Shape for S {
+impl<S: RootSurface + 'static> Shape for S {
     fn kind(&self) -> &'static str {
         S::KIND
     }
