@@ -23,6 +23,8 @@ pub struct Csg {
     left: Arc<dyn Shape>,
     right: Arc<dyn Shape>,
     bounds: Aabb,
+    /// The operands' bounds, read once per ray each.
+    operand_bounds: [Aabb; 2],
     left_parts: u32,
     depth: u32,
 }
@@ -64,6 +66,7 @@ impl Csg {
             left,
             right,
             bounds,
+            operand_bounds: [lb, rb],
             left_parts,
             depth,
         }
@@ -82,6 +85,7 @@ impl Csg {
     fn child_spans(
         &self,
         child: &dyn Shape,
+        child_bounds: &Aabb,
         part_offset: u32,
         ray: &Ray,
         inv_dir: DVec3,
@@ -90,9 +94,7 @@ impl Csg {
         hits: &mut Vec<SurfaceHit>,
     ) {
         let Some((lo, hi)) =
-            child
-                .bounds()
-                .ray_range_inv(ray, inv_dir, f64::NEG_INFINITY, f64::INFINITY)
+            child_bounds.ray_range_inv(ray, inv_dir, f64::NEG_INFINITY, f64::INFINITY)
         else {
             return;
         };
@@ -144,6 +146,7 @@ impl Csg {
         let hits = &mut s.result.hits;
         self.child_spans(
             self.left.as_ref(),
+            &self.operand_bounds[0],
             0,
             ray,
             inv_dir,
@@ -158,6 +161,7 @@ impl Csg {
         let right_parts = self.left_parts;
         self.child_spans(
             self.right.as_ref(),
+            &self.operand_bounds[1],
             right_parts,
             ray,
             inv_dir,
