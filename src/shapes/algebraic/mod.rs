@@ -24,7 +24,7 @@ use crate::shapes::raypoly::{self, Clip, Eval, PolynomialSurface, RaySegment};
 use crate::shapes::SurfaceHit;
 
 pub use parse::ParseError;
-pub use trivariate::{NestedHorner, Trivariate};
+pub use trivariate::{NestedHorner, TermList, Trivariate};
 
 /// How normals are computed.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -46,7 +46,9 @@ impl NormalMethod {
 #[derive(Clone, Debug)]
 pub struct Algebraic {
     f: Trivariate,
-    grad: [Trivariate; 3],
+    /// `f` and its gradient, flattened for evaluation at hits.
+    f_terms: TermList,
+    grad: [TermList; 3],
     horner: NestedHorner,
     bounds: Aabb,
     /// Clipping sphere radius about the origin.
@@ -70,7 +72,8 @@ impl Algebraic {
             None => bounds,
         };
         Self {
-            grad: [f.derivative(0), f.derivative(1), f.derivative(2)],
+            f_terms: TermList::new(&f),
+            grad: [0, 1, 2].map(|axis| TermList::new(&f.derivative(axis))),
             horner: NestedHorner::new(&f),
             f,
             bounds,
@@ -96,11 +99,13 @@ impl Algebraic {
 
     /// `F(p)` with its error bound and the exact gradient.
     pub fn eval(&self, p: DVec3) -> Eval {
-        let (f, f_bound) = self.f.eval_with_bound(p);
+        // One table of powers for all four (the gradient's degrees are lower).
+        let pw = trivariate::powers(p, self.f_terms.degree());
+        let (f, f_bound) = self.f_terms.eval_with_bound(&pw);
         let grad = DVec3::new(
-            self.grad[0].eval(p),
-            self.grad[1].eval(p),
-            self.grad[2].eval(p),
+            self.grad[0].eval_with_bound(&pw).0,
+            self.grad[1].eval_with_bound(&pw).0,
+            self.grad[2].eval_with_bound(&pw).0,
         );
         Eval { f, f_bound, grad }
     }
@@ -110,7 +115,7 @@ impl Algebraic {
         match self.normals {
             NormalMethod::Gradient => self.eval(p).grad,
             NormalMethod::CentralDifference { h } => {
-                let d = |e: DVec3| self.f.eval(p + h * e) - self.f.eval(p - h * e);
+                let d = |e: DVec3| self.f_terms.eval(p + h * e) - self.f_terms.eval(p - h * e);
                 DVec3::new(d(DVec3::X), d(DVec3::Y), d(DVec3::Z)) / (2.0 * h)
             }
         }
@@ -193,10 +198,14 @@ impl PolynomialSurface for Algebraic {
     fn contains(&self, p: DVec3) -> bool {
         let in_clip =
             self.bounds.contains(p) && self.clip_radius.is_none_or(|r| p.length_squared() <= r * r);
-        in_clip && self.f.eval(p) <= 0.0
+        in_clip && self.f_terms.eval(p) <= 0.0
     }
 
     fn memory_bytes(&self) -> usize {
-        std::mem::size_of_val(self) + 4 * 40 * self.f.term_count()
+        // About 40 bytes per term of the map, and the flat lists.
+        std::mem::size_of_val(self)
+            + 40 * self.f.term_count()
+            + self.f_terms.memory_bytes()
+            + self.grad.iter().map(TermList::memory_bytes).sum::<usize>()
     }
 }

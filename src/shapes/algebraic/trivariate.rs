@@ -164,14 +164,7 @@ impl Trivariate {
     /// `F(p)` with its running error bound `gamma(2n + 3) Σ |c| |p^m|`.
     pub fn eval_with_bound(&self, p: DVec3) -> (f64, f64) {
         let n = self.degree();
-        let pw = powers(p, n);
-        let (mut f, mut mag) = (0.0, 0.0);
-        for (m, c) in self.terms() {
-            let v = c * pw[m[0] as usize].x * pw[m[1] as usize].y * pw[m[2] as usize].z;
-            f += v;
-            mag += v.abs();
-        }
-        (f, gamma(2 * n + 3) * mag)
+        sum_terms(self.terms(), &powers(p, n), n)
     }
 
     pub fn eval(&self, p: DVec3) -> f64 {
@@ -217,7 +210,64 @@ impl Trivariate {
 }
 
 /// `[p^0, p^1, ..., p^n]` componentwise.
-fn powers(p: DVec3, n: usize) -> [DVec3; MAX_DEGREE + 1] {
+/// `Σ c p^m` over `terms` from the powers `pw` of `p`, with the error
+/// bound of a degree-`n` polynomial (see [`Trivariate::eval_with_bound`]).
+#[inline]
+fn sum_terms(
+    terms: impl Iterator<Item = (Monomial, f64)>,
+    pw: &[DVec3; MAX_DEGREE + 1],
+    n: usize,
+) -> (f64, f64) {
+    let (mut f, mut mag) = (0.0, 0.0);
+    for (m, c) in terms {
+        let v = c * pw[m[0] as usize].x * pw[m[1] as usize].y * pw[m[2] as usize].z;
+        f += v;
+        mag += v.abs();
+    }
+    (f, gamma(2 * n + 3) * mag)
+}
+
+/// A [`Trivariate`] flattened for evaluation at hit points: its terms in
+/// the map's order (so sums round exactly as [`Trivariate::eval_with_bound`]
+/// does) and its degree, without walking the map per call.
+#[derive(Clone, Debug)]
+pub struct TermList {
+    degree: usize,
+    terms: Vec<(Monomial, f64)>,
+}
+
+impl TermList {
+    pub fn new(f: &Trivariate) -> Self {
+        Self {
+            degree: f.degree(),
+            terms: f.terms().collect(),
+        }
+    }
+
+    pub fn degree(&self) -> usize {
+        self.degree
+    }
+
+    pub fn memory_bytes(&self) -> usize {
+        std::mem::size_of_val(self.terms.as_slice())
+    }
+
+    /// `F(p)`, as [`Trivariate::eval`].
+    pub fn eval(&self, p: DVec3) -> f64 {
+        self.eval_with_bound(&powers(p, self.degree)).0
+    }
+
+    /// [`Trivariate::eval_with_bound`] from `powers(p, n)` of any
+    /// `n >= self.degree()` (the same values: each power is the product
+    /// of the ones below it).
+    #[inline]
+    pub fn eval_with_bound(&self, pw: &[DVec3; MAX_DEGREE + 1]) -> (f64, f64) {
+        sum_terms(self.terms.iter().copied(), pw, self.degree)
+    }
+}
+
+/// `[1, p, p², ...]` componentwise, up to `p^n`.
+pub fn powers(p: DVec3, n: usize) -> [DVec3; MAX_DEGREE + 1] {
     let mut pw = [DVec3::ONE; MAX_DEGREE + 1];
     for e in 1..=n.min(MAX_DEGREE) {
         pw[e] = pw[e - 1] * p;
