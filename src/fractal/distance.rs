@@ -127,18 +127,49 @@ impl<S: EscapeSet> DistanceEstimated<S> {
     /// faster bracketing method (such as regula falsi on `ln |q_n|`) then
     /// picks another crossing than bisection does, so renders would change
     /// without becoming more right.
+    ///
+    /// Where the set tests three points for about the price of one
+    /// ([`EscapeSet::contains3_is_parallel`]), two steps are taken at a
+    /// time: the midpoint and both midpoints the second step could take
+    /// are tested together, and the first answer picks which of the other
+    /// two is used, so the steps, their points and the result are those
+    /// of one step at a time.
     fn bisect(&self, ray: &Ray, mut a: f64, mut b: f64) -> (f64, f64) {
+        let two_at_once = self.set.contains3_is_parallel();
         let mut steps = 0u64;
-        for _ in 0..BISECTION_STEPS {
+        while steps < BISECTION_STEPS as u64 {
             let m = 0.5 * (a + b);
             if !(m > a && m < b) {
                 break;
             }
+            if !two_at_once {
+                steps += 1;
+                if self.set.contains(ray.at(m)) {
+                    b = m;
+                } else {
+                    a = m;
+                }
+                continue;
+            }
+            let (left, right) = (0.5 * (a + m), 0.5 * (m + b));
+            let [in_m, in_left, in_right] =
+                self.set.contains3([ray.at(m), ray.at(left), ray.at(right)]);
             steps += 1;
-            if self.set.contains(ray.at(m)) {
+            let (next, in_next) = if in_m {
                 b = m;
+                (left, in_left)
             } else {
                 a = m;
+                (right, in_right)
+            };
+            if steps == BISECTION_STEPS as u64 || !(next > a && next < b) {
+                break;
+            }
+            steps += 1;
+            if in_next {
+                b = next;
+            } else {
+                a = next;
             }
         }
         cost::add(steps);
@@ -146,7 +177,7 @@ impl<S: EscapeSet> DistanceEstimated<S> {
     }
 }
 
-impl<S: EscapeSet + 'static> Shape for DistanceEstimated<S> {
+impl<S: EscapeSet> Shape for DistanceEstimated<S> {
     fn kind(&self) -> &'static str {
         self.set.name()
     }

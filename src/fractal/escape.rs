@@ -28,7 +28,7 @@ pub const BAILOUT2: f64 = 256.0;
 const FOLLOW: u32 = 16;
 
 /// An escape-time set in 3D.
-pub trait EscapeSet: Send + Sync + std::fmt::Debug {
+pub trait EscapeSet: Send + Sync + std::fmt::Debug + 'static {
     fn name(&self) -> &'static str;
     /// Radius of a ball about the origin that holds the set.
     fn radius(&self) -> f64;
@@ -40,6 +40,16 @@ pub trait EscapeSet: Send + Sync + std::fmt::Debug {
     /// [`BAILOUT2`] and forming the estimate.
     fn contains(&self, p: DVec3) -> bool {
         self.distance(p).is_none()
+    }
+    /// Whether [`EscapeSet::contains3`] costs about one orbit (its orbits
+    /// run in SIMD lanes) rather than three.
+    fn contains3_is_parallel(&self) -> bool {
+        false
+    }
+    /// [`EscapeSet::contains`] of three points at once (sets whose orbit
+    /// runs in SIMD lanes override it; the answers are the same bits).
+    fn contains3(&self, p: [DVec3; 3]) -> [bool; 3] {
+        p.map(|q| self.contains(q))
     }
     /// The gradient at `p` of `|z_k|²` at escape (or after the last
     /// iteration): the direction of the potential's gradient, the normal.
@@ -182,6 +192,98 @@ impl QuaternionJulia {
     }
 }
 
+/// Lanes of [`QuaternionJulia::orbits`]: three points and a spare.
+const LANES: usize = 4;
+
+impl QuaternionJulia {
+    /// The escape test of up to four orbits at once, written lane by lane
+    /// over arrays so the compiler can keep each quaternion component of
+    /// all lanes in one vector register.
+    #[inline(always)]
+    fn orbits(&self, p: [DVec3; 3]) -> [bool; 3] {
+        let lanes = |f: &dyn Fn(usize) -> f64| -> [f64; LANES] { std::array::from_fn(f) };
+        let pt = |i: usize| p[i.min(2)];
+        let (mut a, mut b, mut c, mut d) = (
+            lanes(&|i| pt(i).x),
+            lanes(&|i| pt(i).y),
+            lanes(&|i| pt(i).z),
+            [self.slice; LANES],
+        );
+        let mut inside = [true; LANES];
+        for k in 0..=self.iterations {
+            let mut any = false;
+            for i in 0..LANES {
+                let r2 = a[i] * a[i] + b[i] * b[i] + c[i] * c[i] + d[i] * d[i];
+                if r2 > ESCAPE2 {
+                    inside[i] = false;
+                }
+                any |= inside[i];
+            }
+            if !any {
+                break;
+            }
+            if k < self.iterations {
+                for i in 0..LANES {
+                    let two_a = a[i] * 2.0;
+                    let na = a[i] * a[i] - b[i] * b[i] - c[i] * c[i] - d[i] * d[i] + self.c[0];
+                    b[i] = two_a * b[i] + self.c[1];
+                    c[i] = two_a * c[i] + self.c[2];
+                    d[i] = two_a * d[i] + self.c[3];
+                    a[i] = na;
+                }
+            }
+        }
+        [inside[0], inside[1], inside[2]]
+    }
+
+    /// [`QuaternionJulia::orbits`] in AVX2 registers: each quaternion
+    /// component of the three orbits (and a spare copy of the third) in one
+    /// register, every operation the scalar one (IEEE multiply, add and
+    /// subtract, in the same order; the ordered `>` is false for NaN as
+    /// the scalar test is).
+    ///
+    /// # Safety
+    /// The CPU must support AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn orbits_avx2(&self, p: [DVec3; 3]) -> [bool; 3] {
+        use std::arch::x86_64::*;
+        let lanes = |f: fn(&DVec3) -> f64| _mm256_set_pd(f(&p[2]), f(&p[2]), f(&p[1]), f(&p[0]));
+        let (mut a, mut b, mut c) = (lanes(|v| v.x), lanes(|v| v.y), lanes(|v| v.z));
+        let mut d = _mm256_set1_pd(self.slice);
+        let [c0, c1, c2, c3] = self.c.map(|v| _mm256_set1_pd(v));
+        let (escape, two) = (_mm256_set1_pd(ESCAPE2), _mm256_set1_pd(2.0));
+        let mut inside = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
+        for k in 0..=self.iterations {
+            let (a2, b2, c2s, d2) = (
+                _mm256_mul_pd(a, a),
+                _mm256_mul_pd(b, b),
+                _mm256_mul_pd(c, c),
+                _mm256_mul_pd(d, d),
+            );
+            let r2 = _mm256_add_pd(_mm256_add_pd(_mm256_add_pd(a2, b2), c2s), d2);
+            let escaped = _mm256_cmp_pd::<_CMP_GT_OQ>(r2, escape);
+            inside = _mm256_andnot_pd(escaped, inside);
+            if _mm256_movemask_pd(inside) & 0b111 == 0 {
+                break;
+            }
+            if k < self.iterations {
+                let two_a = _mm256_mul_pd(a, two);
+                let na = _mm256_add_pd(
+                    _mm256_sub_pd(_mm256_sub_pd(_mm256_sub_pd(a2, b2), c2s), d2),
+                    c0,
+                );
+                b = _mm256_add_pd(_mm256_mul_pd(two_a, b), c1);
+                c = _mm256_add_pd(_mm256_mul_pd(two_a, c), c2);
+                d = _mm256_add_pd(_mm256_mul_pd(two_a, d), c3);
+                a = na;
+            }
+        }
+        let m = _mm256_movemask_pd(inside);
+        [m & 1 != 0, m & 2 != 0, m & 4 != 0]
+    }
+}
+
 impl EscapeSet for QuaternionJulia {
     fn name(&self) -> &'static str {
         "julia"
@@ -231,6 +333,22 @@ impl EscapeSet for QuaternionJulia {
         true
     }
 
+    /// Three orbits side by side, each lane with exactly the scalar
+    /// [`QuaternionJulia::contains`]'s operations (so the same bits); a lane
+    /// stops counting at its escape, the loop when all have escaped.
+    fn contains3_is_parallel(&self) -> bool {
+        true
+    }
+
+    fn contains3(&self, p: [DVec3; 3]) -> [bool; 3] {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2 (checked just above).
+            return unsafe { self.orbits_avx2(p) };
+        }
+        self.orbits(p)
+    }
+
     fn gradient(&self, p: DVec3) -> DVec3 {
         let [x, y, z] = seed(p);
         let mut q = [x, y, z, D3::konst(self.slice)];
@@ -244,5 +362,49 @@ impl EscapeSet for QuaternionJulia {
             r2 = norm2(&q);
         }
         DVec3::from_array(r2.d)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Both lane paths answer exactly as the scalar escape test, for points
+    /// on both sides of the surface, far away, and not a number.
+    #[test]
+    fn three_orbits_at_once_match_one_at_a_time() {
+        let set = QuaternionJulia {
+            c: [-0.2, 0.6, 0.2, 0.0],
+            iterations: 12,
+            slice: 0.0,
+        };
+        let mut rng = crate::bench::suites::Rng::new(5);
+        let mut inside = 0;
+        for k in 0..3000 {
+            let mut p = [0; 3].map(|_| {
+                DVec3::new(
+                    rng.range(-1.5, 1.5),
+                    rng.range(-1.5, 1.5),
+                    rng.range(-1.5, 1.5),
+                )
+            });
+            if k % 100 == 0 {
+                p[k / 100 % 3] = DVec3::new(f64::NAN, 0.0, 0.0);
+            }
+            if k % 77 == 0 {
+                p[1] = DVec3::splat(1e200);
+            }
+            let want = p.map(|q| set.contains(q));
+            inside += want.iter().filter(|&&b| b).count();
+            assert_eq!(set.orbits(p), want, "{k}: {p:?}");
+            assert_eq!(set.contains3(p), want, "{k}: {p:?}");
+            #[cfg(target_arch = "x86_64")]
+            if std::arch::is_x86_feature_detected!("avx2") {
+                // SAFETY: checked just above.
+                assert_eq!(unsafe { set.orbits_avx2(p) }, want, "{k}: {p:?}");
+            }
+        }
+        // Both answers occur often enough to test.
+        assert!(inside > 300 && inside < 8700, "{inside}");
     }
 }

@@ -180,7 +180,7 @@ pub trait Shape: Send + Sync + Debug + std::any::Any {
 /// Closest-hit and shadow rays share the one search, so they cannot
 /// disagree, and a shadow ray never pays for the hit; the [`Shape`]
 /// methods follow from these by the blanket implementation below.
-pub trait RootSurface: Send + Sync + Debug {
+pub trait RootSurface: Send + Sync + Debug + 'static {
     /// See [`Shape::kind`].
     const KIND: &'static str;
 
@@ -220,7 +220,7 @@ pub trait RootSurface: Send + Sync + Debug {
     }
 }
 
-impl<S: RootSurface + 'static> Shape for S {
+impl<S: RootSurface> Shape for S {
     fn kind(&self) -> &'static str {
         S::KIND
     }

@@ -19,7 +19,7 @@ use crate::shapes::{Crossing, RootSurface, SurfaceHit};
 /// the same for every such surface (segment, polynomial, solver, with
 /// `First` for hits and shadow rays and `All` for CSG crossings), and only
 /// the polynomial and the hit differ.
-pub trait PolynomialSurface: Send + Sync + std::fmt::Debug {
+pub trait PolynomialSurface: Send + Sync + std::fmt::Debug + 'static {
     /// See [`Shape::kind`](crate::shapes::Shape::kind).
     const KIND: &'static str;
 
