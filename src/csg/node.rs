@@ -11,7 +11,7 @@ use std::any::Any;
 use std::cell::RefCell;
 use std::sync::Arc;
 
-use crate::csg::spans::{self, Event, Op, Span, Spans};
+use crate::csg::spans::{self, Event, Op, Span, SpanBuilder, Spans};
 use crate::math::{Aabb, DVec3, Ray};
 use crate::shapes::{Crossing, NotSolid, Shape, SurfaceHit};
 
@@ -103,7 +103,12 @@ impl Csg {
         if let Some(csg) = (child as &dyn Any).downcast_ref::<Csg>() {
             let mut s = SCRATCH.with(|p| p.borrow_mut().pop()).unwrap_or_default();
             csg.spans_in_box(ray, inv_dir, &mut s);
-            spans::from_spans(&s.result, part_offset, lo, hi, ray.dir.length(), out, hits);
+            let mut spans = SpanBuilder::new(lo, ray.dir.length(), out, hits);
+            s.result.each_crossing_in(lo, hi, |mut hit, entering| {
+                hit.part += part_offset;
+                spans.push(hit, entering);
+            });
+            spans.finish(hi);
             SCRATCH.with(|p| p.borrow_mut().push(s));
             return;
         }
@@ -260,15 +265,9 @@ impl Shape for Csg {
         out: &mut Vec<Crossing>,
     ) -> Result<(), NotSolid> {
         self.with_spans(ray, |s| {
-            for sp in &s.list {
-                for (b, entering) in [(sp.enter, true), (sp.exit, false)] {
-                    if let Some(hit) = s.outward_hit(&b) {
-                        if b.t >= t_min && b.t <= t_max {
-                            out.push(Crossing { hit, entering });
-                        }
-                    }
-                }
-            }
+            s.each_crossing_in(t_min, t_max, |hit, entering| {
+                out.push(Crossing { hit, entering })
+            })
         });
         Ok(())
     }

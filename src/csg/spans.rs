@@ -66,6 +66,22 @@ impl Spans {
         self.hits.clear();
     }
 
+    /// Calls `f(hit, entering)` for the solid's crossings in
+    /// `[t_lo, t_hi]`: every surface boundary there, in order, its normal
+    /// outward.
+    #[inline]
+    pub fn each_crossing_in(&self, t_lo: f64, t_hi: f64, mut f: impl FnMut(SurfaceHit, bool)) {
+        for sp in &self.list {
+            for (b, entering) in [(&sp.enter, true), (&sp.exit, false)] {
+                if let Some(hit) = self.outward_hit(b) {
+                    if b.t >= t_lo && b.t <= t_hi {
+                        f(hit, entering);
+                    }
+                }
+            }
+        }
+    }
+
     /// The hit of a boundary as it bounds the result: outward normal.
     pub fn outward_hit(&self, b: &Boundary) -> Option<SurfaceHit> {
         let mut h = *self.hits.get(b.hit as usize)?;
@@ -98,35 +114,9 @@ pub fn from_crossings(
     builder.finish(t_hi);
 }
 
-/// [`from_crossings`] of the crossings another solid's spans `inner` report
-/// in `[t_lo, t_hi]` (as [`crate::csg::Csg`]'s `crossings` lists them:
-/// every surface boundary in range, its normal outward, its part moved up
-/// by `part_offset`), without listing them first.
-pub fn from_spans(
-    inner: &Spans,
-    part_offset: u32,
-    t_lo: f64,
-    t_hi: f64,
-    dir_len: f64,
-    out: &mut Vec<Span>,
-    hits: &mut Vec<SurfaceHit>,
-) {
-    let mut builder = SpanBuilder::new(t_lo, dir_len, out, hits);
-    for sp in &inner.list {
-        for (b, entering) in [(&sp.enter, true), (&sp.exit, false)] {
-            if let Some(mut hit) = inner.outward_hit(b) {
-                if b.t >= t_lo && b.t <= t_hi {
-                    hit.part += part_offset;
-                    builder.push(hit, entering);
-                }
-            }
-        }
-    }
-    builder.finish(t_hi);
-}
-
-/// The inside-state machine of [`from_crossings`]: crossings in, spans out.
-struct SpanBuilder<'a> {
+/// The inside-state machine of [`from_crossings`]: crossings in, spans out
+/// (`push` each in order, then `finish`).
+pub struct SpanBuilder<'a> {
     t_lo: f64,
     dir_len: f64,
     first: usize,
@@ -136,7 +126,12 @@ struct SpanBuilder<'a> {
 }
 
 impl<'a> SpanBuilder<'a> {
-    fn new(t_lo: f64, dir_len: f64, out: &'a mut Vec<Span>, hits: &'a mut Vec<SurfaceHit>) -> Self {
+    pub fn new(
+        t_lo: f64,
+        dir_len: f64,
+        out: &'a mut Vec<Span>,
+        hits: &'a mut Vec<SurfaceHit>,
+    ) -> Self {
         Self {
             t_lo,
             dir_len,
@@ -148,7 +143,7 @@ impl<'a> SpanBuilder<'a> {
     }
 
     #[inline]
-    fn push(&mut self, hit: SurfaceHit, entering: bool) {
+    pub fn push(&mut self, hit: SurfaceHit, entering: bool) {
         let b = Boundary {
             t: hit.t,
             t_error: hit.error / self.dir_len.max(f64::MIN_POSITIVE),
@@ -172,7 +167,7 @@ impl<'a> SpanBuilder<'a> {
         }
     }
 
-    fn finish(self, t_hi: f64) {
+    pub fn finish(self, t_hi: f64) {
         if let Some(enter) = self.open {
             self.out.push(Span {
                 enter,
