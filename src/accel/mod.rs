@@ -19,6 +19,7 @@ pub mod bvh;
 #[cfg(feature = "embree")]
 pub mod embree;
 pub mod group;
+mod lbvh;
 pub mod options;
 mod tlas;
 pub mod tree;

@@ -22,11 +22,16 @@ use obvhs::ray::{Ray as BvhRay, RayHit};
 use obvhs::{Boundable, BvhBuildParams};
 use rayon::prelude::*;
 
+use crate::accel::lbvh;
 use crate::math::{Aabb, DVec3};
 use crate::world::World;
 
 /// Instances per cluster.
 const CLUSTER: usize = 1 << 14;
+
+/// How many instances ahead of the one whose box is being computed the
+/// next record is prefetched.
+const PREFETCH_AHEAD: usize = 16;
 
 /// From this many instances on, the top level is built as clusters.
 const CLUSTERED_FROM: usize = 1 << 18;
@@ -92,38 +97,44 @@ impl Tlas {
                 order: Vec::new(),
             });
         }
-        let order = morton_order(n, &world_box);
-        let clusters: Vec<(Cluster, Aabb)> = order
+        let keyed = morton_order(world, &proto);
+        let clusters: Vec<Cluster> = keyed
             .par_chunks(CLUSTER)
             .enumerate()
             .map(|(c, chunk)| {
-                let boxes: Vec<Aabb> = chunk.iter().map(|&i| world_box(i as usize)).collect();
-                let leaves: Vec<Leaf> = boxes
+                // Each instance's box is computed here, once.
+                let boxes: Vec<obvhs::aabb::Aabb> = chunk
                     .iter()
-                    .map(|b| Leaf {
-                        aabb: to_bvh_aabb(b),
+                    .enumerate()
+                    .map(|(k, &(_, i))| {
+                        // The records are visited in Morton order, far
+                        // apart in memory: ask for one a few boxes ahead.
+                        if let Some(&(_, ahead)) = chunk.get(k + PREFETCH_AHEAD) {
+                            world.instances.prefetch(ahead as usize);
+                        }
+                        let s = world.instances.slot(i as usize);
+                        to_bvh_aabb(
+                            &proto[s.prototype() as usize].transformed_by_extent(&s.matrix()),
+                        )
                     })
                     .collect();
-                let bounds = boxes.iter().fold(Aabb::EMPTY, |a, b| a.union(*b));
-                (
-                    Cluster {
-                        bvh: build_cwbvh(&leaves),
-                        first: c * CLUSTER,
-                    },
-                    bounds,
-                )
+                let keys: Vec<u32> = chunk.iter().map(|&(k, _)| k).collect();
+                Cluster {
+                    bvh: lbvh::build(&boxes, &keys),
+                    first: c * CLUSTER,
+                }
             })
             .collect();
         let top_leaves: Vec<Leaf> = clusters
             .iter()
-            .map(|(_, b)| Leaf {
-                aabb: to_bvh_aabb(b),
+            .map(|c| Leaf {
+                aabb: c.bvh.total_aabb,
             })
             .collect();
         Some(Self {
             top: build_cwbvh(&top_leaves),
-            clusters: clusters.into_iter().map(|(c, _)| c).collect(),
-            order,
+            clusters,
+            order: keyed.into_iter().map(|(_, i)| i).collect(),
         })
     }
 
@@ -182,37 +193,83 @@ impl Tlas {
     }
 }
 
-/// The instances sorted by the Morton code of their box centres (ties by
-/// index, so the order is a function of the scene alone).
-fn morton_order(n: usize, world_box: &(impl Fn(usize) -> Aabb + Sync)) -> Vec<u32> {
-    let centres = |i: usize| {
-        let b = world_box(i);
-        if b.is_empty() {
-            DVec3::ZERO
-        } else {
-            0.5 * (b.min + b.max)
-        }
+/// The instances with the Morton codes of their placed centres (the
+/// prototype box's centre through the placement), sorted by code, ties by
+/// index, so the order is a function of the scene alone. The centre stands
+/// in for the centre of the world box, which is computed later, once per
+/// instance, when its cluster is built.
+fn morton_order(world: &World, proto: &[Aabb]) -> Vec<(u32, u32)> {
+    let centres: Vec<DVec3> = proto
+        .iter()
+        .map(|b| {
+            if b.is_empty() {
+                DVec3::ZERO
+            } else {
+                0.5 * (b.min + b.max)
+            }
+        })
+        .collect();
+    let centre = |i: usize| {
+        let s = world.instances.slot(i);
+        s.matrix().transform_point3(centres[s.prototype() as usize])
     };
+    let n = world.instances.len();
     let (lo, hi) = (0..n)
         .into_par_iter()
         .map(|i| {
-            let c = centres(i);
+            let c = centre(i);
             (c, c)
         })
         .reduce(
             || (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
             |a, b| (a.0.min(b.0), a.1.max(b.1)),
         );
-    let scale = (hi - lo).max(DVec3::splat(f64::MIN_POSITIVE)).recip() * 1023.0;
-    let mut keyed: Vec<(u32, u32)> = (0..n)
+    // One scale for all three axes: the cells are cubes, so a code bit
+    // halves space along an axis only where the field extends along it.
+    // (A scale per axis would spend as many bits on the height jitter of a
+    // flat field as on its width, and the cuts along it would give the
+    // trees wide, overlapping boxes.)
+    let scale = 1023.0 / (hi - lo).max_element().max(f64::MIN_POSITIVE);
+    let keyed: Vec<(u32, u32)> = (0..n)
         .into_par_iter()
         .map(|i| {
-            let q = ((centres(i) - lo) * scale).clamp(DVec3::ZERO, DVec3::splat(1023.0));
+            let q = ((centre(i) - lo) * scale).clamp(DVec3::ZERO, DVec3::splat(1023.0));
             (morton3(q.x as u32, q.y as u32, q.z as u32), i as u32)
         })
         .collect();
-    keyed.par_sort_unstable();
-    keyed.into_iter().map(|(_, i)| i).collect()
+    sort_by_code(keyed)
+}
+
+/// `keyed` (in index order) sorted by its 30-bit codes, stably, so ties
+/// stay in index order: a least-significant-digit radix sort, three passes
+/// of 10 bits, a few times cheaper than a comparison sort of the pairs.
+fn sort_by_code(mut keyed: Vec<(u32, u32)>) -> Vec<(u32, u32)> {
+    const BITS: u32 = 10;
+    const BUCKETS: usize = 1 << BITS;
+    let mut counts = vec![[0usize; BUCKETS]; 3];
+    for &(k, _) in &keyed {
+        debug_assert!(k < 1 << (3 * BITS));
+        for (pass, c) in counts.iter_mut().enumerate() {
+            c[(k >> (BITS * pass as u32)) as usize & (BUCKETS - 1)] += 1;
+        }
+    }
+    let mut other = vec![(0u32, 0u32); keyed.len()];
+    for (pass, c) in counts.iter().enumerate() {
+        let shift = BITS * pass as u32;
+        let mut start = [0usize; BUCKETS];
+        let mut sum = 0;
+        for (s, &n) in start.iter_mut().zip(c) {
+            *s = sum;
+            sum += n;
+        }
+        for &pair in &keyed {
+            let b = (pair.0 >> shift) as usize & (BUCKETS - 1);
+            other[start[b]] = pair;
+            start[b] += 1;
+        }
+        std::mem::swap(&mut keyed, &mut other);
+    }
+    keyed
 }
 
 /// Interleaves three 10-bit coordinates into a 30-bit Morton code.
@@ -225,4 +282,27 @@ fn morton3(x: u32, y: u32, z: u32) -> u32 {
         (v | (v << 2)) & 0x0924_9249
     }
     spread(x) | (spread(y) << 1) | (spread(z) << 2)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_radix_sort_orders_by_code_then_index() {
+        let mut state = 12345u64;
+        let keyed: Vec<(u32, u32)> = (0..5000)
+            .map(|i| {
+                state = state
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                // Few distinct codes, spread over all three digits.
+                let k = ((state >> 40) as u32 % 97) * 11_010_101 % (1 << 30);
+                (k, i)
+            })
+            .collect();
+        let mut expect = keyed.clone();
+        expect.sort_unstable();
+        assert_eq!(sort_by_code(keyed), expect);
+    }
 }

@@ -121,6 +121,28 @@ impl Aabb {
         Self::from_points(self.corners().into_iter().map(|p| m.transform_point3(p)))
     }
 
+    /// The box of this one's image under `m` from its centre and half
+    /// extent (Arvo): the centre mapped by `m`, the half extent by `|M|`.
+    /// Exact arithmetic gives [`Aabb::transformed_by`]'s box; in f64 the
+    /// two differ by a few ulps of rounding, as each differs from the exact
+    /// box, which is why boxes given to a BVH are padded ([`BOX_PAD`]).
+    /// A quarter of the work of mapping eight corners; an infinite box
+    /// (whose centre is undefined) takes the corners.
+    #[inline]
+    pub fn transformed_by_extent(&self, m: &glam::DAffine3) -> Self {
+        if self.is_empty() || !self.is_finite() {
+            return self.transformed_by(m);
+        }
+        let centre = m.transform_point3(0.5 * (self.min + self.max));
+        let half = 0.5 * (self.max - self.min);
+        let m3 = &m.matrix3;
+        let reach = m3.x_axis.abs() * half.x + m3.y_axis.abs() * half.y + m3.z_axis.abs() * half.z;
+        Self {
+            min: centre - reach,
+            max: centre + reach,
+        }
+    }
+
     /// f32 box that contains this one (rounded outward).
     pub fn to_f32_outward(&self) -> ([f32; 3], [f32; 3]) {
         (

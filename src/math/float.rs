@@ -22,10 +22,41 @@ pub fn gamma(n: usize) -> f64 {
 #[inline]
 pub fn next_up_f32(x: f64) -> f32 {
     let f = x as f32;
+    let up = step_f32(f, true);
     if (f as f64) >= x {
         f
     } else {
-        f.next_up()
+        up
+    }
+}
+
+/// `f.next_up()` (`up`) or `f.next_down()` by the bits, without branches,
+/// so the rounding above compiles to a select (it is taken for about half
+/// of all values, which no branch predictor guesses). For NaN it gives a
+/// NaN, possibly of other bits.
+#[inline]
+fn step_f32(f: f32, up: bool) -> f32 {
+    let bits = f.to_bits();
+    let abs = bits & 0x7fff_ffff;
+    let negative = bits != abs;
+    let next = if abs == 0 {
+        // Either zero steps to the smallest subnormal of the direction.
+        if up {
+            1
+        } else {
+            0x8000_0001
+        }
+    } else if negative == up {
+        // Towards zero: the magnitude shrinks.
+        bits - 1
+    } else {
+        bits + 1
+    };
+    // Infinity steps only inwards (to the largest finite value).
+    if abs == 0x7f80_0000 && negative != up {
+        f
+    } else {
+        f32::from_bits(next)
     }
 }
 
@@ -33,10 +64,11 @@ pub fn next_up_f32(x: f64) -> f32 {
 #[inline]
 pub fn next_down_f32(x: f64) -> f32 {
     let f = x as f32;
+    let down = step_f32(f, false);
     if (f as f64) <= x {
         f
     } else {
-        f.next_down()
+        down
     }
 }
 
@@ -117,6 +149,47 @@ fn pow2_by_powi(e: i32) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The branch-free steps are std's `next_up`/`next_down` on every
+    /// special value and a sweep of bit patterns, and the roundings built
+    /// on them bracket their input.
+    #[test]
+    fn outward_roundings_match_std() {
+        let specials = [
+            0.0f32,
+            -0.0,
+            f32::MIN_POSITIVE,
+            -f32::MIN_POSITIVE,
+            f32::from_bits(1),
+            f32::from_bits(0x8000_0001),
+            f32::MAX,
+            f32::MIN,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            1.0,
+            -1.0,
+        ];
+        let sweep = (0..200_000u32).map(|i| f32::from_bits(i.wrapping_mul(2_654_435_761)));
+        for f in specials.into_iter().chain(sweep).filter(|f| !f.is_nan()) {
+            assert_eq!(
+                step_f32(f, true).to_bits(),
+                f.next_up().to_bits(),
+                "up {f:e}"
+            );
+            assert_eq!(
+                step_f32(f, false).to_bits(),
+                f.next_down().to_bits(),
+                "down {f:e}"
+            );
+            for x in [f as f64, f as f64 * (1.0 + 1e-12), f as f64 * (1.0 - 1e-12)] {
+                assert!(
+                    next_down_f32(x) as f64 <= x && next_up_f32(x) as f64 >= x,
+                    "{x:e}"
+                );
+            }
+        }
+        assert!(step_f32(f32::NAN, true).is_nan() && next_up_f32(f64::NAN).is_nan());
+    }
 
     /// The bit-built values are libm's and `powi`'s exactly: all the
     /// exponents for `pow2`; for the logarithms, a sweep of magnitudes

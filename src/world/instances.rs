@@ -64,6 +64,23 @@ impl Affine32 {
         Transform::from_affine(self.affine())
     }
 
+    /// Whether [`Affine32::checked_transform`] gives a transform, mostly
+    /// without inverting: with every entry a finite f32 (below 3.5e38) and
+    /// `|det| >= 1e-100`, each entry of the inverse is a cofactor (below
+    /// 2.5e77) over the determinant, and its translation a sum of three of
+    /// those times an entry: all far below `f64::MAX`, so the inverse is
+    /// finite and the check would pass. Other records take the check.
+    #[inline]
+    pub fn is_invertible(&self) -> bool {
+        if self.0.iter().all(|v| v.is_finite()) {
+            let det = self.affine().matrix3.determinant();
+            if det.abs() >= 1e-100 {
+                return true;
+            }
+        }
+        self.checked_transform().is_some()
+    }
+
     /// The placement as an f64 transform, for a record known to be
     /// invertible (every record of a run: [`Instances::push_run`]). The
     /// inverse is computed per call rather than stored: storing it would
@@ -187,7 +204,7 @@ impl Instances {
     /// Appends a run. Its records must be invertible (singular ones are
     /// dropped here: they place nothing a ray could meet).
     pub fn push_run(&mut self, mut run: InstanceRun) {
-        run.placements.retain(|a| a.checked_transform().is_some());
+        run.placements.retain(Affine32::is_invertible);
         if run.placements.is_empty() {
             return;
         }
@@ -219,6 +236,26 @@ impl Instances {
                 Slot::Packed(run, &run.placements[k - self.run_starts[r]])
             }
         }
+    }
+
+    /// Asks the processor to start loading instance `i`'s record, for a
+    /// caller about to visit instances in an order the hardware cannot
+    /// predict (the top level's Morton order). Only a hint: no effect on
+    /// any result.
+    #[inline]
+    pub fn prefetch(&self, i: usize) {
+        #[cfg(target_arch = "x86_64")]
+        if let Slot::Packed(_, record) = self.slot(i) {
+            // SAFETY: prefetching has no observable effect and is defined
+            // for any address; this one is a live reference's.
+            unsafe {
+                std::arch::x86_64::_mm_prefetch::<{ std::arch::x86_64::_MM_HINT_T0 }>(
+                    (record as *const Affine32).cast(),
+                )
+            };
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        let _ = i;
     }
 
     #[inline]
