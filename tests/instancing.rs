@@ -450,6 +450,66 @@ fn a_clustered_top_level_gives_the_embree_hits() {
     assert!(hits > 2000, "{hits} hits");
 }
 
+/// The clustered top level's trees are cut at Morton bits: here a block
+/// that extends along all three axes (so every axis is cut), with three
+/// balls at each spot of the grid (equal codes, cut in the middle, and
+/// equal hits, which the closest-hit rule must settle the same way on both
+/// backends), seen from inside. Hits, instance ids and shadows are
+/// Embree's bit for bit.
+#[test]
+fn a_clustered_block_of_coincident_instances_gives_the_embree_hits() {
+    if !Backend::available().contains(&Backend::Embree) {
+        return;
+    }
+    let text = r#"
+        camera { position 1 2.5 -3; look-at 20 12 40; fov 70 }
+        object "ball" { sphere { radius 0.3 } }
+        object "knot" { torus { major 0.25; minor 0.07 } }
+        instance-array "ball" { count 60 3 60; spacing 1 0 1; origin -30 0 -5 }
+        instance-array "knot" { count 60 50 90; spacing 1.5 0.7 1.5; origin -30 1 -5; jitter 0.3; random-rotate-y #true; rotate-x 50; seed 5 }
+    "#;
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/inline.kdl");
+    let s = rootray::scene::format::load_str(text, &path).unwrap();
+    assert!(s.world.instances.len() > 1 << 18);
+    let bvh = accel::build(s.world.clone(), Backend::Bvh).unwrap();
+    let embree = accel::build(s.world.clone(), Backend::Embree).unwrap();
+    let frame = s.camera.frame(80, 60).unwrap();
+    let (mut hits, mut balls) = (0, 0);
+    for y in 0..60 {
+        for x in 0..80 {
+            let ray = frame.ray(x as f64 + 0.5, y as f64 + 0.5);
+            let (a, b) = (
+                bvh.intersect(&ray, 0.0, f64::INFINITY),
+                embree.intersect(&ray, 0.0, f64::INFINITY),
+            );
+            match (a, b) {
+                (Some(p), Some(q)) => {
+                    assert_eq!(p.prim, q.prim, "{x},{y}");
+                    assert_eq!(p.t().to_bits(), q.t().to_bits(), "{x},{y}");
+                    hits += 1;
+                    balls += usize::from(p.prim.instance < 60 * 3 * 60);
+                    let at = ray.at(p.t());
+                    for dir in [DVec3::new(0.3, 1.0, 0.2), DVec3::new(-1.0, 0.1, 0.4)] {
+                        let shadow = Ray::new(at + dir * 1e-3, dir);
+                        assert_eq!(
+                            bvh.occluded(&shadow, 0.0, 60.0),
+                            embree.occluded(&shadow, 0.0, 60.0),
+                            "shadow {x},{y} {dir}"
+                        );
+                    }
+                }
+                (None, None) => {}
+                (p, q) => panic!(
+                    "{x},{y}: bvh {:?} embree {:?}",
+                    p.map(|h| h.t()),
+                    q.map(|h| h.t())
+                ),
+            }
+        }
+    }
+    assert!(hits > 2000 && balls > 100, "{hits} hits, {balls} on balls");
+}
+
 /// Bulk placements are costed before they are allocated: past the memory
 /// limit the scene is refused at once, naming the estimate and the limit,
 /// for one array and for an array of arrays alike.
