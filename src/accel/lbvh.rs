@@ -5,9 +5,9 @@
 //! the binary tree, which for instance boxes costs several times what
 //! computing the boxes does (docs/benchmarks.md). Here the order is given,
 //! so a node is cut where the Morton codes of its run first differ (a
-//! linear BVH): a node's run is split, largest part first, until it has
-//! eight parts or none can be split; a part of up to [`LEAF_MAX`] boxes
-//! is a leaf, a larger one a child node. Each node is written once, in
+//! linear BVH): a node's run is split, largest part first, into up to
+//! eight parts ([`Writer::parts`]); a part of up to [`LEAF_MAX`] boxes is
+//! a leaf, a larger one a child node. Each node is written once, in
 //! obvhs's [`CwBvhNode`] layout, so obvhs's traversal walks it unchanged.
 //!
 //! The tree only decides which boxes a ray is tested against: its shape
@@ -18,7 +18,11 @@ use obvhs::aabb::Aabb;
 use obvhs::cwbvh::node::CwBvhNode;
 use obvhs::cwbvh::CwBvh;
 
-/// Most boxes in one leaf (the CWBVH's own limit is 3).
+/// Most boxes in one leaf (the CWBVH's own limit is 3). A box here is an
+/// instance, whose test (the ray into object space, the prototype's tree,
+/// the shape) costs many node tests: leaves of three rendered a view over
+/// a field of instances 60 % slower than leaves of one, for trees about a
+/// quarter smaller (docs/benchmarks.md).
 const LEAF_MAX: usize = 1;
 
 /// Slots of a node.
@@ -36,7 +40,7 @@ pub(crate) fn build(boxes: &[Aabb], keys: &[u32]) -> CwBvh {
     let mut writer = Writer {
         boxes,
         keys,
-        // A node per seven boxes is what a full tree of single leaves needs.
+        // About a node per seven boxes for a full tree of single leaves.
         nodes: Vec::with_capacity(n / 6 + 1),
         primitive_indices: Vec::with_capacity(n),
     };
