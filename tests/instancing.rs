@@ -510,6 +510,75 @@ fn a_clustered_block_of_coincident_instances_gives_the_embree_hits() {
     assert!(hits > 2000 && balls > 100, "{hits} hits, {balls} on balls");
 }
 
+/// From the clustering threshold on, Embree places instances through the
+/// BVH backend's clustered top level too (asking its prototype scenes from
+/// inside it); one below, through its instance arrays. On either side, and
+/// for shapes, meshes (whose triangle filters then run in a nested query)
+/// and an explicit instance, every AOV is the same pixels on both backends.
+#[cfg(feature = "cli")]
+#[test]
+fn aovs_agree_between_backends_at_the_clustering_threshold() {
+    if !Backend::available().contains(&Backend::Embree) {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("octa.obj"),
+        "v 0.3 0 0\nv -0.3 0 0\nv 0 0.3 0\nv 0 -0.3 0\nv 0 0 0.3\nv 0 0 -0.3\n\
+         f 1 3 5\nf 3 2 5\nf 2 4 5\nf 4 1 5\nf 3 1 6\nf 2 3 6\nf 4 2 6\nf 1 4 6\n",
+    )
+    .unwrap();
+    // 2^18 - 1 and 2^18 instances in all.
+    for (tori, last) in [(511 * 512, 510), (511 * 512, 511)] {
+        let scene = dir.path().join(format!("field-{last}.kdl"));
+        std::fs::write(
+            &scene,
+            format!(
+                r#"
+settings width=64 height=40 spp=1
+background 0.04 0.05 0.08
+camera {{ position 0 2.5 -3; look-at 60 0 80; fov 70 }}
+point-light {{ position 20 40 30 }}
+material "gold" {{ color 0.85 0.65 0.25 }}
+object "t" {{ torus material="gold" {{ major 0.3; minor 0.1 }} }}
+object "o" {{ mesh "octa.obj" }}
+instance-array "t" {{ count 511 1 512; spacing 1 1 1; origin -100 0 -10; jitter 0.25; random-rotate-y #true; seed 3 }}
+instance-array "o" {{ count {last} 1 1; spacing 1 1 1; origin -100 0.6 -9.5; jitter 0.2; random-rotate-y #true; seed 4 }}
+instance "o" {{ scale 3; translate 2 1 3 }}
+"#
+            ),
+        )
+        .unwrap();
+        let (s, n) = (scene.to_str().unwrap(), tori + last + 1);
+        assert!(n == (1 << 18) - 1 || n == 1 << 18);
+        for aov in ["color", "depth", "normal", "id"] {
+            let mut images = Vec::new();
+            for backend in ["embree", "bvh"] {
+                let out = dir.path().join(format!("{last}-{aov}-{backend}.png"));
+                let o = common::rootray(&[
+                    "render",
+                    s,
+                    "-o",
+                    out.to_str().unwrap(),
+                    "--backend",
+                    backend,
+                    "--aov",
+                    aov,
+                    "--quiet",
+                ]);
+                assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+                images.push(image::open(&out).unwrap().to_rgb8().into_raw());
+            }
+            assert!(
+                images[0] == images[1],
+                "{n} instances, {aov}: the backends differ"
+            );
+            let lit = images[0].chunks(3).filter(|p| p != &[0, 0, 0]).count();
+            assert!(lit > 1000, "{n} instances, {aov}: {lit} pixels drawn");
+        }
+    }
+}
+
 /// Bulk placements are costed before they are allocated: past the memory
 /// limit the scene is refused at once, naming the estimate and the limit,
 /// for one array and for an array of arrays alike.

@@ -46,7 +46,7 @@ pub struct BvhAccel<T: Tree = CwBvh> {
 /// `shift` behind the origin may be visited too; the shapes' own t range
 /// keeps their hits out.
 #[derive(Clone, Copy, Debug)]
-struct BvhParam {
+pub(crate) struct BvhParam {
     len: f64,
     shift: f64,
 }
@@ -66,7 +66,7 @@ pub(crate) fn obvhs_direction(dir: DVec3) -> Vec3A {
     Vec3A::from(dir.as_vec3()) + Vec3A::ZERO
 }
 
-fn to_bvh_ray(ray: &Ray, t_min: f64, t_max: f64) -> (BvhRay, BvhParam) {
+pub(crate) fn to_bvh_ray(ray: &Ray, t_min: f64, t_max: f64) -> (BvhRay, BvhParam) {
     let len = ray.dir.length();
     let unit = ray.dir / len;
     let shift = 2.0 * OBVHS_T_FLOOR + 8.0 * f32::EPSILON as f64 * ray.origin.abs().max_element();
@@ -82,7 +82,7 @@ fn to_bvh_ray(ray: &Ray, t_min: f64, t_max: f64) -> (BvhRay, BvhParam) {
 
 /// obvhs's culling bound for our t: rounded up, plus one f32 ulp for the
 /// rounding of the product.
-fn cull_bound(t: f64, p: BvhParam) -> f32 {
+pub(crate) fn cull_bound(t: f64, p: BvhParam) -> f32 {
     next_up_f32(t * p.len + p.shift).next_up()
 }
 

@@ -1,13 +1,14 @@
 //! The BVH backend's top level: a CWBVH over the instances' world boxes.
 //!
 //! Built in one piece, obvhs's builder (PLOC, then a BVH2 converted to a
-//! CWBVH) holds many times the final tree while it works (measured in
-//! docs/benchmarks.md). Large instance sets are therefore built as clusters:
-//! the instances are put in Morton order of their box centres, each run of
-//! [`CLUSTER`] consecutive ones gets its own small CWBVH (built in
-//! parallel, each builder's scratch freed before the next is needed), and
-//! a top CWBVH spans the clusters. The peak is then the Morton sort (8
-//! bytes per instance) and the finished trees. A ray pays one more level of
+//! CWBVH) holds many times the final tree while it works, and is slow for
+//! millions of boxes (measured in docs/benchmarks.md). Large instance sets
+//! are therefore built as clusters: the instances are put in Morton order
+//! of their placed centres, each run of [`CLUSTER`] consecutive ones gets
+//! its own CWBVH written directly from that order ([`lbvh`], in parallel,
+//! each instance's box computed once, there), and an obvhs CWBVH spans
+//! the clusters. The peak is then the Morton sort (16 bytes per instance
+//! while it runs) and the finished trees. A ray pays one more level of
 //! traversal, which is why small sets stay in one piece.
 //!
 //! Either way the tree only chooses which instances a ray is tested
@@ -34,7 +35,7 @@ const CLUSTER: usize = 1 << 14;
 const PREFETCH_AHEAD: usize = 16;
 
 /// From this many instances on, the top level is built as clusters.
-const CLUSTERED_FROM: usize = 1 << 18;
+pub(crate) const CLUSTERED_FROM: usize = 1 << 18;
 
 pub(crate) struct Leaf {
     pub aabb: obvhs::aabb::Aabb,
@@ -146,6 +147,17 @@ impl Tlas {
             + std::mem::size_of_val(self.order.as_slice())
     }
 
+    /// How many clusters there are (none when not clustered).
+    pub fn cluster_count(&self) -> usize {
+        self.clusters.len()
+    }
+
+    /// The box of cluster `c`'s instances (the union of their padded f32
+    /// boxes).
+    pub fn cluster_bounds(&self, c: usize) -> obvhs::aabb::Aabb {
+        self.clusters[c].bvh.total_aabb
+    }
+
     /// Calls `visit(instance)` for every instance whose box the ray reaches
     /// before the current cull bound; `visit` returns the new bound in the
     /// ray's t (infinity when it found nothing).
@@ -158,38 +170,70 @@ impl Tlas {
             return;
         }
         self.top.ray_traverse(ray, &mut hit, |current, id| {
-            let c = &self.clusters[self.top.primitive_indices[id] as usize];
-            let mut inner = RayHit::none();
-            let mut best = f32::INFINITY;
-            c.bvh.ray_traverse(*current, &mut inner, |_, k| {
-                let t = visit(self.order[c.first + c.bvh.primitive_indices[k] as usize]);
-                best = best.min(t);
-                t
-            });
-            best
+            self.traverse_cluster(
+                self.top.primitive_indices[id] as usize,
+                *current,
+                &mut visit,
+            )
         });
+    }
+
+    /// [`Tlas::traverse`] within cluster `c` only; returns the smallest
+    /// bound `visit` returned.
+    #[inline]
+    pub fn traverse_cluster(
+        &self,
+        c: usize,
+        ray: BvhRay,
+        mut visit: impl FnMut(u32) -> f32,
+    ) -> f32 {
+        let c = &self.clusters[c];
+        let mut inner = RayHit::none();
+        let mut best = f32::INFINITY;
+        c.bvh.ray_traverse(ray, &mut inner, |_, k| {
+            let t = visit(self.order[c.first + c.bvh.primitive_indices[k] as usize]);
+            best = best.min(t);
+            t
+        });
+        best
     }
 
     /// Whether `blocked(instance)` holds for an instance whose box the ray
     /// reaches; stops at the first.
     #[inline]
     pub fn any(&self, ray: BvhRay, mut blocked: impl FnMut(u32) -> bool) -> bool {
-        let stop = |b: bool| if b { 0.0 } else { f32::INFINITY };
-        let miss = if self.clusters.is_empty() {
-            self.top
-                .ray_traverse_miss(ray, |_, id| stop(blocked(self.top.primitive_indices[id])))
-        } else {
-            self.top.ray_traverse_miss(ray, |current, id| {
-                let c = &self.clusters[self.top.primitive_indices[id] as usize];
-                let clear = c.bvh.ray_traverse_miss(*current, |_, k| {
-                    stop(blocked(
-                        self.order[c.first + c.bvh.primitive_indices[k] as usize],
-                    ))
-                });
-                stop(!clear)
-            })
-        };
-        !miss
+        if self.clusters.is_empty() {
+            let stop = |b: bool| if b { 0.0 } else { f32::INFINITY };
+            return !self
+                .top
+                .ray_traverse_miss(ray, |_, id| stop(blocked(self.top.primitive_indices[id])));
+        }
+        !self.top.ray_traverse_miss(ray, |current, id| {
+            let c = self.top.primitive_indices[id] as usize;
+            if self.any_in_cluster(c, *current, &mut blocked) {
+                0.0
+            } else {
+                f32::INFINITY
+            }
+        })
+    }
+
+    /// [`Tlas::any`] within cluster `c` only.
+    #[inline]
+    pub fn any_in_cluster(
+        &self,
+        c: usize,
+        ray: BvhRay,
+        mut blocked: impl FnMut(u32) -> bool,
+    ) -> bool {
+        let c = &self.clusters[c];
+        !c.bvh.ray_traverse_miss(ray, |_, k| {
+            if blocked(self.order[c.first + c.bvh.primitive_indices[k] as usize]) {
+                0.0
+            } else {
+                f32::INFINITY
+            }
+        })
     }
 }
 

@@ -36,7 +36,7 @@ pub(super) unsafe extern "C" fn intersect(args: *const sys::RTCIntersectFunction
     let user = &*(args.geometryUserPtr as *const UserGeometry);
     let world = &*user.world;
     let ctx = &mut *(args.context as *mut QueryContext);
-    let instance = user.instance(ctx.base.instID[0], ctx.base.instPrimID[0]);
+    let instance = ctx.instance_of(user, ctx.base.instID[0], ctx.base.instPrimID[0]);
     let prim = PrimRef {
         instance,
         geometry: user.geometry,
@@ -82,7 +82,7 @@ pub(super) unsafe extern "C" fn occluded(args: *const sys::RTCOccludedFunctionNA
     let world = &*user.world;
     let ctx = &*(args.context as *const QueryContext);
     let prim = PrimRef {
-        instance: user.instance(ctx.base.instID[0], ctx.base.instPrimID[0]),
+        instance: ctx.instance_of(user, ctx.base.instID[0], ctx.base.instPrimID[0]),
         geometry: user.geometry,
         prim: args.primID,
     };
@@ -111,12 +111,14 @@ unsafe fn user_geometry(user: &UserGeometry) -> &Geometry {
 unsafe fn filter_prim(
     args: &sys::RTCFilterFunctionNArguments,
     user: &UserGeometry,
+    ctx: &QueryContext,
     lane: usize,
 ) -> PrimRef {
     let n = args.N as usize;
     let ids = args.hit as *const u32;
     PrimRef {
-        instance: user.instance(
+        instance: ctx.instance_of(
+            user,
             *ids.add(hitn::INST_ID * n + lane),
             *ids.add(hitn::INST_PRIM_ID * n + lane),
         ),
@@ -140,7 +142,7 @@ pub(super) unsafe extern "C" fn triangle_intersect_filter(
         if *valid == 0 {
             continue;
         }
-        let prim = filter_prim(args, user, lane);
+        let prim = filter_prim(args, user, ctx, lane);
         let ray = user.object_ray(world, prim.instance, &ctx.world_ray);
         let limit = ctx.closest.t_max();
         let geometry = user_geometry(user);
@@ -224,7 +226,7 @@ pub(super) unsafe extern "C" fn triangle_occluded_filter(
         if *valid == 0 {
             continue;
         }
-        let prim = filter_prim(args, user, lane);
+        let prim = filter_prim(args, user, ctx, lane);
         let ray = user.object_ray(world, prim.instance, &ctx.world_ray);
         let (t_min, t_max) = (ctx.t_min, ctx.t_max);
         let blocked = geometry.occluded(prim.prim as usize, &ray, t_min, t_max)

@@ -19,6 +19,7 @@
 //! so it never culls a hit that could still win.
 
 mod callbacks;
+mod clusters;
 mod device;
 mod instances;
 pub(crate) mod plain;
@@ -29,12 +30,14 @@ use std::sync::Arc;
 
 use embree4_sys as sys;
 
+use crate::accel::tlas::{Tlas, CLUSTERED_FROM};
 use crate::accel::{Accel, AccelError, Backend, BuildOptions};
 use crate::math::float::{next_down_f32, next_up_f32};
 use crate::math::Ray;
 use crate::shapes::mesh::{TriangleMesh, VertexRing};
 use crate::world::{ClosestHit, Geometry, GeometryKind, Hit, World};
 
+use clusters::ClusterGeometry;
 use instances::ArrayInstances;
 
 pub use device::Device;
@@ -103,6 +106,26 @@ pub(crate) struct QueryContext {
     pub t_max: f64,
     /// The closest-hit selection, shared with the BVH backend's rule.
     pub closest: ClosestHit,
+    /// The instance whose prototype scene a query nested in the clustered
+    /// top level runs in ([`clusters`]); [`INSTANCED`] for a query whose
+    /// instance Embree reports.
+    pub instance: u32,
+}
+
+impl QueryContext {
+    /// The instance of a candidate in `user`, given the array (`instID`)
+    /// and element (`instPrimID`) Embree reports.
+    ///
+    /// # Safety
+    /// As [`UserGeometry::instance`].
+    #[inline]
+    pub unsafe fn instance_of(&self, user: &UserGeometry, array: u32, element: u32) -> u32 {
+        if self.instance != INSTANCED {
+            self.instance
+        } else {
+            user.instance(array, element)
+        }
+    }
 }
 
 pub struct EmbreeAccel {
@@ -118,6 +141,9 @@ pub struct EmbreeAccel {
     /// What [`UserGeometry::arrays`] points at; boxed so it does not move.
     #[allow(clippy::box_collection)]
     _arrays: Box<Vec<ArrayInstances>>,
+    /// The clustered top level and what its geometry's pointer names, for
+    /// a huge instance set ([`clusters`]).
+    clustered: Option<(Box<Tlas>, Box<ClusterGeometry>)>,
 }
 
 // Embree scenes are safe to query from many threads once committed; the raw
@@ -136,8 +162,19 @@ impl EmbreeAccel {
     pub fn build_with(world: Arc<World>, options: &BuildOptions) -> Result<Self, AccelError> {
         let device = Device::new()?;
         let mut user_data = Vec::new();
-        let inline = instances::inline_instances(&world);
-        let arrays = Box::new(instances::plan(&world, &inline));
+        // A huge instance set is placed by the clustered top level, every
+        // prototype in a scene of its own; smaller ones by Embree's
+        // instances.
+        let tlas = (world.instances.len() >= CLUSTERED_FROM)
+            .then(|| Tlas::build(&world).map(Box::new))
+            .flatten();
+        let (inline, arrays) = if tlas.is_some() {
+            (vec![None; world.prototypes.len()], Box::default())
+        } else {
+            let inline = instances::inline_instances(&world);
+            let arrays = Box::new(instances::plan(&world, &inline));
+            (inline, arrays)
+        };
         let flags = quality::scene_flags(options);
         let top_quality = quality::build_quality(options.embree_top_quality(!arrays.is_empty()));
         let mut prototypes = Vec::with_capacity(world.prototypes.len());
@@ -199,7 +236,22 @@ impl EmbreeAccel {
                     prototypes.push(std::ptr::null_mut());
                 }
             }
-            instances::attach(&device, &world, &prototypes, &arrays, top);
+            let clustered = match tlas {
+                Some(tlas) => {
+                    let data = Box::new(ClusterGeometry {
+                        world: Arc::as_ptr(&world),
+                        tlas: &*tlas,
+                        prototypes: prototypes.as_ptr(),
+                        prototype_count: prototypes.len(),
+                    });
+                    clusters::attach(&device, &data, top);
+                    Some((tlas, data))
+                }
+                None => {
+                    instances::attach(&device, &world, &prototypes, &arrays, top);
+                    None
+                }
+            };
             sys::rtcCommitScene(top);
             if let Some(e) = device.take_error() {
                 return Err(AccelError::Embree(e));
@@ -211,6 +263,7 @@ impl EmbreeAccel {
                 prototypes,
                 _user_data: user_data,
                 _arrays: arrays,
+                clustered,
             })
         }
     }
@@ -226,6 +279,7 @@ impl EmbreeAccel {
             t_min,
             t_max,
             closest: ClosestHit::new(t_max),
+            instance: INSTANCED,
         }
     }
 }
@@ -305,9 +359,10 @@ impl Accel for EmbreeAccel {
     }
 
     /// What Embree allocated ([`Device::allocated_bytes`]): its BVHs and its
-    /// copies of the triangle buffers.
+    /// copies of the triangle buffers; and the clustered top level's trees.
     fn memory_bytes(&self) -> Option<usize> {
-        Some(self.device.allocated_bytes())
+        let tlas = self.clustered.as_ref().map_or(0, |(t, _)| t.bytes());
+        Some(self.device.allocated_bytes() + tlas)
     }
 }
 
