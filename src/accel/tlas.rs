@@ -148,12 +148,14 @@ impl Tlas {
     }
 
     /// How many clusters there are (none when not clustered).
+    #[cfg(feature = "embree")]
     pub fn cluster_count(&self) -> usize {
         self.clusters.len()
     }
 
     /// The box of cluster `c`'s instances (the union of their padded f32
     /// boxes).
+    #[cfg(feature = "embree")]
     pub fn cluster_bounds(&self, c: usize) -> obvhs::aabb::Aabb {
         self.clusters[c].bvh.total_aabb
     }

@@ -7,6 +7,10 @@
 //!   scenes in the top scene ([`instances`]). This Embree build has one
 //!   instance level (`RTC_MAX_INSTANCE_LEVEL_COUNT = 1`), which is what the
 //!   flattened [`World`] needs.
+//! - From [`CLUSTERED_FROM`] instances on, the top scene is instead one
+//!   user geometry over the BVH backend's clustered top level, which asks
+//!   the prototypes' scenes itself ([`clusters`]): Embree's build over
+//!   millions of instances would take twice the memory.
 //!
 //! Numerical parity with the BVH backend: the user-geometry callbacks ignore
 //! the f32 object-space ray that Embree computed and re-derive it from the
