@@ -275,16 +275,17 @@ pub fn powers(p: DVec3, n: usize) -> [DVec3; MAX_DEGREE + 1] {
     pw
 }
 
-/// A univariate polynomial being built by Horner steps.
+/// A univariate polynomial of degree below `N` being built by Horner steps
+/// (`N` small for low degrees: less to clear and to bound-check).
 #[derive(Clone, Copy)]
-struct Acc {
-    c: [f64; MAX_DEGREE + 1],
+struct Acc<const N: usize> {
+    c: [f64; N],
     deg: usize,
 }
 
-impl Acc {
-    const ZERO: Acc = Acc {
-        c: [0.0; MAX_DEGREE + 1],
+impl<const N: usize> Acc<N> {
+    const ZERO: Self = Self {
+        c: [0.0; N],
         deg: 0,
     };
 
@@ -292,7 +293,7 @@ impl Acc {
     #[inline(always)]
     fn mul_linear_pow(&mut self, c0: f64, c1: f64, e: usize) {
         for _ in 0..e {
-            let n = (self.deg + 1).min(MAX_DEGREE);
+            let n = (self.deg + 1).min(N - 1);
             self.c[n] = self.c[n - 1] * c1;
             for m in (1..n).rev() {
                 self.c[m] = self.c[m] * c0 + self.c[m - 1] * c1;
@@ -304,7 +305,7 @@ impl Acc {
 
     /// `self += other`.
     #[inline(always)]
-    fn add(&mut self, o: &Acc) {
+    fn add(&mut self, o: &Self) {
         for m in 0..=o.deg {
             self.c[m] += o.c[m];
         }
@@ -355,14 +356,25 @@ impl NestedHorner {
 
     /// `F(o + t d)` by nested Horner in t.
     pub fn ray_poly(&self, o: DVec3, d: DVec3) -> Poly {
-        let mut ax = Acc::ZERO;
+        // Quadrics to quartics (most surfaces) in small accumulators; the
+        // arithmetic is the same at any size.
+        if self.degree <= 4 {
+            self.ray_poly_in::<5>(o, d)
+        } else {
+            self.ray_poly_in::<{ MAX_DEGREE + 1 }>(o, d)
+        }
+    }
+
+    #[inline(always)]
+    fn ray_poly_in<const N: usize>(&self, o: DVec3, d: DVec3) -> Poly {
+        let mut ax = Acc::<N>::ZERO;
         let mut prev_i: Option<u8> = None;
         for &(i, ys0, ys1) in &self.xs {
             if let Some(pi) = prev_i {
                 ax.mul_linear_pow(o.x, d.x, (pi - i) as usize);
             }
             prev_i = Some(i);
-            let mut ay = Acc::ZERO;
+            let mut ay = Acc::<N>::ZERO;
             let mut prev_j: Option<u8> = None;
             for &(j, z0, zn) in &self.ys[ys0 as usize..ys1 as usize] {
                 if let Some(pj) = prev_j {
@@ -371,7 +383,7 @@ impl NestedHorner {
                 prev_j = Some(j);
                 // Horner over z: b = Σ_k zc[k] Z^k.
                 let zs = &self.zc[z0 as usize..(z0 + zn) as usize];
-                let mut az = Acc::ZERO;
+                let mut az = Acc::<N>::ZERO;
                 az.c[0] = zs[zs.len() - 1];
                 for &c in zs[..zs.len() - 1].iter().rev() {
                     az.mul_linear_pow(o.z, d.z, 1);
@@ -383,7 +395,7 @@ impl NestedHorner {
             ax.add(&ay);
         }
         ax.mul_linear_pow(o.x, d.x, prev_i.unwrap_or(0) as usize);
-        Poly::new(&ax.c[..=self.degree.min(MAX_DEGREE)])
+        Poly::new(&ax.c[..=self.degree.min(N - 1)])
     }
 }
 
