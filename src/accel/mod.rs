@@ -42,6 +42,16 @@ pub trait Accel: Send + Sync {
     fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<Hit>;
     /// Whether anything lies in `[t_min, t_max]` (shadow rays: any hit).
     fn occluded(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool;
+    /// The closest hits of several rays over one `t` range: `out[i]` is
+    /// exactly [`Accel::intersect`] of `rays[i]` (`out` as long as `rays`).
+    /// A backend that traces rays together (Embree's packets) overrides
+    /// it; the default asks one ray at a time.
+    fn intersect_packet(&self, rays: &[Ray], t_min: f64, t_max: f64, out: &mut [Option<Hit>]) {
+        assert_eq!(rays.len(), out.len(), "one result per ray");
+        for (ray, hit) in rays.iter().zip(out) {
+            *hit = self.intersect(ray, t_min, t_max);
+        }
+    }
     /// Bytes the structure holds, where the backend can tell (see each
     /// backend's `memory_bytes`).
     fn memory_bytes(&self) -> Option<usize> {

@@ -42,6 +42,12 @@ pub struct BuildOptions {
     /// `RTC_SCENE_FLAG_ROBUST` on every Embree scene: traversal that never
     /// misses a box edge at the price of some speed.
     pub robust: bool,
+    /// Embree answers [`crate::accel::Accel::intersect_packet`] with ray
+    /// packets in a world holding any shape that is not a triangle mesh
+    /// (where they measured faster, docs/benchmarks.md "Ray packets"); off,
+    /// or in a world of meshes only, it asks one ray at a time. The hits
+    /// are the same either way.
+    pub packets: bool,
     /// Of the BVH backend's prototype trees (BLAS); its top level is
     /// always a CWBVH at `medium` ([`crate::accel::bvh`]).
     pub bvh_preset: BvhPreset,
@@ -53,6 +59,7 @@ impl Default for BuildOptions {
         Self {
             embree_quality: EmbreeQuality::Medium,
             robust: true,
+            packets: true,
             bvh_preset: BvhPreset::Medium,
             bvh_layout: BvhLayout::Cwbvh,
         }

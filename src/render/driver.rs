@@ -10,11 +10,11 @@ use rayon::prelude::*;
 
 use crate::accel::Accel;
 use crate::csg::MAX_DEPTH;
-use crate::math::DVec3;
+use crate::math::{DVec3, Ray};
 use crate::render::aov::{aov_value, normalize_depth, Aov};
 use crate::render::cost::{heat_color, CostProbe, CostTotals};
 use crate::render::film::Film;
-use crate::render::integrator::{Integrator, RayCount};
+use crate::render::integrator::{Integrator, RayCount, PRIMARY_GROUP};
 use crate::render::light_sample::{lens_sample, pixel_seed};
 use crate::render::sampler::pixel_sample;
 use crate::render::tiles::PixelBounds;
@@ -151,14 +151,16 @@ pub fn render_window(
     if req.aov == Aov::Cost {
         return render_cost_heat(scene, req, &shader.frame, window, progress);
     }
-    let (pixels, stats) = trace_window(req.threads, window, progress, &|x, y, count| {
-        if req.aov == Aov::Color {
-            shader.color((x, y), count)
-        } else {
+    let (pixels, stats) = if req.aov == Aov::Color {
+        trace_window_rows(req.threads, window, progress, &|x0, y, out, count| {
+            shader.color_row(x0, y, out, count)
+        })?
+    } else {
+        trace_window(req.threads, window, progress, &|x, y, count| {
             count.primary += 1;
             aov_value(req.aov, scene, accel, &shader.frame, x, y)
-        }
-    })?;
+        })?
+    };
     let mut film = Film::from_pixels(
         window.width(),
         window.height(),
@@ -207,6 +209,9 @@ pub(crate) struct PixelShader<'a> {
     spp: u32,
     /// Only area lights and a lens sample anything beyond the pixel.
     seeded: bool,
+    /// Whether a row of pixels traces its primary rays together
+    /// ([`Integrator::trace_primary`]): one unseeded sample per pixel.
+    packets: bool,
 }
 
 impl<'a> PixelShader<'a> {
@@ -221,12 +226,37 @@ impl<'a> PixelShader<'a> {
             .ok_or(RenderError::DegenerateCamera)?;
         let integrator = Integrator { scene, accel };
         let seeded = integrator.uses_seed() || frame.has_lens();
+        let spp = req.spp.max(1);
         Ok(Self {
             integrator,
             frame,
-            spp: req.spp.max(1),
+            spp,
             seeded,
+            packets: spp == 1 && !seeded,
         })
+    }
+
+    /// The pixels `x0..` of row `y`, `out.len()` of them, each exactly what
+    /// [`PixelShader::color`] gives.
+    pub(crate) fn color_row(&self, x0: u32, y: u32, out: &mut [DVec3], count: &mut RayCount) {
+        if !self.packets || out.len() > PRIMARY_GROUP {
+            for (x, color) in (x0..).zip(out.iter_mut()) {
+                *color = self.color((x, y), count);
+            }
+            return;
+        }
+        let mut rays = [Ray::new(DVec3::ZERO, DVec3::ZERO); PRIMARY_GROUP];
+        let rays = &mut rays[..out.len()];
+        for (x, ray) in (x0..).zip(rays.iter_mut()) {
+            let (dx, dy) = pixel_sample(x, y, 0, 1);
+            *ray = self.frame.ray(x as f64 + dx, y as f64 + dy);
+        }
+        self.integrator.trace_primary(rays, out, count);
+        // The mean of one sample, as `color` forms it (the sum starts at
+        // +0, which turns a -0 component into +0).
+        for color in out.iter_mut() {
+            *color = (DVec3::ZERO + *color) / 1.0;
+        }
     }
 
     /// The mean radiance of the `spp` samples of pixel (x, y).
@@ -272,6 +302,21 @@ pub(crate) fn trace_window<T: Send + Default>(
     progress: &(dyn Fn(usize, usize) + Sync),
     pixel: &(dyn Fn(u32, u32, &mut RayCount) -> T + Sync),
 ) -> Result<(Vec<T>, RenderStats), RenderError> {
+    trace_window_rows(threads, window, progress, &|x0, y, out, count| {
+        for (x, value) in (x0..).zip(out.iter_mut()) {
+            *value = pixel(x, y, count);
+        }
+    })
+}
+
+/// [`trace_window`] a row segment of a square at a time: `row(x0, y, out,
+/// rays)` fills `out` with the pixels `x0..` of row `y` (at most [`TILE`]).
+pub(crate) fn trace_window_rows<T: Send + Default>(
+    threads: usize,
+    window: PixelBounds,
+    progress: &(dyn Fn(usize, usize) + Sync),
+    row: &(dyn Fn(u32, u32, &mut [T], &mut RayCount) + Sync),
+) -> Result<(Vec<T>, RenderStats), RenderError> {
     let pool = thread_pool(threads)?;
     let width = (window.width() as usize).max(1);
     let tiles_x = window.width().div_ceil(TILE) as usize;
@@ -306,10 +351,8 @@ pub(crate) fn trace_window<T: Send + Default>(
                     .map(|(tx, rows)| {
                         let mut count = RayCount::default();
                         let x0 = window.x0 + tx as u32 * TILE;
-                        for (dy, row) in rows.into_iter().enumerate() {
-                            for (dx, out) in row.iter_mut().enumerate() {
-                                *out = pixel(x0 + dx as u32, y0 + dy as u32, &mut count);
-                            }
+                        for (dy, segment) in rows.into_iter().enumerate() {
+                            row(x0, y0 + dy as u32, segment, &mut count);
                         }
                         progress(done.fetch_add(1, Ordering::Relaxed) + 1, tiles);
                         count

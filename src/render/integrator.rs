@@ -18,6 +18,10 @@ use crate::scene::pigment::Pigment;
 use crate::scene::{Light, Scene};
 use crate::world::{Hit, Interaction};
 
+/// The most primary rays [`Integrator::trace_primary`] hands the backend at
+/// once (a tile row).
+pub const PRIMARY_GROUP: usize = 16;
+
 pub struct Integrator<'a> {
     pub scene: &'a Scene,
     pub accel: &'a dyn Accel,
@@ -68,10 +72,38 @@ impl Integrator<'_> {
         self.trace(ray, 0, seed, count)
     }
 
+    /// Radiance along primary rays traced together ([`Accel::intersect_packet`]):
+    /// `out[i]` is exactly [`Integrator::li`] of `rays[i]`; each hit is then
+    /// shaded alone.
+    pub fn trace_primary(&self, rays: &[Ray], out: &mut [DVec3], count: &mut RayCount) {
+        let mut hits = [None; PRIMARY_GROUP];
+        for (rays, out) in rays
+            .chunks(PRIMARY_GROUP)
+            .zip(out.chunks_mut(PRIMARY_GROUP))
+        {
+            let hits = &mut hits[..rays.len()];
+            self.accel.intersect_packet(rays, 0.0, f64::INFINITY, hits);
+            for ((ray, hit), color) in rays.iter().zip(hits.iter()).zip(out) {
+                count.primary += 1;
+                *color = match hit {
+                    Some(hit) => self.shade(ray, hit, 0, 0, count),
+                    None => self.scene.background,
+                };
+            }
+        }
+    }
+
     fn trace(&self, ray: &Ray, depth: u32, seed: u64, count: &mut RayCount) -> DVec3 {
         let Some(hit) = self.accel.intersect(ray, 0.0, f64::INFINITY) else {
             return self.scene.background;
         };
+        self.shade(ray, &hit, depth, seed, count)
+    }
+
+    /// The radiance leaving `hit` back along `ray`.
+    #[inline(always)]
+    fn shade(&self, ray: &Ray, hit: &Hit, depth: u32, seed: u64, count: &mut RayCount) -> DVec3 {
+        let hit = *hit;
         let sp: Interaction = self.scene.world.interaction(ray, &hit);
         let mat = &self.scene.materials[self.scene.world.material_of(&hit) as usize];
         let albedo = match &mat.pigment {

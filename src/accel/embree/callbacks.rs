@@ -3,13 +3,15 @@
 //!
 //! Embree hands the callbacks a structure-of-arrays ray packet of width N
 //! (field k of lane i at `[k * N + i]`, see `embree4_sys::rayn`/`hitn`); a lane
-//! is active when `valid[i] == -1`. The world ray and the f64 best hit live in
-//! our [`QueryContext`], which starts with Embree's context.
+//! is active when `valid[i] == -1`. Each lane's world ray and f64 best hit live
+//! in our [`QueryContext`], which starts with Embree's context, under the ray's
+//! `id` ([`QueryContext::lane`]). The instance is the context's: Embree takes
+//! a whole packet into one instance at a time.
 
 use embree4_sys as sys;
 use sys::{hitn, rayn};
 
-use super::{QueryContext, UserGeometry};
+use super::{LaneQuery, QueryContext, UserGeometry};
 use crate::math::float::next_up_f32;
 use crate::math::Ray;
 use crate::shapes::mesh::{TriangleMesh, VertexRing};
@@ -35,7 +37,7 @@ pub(super) unsafe extern "C" fn intersect(args: *const sys::RTCIntersectFunction
     let n = args.N as usize;
     let user = &*(args.geometryUserPtr as *const UserGeometry);
     let world = &*user.world;
-    let ctx = &mut *(args.context as *mut QueryContext);
+    let ctx = &*(args.context as *const QueryContext);
     let instance = user.instance(ctx.base.instID[0], ctx.base.instPrimID[0]);
     let prim = PrimRef {
         instance,
@@ -43,26 +45,23 @@ pub(super) unsafe extern "C" fn intersect(args: *const sys::RTCIntersectFunction
         prim: args.primID,
     };
     let geometry = &*user.shape;
-    let ray = user.object_ray(world, instance, &ctx.world_ray);
     let fields = args.rayhit as *mut f32;
     for lane in 0..n {
         if *args.valid.add(lane) != -1 {
             continue;
         }
-        let Some(surface) = geometry.intersect_before(
-            0,
-            &ray,
-            ctx.t_min,
-            ctx.closest.t_max(),
-            ctx.closest.cull_bound(),
-        ) else {
+        let q = ctx.lane(fields, n, lane);
+        let ray = user.object_ray(world, instance, &q.world_ray);
+        let Some(surface) =
+            geometry.intersect_before(0, &ray, q.t_min, q.closest.t_max(), q.closest.cull_bound())
+        else {
             continue;
         };
-        if !ctx.closest.offer(Hit { prim, surface }, ray.dir.length()) {
+        if !q.closest.offer(Hit { prim, surface }, ray.dir.length()) {
             continue;
         }
         let h = fields.add(rayn::HIT_OFFSET * n);
-        *fields.add(rayn::TFAR * n + lane) = next_up_f32(ctx.closest.cull_bound());
+        *fields.add(rayn::TFAR * n + lane) = next_up_f32(q.closest.cull_bound());
         let ng = surface.normal;
         *h.add(hitn::NG_X * n + lane) = ng.x as f32;
         *h.add(hitn::NG_Y * n + lane) = ng.y as f32;
@@ -87,13 +86,14 @@ pub(super) unsafe extern "C" fn occluded(args: *const sys::RTCOccludedFunctionNA
         prim: args.primID,
     };
     let geometry = &*user.shape;
-    let ray = user.object_ray(world, prim.instance, &ctx.world_ray);
     let fields = args.ray as *mut f32;
     for lane in 0..n {
         if *args.valid.add(lane) != -1 {
             continue;
         }
-        if geometry.occluded(0, &ray, ctx.t_min, ctx.t_max) {
+        let q = ctx.lane(fields, n, lane);
+        let ray = user.object_ray(world, prim.instance, &q.world_ray);
+        if geometry.occluded(0, &ray, q.t_min, q.t_max) {
             *fields.add(rayn::TFAR * n + lane) = f32::NEG_INFINITY;
         }
     }
@@ -134,27 +134,29 @@ pub(super) unsafe extern "C" fn triangle_intersect_filter(
     let args = &*args;
     let user = &*(args.geometryUserPtr as *const UserGeometry);
     let world = &*user.world;
-    let ctx = &mut *(args.context as *mut QueryContext);
-    for lane in 0..args.N as usize {
+    let ctx = &*(args.context as *const QueryContext);
+    let n = args.N as usize;
+    for lane in 0..n {
         let valid = args.valid.add(lane);
         if *valid == 0 {
             continue;
         }
+        let q = ctx.lane(args.ray as *const f32, n, lane);
         let prim = filter_prim(args, user, lane);
-        let ray = user.object_ray(world, prim.instance, &ctx.world_ray);
-        let limit = ctx.closest.t_max();
+        let ray = user.object_ray(world, prim.instance, &q.world_ray);
+        let limit = q.closest.t_max();
         let geometry = user_geometry(user);
-        let kept = match geometry.intersect(prim.prim as usize, &ray, ctx.t_min, limit) {
-            Some(surface) => ctx.closest.offer(Hit { prim, surface }, ray.dir.length()),
-            None => rescue_neighbours(user, geometry, prim, &ray, ctx),
+        let kept = match geometry.intersect(prim.prim as usize, &ray, q.t_min, limit) {
+            Some(surface) => q.closest.offer(Hit { prim, surface }, ray.dir.length()),
+            None => rescue_neighbours(user, geometry, prim, &ray, q),
         };
         if kept {
             // While the filter runs, the ray's `tfar` is the candidate's f32
             // `t`, which Embree keeps on acceptance: it becomes the cull
             // bound instead, so a candidate tied within the window is still
             // offered. (A rejected candidate's `tfar` is restored.)
-            *(args.ray as *mut f32).add(rayn::TFAR * args.N as usize + lane) =
-                next_up_f32(ctx.closest.cull_bound());
+            *(args.ray as *mut f32).add(rayn::TFAR * n + lane) =
+                next_up_f32(q.closest.cull_bound());
         } else {
             *valid = 0;
         }
@@ -172,7 +174,7 @@ unsafe fn rescue_neighbours(
     geometry: &Geometry,
     prim: PrimRef,
     ray: &Ray,
-    ctx: &mut QueryContext,
+    q: &mut LaneQuery,
 ) -> bool {
     let Some((mesh, ring)) = vertex_ring(user, geometry) else {
         return false;
@@ -182,8 +184,8 @@ unsafe fn rescue_neighbours(
         if tri == prim.prim as usize {
             continue;
         }
-        let limit = ctx.closest.t_max();
-        if let Some(surface) = mesh.intersect_triangle(tri, ray, ctx.t_min, limit) {
+        let limit = q.closest.t_max();
+        if let Some(surface) = mesh.intersect_triangle(tri, ray, q.t_min, limit) {
             let hit = Hit {
                 prim: PrimRef {
                     prim: tri as u32,
@@ -191,7 +193,7 @@ unsafe fn rescue_neighbours(
                 },
                 surface,
             };
-            kept |= ctx.closest.offer(hit, ray.dir.length());
+            kept |= q.closest.offer(hit, ray.dir.length());
         }
     }
     kept
@@ -219,14 +221,16 @@ pub(super) unsafe extern "C" fn triangle_occluded_filter(
     let world = &*user.world;
     let ctx = &*(args.context as *const QueryContext);
     let geometry = user_geometry(user);
-    for lane in 0..args.N as usize {
+    let n = args.N as usize;
+    for lane in 0..n {
         let valid = args.valid.add(lane);
         if *valid == 0 {
             continue;
         }
+        let q = ctx.lane(args.ray as *const f32, n, lane);
         let prim = filter_prim(args, user, lane);
-        let ray = user.object_ray(world, prim.instance, &ctx.world_ray);
-        let (t_min, t_max) = (ctx.t_min, ctx.t_max);
+        let ray = user.object_ray(world, prim.instance, &q.world_ray);
+        let (t_min, t_max) = (q.t_min, q.t_max);
         let blocked = geometry.occluded(prim.prim as usize, &ray, t_min, t_max)
             || vertex_ring(user, geometry).is_some_and(|(mesh, ring)| {
                 ring.around(mesh, prim.prim as usize)

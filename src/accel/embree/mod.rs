@@ -21,6 +21,7 @@
 mod callbacks;
 mod device;
 mod instances;
+mod packet;
 pub(crate) mod plain;
 pub(crate) mod quality;
 
@@ -93,16 +94,43 @@ impl UserGeometry {
     }
 }
 
-/// The query context: Embree's context first (Embree passes a pointer to it to
-/// the callbacks), then what the callbacks need to work in f64.
-#[repr(C)]
-pub(crate) struct QueryContext {
-    pub base: sys::RTCRayQueryContext,
+/// One ray's share of a query: what the callbacks need to work in f64.
+pub(crate) struct LaneQuery {
     pub world_ray: Ray,
     pub t_min: f64,
     pub t_max: f64,
     /// The closest-hit selection, shared with the BVH backend's rule.
     pub closest: ClosestHit,
+}
+
+/// The query context: Embree's context first (Embree passes a pointer to it to
+/// the callbacks), then the state of each ray of the query, named by the
+/// Embree ray's `id` (0 for a single ray; a packet's lane otherwise, see
+/// [`packet`]).
+#[repr(C)]
+pub(crate) struct QueryContext {
+    pub base: sys::RTCRayQueryContext,
+    lanes: *mut LaneQuery,
+}
+
+impl QueryContext {
+    fn new(lanes: *mut LaneQuery) -> Self {
+        Self {
+            base: sys::rtc_init_ray_query_context(),
+            lanes,
+        }
+    }
+
+    /// The state of the ray in lane `lane` of the `n`-wide structure of
+    /// arrays `rays` (an `RTCRayN`) that Embree handed a callback.
+    ///
+    /// # Safety
+    /// `rays` must be that packet, and its `id`s those the query set.
+    #[inline]
+    pub unsafe fn lane(&self, rays: *const f32, n: usize, lane: usize) -> &mut LaneQuery {
+        let id = *(rays as *const u32).add(sys::rayn::ID * n + lane);
+        &mut *self.lanes.add(id as usize)
+    }
 }
 
 pub struct EmbreeAccel {
@@ -118,12 +146,27 @@ pub struct EmbreeAccel {
     /// What [`UserGeometry::arrays`] points at; boxed so it does not move.
     #[allow(clippy::box_collection)]
     _arrays: Box<Vec<ArrayInstances>>,
+    /// Whether [`Accel::intersect_packet`] traces packets
+    /// ([`BuildOptions::packets`]).
+    packets: bool,
 }
 
 // Embree scenes are safe to query from many threads once committed; the raw
 // pointers are only written during `build`.
 unsafe impl Send for EmbreeAccel {}
 unsafe impl Sync for EmbreeAccel {}
+
+impl LaneQuery {
+    #[inline(always)]
+    fn new(ray: &Ray, t_min: f64, t_max: f64) -> Self {
+        Self {
+            world_ray: *ray,
+            t_min,
+            t_max,
+            closest: ClosestHit::new(t_max),
+        }
+    }
+}
 
 impl EmbreeAccel {
     /// Prototypes placed once and without a transform (the primitives
@@ -200,6 +243,14 @@ impl EmbreeAccel {
                 }
             }
             instances::attach(&device, &world, &prototypes, &arrays, top);
+            // Measured: packets lose a little where every candidate is a
+            // triangle (docs/benchmarks.md "Ray packets").
+            let packets = options.packets
+                && world.prototypes.iter().any(|p| {
+                    p.geometries
+                        .iter()
+                        .any(|g| !matches!(g.kind, GeometryKind::Mesh(_)))
+                });
             sys::rtcCommitScene(top);
             if let Some(e) = device.take_error() {
                 return Err(AccelError::Embree(e));
@@ -211,22 +262,13 @@ impl EmbreeAccel {
                 prototypes,
                 _user_data: user_data,
                 _arrays: arrays,
+                packets,
             })
         }
     }
 
     pub fn version(&self) -> isize {
         self.device.version()
-    }
-
-    fn context(&self, ray: &Ray, t_min: f64, t_max: f64) -> QueryContext {
-        QueryContext {
-            base: sys::rtc_init_ray_query_context(),
-            world_ray: *ray,
-            t_min,
-            t_max,
-            closest: ClosestHit::new(t_max),
-        }
     }
 }
 
@@ -285,23 +327,41 @@ impl Accel for EmbreeAccel {
     }
 
     fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<Hit> {
-        let mut ctx = self.context(ray, t_min, t_max);
+        let mut lane = LaneQuery::new(ray, t_min, t_max);
+        let mut ctx = QueryContext::new(&mut lane);
         let mut rayhit = plain::ray_hit(embree_ray(ray, t_min, t_max));
         let mut args = sys::rtc_init_intersect_arguments();
         args.context = &mut ctx.base;
         unsafe { sys::rtcIntersect1(self.top, &mut rayhit, &mut args) };
         // Every accepted candidate, triangle (filter) or user geometry
-        // (callback), went through the shared f64 code into `ctx.closest`.
-        ctx.closest.finish()
+        // (callback), went through the shared f64 code into `lane.closest`.
+        lane.closest.finish()
     }
 
     fn occluded(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {
-        let mut ctx = self.context(ray, t_min, t_max);
+        let mut lane = LaneQuery::new(ray, t_min, t_max);
+        let mut ctx = QueryContext::new(&mut lane);
         let mut r = embree_ray(ray, t_min, t_max);
         let mut args = sys::rtc_init_occluded_arguments();
         args.context = &mut ctx.base;
         unsafe { sys::rtcOccluded1(self.top, &mut r, &mut args) };
         r.tfar == f32::NEG_INFINITY
+    }
+
+    /// Packets of [`packet::PACKET_WIDTH`] rays ([`packet`]) where
+    /// [`BuildOptions::packets`] asks for them.
+    fn intersect_packet(&self, rays: &[Ray], t_min: f64, t_max: f64, out: &mut [Option<Hit>]) {
+        assert_eq!(rays.len(), out.len(), "one result per ray");
+        if !self.packets {
+            for (ray, hit) in rays.iter().zip(out) {
+                *hit = self.intersect(ray, t_min, t_max);
+            }
+            return;
+        }
+        let n = packet::PACKET_WIDTH;
+        for (rays, out) in rays.chunks(n).zip(out.chunks_mut(n)) {
+            self.intersect_lanes::<{ packet::PACKET_WIDTH }>(rays, t_min, t_max, out);
+        }
     }
 
     /// What Embree allocated ([`Device::allocated_bytes`]): its BVHs and its

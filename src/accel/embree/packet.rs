@@ -1,0 +1,125 @@
+//! Ray packets: several world rays through one `rtcIntersect4/8/16` call, so
+//! that Embree's per-query entry and its walk down the top levels of the
+//! BVH are paid once for the packet, not once per ray.
+//!
+//! Every lane keeps its own f64 state ([`LaneQuery`]); the Embree ray's `id`
+//! names its lane, so the callbacks find the right state whatever lane
+//! Embree hands them a ray in (its packet traversal keeps lanes, its
+//! single-ray fallback inside a packet call may not). Each lane's hit is
+//! therefore the one [`EmbreeAccel::intersect`] finds for that ray alone:
+//! the same candidates reach the same f64 code, and [`crate::world::ClosestHit`]'s choice
+//! does not depend on their order.
+
+use std::mem::MaybeUninit;
+
+use embree4_sys as sys;
+use sys::{hitn, rayn};
+
+use super::{EmbreeAccel, LaneQuery, QueryContext};
+use crate::math::float::{next_down_f32, next_up_f32};
+use crate::math::Ray;
+use crate::world::Hit;
+
+/// Rays per packet. Of Embree's widths 4, 8 and 16, 8 took the fewest
+/// instructions per pixel on the race scenes (docs/benchmarks.md "Ray
+/// packets").
+pub(super) const PACKET_WIDTH: usize = 8;
+
+/// `RTCRayHitN` for `N` lanes: every field is 4 bytes, structure of arrays
+/// (ray fields `rayn::*`, then the hit fields `hitn::*`), the alignment
+/// Embree asks of the widest packet.
+#[repr(C, align(64))]
+struct RayHitPacket<const N: usize> {
+    fields: [[u32; N]; rayn::HIT_OFFSET + HIT_FIELDS],
+}
+
+/// Fields of `RTCHitN` with one instance level and instance arrays.
+const HIT_FIELDS: usize = hitn::INST_PRIM_ID + 1;
+
+/// The valid mask of a packet: -1 for an active lane, 0 for an idle one.
+#[repr(C, align(64))]
+struct ValidMask<const N: usize>([i32; N]);
+
+// The layouts Embree's headers give (the bindings pin those sizes); the
+// alignment here is at least theirs.
+const _: () = {
+    assert!(std::mem::size_of::<[[u32; 4]; 21]>() == std::mem::size_of::<sys::RTCRayHit4>());
+    assert!(std::mem::size_of::<[[u32; 8]; 21]>() == std::mem::size_of::<sys::RTCRayHit8>());
+    assert!(std::mem::size_of::<[[u32; 16]; 21]>() == std::mem::size_of::<sys::RTCRayHit16>());
+    assert!(rayn::HIT_OFFSET + HIT_FIELDS == 21);
+};
+
+impl<const N: usize> RayHitPacket<N> {
+    /// Lane `lane` as the f32 copy of `ray` over `[t_min, t_max]`, widened
+    /// outward as the single-ray query does ([`super::embree_ray`]), with
+    /// no hit yet and `id` naming its [`LaneQuery`].
+    fn set(&mut self, lane: usize, ray: &Ray, t_min: f64, t_max: f64) {
+        let f = &mut self.fields;
+        let bits = |v: f64| (v as f32).to_bits();
+        f[rayn::ORG_X][lane] = bits(ray.origin.x);
+        f[rayn::ORG_Y][lane] = bits(ray.origin.y);
+        f[rayn::ORG_Z][lane] = bits(ray.origin.z);
+        f[rayn::TNEAR][lane] = next_down_f32(t_min).max(0.0).to_bits();
+        f[rayn::DIR_X][lane] = bits(ray.dir.x);
+        f[rayn::DIR_Y][lane] = bits(ray.dir.y);
+        f[rayn::DIR_Z][lane] = bits(ray.dir.z);
+        f[rayn::TIME][lane] = 0f32.to_bits();
+        f[rayn::TFAR][lane] = next_up_f32(t_max).to_bits();
+        f[rayn::MASK][lane] = u32::MAX;
+        f[rayn::ID][lane] = lane as u32;
+        f[rayn::FLAGS][lane] = 0;
+        let hit = rayn::HIT_OFFSET;
+        f[hit + hitn::GEOM_ID][lane] = sys::RTC_INVALID_GEOMETRY_ID;
+        f[hit + hitn::INST_ID][lane] = sys::RTC_INVALID_GEOMETRY_ID;
+    }
+}
+
+impl EmbreeAccel {
+    /// The closest hits of up to `N` rays in one packet query.
+    pub(super) fn intersect_lanes<const N: usize>(
+        &self,
+        rays: &[Ray],
+        t_min: f64,
+        t_max: f64,
+        out: &mut [Option<Hit>],
+    ) {
+        debug_assert!(!rays.is_empty() && rays.len() <= N && rays.len() == out.len());
+        // Built in place, only for the active lanes (a lane's state is some
+        // hundred bytes: building the whole array and moving it cost more
+        // than Embree's entry that the packet saves).
+        let mut lanes = [const { MaybeUninit::<LaneQuery>::uninit() }; N];
+        let mut valid = ValidMask([0i32; N]);
+        // SAFETY: every field is overwritten for the active lanes; Embree
+        // reads no idle lane.
+        let mut packet: RayHitPacket<N> = unsafe { std::mem::zeroed() };
+        for (lane, ray) in rays.iter().enumerate() {
+            lanes[lane].write(LaneQuery::new(ray, t_min, t_max));
+            packet.set(lane, ray, t_min, t_max);
+            valid.0[lane] = -1;
+        }
+        let mut ctx = QueryContext::new(lanes.as_mut_ptr().cast());
+        let mut args = sys::rtc_init_intersect_arguments();
+        // `COHERENT` took more instructions than the default on every
+        // scene measured.
+        args.context = &mut ctx.base;
+        let (v, p) = (valid.0.as_ptr(), &mut packet as *mut RayHitPacket<N>);
+        // SAFETY: `packet` and `valid` have the layout and alignment of the
+        // `N`-wide Embree types (checked above); the context outlives the
+        // call, and the callbacks reach `lanes` only through it.
+        unsafe {
+            match N {
+                4 => sys::rtcIntersect4(v, self.top, p.cast(), &mut args),
+                8 => sys::rtcIntersect8(v, self.top, p.cast(), &mut args),
+                16 => sys::rtcIntersect16(v, self.top, p.cast(), &mut args),
+                _ => unreachable!("Embree packets are 4, 8 or 16 wide"),
+            }
+        }
+        for (hit, lane) in out.iter_mut().zip(&mut lanes) {
+            // SAFETY: the lanes of `out` are the active ones, written above.
+            unsafe {
+                *hit = lane.assume_init_ref().closest.finish();
+                lane.assume_init_drop();
+            }
+        }
+    }
+}

@@ -1,0 +1,199 @@
+//! Packet queries (`Accel::intersect_packet`) give every lane exactly the hit
+//! of its own ray asked alone, on both backends: packets whose lanes hit
+//! different primitives (user geometry directly attached and instanced,
+//! instanced and directly attached triangles, misses), packets of every
+//! length, and whole renders with packets on and off.
+
+mod common;
+
+use std::sync::Arc;
+
+use rootray::accel::{self, Accel, Backend, BuildOptions};
+use rootray::math::{DVec3, Ray, Transform};
+use rootray::render::aov::Aov;
+use rootray::render::{render, RenderRequest};
+use rootray::shapes::sphere::Sphere;
+use rootray::world::{Geometry, GeometryKind, Hit, Instance, Prototype, World};
+
+/// Two spheres and the icosahedron mesh, each placed once without a
+/// transform (attached directly to Embree's top scene).
+fn direct_world() -> World {
+    let proto = |kind| Prototype {
+        name: "p".into(),
+        geometries: vec![Geometry { kind, material: 0 }],
+    };
+    let place = |prototype, transform| Instance {
+        prototype,
+        transform,
+        material: None,
+    };
+    World {
+        prototypes: vec![
+            proto(GeometryKind::Shape(Arc::new(Sphere::new(
+                DVec3::new(-2.5, 1.0, 0.0),
+                1.0,
+            )))),
+            proto(GeometryKind::Shape(Arc::new(Sphere::new(
+                DVec3::new(2.5, 1.0, 0.0),
+                1.0,
+            )))),
+            proto(GeometryKind::Mesh(Arc::new(common::icosahedron()))),
+        ],
+        instances: vec![
+            place(0, Transform::IDENTITY),
+            place(1, Transform::IDENTITY),
+            place(2, Transform::IDENTITY),
+        ]
+        .into(),
+    }
+}
+
+/// Rays from the camera of [`common::scene_of`] toward each of `targets`.
+fn rays_toward(targets: &[DVec3]) -> Vec<Ray> {
+    let eye = DVec3::new(0.0, 3.0, 8.0);
+    targets
+        .iter()
+        .map(|&t| Ray::new(eye, t - eye).rounded_to_f32())
+        .collect()
+}
+
+/// The lanes' hits of one packet query, checked against single queries;
+/// returns them.
+fn check_packet(accel: &dyn Accel, rays: &[Ray], t_min: f64, t_max: f64) -> Vec<Option<Hit>> {
+    let mut out = vec![None; rays.len()];
+    accel.intersect_packet(rays, t_min, t_max, &mut out);
+    for (lane, (ray, hit)) in rays.iter().zip(&out).enumerate() {
+        assert_eq!(
+            *hit,
+            accel.intersect(ray, t_min, t_max),
+            "{} lane {lane} of {}",
+            accel.backend(),
+            rays.len()
+        );
+    }
+    out
+}
+
+fn builds(world: World) -> Vec<Box<dyn Accel>> {
+    let world = Arc::new(world);
+    accel::Backend::available()
+        .iter()
+        .map(|&b| accel::build(world.clone(), b).unwrap())
+        .collect()
+}
+
+/// Distinct primitives hit among `hits`.
+fn distinct(hits: &[Option<Hit>]) -> usize {
+    let mut prims: Vec<_> = hits.iter().flatten().map(|h| h.prim).collect();
+    prims.sort();
+    prims.dedup();
+    prims.len()
+}
+
+#[test]
+fn each_lane_of_a_mixed_packet_gets_its_own_hit() {
+    // Toward the five instanced spheres (x = -4..4, y 1, z 0), the tops of
+    // the five instanced icosahedra behind them (z -3; turned, some are
+    // missed), the ground plane and the sky: a packet of 8 and one of 4.
+    let mut targets = Vec::new();
+    for i in 0..5 {
+        let x = -4.0 + 2.0 * i as f64;
+        targets.push(DVec3::new(x, 1.0, 0.0));
+        targets.push(DVec3::new(x, 1.9, -3.0));
+    }
+    targets.push(DVec3::new(0.5, 0.0, 5.0));
+    targets.push(DVec3::new(0.0, 30.0, -10.0));
+    let rays = rays_toward(&targets);
+    for accel in builds(common::mixed_world()) {
+        let hits = check_packet(accel.as_ref(), &rays, 0.0, f64::INFINITY);
+        assert!(hits[11].is_none(), "the sky ray misses");
+        // Five spheres, the ground and icosahedra (instances 2, 4, ...)
+        // that are not hidden, one primitive each.
+        let triangles = hits
+            .iter()
+            .flatten()
+            .filter(|h| h.prim.instance > 0 && h.prim.instance % 2 == 0)
+            .count();
+        assert!(triangles >= 2, "{}: {hits:?}", accel.backend());
+        assert_eq!(distinct(&hits), 6 + triangles, "{}", accel.backend());
+        // Reversed, each ray in another lane.
+        let reversed: Vec<Ray> = rays.iter().rev().copied().collect();
+        let back = check_packet(accel.as_ref(), &reversed, 0.0, f64::INFINITY);
+        assert!(back.iter().rev().eq(hits.iter()));
+    }
+}
+
+#[test]
+fn directly_attached_triangles_and_shapes_in_one_packet() {
+    let targets = [
+        DVec3::new(-2.5, 1.0, 0.0),
+        DVec3::new(0.0, 0.3, 0.0),
+        DVec3::new(2.5, 1.0, 0.0),
+        DVec3::new(0.2, -0.4, 0.3),
+        DVec3::new(0.0, 10.0, -50.0),
+        DVec3::new(-2.3, 1.5, 0.2),
+        DVec3::new(-0.4, 0.5, 0.6),
+        DVec3::new(2.8, 0.7, 0.1),
+    ];
+    let rays = rays_toward(&targets);
+    for accel in builds(direct_world()) {
+        let hits = check_packet(accel.as_ref(), &rays, 0.0, f64::INFINITY);
+        assert!(hits[4].is_none());
+        let triangles = hits
+            .iter()
+            .flatten()
+            .filter(|h| h.prim.instance == 2)
+            .count();
+        assert_eq!(triangles, 3, "{}", accel.backend());
+        // Different triangles and both spheres: 3 + 2 distinct at least.
+        assert!(distinct(&hits) >= 5, "{}: {hits:?}", accel.backend());
+    }
+}
+
+#[test]
+fn packets_of_every_length_and_a_t_range() {
+    // Rays of consecutive pixels of a row across the mixed world, in
+    // packets of 1 to 40 (partial packets, more than one packet per call).
+    let scene = common::scene_of(common::mixed_world());
+    let frame = scene.camera.frame(96, 72).unwrap();
+    for accel in builds((*scene.world).clone()) {
+        for y in [20, 36, 50] {
+            let row: Vec<Ray> = (0..96)
+                .map(|x| frame.ray(x as f64 + 0.5, y as f64 + 0.5))
+                .collect();
+            for len in 1..=40 {
+                for start in (0..96 - len).step_by(37) {
+                    check_packet(accel.as_ref(), &row[start..start + len], 0.0, f64::INFINITY);
+                }
+            }
+            // A t range that cuts some lanes' nearest hit away.
+            check_packet(accel.as_ref(), &row, 7.5, 9.0);
+        }
+    }
+}
+
+#[test]
+#[cfg(feature = "embree")]
+fn renders_match_with_packets_on_and_off() {
+    let scene = common::scene_of(common::mixed_world());
+    let options = |packets| BuildOptions {
+        packets,
+        ..BuildOptions::default()
+    };
+    let on = accel::build_with(scene.world.clone(), Backend::Embree, &options(true)).unwrap();
+    let off = accel::build_with(scene.world.clone(), Backend::Embree, &options(false)).unwrap();
+    let bvh = accel::build(scene.world.clone(), Backend::Bvh).unwrap();
+    let req = RenderRequest {
+        width: 90,
+        height: 70,
+        spp: 1,
+        aov: Aov::Color,
+        threads: 2,
+    };
+    let (a, _) = render(&scene, on.as_ref(), &req).unwrap();
+    let (b, _) = render(&scene, off.as_ref(), &req).unwrap();
+    let (c, _) = render(&scene, bvh.as_ref(), &req).unwrap();
+    assert!(a.pixels == b.pixels, "packets on and off differ");
+    assert!(a.pixels == c.pixels, "embree packets and bvh differ");
+    assert!(a.pixels.iter().any(|p| *p != scene.background));
+}
