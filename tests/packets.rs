@@ -197,3 +197,58 @@ fn renders_match_with_packets_on_and_off() {
     assert!(a.pixels == c.pixels, "embree packets and bvh differ");
     assert!(a.pixels.iter().any(|p| *p != scene.background));
 }
+
+#[test]
+fn occlusion_packets_match_single_rays() {
+    // Shadow rays from hit points of a row toward a light, each lane with
+    // its own end: some blocked by a sphere or an icosahedron, some free,
+    // some ending short of the blocker.
+    let scene = common::scene_of(common::mixed_world());
+    let frame = scene.camera.frame(96, 72).unwrap();
+    let light = DVec3::new(4.0, 8.0, 6.0);
+    for accel in builds((*scene.world).clone()) {
+        let (mut blocked_lanes, mut free_lanes) = (0, 0);
+        for y in [30, 40, 50, 60] {
+            let mut rays = Vec::new();
+            let mut ends = Vec::new();
+            for x in 0..96 {
+                let ray = frame.ray(x as f64 + 0.5, y as f64 + 0.5);
+                let Some(hit) = accel.intersect(&ray, 0.0, f64::INFINITY) else {
+                    continue;
+                };
+                let sp = scene.world.interaction(&ray, &hit);
+                let to = light - sp.p;
+                let shadow = sp.spawn_ray(to.normalize());
+                rays.push(shadow);
+                // Every third lane ends halfway to the light.
+                ends.push(if x % 3 == 0 {
+                    0.5 * to.length()
+                } else {
+                    to.length()
+                });
+            }
+            for len in [1, 5, 8, 13, rays.len()] {
+                let (rays, ends) = (&rays[..len], &ends[..len]);
+                let mut out = vec![false; len];
+                accel.occluded_packet(rays, 0.0, ends, &mut out);
+                for (lane, ((ray, &end), &blocked)) in rays.iter().zip(ends).zip(&out).enumerate() {
+                    assert_eq!(
+                        blocked,
+                        accel.occluded(ray, 0.0, end),
+                        "{} lane {lane} of {len}",
+                        accel.backend()
+                    );
+                    if blocked {
+                        blocked_lanes += 1;
+                    } else {
+                        free_lanes += 1;
+                    }
+                }
+            }
+        }
+        assert!(
+            blocked_lanes > 20 && free_lanes > 20,
+            "{blocked_lanes} {free_lanes}"
+        );
+    }
+}

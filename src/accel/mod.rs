@@ -52,6 +52,18 @@ pub trait Accel: Send + Sync {
             *hit = self.intersect(ray, t_min, t_max);
         }
     }
+    /// Occlusion of several rays: `out[i]` is exactly [`Accel::occluded`]
+    /// of `rays[i]` over `[t_min, t_max[i]]` (`t_max` and `out` as long as
+    /// `rays`). The default asks one ray at a time.
+    fn occluded_packet(&self, rays: &[Ray], t_min: f64, t_max: &[f64], out: &mut [bool]) {
+        assert!(
+            rays.len() == t_max.len() && rays.len() == out.len(),
+            "one end and result per ray"
+        );
+        for ((ray, &end), blocked) in rays.iter().zip(t_max).zip(out) {
+            *blocked = self.occluded(ray, t_min, end);
+        }
+    }
     /// Bytes the structure holds, where the backend can tell (see each
     /// backend's `memory_bytes`).
     fn memory_bytes(&self) -> Option<usize> {

@@ -364,6 +364,24 @@ impl Accel for EmbreeAccel {
         }
     }
 
+    /// Packets as [`Accel::intersect_packet`]'s.
+    fn occluded_packet(&self, rays: &[Ray], t_min: f64, t_max: &[f64], out: &mut [bool]) {
+        assert!(
+            rays.len() == t_max.len() && rays.len() == out.len(),
+            "one end and result per ray"
+        );
+        if !self.packets {
+            for ((ray, &end), blocked) in rays.iter().zip(t_max).zip(out) {
+                *blocked = self.occluded(ray, t_min, end);
+            }
+            return;
+        }
+        let n = packet::PACKET_WIDTH;
+        for ((rays, ends), out) in rays.chunks(n).zip(t_max.chunks(n)).zip(out.chunks_mut(n)) {
+            self.occluded_lanes::<{ packet::PACKET_WIDTH }>(rays, t_min, ends, out);
+        }
+    }
+
     /// What Embree allocated ([`Device::allocated_bytes`]): its BVHs and its
     /// copies of the triangle buffers.
     fn memory_bytes(&self) -> Option<usize> {

@@ -50,27 +50,48 @@ const _: () = {
 };
 
 impl<const N: usize> RayHitPacket<N> {
-    /// Lane `lane` as the f32 copy of `ray` over `[t_min, t_max]`, widened
-    /// outward as the single-ray query does ([`super::embree_ray`]), with
-    /// no hit yet and `id` naming its [`LaneQuery`].
-    fn set(&mut self, lane: usize, ray: &Ray, t_min: f64, t_max: f64) {
-        let f = &mut self.fields;
+    /// A packet with no lane written: Embree reads only the active lanes'
+    /// values, so the idle ones are never set (zeroing the packet cost more
+    /// than the rest of its setup).
+    fn uninit() -> MaybeUninit<Self> {
+        MaybeUninit::uninit()
+    }
+
+    /// Lane `lane` of `packet` as the f32 copy of `ray` over `[t_min,
+    /// t_max]`, widened outward as the single-ray query does
+    /// ([`super::embree_ray`]), with no hit yet and `id` naming its
+    /// [`LaneQuery`].
+    fn set(packet: &mut MaybeUninit<Self>, lane: usize, ray: &Ray, t_min: f64, t_max: f64) {
+        debug_assert!(lane < N);
+        let f = packet.as_mut_ptr() as *mut u32;
+        // SAFETY: `field * N + lane` is inside the packet's fields.
+        let put = |field: usize, v: u32| unsafe { f.add(field * N + lane).write(v) };
         let bits = |v: f64| (v as f32).to_bits();
-        f[rayn::ORG_X][lane] = bits(ray.origin.x);
-        f[rayn::ORG_Y][lane] = bits(ray.origin.y);
-        f[rayn::ORG_Z][lane] = bits(ray.origin.z);
-        f[rayn::TNEAR][lane] = next_down_f32(t_min).max(0.0).to_bits();
-        f[rayn::DIR_X][lane] = bits(ray.dir.x);
-        f[rayn::DIR_Y][lane] = bits(ray.dir.y);
-        f[rayn::DIR_Z][lane] = bits(ray.dir.z);
-        f[rayn::TIME][lane] = 0f32.to_bits();
-        f[rayn::TFAR][lane] = next_up_f32(t_max).to_bits();
-        f[rayn::MASK][lane] = u32::MAX;
-        f[rayn::ID][lane] = lane as u32;
-        f[rayn::FLAGS][lane] = 0;
+        put(rayn::ORG_X, bits(ray.origin.x));
+        put(rayn::ORG_Y, bits(ray.origin.y));
+        put(rayn::ORG_Z, bits(ray.origin.z));
+        put(rayn::TNEAR, next_down_f32(t_min).max(0.0).to_bits());
+        put(rayn::DIR_X, bits(ray.dir.x));
+        put(rayn::DIR_Y, bits(ray.dir.y));
+        put(rayn::DIR_Z, bits(ray.dir.z));
+        put(rayn::TIME, 0f32.to_bits());
+        put(rayn::TFAR, next_up_f32(t_max).to_bits());
+        put(rayn::MASK, u32::MAX);
+        put(rayn::ID, lane as u32);
+        put(rayn::FLAGS, 0);
         let hit = rayn::HIT_OFFSET;
-        f[hit + hitn::GEOM_ID][lane] = sys::RTC_INVALID_GEOMETRY_ID;
-        f[hit + hitn::INST_ID][lane] = sys::RTC_INVALID_GEOMETRY_ID;
+        put(hit + hitn::PRIM_ID, sys::RTC_INVALID_GEOMETRY_ID);
+        put(hit + hitn::GEOM_ID, sys::RTC_INVALID_GEOMETRY_ID);
+        put(hit + hitn::INST_ID, sys::RTC_INVALID_GEOMETRY_ID);
+        put(hit + hitn::INST_PRIM_ID, sys::RTC_INVALID_GEOMETRY_ID);
+    }
+
+    /// Lane `lane`'s `tfar` after an occlusion query.
+    ///
+    /// # Safety
+    /// The lane must have been [`RayHitPacket::set`].
+    unsafe fn tfar(packet: &MaybeUninit<Self>, lane: usize) -> f32 {
+        f32::from_bits(*(packet.as_ptr() as *const u32).add(rayn::TFAR * N + lane))
     }
 }
 
@@ -89,12 +110,10 @@ impl EmbreeAccel {
         // than Embree's entry that the packet saves).
         let mut lanes = [const { MaybeUninit::<LaneQuery>::uninit() }; N];
         let mut valid = ValidMask([0i32; N]);
-        // SAFETY: every field is overwritten for the active lanes; Embree
-        // reads no idle lane.
-        let mut packet: RayHitPacket<N> = unsafe { std::mem::zeroed() };
+        let mut packet = RayHitPacket::<N>::uninit();
         for (lane, ray) in rays.iter().enumerate() {
             lanes[lane].write(LaneQuery::new(ray, t_min, t_max));
-            packet.set(lane, ray, t_min, t_max);
+            RayHitPacket::set(&mut packet, lane, ray, t_min, t_max);
             valid.0[lane] = -1;
         }
         let mut ctx = QueryContext::new(lanes.as_mut_ptr().cast());
@@ -102,7 +121,7 @@ impl EmbreeAccel {
         // `COHERENT` took more instructions than the default on every
         // scene measured.
         args.context = &mut ctx.base;
-        let (v, p) = (valid.0.as_ptr(), &mut packet as *mut RayHitPacket<N>);
+        let (v, p) = (valid.0.as_ptr(), packet.as_mut_ptr());
         // SAFETY: `packet` and `valid` have the layout and alignment of the
         // `N`-wide Embree types (checked above); the context outlives the
         // call, and the callbacks reach `lanes` only through it.
@@ -119,6 +138,51 @@ impl EmbreeAccel {
             unsafe {
                 *hit = lane.assume_init_ref().closest.finish();
                 lane.assume_init_drop();
+            }
+        }
+    }
+
+    /// The occlusion of up to `N` rays, ray `i` over `[t_min, t_max[i]]`,
+    /// in one packet query.
+    pub(super) fn occluded_lanes<const N: usize>(
+        &self,
+        rays: &[Ray],
+        t_min: f64,
+        t_max: &[f64],
+        out: &mut [bool],
+    ) {
+        debug_assert!(rays.len() <= N && rays.len() == out.len() && rays.len() == t_max.len());
+        if rays.is_empty() {
+            return;
+        }
+        let mut lanes = [const { MaybeUninit::<LaneQuery>::uninit() }; N];
+        let mut valid = ValidMask([0i32; N]);
+        // The ray fields come first in a ray-hit packet: its start is an
+        // `RTCRayN`.
+        let mut packet = RayHitPacket::<N>::uninit();
+        for (lane, (ray, &end)) in rays.iter().zip(t_max).enumerate() {
+            lanes[lane].write(LaneQuery::new(ray, t_min, end));
+            RayHitPacket::set(&mut packet, lane, ray, t_min, end);
+            valid.0[lane] = -1;
+        }
+        let mut ctx = QueryContext::new(lanes.as_mut_ptr().cast());
+        let mut args = sys::rtc_init_occluded_arguments();
+        args.context = &mut ctx.base;
+        let (v, p) = (valid.0.as_ptr(), packet.as_mut_ptr());
+        // SAFETY: as in `intersect_lanes`.
+        unsafe {
+            match N {
+                4 => sys::rtcOccluded4(v, self.top, p.cast(), &mut args),
+                8 => sys::rtcOccluded8(v, self.top, p.cast(), &mut args),
+                16 => sys::rtcOccluded16(v, self.top, p.cast(), &mut args),
+                _ => unreachable!("Embree packets are 4, 8 or 16 wide"),
+            }
+        }
+        for (lane, blocked) in out.iter_mut().enumerate() {
+            // SAFETY: the lanes of `out` are the active ones, written above.
+            unsafe {
+                *blocked = RayHitPacket::tfar(&packet, lane) == f32::NEG_INFINITY;
+                lanes[lane].assume_init_drop();
             }
         }
     }
