@@ -42,6 +42,12 @@ pub trait Accel: Send + Sync {
     fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<Hit>;
     /// Whether anything lies in `[t_min, t_max]` (shadow rays: any hit).
     fn occluded(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool;
+    /// Whether [`Accel::intersect_packet`] traces rays together (else it
+    /// loops over [`Accel::intersect`], and callers may as well ask one ray
+    /// at a time).
+    fn traces_packets(&self) -> bool {
+        false
+    }
     /// The closest hits of several rays over one `t` range: `out[i]` is
     /// exactly [`Accel::intersect`] of `rays[i]` (`out` as long as `rays`).
     /// A backend that traces rays together (Embree's packets) overrides

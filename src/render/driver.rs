@@ -210,7 +210,8 @@ pub(crate) struct PixelShader<'a> {
     /// Only area lights and a lens sample anything beyond the pixel.
     seeded: bool,
     /// Whether a row of pixels traces its primary rays together
-    /// ([`Integrator::trace_primary`]): one unseeded sample per pixel.
+    /// ([`Integrator::trace_primary`]): one unseeded sample per pixel, on a
+    /// backend that traces packets.
     packets: bool,
 }
 
@@ -232,7 +233,7 @@ impl<'a> PixelShader<'a> {
             frame,
             spp,
             seeded,
-            packets: spp == 1 && !seeded,
+            packets: spp == 1 && !seeded && accel.traces_packets(),
         })
     }
 

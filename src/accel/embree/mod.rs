@@ -348,6 +348,10 @@ impl Accel for EmbreeAccel {
         r.tfar == f32::NEG_INFINITY
     }
 
+    fn traces_packets(&self) -> bool {
+        self.packets
+    }
+
     /// Packets of [`packet::PACKET_WIDTH`] rays ([`packet`]) where
     /// [`BuildOptions::packets`] asks for them.
     fn intersect_packet(&self, rays: &[Ray], t_min: f64, t_max: f64, out: &mut [Option<Hit>]) {
