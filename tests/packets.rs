@@ -8,10 +8,8 @@ mod common;
 
 use std::sync::Arc;
 
-use rootray::accel::{self, Accel, Backend, BuildOptions};
+use rootray::accel::{self, Accel};
 use rootray::math::{DVec3, Ray, Transform};
-use rootray::render::aov::Aov;
-use rootray::render::{render, RenderRequest};
 use rootray::shapes::sphere::Sphere;
 use rootray::world::{Geometry, GeometryKind, Hit, Instance, Prototype, World};
 
@@ -175,6 +173,9 @@ fn packets_of_every_length_and_a_t_range() {
 #[test]
 #[cfg(feature = "embree")]
 fn renders_match_with_packets_on_and_off() {
+    use rootray::accel::{Backend, BuildOptions};
+    use rootray::render::aov::Aov;
+    use rootray::render::{render, RenderRequest};
     let scene = common::scene_of(common::mixed_world());
     let options = |packets| BuildOptions {
         packets,

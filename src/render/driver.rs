@@ -310,13 +310,16 @@ pub(crate) fn trace_window<T: Send + Default>(
     })
 }
 
+/// `row(x0, y, out, rays)` of [`trace_window_rows`].
+pub(crate) type RowShader<'a, T> = dyn Fn(u32, u32, &mut [T], &mut RayCount) + Sync + 'a;
+
 /// [`trace_window`] a row segment of a square at a time: `row(x0, y, out,
 /// rays)` fills `out` with the pixels `x0..` of row `y` (at most [`TILE`]).
 pub(crate) fn trace_window_rows<T: Send + Default>(
     threads: usize,
     window: PixelBounds,
     progress: &(dyn Fn(usize, usize) + Sync),
-    row: &(dyn Fn(u32, u32, &mut [T], &mut RayCount) + Sync),
+    row: &RowShader<'_, T>,
 ) -> Result<(Vec<T>, RenderStats), RenderError> {
     let pool = thread_pool(threads)?;
     let width = (window.width() as usize).max(1);

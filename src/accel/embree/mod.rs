@@ -126,6 +126,9 @@ impl QueryContext {
     ///
     /// # Safety
     /// `rays` must be that packet, and its `id`s those the query set.
+    // The lanes are not the context's own data but the query's, which the
+    // context only points at: a callback holds one lane at a time.
+    #[allow(clippy::mut_from_ref)]
     #[inline]
     pub unsafe fn lane(&self, rays: *const f32, n: usize, lane: usize) -> &mut LaneQuery {
         let id = *(rays as *const u32).add(sys::rayn::ID * n + lane);
