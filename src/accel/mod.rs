@@ -43,6 +43,34 @@ pub trait Accel: Send + Sync {
     fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<Hit>;
     /// Whether anything lies in `[t_min, t_max]` (shadow rays: any hit).
     fn occluded(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool;
+    /// Whether [`Accel::intersect_packet`] traces rays together (else it
+    /// loops over [`Accel::intersect`], and callers may as well ask one ray
+    /// at a time).
+    fn traces_packets(&self) -> bool {
+        false
+    }
+    /// The closest hits of several rays over one `t` range: `out[i]` is
+    /// exactly [`Accel::intersect`] of `rays[i]` (`out` as long as `rays`).
+    /// A backend that traces rays together (Embree's packets) overrides
+    /// it; the default asks one ray at a time.
+    fn intersect_packet(&self, rays: &[Ray], t_min: f64, t_max: f64, out: &mut [Option<Hit>]) {
+        assert_eq!(rays.len(), out.len(), "one result per ray");
+        for (ray, hit) in rays.iter().zip(out) {
+            *hit = self.intersect(ray, t_min, t_max);
+        }
+    }
+    /// Occlusion of several rays: `out[i]` is exactly [`Accel::occluded`]
+    /// of `rays[i]` over `[t_min, t_max[i]]` (`t_max` and `out` as long as
+    /// `rays`). The default asks one ray at a time.
+    fn occluded_packet(&self, rays: &[Ray], t_min: f64, t_max: &[f64], out: &mut [bool]) {
+        assert!(
+            rays.len() == t_max.len() && rays.len() == out.len(),
+            "one end and result per ray"
+        );
+        for ((ray, &end), blocked) in rays.iter().zip(t_max).zip(out) {
+            *blocked = self.occluded(ray, t_min, end);
+        }
+    }
     /// Bytes the structure holds, where the backend can tell (see each
     /// backend's `memory_bytes`).
     fn memory_bytes(&self) -> Option<usize> {

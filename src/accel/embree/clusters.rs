@@ -10,7 +10,7 @@
 //! prototype scene with the ray in object space (a nested
 //! `rtcIntersect1`/`rtcOccluded1`, which Embree's CPU device allows from a
 //! callback). The nested query's context names the instance
-//! ([`QueryContext::instance`]), since no Embree instance does, and carries
+//! ([`LaneQuery::instance`]), since no Embree instance does, and carries
 //! the one closest-hit selection in and out, so every candidate meets the
 //! same f64 rule as on the BVH backend, whose tree this is.
 
@@ -19,7 +19,7 @@ use std::ffi::c_void;
 use embree4_sys as sys;
 use sys::{hitn, rayn};
 
-use super::{embree_ray, plain, Device, QueryContext};
+use super::{embree_ray, plain, Device, LaneQuery, QueryContext};
 use crate::accel::bvh::{cull_bound, to_bvh_ray};
 use crate::accel::tlas::Tlas;
 use crate::math::float::next_up_f32;
@@ -76,10 +76,10 @@ unsafe extern "C" fn bounds(args: *const sys::RTCBoundsFunctionArguments) {
     out.upper_z = b.max.z;
 }
 
-/// A query of `instance`'s prototype scene inside the query `outer`.
-fn nested_context(outer: &QueryContext, instance: u32, closest: ClosestHit) -> QueryContext {
-    QueryContext {
-        base: sys::rtc_init_ray_query_context(),
+/// The ray of a query of `instance`'s prototype scene inside the query
+/// `outer`.
+fn nested_lane(outer: &LaneQuery, instance: u32, closest: ClosestHit) -> LaneQuery {
+    LaneQuery {
         world_ray: outer.world_ray,
         t_min: outer.t_min,
         t_max: outer.t_max,
@@ -88,7 +88,7 @@ fn nested_context(outer: &QueryContext, instance: u32, closest: ClosestHit) -> Q
     }
 }
 
-/// Offers `instance`'s candidates to `ctx.closest`; returns whether one
+/// Offers `instance`'s candidates to `q.closest`; returns whether one
 /// was kept.
 ///
 /// # Safety
@@ -96,21 +96,18 @@ fn nested_context(outer: &QueryContext, instance: u32, closest: ClosestHit) -> Q
 /// [`QueryContext`].
 unsafe fn intersect_instance(
     scene: sys::RTCScene,
-    ctx: &mut QueryContext,
+    q: &mut LaneQuery,
     instance: u32,
     object_ray: &Ray,
 ) -> bool {
-    let closest = std::mem::replace(&mut ctx.closest, ClosestHit::new(ctx.t_max));
-    let mut inner = nested_context(ctx, instance, closest);
-    let mut rayhit = plain::ray_hit(embree_ray(
-        object_ray,
-        ctx.t_min,
-        inner.closest.cull_bound(),
-    ));
+    let closest = std::mem::replace(&mut q.closest, ClosestHit::new(q.t_max));
+    let mut inner = nested_lane(q, instance, closest);
+    let mut rayhit = plain::ray_hit(embree_ray(object_ray, q.t_min, inner.closest.cull_bound()));
+    let mut ctx = QueryContext::new(&mut inner);
     let mut args = sys::rtc_init_intersect_arguments();
-    args.context = &mut inner.base;
+    args.context = &mut ctx.base;
     sys::rtcIntersect1(scene, &mut rayhit, &mut args);
-    ctx.closest = inner.closest;
+    q.closest = inner.closest;
     // Embree keeps a hit's ids only when a callback or filter accepted it.
     rayhit.hit.geomID != sys::RTC_INVALID_GEOMETRY_ID
 }
@@ -120,14 +117,15 @@ unsafe extern "C" fn intersect(args: *const sys::RTCIntersectFunctionNArguments)
     let n = args.N as usize;
     let data = &*(args.geometryUserPtr as *const ClusterGeometry);
     let (world, tlas, scenes) = data.parts();
-    let ctx = &mut *(args.context as *mut QueryContext);
+    let ctx = &*(args.context as *const QueryContext);
     let fields = args.rayhit as *mut f32;
     for lane in 0..n {
         if *args.valid.add(lane) != -1 {
             continue;
         }
-        let world_ray = ctx.world_ray;
-        let (bvh_ray, param) = to_bvh_ray(&world_ray, ctx.t_min, ctx.closest.cull_bound());
+        let q = ctx.lane(fields, n, lane);
+        let world_ray = q.world_ray;
+        let (bvh_ray, param) = to_bvh_ray(&world_ray, q.t_min, q.closest.cull_bound());
         let mut kept = false;
         tlas.traverse_cluster(args.primID as usize, bvh_ray, |instance| {
             let slot = world.instances.slot(instance as usize);
@@ -135,9 +133,9 @@ unsafe extern "C" fn intersect(args: *const sys::RTCIntersectFunctionNArguments)
             if scene.is_null() {
                 return f32::INFINITY;
             }
-            if intersect_instance(scene, ctx, instance, &slot.object_ray(&world_ray)) {
+            if intersect_instance(scene, q, instance, &slot.object_ray(&world_ray)) {
                 kept = true;
-                cull_bound(ctx.closest.cull_bound(), param)
+                cull_bound(q.closest.cull_bound(), param)
             } else {
                 f32::INFINITY
             }
@@ -147,7 +145,7 @@ unsafe extern "C" fn intersect(args: *const sys::RTCIntersectFunctionNArguments)
         }
         // As for any user geometry: Embree culls at the selection's bound
         // and records a hit whose ids nothing reads (the context decides).
-        *fields.add(rayn::TFAR * n + lane) = next_up_f32(ctx.closest.cull_bound());
+        *fields.add(rayn::TFAR * n + lane) = next_up_f32(q.closest.cull_bound());
         let ids = fields.add(rayn::HIT_OFFSET * n) as *mut u32;
         *ids.add(hitn::PRIM_ID * n + lane) = args.primID;
         *ids.add(hitn::GEOM_ID * n + lane) = args.geomID;
@@ -167,18 +165,20 @@ unsafe extern "C" fn occluded(args: *const sys::RTCOccludedFunctionNArguments) {
         if *args.valid.add(lane) != -1 {
             continue;
         }
-        let world_ray = ctx.world_ray;
-        let bvh_ray = to_bvh_ray(&world_ray, ctx.t_min, ctx.t_max).0;
+        let q = ctx.lane(fields, n, lane);
+        let world_ray = q.world_ray;
+        let bvh_ray = to_bvh_ray(&world_ray, q.t_min, q.t_max).0;
         let blocked = tlas.any_in_cluster(args.primID as usize, bvh_ray, |instance| {
             let slot = world.instances.slot(instance as usize);
             let scene = scenes[slot.prototype() as usize];
             if scene.is_null() {
                 return false;
             }
-            let mut inner = nested_context(ctx, instance, ClosestHit::new(ctx.t_max));
-            let mut ray = embree_ray(&slot.object_ray(&world_ray), ctx.t_min, ctx.t_max);
+            let mut inner = nested_lane(q, instance, ClosestHit::new(q.t_max));
+            let mut ray = embree_ray(&slot.object_ray(&world_ray), q.t_min, q.t_max);
+            let mut inner_ctx = QueryContext::new(&mut inner);
             let mut args = sys::rtc_init_occluded_arguments();
-            args.context = &mut inner.base;
+            args.context = &mut inner_ctx.base;
             sys::rtcOccluded1(scene, &mut ray, &mut args);
             ray.tfar == f32::NEG_INFINITY
         });
