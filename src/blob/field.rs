@@ -311,7 +311,7 @@ impl Component {
 
     /// [`Component::support_interval`] with the [`Chord`] of `q` along the
     /// ray where the skeleton has one.
-    #[inline]
+    #[inline(always)]
     pub fn support(&self, ray: &Ray) -> Option<(Option<Chord>, f64, f64)> {
         match &self.implicit {
             Some(l) => l.slab(ray).map(|(a, b, pad)| (None, a - pad, b + pad)),

@@ -196,7 +196,7 @@ impl Skeleton {
 
     /// [`Skeleton::support_interval`], with the [`Chord`] of
     /// `q = d² / radius²` along the ray for points and ellipsoids.
-    #[inline]
+    #[inline(always)]
     pub fn support(&self, ray: &Ray, radius: f64) -> Option<(Option<Chord>, f64, f64)> {
         let chord = |(c, e, x)| (Some(c), e, x);
         match self {
