@@ -396,6 +396,54 @@ fn arrays_of_arrays_flatten_into_composed_records() {
     }
 }
 
+/// Both backends' closest hits over a `w` x `h` frame of the scene's camera
+/// (primitive and t bit for bit), and their shadow verdicts from each hit
+/// along `dirs` up to `shadow_t`; returns the primitives hit.
+fn same_hits_and_shadows(
+    s: &rootray::scene::Scene,
+    w: u32,
+    h: u32,
+    dirs: &[DVec3],
+    shadow_t: f64,
+) -> Vec<rootray::world::PrimRef> {
+    let bvh = accel::build(s.world.clone(), Backend::Bvh).unwrap();
+    let embree = accel::build(s.world.clone(), Backend::Embree).unwrap();
+    let frame = s.camera.frame(w, h).unwrap();
+    let mut prims = Vec::new();
+    for y in 0..h {
+        for x in 0..w {
+            let ray = frame.ray(x as f64 + 0.5, y as f64 + 0.5);
+            let (a, b) = (
+                bvh.intersect(&ray, 0.0, f64::INFINITY),
+                embree.intersect(&ray, 0.0, f64::INFINITY),
+            );
+            match (a, b) {
+                (Some(p), Some(q)) => {
+                    assert_eq!(p.prim, q.prim, "{x},{y}");
+                    assert_eq!(p.t().to_bits(), q.t().to_bits(), "{x},{y}");
+                    prims.push(p.prim);
+                    let at = ray.at(p.t());
+                    for &dir in dirs {
+                        let shadow = Ray::new(at + dir * 1e-3, dir);
+                        assert_eq!(
+                            bvh.occluded(&shadow, 0.0, shadow_t),
+                            embree.occluded(&shadow, 0.0, shadow_t),
+                            "shadow {x},{y} {dir}"
+                        );
+                    }
+                }
+                (None, None) => {}
+                (p, q) => panic!(
+                    "{x},{y}: bvh {:?} embree {:?}",
+                    p.map(|h| h.t()),
+                    q.map(|h| h.t())
+                ),
+            }
+        }
+    }
+    prims
+}
+
 /// Past a quarter million instances the BVH backend builds its top level
 /// as Morton-ordered clusters; its hits stay those of Embree, whose
 /// instance arrays share nothing with that code, bit for bit.
@@ -414,39 +462,7 @@ fn a_clustered_top_level_gives_the_embree_hits() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/inline.kdl");
     let s = rootray::scene::format::load_str(text, &path).unwrap();
     assert!(s.world.instances.len() > 1 << 18);
-    let bvh = accel::build(s.world.clone(), Backend::Bvh).unwrap();
-    let embree = accel::build(s.world.clone(), Backend::Embree).unwrap();
-    let frame = s.camera.frame(96, 64).unwrap();
-    let mut hits = 0;
-    for y in 0..64 {
-        for x in 0..96 {
-            let ray = frame.ray(x as f64 + 0.5, y as f64 + 0.5);
-            let (a, b) = (
-                bvh.intersect(&ray, 0.0, f64::INFINITY),
-                embree.intersect(&ray, 0.0, f64::INFINITY),
-            );
-            match (a, b) {
-                (Some(p), Some(q)) => {
-                    assert_eq!(p.prim, q.prim, "{x},{y}");
-                    assert_eq!(p.t().to_bits(), q.t().to_bits(), "{x},{y}");
-                    hits += 1;
-                    let shadow =
-                        Ray::new(ray.at(p.t()) + DVec3::Y * 1e-3, DVec3::new(0.3, 1.0, 0.2));
-                    assert_eq!(
-                        bvh.occluded(&shadow, 0.0, 100.0),
-                        embree.occluded(&shadow, 0.0, 100.0),
-                        "shadow {x},{y}"
-                    );
-                }
-                (None, None) => {}
-                (p, q) => panic!(
-                    "{x},{y}: bvh {:?} embree {:?}",
-                    p.map(|h| h.t()),
-                    q.map(|h| h.t())
-                ),
-            }
-        }
-    }
+    let hits = same_hits_and_shadows(&s, 96, 64, &[DVec3::new(0.3, 1.0, 0.2)], 100.0).len();
     assert!(hits > 2000, "{hits} hits");
 }
 
@@ -471,42 +487,10 @@ fn a_clustered_block_of_coincident_instances_gives_the_embree_hits() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/inline.kdl");
     let s = rootray::scene::format::load_str(text, &path).unwrap();
     assert!(s.world.instances.len() > 1 << 18);
-    let bvh = accel::build(s.world.clone(), Backend::Bvh).unwrap();
-    let embree = accel::build(s.world.clone(), Backend::Embree).unwrap();
-    let frame = s.camera.frame(80, 60).unwrap();
-    let (mut hits, mut balls) = (0, 0);
-    for y in 0..60 {
-        for x in 0..80 {
-            let ray = frame.ray(x as f64 + 0.5, y as f64 + 0.5);
-            let (a, b) = (
-                bvh.intersect(&ray, 0.0, f64::INFINITY),
-                embree.intersect(&ray, 0.0, f64::INFINITY),
-            );
-            match (a, b) {
-                (Some(p), Some(q)) => {
-                    assert_eq!(p.prim, q.prim, "{x},{y}");
-                    assert_eq!(p.t().to_bits(), q.t().to_bits(), "{x},{y}");
-                    hits += 1;
-                    balls += usize::from(p.prim.instance < 60 * 3 * 60);
-                    let at = ray.at(p.t());
-                    for dir in [DVec3::new(0.3, 1.0, 0.2), DVec3::new(-1.0, 0.1, 0.4)] {
-                        let shadow = Ray::new(at + dir * 1e-3, dir);
-                        assert_eq!(
-                            bvh.occluded(&shadow, 0.0, 60.0),
-                            embree.occluded(&shadow, 0.0, 60.0),
-                            "shadow {x},{y} {dir}"
-                        );
-                    }
-                }
-                (None, None) => {}
-                (p, q) => panic!(
-                    "{x},{y}: bvh {:?} embree {:?}",
-                    p.map(|h| h.t()),
-                    q.map(|h| h.t())
-                ),
-            }
-        }
-    }
+    let dirs = [DVec3::new(0.3, 1.0, 0.2), DVec3::new(-1.0, 0.1, 0.4)];
+    let prims = same_hits_and_shadows(&s, 80, 60, &dirs, 60.0);
+    let hits = prims.len();
+    let balls = prims.iter().filter(|p| p.instance < 60 * 3 * 60).count();
     assert!(hits > 2000 && balls > 100, "{hits} hits, {balls} on balls");
 }
 
