@@ -54,27 +54,49 @@ pub trait Accel: Send + Sync {
     /// A backend that traces rays together (Embree's packets) overrides
     /// it; the default asks one ray at a time.
     fn intersect_packet(&self, rays: &[Ray], t_min: f64, t_max: f64, out: &mut [Option<Hit>]) {
-        assert_eq!(rays.len(), out.len(), "one result per ray");
-        for (ray, hit) in rays.iter().zip(out) {
-            *hit = self.intersect(ray, t_min, t_max);
-        }
+        intersect_each(self, rays, t_min, t_max, out);
     }
     /// Occlusion of several rays: `out[i]` is exactly [`Accel::occluded`]
     /// of `rays[i]` over `[t_min, t_max[i]]` (`t_max` and `out` as long as
     /// `rays`). The default asks one ray at a time.
     fn occluded_packet(&self, rays: &[Ray], t_min: f64, t_max: &[f64], out: &mut [bool]) {
-        assert!(
-            rays.len() == t_max.len() && rays.len() == out.len(),
-            "one end and result per ray"
-        );
-        for ((ray, &end), blocked) in rays.iter().zip(t_max).zip(out) {
-            *blocked = self.occluded(ray, t_min, end);
-        }
+        occluded_each(self, rays, t_min, t_max, out);
     }
     /// Bytes the structure holds, where the backend can tell (see each
     /// backend's `memory_bytes`).
     fn memory_bytes(&self) -> Option<usize> {
         None
+    }
+}
+
+/// [`Accel::intersect_packet`] one ray at a time.
+pub(crate) fn intersect_each<A: Accel + ?Sized>(
+    accel: &A,
+    rays: &[Ray],
+    t_min: f64,
+    t_max: f64,
+    out: &mut [Option<Hit>],
+) {
+    assert_eq!(rays.len(), out.len(), "one result per ray");
+    for (ray, hit) in rays.iter().zip(out) {
+        *hit = accel.intersect(ray, t_min, t_max);
+    }
+}
+
+/// [`Accel::occluded_packet`] one ray at a time.
+pub(crate) fn occluded_each<A: Accel + ?Sized>(
+    accel: &A,
+    rays: &[Ray],
+    t_min: f64,
+    t_max: &[f64],
+    out: &mut [bool],
+) {
+    assert!(
+        rays.len() == t_max.len() && rays.len() == out.len(),
+        "one end and result per ray"
+    );
+    for ((ray, &end), blocked) in rays.iter().zip(t_max).zip(out) {
+        *blocked = accel.occluded(ray, t_min, end);
     }
 }
 

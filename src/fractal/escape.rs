@@ -192,51 +192,20 @@ impl QuaternionJulia {
     }
 }
 
-/// Lanes of [`QuaternionJulia::orbits`]: three points and a spare.
-const LANES: usize = 4;
+/// Whether the CPU runs AVX2 (the standard library caches the answer).
+fn has_avx2() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
 
 impl QuaternionJulia {
-    /// The escape test of up to four orbits at once, written lane by lane
-    /// over arrays so the compiler can keep each quaternion component of
-    /// all lanes in one vector register.
-    #[inline(always)]
-    fn orbits(&self, p: [DVec3; 3]) -> [bool; 3] {
-        let lanes = |f: &dyn Fn(usize) -> f64| -> [f64; LANES] { std::array::from_fn(f) };
-        let pt = |i: usize| p[i.min(2)];
-        let (mut a, mut b, mut c, mut d) = (
-            lanes(&|i| pt(i).x),
-            lanes(&|i| pt(i).y),
-            lanes(&|i| pt(i).z),
-            [self.slice; LANES],
-        );
-        let mut inside = [true; LANES];
-        for k in 0..=self.iterations {
-            let mut any = false;
-            for i in 0..LANES {
-                let r2 = a[i] * a[i] + b[i] * b[i] + c[i] * c[i] + d[i] * d[i];
-                if r2 > ESCAPE2 {
-                    inside[i] = false;
-                }
-                any |= inside[i];
-            }
-            if !any {
-                break;
-            }
-            if k < self.iterations {
-                for i in 0..LANES {
-                    let two_a = a[i] * 2.0;
-                    let na = a[i] * a[i] - b[i] * b[i] - c[i] * c[i] - d[i] * d[i] + self.c[0];
-                    b[i] = two_a * b[i] + self.c[1];
-                    c[i] = two_a * c[i] + self.c[2];
-                    d[i] = two_a * d[i] + self.c[3];
-                    a[i] = na;
-                }
-            }
-        }
-        [inside[0], inside[1], inside[2]]
-    }
-
-    /// [`QuaternionJulia::orbits`] in AVX2 registers: each quaternion
+    /// [`EscapeSet::contains3`] in AVX2 registers: each quaternion
     /// component of the three orbits (and a spare copy of the third) in one
     /// register, every operation the scalar one (IEEE multiply, add and
     /// subtract, in the same order; the ordered `>` is false for NaN as
@@ -333,20 +302,21 @@ impl EscapeSet for QuaternionJulia {
         true
     }
 
+    /// With AVX2, whose lanes run the three orbits side by side.
+    fn contains3_is_parallel(&self) -> bool {
+        has_avx2()
+    }
+
     /// Three orbits side by side, each lane with exactly the scalar
     /// [`QuaternionJulia::contains`]'s operations (so the same bits); a lane
     /// stops counting at its escape, the loop when all have escaped.
-    fn contains3_is_parallel(&self) -> bool {
-        true
-    }
-
     fn contains3(&self, p: [DVec3; 3]) -> [bool; 3] {
         #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") {
+        if has_avx2() {
             // SAFETY: the CPU has AVX2 (checked just above).
             return unsafe { self.orbits_avx2(p) };
         }
-        self.orbits(p)
+        p.map(|q| self.contains(q))
     }
 
     fn gradient(&self, p: DVec3) -> DVec3 {
@@ -396,10 +366,9 @@ mod tests {
             }
             let want = p.map(|q| set.contains(q));
             inside += want.iter().filter(|&&b| b).count();
-            assert_eq!(set.orbits(p), want, "{k}: {p:?}");
             assert_eq!(set.contains3(p), want, "{k}: {p:?}");
             #[cfg(target_arch = "x86_64")]
-            if std::arch::is_x86_feature_detected!("avx2") {
+            if has_avx2() {
                 // SAFETY: checked just above.
                 assert_eq!(unsafe { set.orbits_avx2(p) }, want, "{k}: {p:?}");
             }

@@ -240,19 +240,22 @@ impl<'a> PixelShader<'a> {
     /// The pixels `x0..` of row `y`, `out.len()` of them, each exactly what
     /// [`PixelShader::color`] gives.
     pub(crate) fn color_row(&self, x0: u32, y: u32, out: &mut [DVec3], count: &mut RayCount) {
-        if !self.packets || out.len() > PRIMARY_GROUP {
+        if !self.packets {
             for (x, color) in (x0..).zip(out.iter_mut()) {
                 *color = self.color((x, y), count);
             }
             return;
         }
         let mut rays = [Ray::new(DVec3::ZERO, DVec3::ZERO); PRIMARY_GROUP];
-        let rays = &mut rays[..out.len()];
-        for (x, ray) in (x0..).zip(rays.iter_mut()) {
-            let (dx, dy) = pixel_sample(x, y, 0, 1);
-            *ray = self.frame.ray(x as f64 + dx, y as f64 + dy);
+        for (group, out) in out.chunks_mut(PRIMARY_GROUP).enumerate() {
+            let x0 = x0 + (group * PRIMARY_GROUP) as u32;
+            let rays = &mut rays[..out.len()];
+            for (x, ray) in (x0..).zip(rays.iter_mut()) {
+                let (dx, dy) = pixel_sample(x, y, 0, 1);
+                *ray = self.frame.ray(x as f64 + dx, y as f64 + dy);
+            }
+            self.integrator.trace_primary(rays, out, count);
         }
-        self.integrator.trace_primary(rays, out, count);
         // The mean of one sample, as `color` forms it (the sum starts at
         // +0, which turns a -0 component into +0).
         for color in out.iter_mut() {

@@ -72,24 +72,20 @@ impl Integrator<'_> {
         self.trace(ray, 0, seed, count)
     }
 
-    /// Radiance along primary rays traced together ([`Accel::intersect_packet`]):
-    /// `out[i]` is exactly [`Integrator::li`] of `rays[i]`; each hit is then
-    /// shaded alone.
+    /// Radiance along up to [`PRIMARY_GROUP`] primary rays traced together
+    /// ([`Accel::intersect_packet`]): `out[i]` is exactly [`Integrator::li`]
+    /// of `rays[i]`; each hit is then shaded alone.
     pub fn trace_primary(&self, rays: &[Ray], out: &mut [DVec3], count: &mut RayCount) {
+        assert!(rays.len() <= PRIMARY_GROUP, "one group of primary rays");
         let mut hits = [None; PRIMARY_GROUP];
-        for (rays, out) in rays
-            .chunks(PRIMARY_GROUP)
-            .zip(out.chunks_mut(PRIMARY_GROUP))
-        {
-            let hits = &mut hits[..rays.len()];
-            self.accel.intersect_packet(rays, 0.0, f64::INFINITY, hits);
-            for ((ray, hit), color) in rays.iter().zip(hits.iter()).zip(out) {
-                count.primary += 1;
-                *color = match hit {
-                    Some(hit) => self.shade(ray, hit, 0, 0, count),
-                    None => self.scene.background,
-                };
-            }
+        let hits = &mut hits[..rays.len()];
+        self.accel.intersect_packet(rays, 0.0, f64::INFINITY, hits);
+        for ((ray, hit), color) in rays.iter().zip(hits.iter()).zip(out) {
+            count.primary += 1;
+            *color = match hit {
+                Some(hit) => self.shade(ray, hit, 0, 0, count),
+                None => self.scene.background,
+            };
         }
     }
 

@@ -112,6 +112,25 @@ unsafe fn intersect_instance(
     rayhit.hit.geomID != sys::RTC_INVALID_GEOMETRY_ID
 }
 
+/// Whether `instance`'s prototype blocks the lane `q`'s segment.
+///
+/// # Safety
+/// As [`intersect_instance`].
+unsafe fn occludes_instance(
+    scene: sys::RTCScene,
+    q: &LaneQuery,
+    instance: u32,
+    object_ray: &Ray,
+) -> bool {
+    let mut inner = nested_lane(q, instance, ClosestHit::new(q.t_max));
+    let mut ray = embree_ray(object_ray, q.t_min, q.t_max);
+    let mut ctx = QueryContext::new(&mut inner);
+    let mut args = sys::rtc_init_occluded_arguments();
+    args.context = &mut ctx.base;
+    sys::rtcOccluded1(scene, &mut ray, &mut args);
+    ray.tfar == f32::NEG_INFINITY
+}
+
 unsafe extern "C" fn intersect(args: *const sys::RTCIntersectFunctionNArguments) {
     let args = &*args;
     let n = args.N as usize;
@@ -174,13 +193,7 @@ unsafe extern "C" fn occluded(args: *const sys::RTCOccludedFunctionNArguments) {
             if scene.is_null() {
                 return false;
             }
-            let mut inner = nested_lane(q, instance, ClosestHit::new(q.t_max));
-            let mut ray = embree_ray(&slot.object_ray(&world_ray), q.t_min, q.t_max);
-            let mut inner_ctx = QueryContext::new(&mut inner);
-            let mut args = sys::rtc_init_occluded_arguments();
-            args.context = &mut inner_ctx.base;
-            sys::rtcOccluded1(scene, &mut ray, &mut args);
-            ray.tfar == f32::NEG_INFINITY
+            occludes_instance(scene, q, instance, &slot.object_ray(&world_ray))
         });
         if blocked {
             *fields.add(rayn::TFAR * n + lane) = f32::NEG_INFINITY;

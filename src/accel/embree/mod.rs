@@ -115,6 +115,17 @@ pub(crate) struct LaneQuery {
 }
 
 impl LaneQuery {
+    #[inline(always)]
+    fn new(ray: &Ray, t_min: f64, t_max: f64) -> Self {
+        Self {
+            world_ray: *ray,
+            t_min,
+            t_max,
+            closest: ClosestHit::new(t_max),
+            instance: INSTANCED,
+        }
+    }
+
     /// The instance of a candidate in `user`, given the array (`instID`)
     /// and element (`instPrimID`) Embree reports.
     ///
@@ -188,19 +199,6 @@ pub struct EmbreeAccel {
 // pointers are only written during `build`.
 unsafe impl Send for EmbreeAccel {}
 unsafe impl Sync for EmbreeAccel {}
-
-impl LaneQuery {
-    #[inline(always)]
-    fn new(ray: &Ray, t_min: f64, t_max: f64) -> Self {
-        Self {
-            world_ray: *ray,
-            t_min,
-            t_max,
-            closest: ClosestHit::new(t_max),
-            instance: INSTANCED,
-        }
-    }
-}
 
 impl EmbreeAccel {
     /// Prototypes placed once and without a transform (the primitives
@@ -416,13 +414,10 @@ impl Accel for EmbreeAccel {
     /// Packets of [`packet::PACKET_WIDTH`] rays ([`packet`]) where
     /// [`BuildOptions::packets`] asks for them.
     fn intersect_packet(&self, rays: &[Ray], t_min: f64, t_max: f64, out: &mut [Option<Hit>]) {
-        assert_eq!(rays.len(), out.len(), "one result per ray");
         if !self.packets {
-            for (ray, hit) in rays.iter().zip(out) {
-                *hit = self.intersect(ray, t_min, t_max);
-            }
-            return;
+            return crate::accel::intersect_each(self, rays, t_min, t_max, out);
         }
+        assert_eq!(rays.len(), out.len(), "one result per ray");
         let n = packet::PACKET_WIDTH;
         for (rays, out) in rays.chunks(n).zip(out.chunks_mut(n)) {
             self.intersect_lanes::<{ packet::PACKET_WIDTH }>(rays, t_min, t_max, out);
@@ -431,16 +426,13 @@ impl Accel for EmbreeAccel {
 
     /// Packets as [`Accel::intersect_packet`]'s.
     fn occluded_packet(&self, rays: &[Ray], t_min: f64, t_max: &[f64], out: &mut [bool]) {
+        if !self.packets {
+            return crate::accel::occluded_each(self, rays, t_min, t_max, out);
+        }
         assert!(
             rays.len() == t_max.len() && rays.len() == out.len(),
             "one end and result per ray"
         );
-        if !self.packets {
-            for ((ray, &end), blocked) in rays.iter().zip(t_max).zip(out) {
-                *blocked = self.occluded(ray, t_min, end);
-            }
-            return;
-        }
         let n = packet::PACKET_WIDTH;
         for ((rays, ends), out) in rays.chunks(n).zip(t_max.chunks(n)).zip(out.chunks_mut(n)) {
             self.occluded_lanes::<{ packet::PACKET_WIDTH }>(rays, t_min, ends, out);
