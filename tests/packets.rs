@@ -253,3 +253,164 @@ fn occlusion_packets_match_single_rays() {
         );
     }
 }
+
+/// The race's Julia set (its escape test and estimate run in SIMD lanes
+/// where the CPU has AVX2), seen from 4 units with the pixel footprint of a
+/// 160-pixel-wide image.
+fn julia(
+) -> rootray::fractal::distance::DistanceEstimated<rootray::fractal::escape::QuaternionJulia> {
+    use rootray::fractal::distance::DistanceEstimated;
+    use rootray::fractal::escape::QuaternionJulia;
+    let set = QuaternionJulia {
+        c: [-0.083, 0.0, 0.83, -0.025],
+        iterations: 8,
+        slice: 0.0,
+    };
+    DistanceEstimated::new(set, 1e-6).with_pixel_angle(0.785 / 160.0)
+}
+
+/// Rays of a few image rows from `eye` toward the set, with the `t` range
+/// of a packet lane: `keep` is short of some hits, and some rays start past
+/// the set's near side.
+fn julia_group_rays(eye: DVec3) -> Vec<rootray::shapes::GroupRay> {
+    let mut rays = Vec::new();
+    for y in 0..6 {
+        for x in 0..40 {
+            let target = DVec3::new(-1.3 + x as f64 * 0.065, -0.9 + y as f64 * 0.3, 0.0);
+            let ray = Ray::new(eye, target - eye);
+            let k = rays.len();
+            rays.push(rootray::shapes::GroupRay {
+                ray,
+                t_min: if k % 11 == 0 { 0.9 } else { 0.0 },
+                t_max: f64::INFINITY,
+                keep: if k % 7 == 0 { 0.62 } else { f64::INFINITY },
+            });
+        }
+    }
+    rays
+}
+
+/// A group traced together gives each ray the hit (and occlusion) it gets
+/// alone, bit for bit: the shape itself and under a transform, for groups
+/// of every length up to the widest packet and beyond.
+#[test]
+fn julia_groups_match_single_rays() {
+    use rootray::shapes::placed::Placed;
+    use rootray::shapes::{GroupRay, Shape};
+    let julia = Arc::new(julia());
+    let turned = Transform::rotate(DVec3::Y, 30.0).unwrap();
+    let placed = Placed::new(julia.clone(), turned, None);
+    let shapes: [(&str, &dyn Shape); 2] = [("julia", julia.as_ref()), ("placed", &placed)];
+    let rays = julia_group_rays(DVec3::new(0.0, 0.6, 2.6));
+    for (name, shape) in shapes {
+        let (mut hits, mut blocked) = (0, 0);
+        for len in [1, 2, 3, 5, 8, 16, 23] {
+            for group in rays.chunks(len) {
+                let mut out = vec![None; group.len()];
+                shape.intersect_group(group, &mut out);
+                let mut occ = vec![false; group.len()];
+                let ends: Vec<GroupRay> = group
+                    .iter()
+                    .map(|r| GroupRay { t_max: 2.2, ..*r })
+                    .collect();
+                shape.occluded_group(&ends, &mut occ);
+                for (i, r) in group.iter().enumerate() {
+                    let alone = shape.intersect_before(&r.ray, r.t_min, r.t_max, r.keep);
+                    assert_eq!(out[i], alone, "{name} ray {i} of {len}");
+                    assert_eq!(
+                        occ[i],
+                        shape.occluded(&r.ray, r.t_min, 2.2),
+                        "{name} shadow {i} of {len}"
+                    );
+                    hits += alone.is_some() as usize;
+                    blocked += occ[i] as usize;
+                }
+            }
+        }
+        // Hits, misses, and segments that end short of the set all occur.
+        let total = 7 * rays.len();
+        assert!(
+            hits > total / 10 && hits < total * 9 / 10,
+            "{name}: {hits} of {total}"
+        );
+        assert!(
+            blocked > hits / 2 && blocked < total,
+            "{name}: {blocked} of {total}"
+        );
+    }
+}
+
+/// A Julia set's renders are the same with packets (its marches four rays
+/// at a time, its shadow rays in packets) and without, and on the BVH
+/// backend.
+#[test]
+#[cfg(feature = "embree")]
+fn julia_renders_match_with_packets_on_and_off() {
+    use rootray::accel::{Backend, BuildOptions};
+    use rootray::render::aov::Aov;
+    use rootray::render::{render, RenderRequest};
+    let proto = Prototype {
+        name: "julia".into(),
+        geometries: vec![Geometry {
+            kind: GeometryKind::Shape(Arc::new(julia())),
+            material: 1,
+        }],
+    };
+    let mut world = common::mixed_world();
+    let turned = Transform::translate(DVec3::new(0.0, 2.4, 1.5))
+        .then(&Transform::rotate(DVec3::Y, 30.0).unwrap());
+    world.prototypes.push(proto);
+    let mut instances: Vec<Instance> = world
+        .instances
+        .iter()
+        .map(|p| Instance {
+            prototype: p.prototype,
+            transform: p.transform,
+            material: p.material,
+        })
+        .collect();
+    instances.push(Instance {
+        prototype: world.prototypes.len() as u32 - 1,
+        transform: turned,
+        material: None,
+    });
+    world.instances = instances.into();
+    let scene = common::scene_of(world);
+    let options = |packets| BuildOptions {
+        packets,
+        ..BuildOptions::default()
+    };
+    let on = accel::build_with(scene.world.clone(), Backend::Embree, &options(true)).unwrap();
+    assert!(on.traces_packets());
+    #[cfg(target_arch = "x86_64")]
+    assert_eq!(
+        on.traces_shadow_packets(),
+        std::is_x86_feature_detected!("avx2"),
+        "shadow packets where the set runs in lanes"
+    );
+    let off = accel::build_with(scene.world.clone(), Backend::Embree, &options(false)).unwrap();
+    let bvh = accel::build(scene.world.clone(), Backend::Bvh).unwrap();
+    let req = RenderRequest {
+        width: 96,
+        height: 72,
+        spp: 1,
+        aov: Aov::Color,
+        threads: 2,
+    };
+    let (a, _) = render(&scene, on.as_ref(), &req).unwrap();
+    let (b, _) = render(&scene, off.as_ref(), &req).unwrap();
+    let (c, _) = render(&scene, bvh.as_ref(), &req).unwrap();
+    assert!(a.pixels == b.pixels, "packets on and off differ");
+    assert!(a.pixels == c.pixels, "embree packets and bvh differ");
+    // The set covers a good part of the image.
+    let plain = common::scene_of(common::mixed_world());
+    let without = accel::build(plain.world.clone(), Backend::Bvh).unwrap();
+    let (d, _) = render(&plain, without.as_ref(), &req).unwrap();
+    let covered = a
+        .pixels
+        .iter()
+        .zip(&d.pixels)
+        .filter(|(p, q)| p != q)
+        .count();
+    assert!(covered > 500, "{covered} pixels show the set");
+}

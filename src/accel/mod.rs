@@ -49,6 +49,13 @@ pub trait Accel: Send + Sync {
     fn traces_packets(&self) -> bool {
         false
     }
+    /// Whether [`Accel::occluded_packet`] traces rays together through
+    /// shapes that trace groups in SIMD lanes
+    /// ([`crate::shapes::Shape::traces_groups`]): only there has gathering
+    /// a group's shadow rays measured worth its cost.
+    fn traces_shadow_packets(&self) -> bool {
+        false
+    }
     /// The closest hits of several rays over one `t` range: `out[i]` is
     /// exactly [`Accel::intersect`] of `rays[i]` (`out` as long as `rays`).
     /// A backend that traces rays together (Embree's packets) overrides

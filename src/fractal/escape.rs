@@ -41,15 +41,19 @@ pub trait EscapeSet: Send + Sync + std::fmt::Debug + 'static {
     fn contains(&self, p: DVec3) -> bool {
         self.distance(p).is_none()
     }
-    /// Whether [`EscapeSet::contains3`] costs about one orbit (its orbits
-    /// run in SIMD lanes) rather than three.
-    fn contains3_is_parallel(&self) -> bool {
+    /// Whether [`EscapeSet::contains4`] and [`EscapeSet::distance4`] cost
+    /// about one orbit (their orbits run in SIMD lanes) rather than four.
+    fn runs_in_lanes(&self) -> bool {
         false
     }
-    /// [`EscapeSet::contains`] of three points at once (sets whose orbit
+    /// [`EscapeSet::contains`] of four points at once (sets whose orbit
     /// runs in SIMD lanes override it; the answers are the same bits).
-    fn contains3(&self, p: [DVec3; 3]) -> [bool; 3] {
+    fn contains4(&self, p: [DVec3; 4]) -> [bool; 4] {
         p.map(|q| self.contains(q))
+    }
+    /// [`EscapeSet::distance`] of four points at once (the same bits).
+    fn distance4(&self, p: [DVec3; 4]) -> [Option<f64>; 4] {
+        p.map(|q| self.distance(q))
     }
     /// The gradient at `p` of `|z_k|²` at escape (or after the last
     /// iteration): the direction of the potential's gradient, the normal.
@@ -204,10 +208,63 @@ fn has_avx2() -> bool {
     }
 }
 
+/// The Julia set's distance estimate `|q| ln |q| / (2 |q'|)` from the
+/// orbit's last `|q|²` and the running `|q'|`.
+#[inline]
+fn julia_estimate(r2: f64, dq: f64) -> f64 {
+    let r = r2.sqrt();
+    0.5 * r * r.ln() / dq
+}
+
+/// One quaternion per lane of four AVX2 registers (the components), and
+/// the squares of its components.
+#[cfg(target_arch = "x86_64")]
+mod lanes {
+    use std::arch::x86_64::*;
+
+    pub type Quat = [__m256d; 4];
+
+    /// `(a², b², c², d²)`, and `|q|²` summed in the scalar code's order.
+    #[inline(always)]
+    pub unsafe fn norm2(q: &Quat) -> (Quat, __m256d) {
+        let sq = q.map(|v| _mm256_mul_pd(v, v));
+        let r2 = _mm256_add_pd(_mm256_add_pd(_mm256_add_pd(sq[0], sq[1]), sq[2]), sq[3]);
+        (sq, r2)
+    }
+
+    /// `q² + c` from `q` and its squared components, each operation the
+    /// scalar [`super::QuaternionJulia`] step's.
+    #[inline(always)]
+    pub unsafe fn square_plus(q: &Quat, sq: &Quat, c: &Quat) -> Quat {
+        let two_a = _mm256_mul_pd(q[0], _mm256_set1_pd(2.0));
+        [
+            _mm256_add_pd(
+                _mm256_sub_pd(_mm256_sub_pd(_mm256_sub_pd(sq[0], sq[1]), sq[2]), sq[3]),
+                c[0],
+            ),
+            _mm256_add_pd(_mm256_mul_pd(two_a, q[1]), c[1]),
+            _mm256_add_pd(_mm256_mul_pd(two_a, q[2]), c[2]),
+            _mm256_add_pd(_mm256_mul_pd(two_a, q[3]), c[3]),
+        ]
+    }
+
+    /// The points' quaternions `(x, y, z, slice)`, point `i` in lane `i`.
+    #[inline(always)]
+    pub unsafe fn points(p: [glam::DVec3; 4], slice: f64) -> Quat {
+        let lane =
+            |f: fn(&glam::DVec3) -> f64| _mm256_set_pd(f(&p[3]), f(&p[2]), f(&p[1]), f(&p[0]));
+        [
+            lane(|v| v.x),
+            lane(|v| v.y),
+            lane(|v| v.z),
+            _mm256_set1_pd(slice),
+        ]
+    }
+}
+
 impl QuaternionJulia {
-    /// [`EscapeSet::contains3`] in AVX2 registers: each quaternion
-    /// component of the three orbits (and a spare copy of the third) in one
-    /// register, every operation the scalar one (IEEE multiply, add and
+    /// [`EscapeSet::contains4`] in AVX2 registers: each quaternion
+    /// component of the four orbits in one register, every operation the scalar one (IEEE multiply, add and
     /// subtract, in the same order; the ordered `>` is false for NaN as
     /// the scalar test is).
     ///
@@ -215,41 +272,81 @@ impl QuaternionJulia {
     /// The CPU must support AVX2.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
-    unsafe fn orbits_avx2(&self, p: [DVec3; 3]) -> [bool; 3] {
+    unsafe fn orbits_avx2(&self, p: [DVec3; 4]) -> [bool; 4] {
         use std::arch::x86_64::*;
-        let lanes = |f: fn(&DVec3) -> f64| _mm256_set_pd(f(&p[2]), f(&p[2]), f(&p[1]), f(&p[0]));
-        let (mut a, mut b, mut c) = (lanes(|v| v.x), lanes(|v| v.y), lanes(|v| v.z));
-        let mut d = _mm256_set1_pd(self.slice);
-        let [c0, c1, c2, c3] = self.c.map(|v| _mm256_set1_pd(v));
-        let (escape, two) = (_mm256_set1_pd(ESCAPE2), _mm256_set1_pd(2.0));
+        let mut q = lanes::points(p, self.slice);
+        let c = self.c.map(|v| _mm256_set1_pd(v));
+        let escape = _mm256_set1_pd(ESCAPE2);
         let mut inside = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
         for k in 0..=self.iterations {
-            let (a2, b2, c2s, d2) = (
-                _mm256_mul_pd(a, a),
-                _mm256_mul_pd(b, b),
-                _mm256_mul_pd(c, c),
-                _mm256_mul_pd(d, d),
-            );
-            let r2 = _mm256_add_pd(_mm256_add_pd(_mm256_add_pd(a2, b2), c2s), d2);
+            let (sq, r2) = lanes::norm2(&q);
             let escaped = _mm256_cmp_pd::<_CMP_GT_OQ>(r2, escape);
             inside = _mm256_andnot_pd(escaped, inside);
-            if _mm256_movemask_pd(inside) & 0b111 == 0 {
+            if _mm256_movemask_pd(inside) == 0 {
                 break;
             }
             if k < self.iterations {
-                let two_a = _mm256_mul_pd(a, two);
-                let na = _mm256_add_pd(
-                    _mm256_sub_pd(_mm256_sub_pd(_mm256_sub_pd(a2, b2), c2s), d2),
-                    c0,
-                );
-                b = _mm256_add_pd(_mm256_mul_pd(two_a, b), c1);
-                c = _mm256_add_pd(_mm256_mul_pd(two_a, c), c2);
-                d = _mm256_add_pd(_mm256_mul_pd(two_a, d), c3);
-                a = na;
+                q = lanes::square_plus(&q, &sq, &c);
             }
         }
         let m = _mm256_movemask_pd(inside);
-        [m & 1 != 0, m & 2 != 0, m & 4 != 0]
+        std::array::from_fn(|i| m & (1 << i) != 0)
+    }
+
+    /// [`EscapeSet::distance4`] in AVX2 registers. A lane stops where the
+    /// scalar loop returns or breaks: its orbit and `|q'|` are then kept
+    /// (blended), so the final `|q|²` is the one the scalar code reads; the
+    /// estimate's square root and logarithm run per lane in the scalar code
+    /// ([`julia_estimate`]).
+    ///
+    /// # Safety
+    /// The CPU must support AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn distances_avx2(&self, p: [DVec3; 4]) -> [Option<f64>; 4] {
+        use std::arch::x86_64::*;
+        let mut q = lanes::points(p, self.slice);
+        let c = self.c.map(|v| _mm256_set1_pd(v));
+        let (escape, bailout, two) = (
+            _mm256_set1_pd(ESCAPE2),
+            _mm256_set1_pd(BAILOUT2),
+            _mm256_set1_pd(2.0),
+        );
+        let mut dq = _mm256_set1_pd(1.0);
+        let mut escaped = _mm256_setzero_pd();
+        let mut inside = _mm256_setzero_pd();
+        let mut live = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
+        for k in 0..self.iterations + FOLLOW {
+            let (sq, r2) = lanes::norm2(&q);
+            // A lane that has stopped keeps its orbit, so this changes
+            // nothing for it that is read later.
+            escaped = _mm256_or_pd(escaped, _mm256_cmp_pd::<_CMP_GT_OQ>(r2, escape));
+            if k >= self.iterations {
+                let now_inside = _mm256_andnot_pd(escaped, live);
+                inside = _mm256_or_pd(inside, now_inside);
+                live = _mm256_andnot_pd(now_inside, live);
+            }
+            live = _mm256_andnot_pd(_mm256_cmp_pd::<_CMP_GT_OQ>(r2, bailout), live);
+            if _mm256_movemask_pd(live) == 0 {
+                break;
+            }
+            let grown = _mm256_mul_pd(dq, _mm256_mul_pd(two, _mm256_sqrt_pd(r2)));
+            dq = _mm256_blendv_pd(dq, grown, live);
+            let next = lanes::square_plus(&q, &sq, &c);
+            for (v, n) in q.iter_mut().zip(next) {
+                *v = _mm256_blendv_pd(*v, n, live);
+            }
+        }
+        let (_, r2) = lanes::norm2(&q);
+        escaped = _mm256_or_pd(escaped, _mm256_cmp_pd::<_CMP_GT_OQ>(r2, escape));
+        let (mut r2s, mut dqs) = ([0.0; 4], [0.0; 4]);
+        _mm256_storeu_pd(r2s.as_mut_ptr(), r2);
+        _mm256_storeu_pd(dqs.as_mut_ptr(), dq);
+        let (inside, escaped) = (_mm256_movemask_pd(inside), _mm256_movemask_pd(escaped));
+        std::array::from_fn(|i| {
+            (inside & (1 << i) == 0 && escaped & (1 << i) != 0)
+                .then(|| julia_estimate(r2s[i], dqs[i]))
+        })
     }
 }
 
@@ -283,10 +380,7 @@ impl EscapeSet for QuaternionJulia {
         }
         let r2: f64 = q.iter().map(|v| v * v).sum();
         escaped |= r2 > ESCAPE2;
-        escaped.then(|| {
-            let r = r2.sqrt();
-            0.5 * r * r.ln() / dq
-        })
+        escaped.then(|| julia_estimate(r2, dq))
     }
 
     fn contains(&self, p: DVec3) -> bool {
@@ -302,15 +396,26 @@ impl EscapeSet for QuaternionJulia {
         true
     }
 
-    /// With AVX2, whose lanes run the three orbits side by side.
-    fn contains3_is_parallel(&self) -> bool {
+    /// With AVX2, whose lanes run the orbits side by side.
+    fn runs_in_lanes(&self) -> bool {
         has_avx2()
     }
 
-    /// Three orbits side by side, each lane with exactly the scalar
+    /// Four orbits side by side, each lane with exactly the scalar
+    /// [`QuaternionJulia::distance`]'s operations.
+    fn distance4(&self, p: [DVec3; 4]) -> [Option<f64>; 4] {
+        #[cfg(target_arch = "x86_64")]
+        if has_avx2() {
+            // SAFETY: the CPU has AVX2 (checked just above).
+            return unsafe { self.distances_avx2(p) };
+        }
+        p.map(|q| self.distance(q))
+    }
+
+    /// Four orbits side by side, each lane with exactly the scalar
     /// [`QuaternionJulia::contains`]'s operations (so the same bits); a lane
     /// stops counting at its escape, the loop when all have escaped.
-    fn contains3(&self, p: [DVec3; 3]) -> [bool; 3] {
+    fn contains4(&self, p: [DVec3; 4]) -> [bool; 4] {
         #[cfg(target_arch = "x86_64")]
         if has_avx2() {
             // SAFETY: the CPU has AVX2 (checked just above).
@@ -339,19 +444,21 @@ impl EscapeSet for QuaternionJulia {
 mod tests {
     use super::*;
 
-    /// Both lane paths answer exactly as the scalar escape test, for points
-    /// on both sides of the surface, far away, and not a number.
+    /// Both lane routines answer exactly as the scalar ones, for points
+    /// on both sides of the surface, far away, and not a number: the escape
+    /// test and the distance estimate (bit for bit).
     #[test]
-    fn three_orbits_at_once_match_one_at_a_time() {
+    fn four_orbits_at_once_match_one_at_a_time() {
         let set = QuaternionJulia {
             c: [-0.2, 0.6, 0.2, 0.0],
             iterations: 12,
             slice: 0.0,
         };
         let mut rng = crate::bench::suites::Rng::new(5);
-        let mut inside = 0;
+        let (mut inside, mut estimates) = (0, 0);
+        let bits = |d: [Option<f64>; 4]| d.map(|v| v.map(f64::to_bits));
         for k in 0..3000 {
-            let mut p = [0; 3].map(|_| {
+            let mut p = [0; 4].map(|_| {
                 DVec3::new(
                     rng.range(-1.5, 1.5),
                     rng.range(-1.5, 1.5),
@@ -359,21 +466,31 @@ mod tests {
                 )
             });
             if k % 100 == 0 {
-                p[k / 100 % 3] = DVec3::new(f64::NAN, 0.0, 0.0);
+                p[k / 100 % 4] = DVec3::new(f64::NAN, 0.0, 0.0);
             }
             if k % 77 == 0 {
                 p[1] = DVec3::splat(1e200);
             }
+            if k % 5 == 0 {
+                p[3] = p[2];
+            }
             let want = p.map(|q| set.contains(q));
+            let want_d = p.map(|q| set.distance(q));
             inside += want.iter().filter(|&&b| b).count();
-            assert_eq!(set.contains3(p), want, "{k}: {p:?}");
+            estimates += want_d.iter().flatten().count();
+            assert_eq!(set.contains4(p), want, "{k}: {p:?}");
+            assert_eq!(bits(set.distance4(p)), bits(want_d), "{k}: {p:?}");
             #[cfg(target_arch = "x86_64")]
             if has_avx2() {
                 // SAFETY: checked just above.
-                assert_eq!(unsafe { set.orbits_avx2(p) }, want, "{k}: {p:?}");
+                unsafe {
+                    assert_eq!(set.orbits_avx2(p), want, "{k}: {p:?}");
+                    assert_eq!(bits(set.distances_avx2(p)), bits(want_d), "{k}: {p:?}");
+                }
             }
         }
         // Both answers occur often enough to test.
-        assert!(inside > 300 && inside < 8700, "{inside}");
+        assert!(inside > 400 && inside < 11600, "{inside}");
+        assert!(estimates > 400, "{estimates}");
     }
 }

@@ -80,12 +80,87 @@ impl Integrator<'_> {
         let mut hits = [None; PRIMARY_GROUP];
         let hits = &mut hits[..rays.len()];
         self.accel.intersect_packet(rays, 0.0, f64::INFINITY, hits);
+        if self.accel.traces_shadow_packets() && !self.uses_seed() {
+            return self.shade_group(rays, hits, out, count);
+        }
         for ((ray, hit), color) in rays.iter().zip(hits.iter()).zip(out) {
             count.primary += 1;
             *color = match hit {
                 Some(hit) => self.shade(ray, hit, 0, 0, count),
                 None => self.scene.background,
             };
+        }
+    }
+
+    /// [`Integrator::shade`] of a group's primary hits with each light's
+    /// shadow rays traced together ([`Accel::occluded_packet`]): `out[i]` is
+    /// exactly what `shade` gives (the same terms added in the same order:
+    /// the ambient term, then the lights in turn). Hits whose material
+    /// spawns further rays are shaded alone; area lights are not handled
+    /// here (the caller checks).
+    // Kept out of `trace_primary`, whose small frame the other scenes run.
+    #[inline(never)]
+    fn shade_group(
+        &self,
+        rays: &[Ray],
+        hits: &[Option<Hit>],
+        out: &mut [DVec3],
+        count: &mut RayCount,
+    ) {
+        struct Lit<'m> {
+            sp: Interaction,
+            mat: &'m Material,
+            albedo: DVec3,
+            view: DVec3,
+        }
+        let mut lit: [Option<Lit>; PRIMARY_GROUP] = [const { None }; PRIMARY_GROUP];
+        for (((ray, hit), color), slot) in rays.iter().zip(hits).zip(out.iter_mut()).zip(&mut lit) {
+            count.primary += 1;
+            let Some(hit) = hit else {
+                *color = self.scene.background;
+                continue;
+            };
+            let (sp, mat, albedo, view) = self.surface(ray, hit);
+            if mat.dielectric.is_some() || (mat.reflect > 0.0 && self.scene.options.max_depth > 0) {
+                *color = self.shade(ray, hit, 0, 0, count);
+                continue;
+            }
+            *color = mat.ambient * albedo;
+            *slot = Some(Lit {
+                sp,
+                mat,
+                albedo,
+                view,
+            });
+        }
+        let (mut shadows, mut ends) = (
+            [Ray::new(DVec3::ZERO, DVec3::ZERO); PRIMARY_GROUP],
+            [0.0; PRIMARY_GROUP],
+        );
+        let mut waiting = [(0usize, DVec3::ZERO, DVec3::ZERO, 0.0); PRIMARY_GROUP];
+        let mut blocked = [false; PRIMARY_GROUP];
+        for light in &self.scene.lights {
+            let mut m = 0;
+            for (i, l) in lit.iter().enumerate() {
+                let Some(l) = l else { continue };
+                let Some((to_light, dist, radiance)) = light_toward(light, l.sp.p) else {
+                    unreachable!("no area lights in a shaded group");
+                };
+                if let Some((shadow, cos)) = shadow_ray(&l.sp, to_light) {
+                    count.shadow += 1;
+                    (shadows[m], ends[m], waiting[m]) =
+                        (shadow, dist, (i, to_light, radiance, cos));
+                    m += 1;
+                }
+            }
+            self.accel
+                .occluded_packet(&shadows[..m], 0.0, &ends[..m], &mut blocked[..m]);
+            for (&(i, to_light, radiance, cos), _) in
+                waiting.iter().zip(&blocked).take(m).filter(|(_, &b)| !b)
+            {
+                let l = lit[i].as_ref().expect("a lit hit");
+                out[i] += radiance * lambert_phong(l.mat, l.albedo, l.view, &l.sp, to_light, cos);
+            }
         }
     }
 
@@ -100,29 +175,15 @@ impl Integrator<'_> {
     #[inline(always)]
     fn shade(&self, ray: &Ray, hit: &Hit, depth: u32, seed: u64, count: &mut RayCount) -> DVec3 {
         let hit = *hit;
-        let sp: Interaction = self.scene.world.interaction(ray, &hit);
-        let mat = &self.scene.materials[self.scene.world.material_of(&hit) as usize];
-        let albedo = match &mat.pigment {
-            None => mat.color,
-            Some(p) => self.pigment_at(p, ray, &hit),
-        };
-        let view = -ray.dir.normalize();
+        let (sp, mat, albedo, view) = self.surface(ray, &hit);
         let mut color = mat.ambient * albedo;
         for (index, light) in self.scene.lights.iter().enumerate() {
-            let (to_light, dist, radiance) = match light {
-                Light::Point {
-                    position,
-                    color,
-                    falloff,
-                } => point_toward(sp.p, *position, *color, *falloff),
-                Light::Directional { direction, color } => {
-                    (-direction.normalize(), f64::INFINITY, *color)
-                }
-                Light::Area(area) => {
+            let Some((to_light, dist, radiance)) = light_toward(light, sp.p) else {
+                if let Light::Area(area) = light {
                     let stream = hash(((depth as u64) << 32) | index as u64);
                     color += self.area(area, &sp, mat, albedo, view, seed ^ stream, count);
-                    continue;
                 }
+                continue;
             };
             if let Some(c) = self.direct(&sp, mat, albedo, view, to_light, dist, radiance, count) {
                 color += c;
@@ -156,25 +217,26 @@ impl Integrator<'_> {
         radiance: DVec3,
         count: &mut RayCount,
     ) -> Option<DVec3> {
-        let cos = sp.ns.dot(to_light);
-        if cos <= 0.0 || sp.n.dot(to_light) <= 0.0 {
-            return None;
-        }
-        let shadow = sp.spawn_ray(to_light);
+        let (shadow, cos) = shadow_ray(sp, to_light)?;
         count.shadow += 1;
         // The light itself is no geometry: everything short of it occludes.
         if self.accel.occluded(&shadow, 0.0, dist) {
             return None;
         }
-        let diffuse = mat.diffuse * cos * albedo;
-        // A lobe of no weight is exactly 0 (its cosine power is finite).
-        let spec = if mat.specular > 0.0 {
-            let half = (to_light + view).normalize_or_zero();
-            mat.specular * highlight(sp.ns.dot(half).max(0.0), mat.shininess)
-        } else {
-            0.0
+        Some(radiance * lambert_phong(mat, albedo, view, sp, to_light, cos))
+    }
+
+    /// The hit's world-space interaction, its material, the material's
+    /// colour there and the unit direction back along the ray.
+    #[inline(always)]
+    fn surface(&self, ray: &Ray, hit: &Hit) -> (Interaction, &Material, DVec3, DVec3) {
+        let sp: Interaction = self.scene.world.interaction(ray, hit);
+        let mat = &self.scene.materials[self.scene.world.material_of(hit) as usize];
+        let albedo = match &mat.pigment {
+            None => mat.color,
+            Some(p) => self.pigment_at(p, ray, hit),
         };
-        Some(radiance * (diffuse + DVec3::splat(spec)))
+        (sp, mat, albedo, -ray.dir.normalize())
     }
 
     /// An area light as `samples` point lights of `1 / samples` of its
@@ -266,6 +328,57 @@ impl Integrator<'_> {
             color * d.transmittance(hit.t() * ray.dir.length())
         }
     }
+}
+
+/// The unit direction from `p` toward a point or directional light, its
+/// distance and the radiance arriving; `None` for an area light (sampled
+/// as points instead).
+#[inline(always)]
+fn light_toward(light: &Light, p: DVec3) -> Option<(DVec3, f64, DVec3)> {
+    match light {
+        Light::Point {
+            position,
+            color,
+            falloff,
+        } => Some(point_toward(p, *position, *color, *falloff)),
+        Light::Directional { direction, color } => {
+            Some((-direction.normalize(), f64::INFINITY, *color))
+        }
+        Light::Area(_) => None,
+    }
+}
+
+/// The shadow ray from `sp` along the unit `to_light` and the cosine at
+/// the shading normal, or `None` where the light is behind the surface.
+#[inline(always)]
+fn shadow_ray(sp: &Interaction, to_light: DVec3) -> Option<(Ray, f64)> {
+    let cos = sp.ns.dot(to_light);
+    if cos <= 0.0 || sp.n.dot(to_light) <= 0.0 {
+        return None;
+    }
+    Some((sp.spawn_ray(to_light), cos))
+}
+
+/// Lambert + Blinn-Phong weight of an unshadowed light along `to_light`
+/// (`cos` at the shading normal).
+#[inline(always)]
+fn lambert_phong(
+    mat: &Material,
+    albedo: DVec3,
+    view: DVec3,
+    sp: &Interaction,
+    to_light: DVec3,
+    cos: f64,
+) -> DVec3 {
+    let diffuse = mat.diffuse * cos * albedo;
+    // A lobe of no weight is exactly 0 (its cosine power is finite).
+    let spec = if mat.specular > 0.0 {
+        let half = (to_light + view).normalize_or_zero();
+        mat.specular * highlight(sp.ns.dot(half).max(0.0), mat.shininess)
+    } else {
+        0.0
+    };
+    diffuse + DVec3::splat(spec)
 }
 
 /// Unit direction, distance and radiance of a point light at `q` seen

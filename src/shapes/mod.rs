@@ -9,6 +9,7 @@
 pub mod algebraic;
 pub mod convex;
 pub mod cuboid;
+pub mod group;
 pub mod mesh;
 pub mod mesh_solid;
 pub mod nesting;
@@ -26,6 +27,8 @@ use std::fmt::Debug;
 
 use crate::math::float::gamma;
 use crate::math::{Aabb, DVec3, Ray, Transform};
+
+pub use group::{GroupRay, GROUP_MAX};
 
 /// A ray-surface intersection in object space.
 ///
@@ -110,6 +113,31 @@ pub trait Shape: Send + Sync + Debug + std::any::Any {
     #[inline]
     fn intersect_before(&self, ray: &Ray, t_min: f64, t_max: f64, keep: f64) -> Option<SurfaceHit> {
         self.intersect(ray, t_min, t_max).filter(|h| h.t <= keep)
+    }
+
+    /// [`Shape::intersect_before`] of each ray of a group (at most
+    /// [`GROUP_MAX`]), `out[i]` for `rays[i]`. Shapes whose work runs in
+    /// SIMD lanes across rays override it; each answer must be the bits the
+    /// ray alone gets.
+    fn intersect_group(&self, rays: &[GroupRay], out: &mut [Option<SurfaceHit>]) {
+        for (r, hit) in rays.iter().zip(out) {
+            *hit = self.intersect_before(&r.ray, r.t_min, r.t_max, r.keep);
+        }
+    }
+
+    /// [`Shape::occluded`] of each ray of a group over its `[t_min,
+    /// t_max]` (`keep` unused), `out[i]` for `rays[i]`; overridden where
+    /// [`Shape::intersect_group`] is.
+    fn occluded_group(&self, rays: &[GroupRay], out: &mut [bool]) {
+        for (r, blocked) in rays.iter().zip(out) {
+            *blocked = self.occluded(&r.ray, r.t_min, r.t_max);
+        }
+    }
+
+    /// Whether [`Shape::intersect_group`] and [`Shape::occluded_group`] do
+    /// more than loop over their rays (callers gather a group only then).
+    fn traces_groups(&self) -> bool {
+        false
     }
 
     /// Any hit in `[t_min, t_max]` (shadow rays); shapes override it when they

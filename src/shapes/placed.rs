@@ -7,7 +7,7 @@
 use std::sync::Arc;
 
 use crate::math::{Aabb, DVec3, Ray, Transform};
-use crate::shapes::{Crossing, NotSolid, Shape, SurfaceHit};
+use crate::shapes::{Crossing, GroupRay, NotSolid, Shape, SurfaceHit, GROUP_MAX};
 
 #[derive(Debug)]
 pub struct Placed {
@@ -26,6 +26,21 @@ impl Placed {
             material,
             bounds,
         }
+    }
+}
+
+impl Placed {
+    /// Up to [`GROUP_MAX`] rays of a group in object space (the rest of
+    /// the array idle).
+    fn local_group(&self, rays: &[GroupRay]) -> [GroupRay; GROUP_MAX] {
+        let mut local = [GroupRay::IDLE; GROUP_MAX];
+        for (l, r) in local.iter_mut().zip(rays) {
+            *l = GroupRay {
+                ray: self.transform.ray_to_object(&r.ray),
+                ..*r
+            };
+        }
+        local
     }
 }
 
@@ -50,6 +65,27 @@ impl Shape for Placed {
         self.shape
             .intersect_before(&local, t_min, t_max, keep)
             .map(|h| h.to_outer_space(&self.transform, ray))
+    }
+
+    fn intersect_group(&self, rays: &[GroupRay], out: &mut [Option<SurfaceHit>]) {
+        for (rays, out) in rays.chunks(GROUP_MAX).zip(out.chunks_mut(GROUP_MAX)) {
+            let local = self.local_group(rays);
+            self.shape.intersect_group(&local[..rays.len()], out);
+            for (hit, r) in out.iter_mut().zip(rays) {
+                *hit = hit.map(|h| h.to_outer_space(&self.transform, &r.ray));
+            }
+        }
+    }
+
+    fn occluded_group(&self, rays: &[GroupRay], out: &mut [bool]) {
+        for (rays, out) in rays.chunks(GROUP_MAX).zip(out.chunks_mut(GROUP_MAX)) {
+            let local = self.local_group(rays);
+            self.shape.occluded_group(&local[..rays.len()], out);
+        }
+    }
+
+    fn traces_groups(&self) -> bool {
+        self.shape.traces_groups()
     }
 
     fn occluded(&self, ray: &Ray, t_min: f64, t_max: f64) -> bool {

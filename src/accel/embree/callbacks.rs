@@ -15,6 +15,7 @@ use super::{LaneQuery, QueryContext, UserGeometry};
 use crate::math::float::next_up_f32;
 use crate::math::Ray;
 use crate::shapes::mesh::{TriangleMesh, VertexRing};
+use crate::shapes::{GroupRay, Shape, SurfaceHit, GROUP_MAX};
 use crate::world::{Geometry, GeometryKind, Hit, PrimRef};
 
 pub(super) unsafe extern "C" fn bounds(args: *const sys::RTCBoundsFunctionArguments) {
@@ -40,38 +41,121 @@ pub(super) unsafe extern "C" fn intersect(args: *const sys::RTCIntersectFunction
     let ctx = &*(args.context as *const QueryContext);
     let geometry = &*user.shape;
     let fields = args.rayhit as *mut f32;
+    if let (Some(shape), true) = (user.group_shape, n > 1) {
+        return intersect_group(args, &*shape);
+    }
     for lane in 0..n {
         if *args.valid.add(lane) != -1 {
             continue;
         }
         let q = ctx.lane(fields, n, lane);
         let instance = q.instance_of(user, ctx.base.instID[0], ctx.base.instPrimID[0]);
-        let prim = PrimRef {
-            instance,
-            geometry: user.geometry,
-            prim: args.primID,
-        };
         let ray = user.object_ray(world, instance, &q.world_ray);
-        let Some(surface) =
+        if let Some(surface) =
             geometry.intersect_before(0, &ray, q.t_min, q.closest.t_max(), q.closest.cull_bound())
-        else {
-            continue;
-        };
-        if !q.closest.offer(Hit { prim, surface }, ray.dir.length()) {
+        {
+            let prim = PrimRef {
+                instance,
+                geometry: user.geometry,
+                prim: args.primID,
+            };
+            record_hit(
+                args,
+                ctx,
+                fields,
+                n,
+                q,
+                lane,
+                prim,
+                surface,
+                ray.dir.length(),
+            );
+        }
+    }
+}
+
+/// The active lanes of a packet through [`Shape::intersect_group`]: each
+/// lane gets the hit it gets alone, for shapes that trace rays side by
+/// side.
+unsafe fn intersect_group(args: &sys::RTCIntersectFunctionNArguments, shape: &dyn Shape) {
+    let n = args.N as usize;
+    let user = &*(args.geometryUserPtr as *const UserGeometry);
+    let world = &*user.world;
+    let ctx = &*(args.context as *const QueryContext);
+    let fields = args.rayhit as *mut f32;
+    let mut rays = [GroupRay::IDLE; GROUP_MAX];
+    let mut lanes = [(0usize, 0u32); GROUP_MAX];
+    let mut m = 0;
+    for lane in 0..n.min(GROUP_MAX) {
+        if *args.valid.add(lane) != -1 {
             continue;
         }
-        let h = fields.add(rayn::HIT_OFFSET * n);
-        *fields.add(rayn::TFAR * n + lane) = next_up_f32(q.closest.cull_bound());
-        let ng = surface.normal;
-        *h.add(hitn::NG_X * n + lane) = ng.x as f32;
-        *h.add(hitn::NG_Y * n + lane) = ng.y as f32;
-        *h.add(hitn::NG_Z * n + lane) = ng.z as f32;
-        let ids = h as *mut u32;
-        *ids.add(hitn::PRIM_ID * n + lane) = args.primID;
-        *ids.add(hitn::GEOM_ID * n + lane) = args.geomID;
-        *ids.add(hitn::INST_ID * n + lane) = ctx.base.instID[0];
-        *ids.add(hitn::INST_PRIM_ID * n + lane) = ctx.base.instPrimID[0];
+        let q = ctx.lane(fields, n, lane);
+        let instance = q.instance_of(user, ctx.base.instID[0], ctx.base.instPrimID[0]);
+        rays[m] = GroupRay {
+            ray: user.object_ray(world, instance, &q.world_ray),
+            t_min: q.t_min,
+            t_max: q.closest.t_max(),
+            keep: q.closest.cull_bound(),
+        };
+        lanes[m] = (lane, instance);
+        m += 1;
     }
+    let mut hits = [None; GROUP_MAX];
+    shape.intersect_group(&rays[..m], &mut hits[..m]);
+    for ((&(lane, instance), hit), r) in lanes.iter().zip(&hits).zip(&rays).take(m) {
+        if let Some(surface) = *hit {
+            let q = ctx.lane(fields, n, lane);
+            let prim = PrimRef {
+                instance,
+                geometry: user.geometry,
+                prim: args.primID,
+            };
+            record_hit(
+                args,
+                ctx,
+                fields,
+                n,
+                q,
+                lane,
+                prim,
+                surface,
+                r.ray.dir.length(),
+            );
+        }
+    }
+}
+
+/// Offers a lane's object-space hit to its closest-hit state and, if it
+/// wins, writes it into Embree's hit fields (`fields`, `n` lanes wide) and
+/// shortens the lane's `tfar`.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+unsafe fn record_hit(
+    args: &sys::RTCIntersectFunctionNArguments,
+    ctx: &QueryContext,
+    fields: *mut f32,
+    n: usize,
+    q: &mut LaneQuery,
+    lane: usize,
+    prim: PrimRef,
+    surface: SurfaceHit,
+    dir_len: f64,
+) {
+    if !q.closest.offer(Hit { prim, surface }, dir_len) {
+        return;
+    }
+    let h = fields.add(rayn::HIT_OFFSET * n);
+    *fields.add(rayn::TFAR * n + lane) = next_up_f32(q.closest.cull_bound());
+    let ng = surface.normal;
+    *h.add(hitn::NG_X * n + lane) = ng.x as f32;
+    *h.add(hitn::NG_Y * n + lane) = ng.y as f32;
+    *h.add(hitn::NG_Z * n + lane) = ng.z as f32;
+    let ids = h as *mut u32;
+    *ids.add(hitn::PRIM_ID * n + lane) = args.primID;
+    *ids.add(hitn::GEOM_ID * n + lane) = args.geomID;
+    *ids.add(hitn::INST_ID * n + lane) = ctx.base.instID[0];
+    *ids.add(hitn::INST_PRIM_ID * n + lane) = ctx.base.instPrimID[0];
 }
 
 pub(super) unsafe extern "C" fn occluded(args: *const sys::RTCOccludedFunctionNArguments) {
@@ -82,6 +166,9 @@ pub(super) unsafe extern "C" fn occluded(args: *const sys::RTCOccludedFunctionNA
     let ctx = &*(args.context as *const QueryContext);
     let geometry = &*user.shape;
     let fields = args.ray as *mut f32;
+    if let (Some(shape), true) = (user.group_shape, n > 1) {
+        return occluded_group(args, &*shape);
+    }
     for lane in 0..n {
         if *args.valid.add(lane) != -1 {
             continue;
@@ -90,6 +177,40 @@ pub(super) unsafe extern "C" fn occluded(args: *const sys::RTCOccludedFunctionNA
         let instance = q.instance_of(user, ctx.base.instID[0], ctx.base.instPrimID[0]);
         let ray = user.object_ray(world, instance, &q.world_ray);
         if geometry.occluded(0, &ray, q.t_min, q.t_max) {
+            *fields.add(rayn::TFAR * n + lane) = f32::NEG_INFINITY;
+        }
+    }
+}
+
+/// The active lanes of a shadow packet through [`Shape::occluded_group`].
+unsafe fn occluded_group(args: &sys::RTCOccludedFunctionNArguments, shape: &dyn Shape) {
+    let n = args.N as usize;
+    let user = &*(args.geometryUserPtr as *const UserGeometry);
+    let world = &*user.world;
+    let ctx = &*(args.context as *const QueryContext);
+    let fields = args.ray as *mut f32;
+    let mut rays = [GroupRay::IDLE; GROUP_MAX];
+    let mut lanes = [0usize; GROUP_MAX];
+    let mut m = 0;
+    for lane in 0..n.min(GROUP_MAX) {
+        if *args.valid.add(lane) != -1 {
+            continue;
+        }
+        let q = ctx.lane(fields, n, lane);
+        let instance = q.instance_of(user, ctx.base.instID[0], ctx.base.instPrimID[0]);
+        rays[m] = GroupRay {
+            ray: user.object_ray(world, instance, &q.world_ray),
+            t_min: q.t_min,
+            t_max: q.t_max,
+            keep: q.t_max,
+        };
+        lanes[m] = lane;
+        m += 1;
+    }
+    let mut blocked = [false; GROUP_MAX];
+    shape.occluded_group(&rays[..m], &mut blocked[..m]);
+    for (&lane, &b) in lanes.iter().zip(&blocked).take(m) {
+        if b {
             *fields.add(rayn::TFAR * n + lane) = f32::NEG_INFINITY;
         }
     }

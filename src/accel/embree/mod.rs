@@ -68,6 +68,9 @@ pub(crate) struct UserGeometry {
     pub instance: u32,
     /// The top scene's instance arrays, by `geomID`.
     pub arrays: *const Vec<ArrayInstances>,
+    /// The shape whose packet lanes go through its group tracing
+    /// ([`crate::shapes::Shape::traces_groups`]), resolved at build time.
+    pub group_shape: Option<*const dyn crate::shapes::Shape>,
 }
 
 /// [`UserGeometry::instance`] of a geometry reached through an Embree
@@ -193,6 +196,8 @@ pub struct EmbreeAccel {
     /// Whether [`Accel::intersect_packet`] traces packets
     /// ([`BuildOptions::packets`]).
     packets: bool,
+    /// [`Accel::traces_shadow_packets`].
+    shadow_packets: bool,
 }
 
 // Embree scenes are safe to query from many threads once committed; the raw
@@ -262,6 +267,10 @@ impl EmbreeAccel {
                         ring: std::sync::OnceLock::new(),
                         instance,
                         arrays: &*arrays,
+                        group_shape: match &geom.kind {
+                            GeometryKind::Shape(s) if s.traces_groups() => Some(Arc::as_ptr(s)),
+                            _ => None,
+                        },
                     });
                     let g = match &geom.kind {
                         GeometryKind::Mesh(mesh) => new_mesh(&device, mesh, &data)?,
@@ -309,6 +318,12 @@ impl EmbreeAccel {
                         .iter()
                         .any(|g| !matches!(g.kind, GeometryKind::Mesh(_)))
                 });
+            let shadow_packets = packets
+                && world.prototypes.iter().any(|p| {
+                    p.geometries
+                        .iter()
+                        .any(|g| matches!(&g.kind, GeometryKind::Shape(s) if s.traces_groups()))
+                });
             sys::rtcCommitScene(top);
             if let Some(e) = device.take_error() {
                 return Err(AccelError::Embree(e));
@@ -322,6 +337,7 @@ impl EmbreeAccel {
                 _arrays: arrays,
                 clustered,
                 packets,
+                shadow_packets,
             })
         }
     }
@@ -409,6 +425,10 @@ impl Accel for EmbreeAccel {
 
     fn traces_packets(&self) -> bool {
         self.packets
+    }
+
+    fn traces_shadow_packets(&self) -> bool {
+        self.shadow_packets
     }
 
     /// Packets of [`packet::PACKET_WIDTH`] rays ([`packet`]) where

@@ -61,6 +61,7 @@ impl<const N: usize> RayHitPacket<N> {
     /// t_max]`, widened outward as the single-ray query does
     /// ([`super::embree_ray`]), with no hit yet and `id` naming its
     /// [`LaneQuery`].
+    #[inline(always)]
     fn set(packet: &mut MaybeUninit<Self>, lane: usize, ray: &Ray, t_min: f64, t_max: f64) {
         debug_assert!(lane < N);
         let f = packet.as_mut_ptr() as *mut u32;
