@@ -80,12 +80,13 @@ impl Csg {
     }
 
     /// Appends the spans of one operand along the whole line within its
-    /// box to `out`, its parts renumbered into this node's part range.
+    /// box, the line's `t` range `(lo, hi)` there, to `out`, its parts
+    /// renumbered into this node's part range.
     #[allow(clippy::too_many_arguments)]
     fn child_spans(
         &self,
         child: &dyn Shape,
-        child_bounds: &Aabb,
+        (lo, hi): (f64, f64),
         part_offset: u32,
         ray: &Ray,
         inv_dir: DVec3,
@@ -93,11 +94,6 @@ impl Csg {
         out: &mut Vec<Span>,
         hits: &mut Vec<SurfaceHit>,
     ) {
-        let Some((lo, hi)) =
-            child_bounds.ray_range_inv(ray, inv_dir, f64::NEG_INFINITY, f64::INFINITY)
-        else {
-            return;
-        };
         // A CSG operand's spans are taken as they are (the box test its
         // own `crossings` would repeat is the one just done).
         if let Some(csg) = (child as &dyn Any).downcast_ref::<Csg>() {
@@ -149,24 +145,49 @@ impl Csg {
         s.left.clear();
         s.right.clear();
         let hits = &mut s.result.hits;
-        self.child_spans(
-            self.left.as_ref(),
-            &self.operand_bounds[0],
-            0,
-            ray,
-            inv_dir,
-            &mut s.crossings,
-            &mut s.left,
-            hits,
-        );
-        // Skip the right operand where it cannot change the result.
-        if s.left.is_empty() && self.op != Op::Union {
-            return;
+        let line = |b: &Aabb| b.ray_range_inv(ray, inv_dir, f64::NEG_INFINITY, f64::INFINITY);
+        if let Some(range) = line(&self.operand_bounds[0]) {
+            self.child_spans(
+                self.left.as_ref(),
+                range,
+                0,
+                ray,
+                inv_dir,
+                &mut s.crossings,
+                &mut s.left,
+                hits,
+            );
         }
+        let right = line(&self.operand_bounds[1]);
+        if self.op != Op::Union {
+            // Skip the right operand where it cannot change the result:
+            // the left is empty, or the right's spans (within its box's
+            // range) all lie strictly before or after the left's, so that
+            // the combination is the left (a difference) or empty (an
+            // intersection).
+            let apart = match (right, s.left.first(), s.left.last()) {
+                (None, _, _) => true,
+                (Some((lo, hi)), Some(first), Some(last)) => hi < first.enter.t || lo > last.exit.t,
+                (Some(_), _, _) => true,
+            };
+            if apart {
+                if self.op == Op::Difference {
+                    std::mem::swap(&mut s.result.list, &mut s.left);
+                    spans::remove_slivers(&mut s.result.list);
+                }
+                return;
+            }
+        }
+        let Some(right) = right else {
+            // A union with nothing of the right operand on this line.
+            std::mem::swap(&mut s.result.list, &mut s.left);
+            spans::remove_slivers(&mut s.result.list);
+            return;
+        };
         let right_parts = self.left_parts;
         self.child_spans(
             self.right.as_ref(),
-            &self.operand_bounds[1],
+            right,
             right_parts,
             ray,
             inv_dir,
