@@ -98,7 +98,7 @@ impl Csg {
         // own `crossings` would repeat is the one just done).
         if let Some(csg) = (child as &dyn Any).downcast_ref::<Csg>() {
             let mut s = SCRATCH.with(|p| p.borrow_mut().pop()).unwrap_or_default();
-            csg.spans_in_box(ray, inv_dir, &mut s);
+            csg.spans_in_box(ray, inv_dir, (lo, hi), &mut s);
             let mut spans = SpanBuilder::new(lo, ray.dir.length(), out, hits);
             s.result.each_crossing_in(lo, hi, |mut hit, entering| {
                 hit.part += part_offset;
@@ -126,27 +126,33 @@ impl Csg {
         // One reciprocal for the three box tests (the same bits as each
         // test dividing on its own).
         let inv_dir = DVec3::ONE / ray.dir;
-        if self.bounds.is_empty()
-            || self
+        let range = match self.bounds.is_empty() {
+            true => None,
+            false => self
                 .bounds
-                .ray_range_inv(ray, inv_dir, f64::NEG_INFINITY, f64::INFINITY)
-                .is_none()
-        {
+                .ray_range_inv(ray, inv_dir, f64::NEG_INFINITY, f64::INFINITY),
+        };
+        let Some(range) = range else {
             s.result.clear();
             return;
-        }
-        self.spans_in_box(ray, inv_dir, s);
+        };
+        self.spans_in_box(ray, inv_dir, range, s);
     }
 
-    /// [`Csg::spans_into`] for a ray known to meet the node's box
-    /// (`inv_dir` = `1 / ray.dir`).
-    fn spans_in_box(&self, ray: &Ray, inv_dir: DVec3, s: &mut Scratch) {
+    /// [`Csg::spans_into`] for a ray known to meet the node's box, over the
+    /// line's `t` range `range` there (`inv_dir` = `1 / ray.dir`).
+    fn spans_in_box(&self, ray: &Ray, inv_dir: DVec3, range: (f64, f64), s: &mut Scratch) {
         s.result.clear();
         s.left.clear();
         s.right.clear();
         let hits = &mut s.result.hits;
         let line = |b: &Aabb| b.ray_range_inv(ray, inv_dir, f64::NEG_INFINITY, f64::INFINITY);
-        if let Some(range) = line(&self.operand_bounds[0]) {
+        // A difference's box is its left operand's: the same range.
+        let left = match self.op {
+            Op::Difference => Some(range),
+            _ => line(&self.operand_bounds[0]),
+        };
+        if let Some(range) = left {
             self.child_spans(
                 self.left.as_ref(),
                 range,
