@@ -170,13 +170,18 @@ fn packets_of_every_length_and_a_t_range() {
     }
 }
 
-#[test]
+/// The scene rendered with Embree packets on, off and on the BVH backend
+/// at `width` x `height`: checks the three are the same pixels and returns
+/// the packet render's, and the packet build (for its settings).
 #[cfg(feature = "embree")]
-fn renders_match_with_packets_on_and_off() {
+fn renders_with_packets_on_and_off(
+    scene: &rootray::scene::Scene,
+    width: u32,
+    height: u32,
+) -> (Vec<DVec3>, Box<dyn Accel>) {
     use rootray::accel::{Backend, BuildOptions};
     use rootray::render::aov::Aov;
     use rootray::render::{render, RenderRequest};
-    let scene = common::scene_of(common::mixed_world());
     let options = |packets| BuildOptions {
         packets,
         ..BuildOptions::default()
@@ -185,18 +190,26 @@ fn renders_match_with_packets_on_and_off() {
     let off = accel::build_with(scene.world.clone(), Backend::Embree, &options(false)).unwrap();
     let bvh = accel::build(scene.world.clone(), Backend::Bvh).unwrap();
     let req = RenderRequest {
-        width: 90,
-        height: 70,
+        width,
+        height,
         spp: 1,
         aov: Aov::Color,
         threads: 2,
     };
-    let (a, _) = render(&scene, on.as_ref(), &req).unwrap();
-    let (b, _) = render(&scene, off.as_ref(), &req).unwrap();
-    let (c, _) = render(&scene, bvh.as_ref(), &req).unwrap();
+    let (a, _) = render(scene, on.as_ref(), &req).unwrap();
+    let (b, _) = render(scene, off.as_ref(), &req).unwrap();
+    let (c, _) = render(scene, bvh.as_ref(), &req).unwrap();
     assert!(a.pixels == b.pixels, "packets on and off differ");
     assert!(a.pixels == c.pixels, "embree packets and bvh differ");
-    assert!(a.pixels.iter().any(|p| *p != scene.background));
+    (a.pixels, on)
+}
+
+#[test]
+#[cfg(feature = "embree")]
+fn renders_match_with_packets_on_and_off() {
+    let scene = common::scene_of(common::mixed_world());
+    let (pixels, _) = renders_with_packets_on_and_off(&scene, 90, 70);
+    assert!(pixels.iter().any(|p| *p != scene.background));
 }
 
 #[test]
@@ -346,9 +359,6 @@ fn julia_groups_match_single_rays() {
 #[test]
 #[cfg(feature = "embree")]
 fn julia_renders_match_with_packets_on_and_off() {
-    use rootray::accel::{Backend, BuildOptions};
-    use rootray::render::aov::Aov;
-    use rootray::render::{render, RenderRequest};
     let proto = Prototype {
         name: "julia".into(),
         geometries: vec![Geometry {
@@ -376,11 +386,7 @@ fn julia_renders_match_with_packets_on_and_off() {
     });
     world.instances = instances.into();
     let scene = common::scene_of(world);
-    let options = |packets| BuildOptions {
-        packets,
-        ..BuildOptions::default()
-    };
-    let on = accel::build_with(scene.world.clone(), Backend::Embree, &options(true)).unwrap();
+    let (pixels, on) = renders_with_packets_on_and_off(&scene, 96, 72);
     assert!(on.traces_packets());
     #[cfg(target_arch = "x86_64")]
     assert_eq!(
@@ -388,29 +394,9 @@ fn julia_renders_match_with_packets_on_and_off() {
         std::is_x86_feature_detected!("avx2"),
         "shadow packets where the set runs in lanes"
     );
-    let off = accel::build_with(scene.world.clone(), Backend::Embree, &options(false)).unwrap();
-    let bvh = accel::build(scene.world.clone(), Backend::Bvh).unwrap();
-    let req = RenderRequest {
-        width: 96,
-        height: 72,
-        spp: 1,
-        aov: Aov::Color,
-        threads: 2,
-    };
-    let (a, _) = render(&scene, on.as_ref(), &req).unwrap();
-    let (b, _) = render(&scene, off.as_ref(), &req).unwrap();
-    let (c, _) = render(&scene, bvh.as_ref(), &req).unwrap();
-    assert!(a.pixels == b.pixels, "packets on and off differ");
-    assert!(a.pixels == c.pixels, "embree packets and bvh differ");
     // The set covers a good part of the image.
     let plain = common::scene_of(common::mixed_world());
-    let without = accel::build(plain.world.clone(), Backend::Bvh).unwrap();
-    let (d, _) = render(&plain, without.as_ref(), &req).unwrap();
-    let covered = a
-        .pixels
-        .iter()
-        .zip(&d.pixels)
-        .filter(|(p, q)| p != q)
-        .count();
+    let (without, _) = renders_with_packets_on_and_off(&plain, 96, 72);
+    let covered = pixels.iter().zip(&without).filter(|(p, q)| p != q).count();
     assert!(covered > 500, "{covered} pixels show the set");
 }

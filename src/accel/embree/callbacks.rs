@@ -54,24 +54,43 @@ pub(super) unsafe extern "C" fn intersect(args: *const sys::RTCIntersectFunction
         if let Some(surface) =
             geometry.intersect_before(0, &ray, q.t_min, q.closest.t_max(), q.closest.cull_bound())
         {
-            let prim = PrimRef {
-                instance,
-                geometry: user.geometry,
-                prim: args.primID,
-            };
-            record_hit(
-                args,
-                ctx,
-                fields,
-                n,
-                q,
-                lane,
-                prim,
-                surface,
-                ray.dir.length(),
-            );
+            record_hit(args, q, lane, instance, surface, ray.dir.length());
         }
     }
+}
+
+/// The active lanes of a packet (`valid`, `n` wide; ray fields at
+/// `fields`) as a group of object-space rays, each with its lane and
+/// instance; `range` gives a lane's `(t_max, keep)`.
+unsafe fn gather_group(
+    valid: *const i32,
+    n: usize,
+    fields: *mut f32,
+    user: &UserGeometry,
+    ctx: &QueryContext,
+    range: impl Fn(&LaneQuery) -> (f64, f64),
+) -> ([GroupRay; GROUP_MAX], [(usize, u32); GROUP_MAX], usize) {
+    let world = &*user.world;
+    let mut rays = [GroupRay::IDLE; GROUP_MAX];
+    let mut lanes = [(0usize, 0u32); GROUP_MAX];
+    let mut m = 0;
+    for lane in 0..n.min(GROUP_MAX) {
+        if *valid.add(lane) != -1 {
+            continue;
+        }
+        let q = ctx.lane(fields, n, lane);
+        let instance = q.instance_of(user, ctx.base.instID[0], ctx.base.instPrimID[0]);
+        let (t_max, keep) = range(q);
+        rays[m] = GroupRay {
+            ray: user.object_ray(world, instance, &q.world_ray),
+            t_min: q.t_min,
+            t_max,
+            keep,
+        };
+        lanes[m] = (lane, instance);
+        m += 1;
+    }
+    (rays, lanes, m)
 }
 
 /// The active lanes of a packet through [`Shape::intersect_group`]: each
@@ -80,71 +99,44 @@ pub(super) unsafe extern "C" fn intersect(args: *const sys::RTCIntersectFunction
 unsafe fn intersect_group(args: &sys::RTCIntersectFunctionNArguments, shape: &dyn Shape) {
     let n = args.N as usize;
     let user = &*(args.geometryUserPtr as *const UserGeometry);
-    let world = &*user.world;
     let ctx = &*(args.context as *const QueryContext);
     let fields = args.rayhit as *mut f32;
-    let mut rays = [GroupRay::IDLE; GROUP_MAX];
-    let mut lanes = [(0usize, 0u32); GROUP_MAX];
-    let mut m = 0;
-    for lane in 0..n.min(GROUP_MAX) {
-        if *args.valid.add(lane) != -1 {
-            continue;
-        }
-        let q = ctx.lane(fields, n, lane);
-        let instance = q.instance_of(user, ctx.base.instID[0], ctx.base.instPrimID[0]);
-        rays[m] = GroupRay {
-            ray: user.object_ray(world, instance, &q.world_ray),
-            t_min: q.t_min,
-            t_max: q.closest.t_max(),
-            keep: q.closest.cull_bound(),
-        };
-        lanes[m] = (lane, instance);
-        m += 1;
-    }
+    let (rays, lanes, m) = gather_group(args.valid, n, fields, user, ctx, |q| {
+        (q.closest.t_max(), q.closest.cull_bound())
+    });
     let mut hits = [None; GROUP_MAX];
     shape.intersect_group(&rays[..m], &mut hits[..m]);
     for ((&(lane, instance), hit), r) in lanes.iter().zip(&hits).zip(&rays).take(m) {
         if let Some(surface) = *hit {
             let q = ctx.lane(fields, n, lane);
-            let prim = PrimRef {
-                instance,
-                geometry: user.geometry,
-                prim: args.primID,
-            };
-            record_hit(
-                args,
-                ctx,
-                fields,
-                n,
-                q,
-                lane,
-                prim,
-                surface,
-                r.ray.dir.length(),
-            );
+            record_hit(args, q, lane, instance, surface, r.ray.dir.length());
         }
     }
 }
 
 /// Offers a lane's object-space hit to its closest-hit state and, if it
-/// wins, writes it into Embree's hit fields (`fields`, `n` lanes wide) and
-/// shortens the lane's `tfar`.
+/// wins, writes it into Embree's hit fields and shortens the lane's `tfar`.
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
 unsafe fn record_hit(
     args: &sys::RTCIntersectFunctionNArguments,
-    ctx: &QueryContext,
-    fields: *mut f32,
-    n: usize,
     q: &mut LaneQuery,
     lane: usize,
-    prim: PrimRef,
+    instance: u32,
     surface: SurfaceHit,
     dir_len: f64,
 ) {
+    let user = &*(args.geometryUserPtr as *const UserGeometry);
+    let prim = PrimRef {
+        instance,
+        geometry: user.geometry,
+        prim: args.primID,
+    };
     if !q.closest.offer(Hit { prim, surface }, dir_len) {
         return;
     }
+    let ctx = &*(args.context as *const QueryContext);
+    let n = args.N as usize;
+    let fields = args.rayhit as *mut f32;
     let h = fields.add(rayn::HIT_OFFSET * n);
     *fields.add(rayn::TFAR * n + lane) = next_up_f32(q.closest.cull_bound());
     let ng = surface.normal;
@@ -186,30 +178,12 @@ pub(super) unsafe extern "C" fn occluded(args: *const sys::RTCOccludedFunctionNA
 unsafe fn occluded_group(args: &sys::RTCOccludedFunctionNArguments, shape: &dyn Shape) {
     let n = args.N as usize;
     let user = &*(args.geometryUserPtr as *const UserGeometry);
-    let world = &*user.world;
     let ctx = &*(args.context as *const QueryContext);
     let fields = args.ray as *mut f32;
-    let mut rays = [GroupRay::IDLE; GROUP_MAX];
-    let mut lanes = [0usize; GROUP_MAX];
-    let mut m = 0;
-    for lane in 0..n.min(GROUP_MAX) {
-        if *args.valid.add(lane) != -1 {
-            continue;
-        }
-        let q = ctx.lane(fields, n, lane);
-        let instance = q.instance_of(user, ctx.base.instID[0], ctx.base.instPrimID[0]);
-        rays[m] = GroupRay {
-            ray: user.object_ray(world, instance, &q.world_ray),
-            t_min: q.t_min,
-            t_max: q.t_max,
-            keep: q.t_max,
-        };
-        lanes[m] = lane;
-        m += 1;
-    }
+    let (rays, lanes, m) = gather_group(args.valid, n, fields, user, ctx, |q| (q.t_max, q.t_max));
     let mut blocked = [false; GROUP_MAX];
     shape.occluded_group(&rays[..m], &mut blocked[..m]);
-    for (&lane, &b) in lanes.iter().zip(&blocked).take(m) {
+    for (&(lane, _), &b) in lanes.iter().zip(&blocked).take(m) {
         if b {
             *fields.add(rayn::TFAR * n + lane) = f32::NEG_INFINITY;
         }
