@@ -248,6 +248,41 @@ mod lanes {
         ]
     }
 
+    /// A forward-mode dual number `(v, ∂x, ∂y, ∂z)` in one register, the
+    /// value in lane 0: the layout of [`super::D3`]'s operations below,
+    /// each the scalar [`crate::implicit::dual::Dual`] operation's
+    /// arithmetic in the same order.
+    pub type Dual = __m256d;
+
+    /// `v` in all four lanes.
+    #[inline(always)]
+    unsafe fn value(a: Dual) -> Dual {
+        _mm256_permute4x64_pd::<0>(a)
+    }
+
+    /// `a · b`: value `a.v b.v`, derivatives `a.d b.v + a.v b.d`.
+    #[inline(always)]
+    pub unsafe fn dual_mul(a: Dual, b: Dual) -> Dual {
+        let left = _mm256_mul_pd(a, value(b));
+        let sum = _mm256_add_pd(left, _mm256_mul_pd(value(a), b));
+        _mm256_blend_pd::<0b0001>(sum, left)
+    }
+
+    /// `a²`: value `a.v a.v`, derivatives `a.d (2 a.v)`.
+    #[inline(always)]
+    pub unsafe fn dual_sqr(a: Dual) -> Dual {
+        let v = value(a);
+        let d = _mm256_mul_pd(a, _mm256_mul_pd(v, _mm256_set1_pd(2.0)));
+        _mm256_blend_pd::<0b0001>(d, _mm256_mul_pd(a, v))
+    }
+
+    /// `a + c` for a constant: the derivatives untouched (not `d + 0`,
+    /// which would turn a `-0` into `+0`).
+    #[inline(always)]
+    pub unsafe fn dual_add_c(a: Dual, c: f64) -> Dual {
+        _mm256_blend_pd::<0b0001>(a, _mm256_add_pd(a, _mm256_set_pd(0.0, 0.0, 0.0, c)))
+    }
+
     /// The points' quaternions `(x, y, z, slice)`, point `i` in lane `i`.
     #[inline(always)]
     pub unsafe fn points(p: [glam::DVec3; 4], slice: f64) -> Quat {
@@ -350,6 +385,50 @@ impl QuaternionJulia {
     }
 }
 
+#[cfg(target_arch = "x86_64")]
+impl QuaternionJulia {
+    /// [`EscapeSet::gradient`] with each dual number in one AVX2 register
+    /// ([`lanes::Dual`]): the same operations as the scalar duals, so the
+    /// same bits.
+    ///
+    /// # Safety
+    /// The CPU must support AVX2.
+    #[target_feature(enable = "avx2")]
+    unsafe fn gradient_avx2(&self, p: DVec3) -> DVec3 {
+        use lanes::{dual_add_c, dual_mul, dual_sqr};
+        use std::arch::x86_64::*;
+        let mut q = [
+            _mm256_set_pd(0.0, 0.0, 1.0, p.x),
+            _mm256_set_pd(0.0, 1.0, 0.0, p.y),
+            _mm256_set_pd(1.0, 0.0, 0.0, p.z),
+            _mm256_set_pd(0.0, 0.0, 0.0, self.slice),
+        ];
+        let norm2 = |sq: &[__m256d; 4]| {
+            _mm256_add_pd(_mm256_add_pd(_mm256_add_pd(sq[0], sq[1]), sq[2]), sq[3])
+        };
+        let mut sq = q.map(|v| dual_sqr(v));
+        let mut r2 = norm2(&sq);
+        for _ in 0..self.iterations + FOLLOW {
+            if _mm256_cvtsd_f64(r2) > BAILOUT2 {
+                break;
+            }
+            let two_a = _mm256_mul_pd(q[0], _mm256_set1_pd(2.0));
+            let a = _mm256_sub_pd(_mm256_sub_pd(_mm256_sub_pd(sq[0], sq[1]), sq[2]), sq[3]);
+            q = [
+                dual_add_c(a, self.c[0]),
+                dual_add_c(dual_mul(two_a, q[1]), self.c[1]),
+                dual_add_c(dual_mul(two_a, q[2]), self.c[2]),
+                dual_add_c(dual_mul(two_a, q[3]), self.c[3]),
+            ];
+            sq = q.map(|v| dual_sqr(v));
+            r2 = norm2(&sq);
+        }
+        let mut out = [0.0; 4];
+        _mm256_storeu_pd(out.as_mut_ptr(), r2);
+        DVec3::new(out[1], out[2], out[3])
+    }
+}
+
 impl EscapeSet for QuaternionJulia {
     fn name(&self) -> &'static str {
         "julia"
@@ -425,6 +504,18 @@ impl EscapeSet for QuaternionJulia {
     }
 
     fn gradient(&self, p: DVec3) -> DVec3 {
+        #[cfg(target_arch = "x86_64")]
+        if has_avx2() {
+            // SAFETY: the CPU has AVX2 (checked just above).
+            return unsafe { self.gradient_avx2(p) };
+        }
+        self.gradient_scalar(p)
+    }
+}
+
+impl QuaternionJulia {
+    /// [`EscapeSet::gradient`] in scalar duals.
+    fn gradient_scalar(&self, p: DVec3) -> DVec3 {
         let [x, y, z] = seed(p);
         let mut q = [x, y, z, D3::konst(self.slice)];
         let norm2 = |q: &[D3; 4]| q[0].sqr().add(q[1].sqr()).add(q[2].sqr()).add(q[3].sqr());
@@ -446,7 +537,7 @@ mod tests {
 
     /// Both lane routines answer exactly as the scalar ones, for points
     /// on both sides of the surface, far away, and not a number: the escape
-    /// test and the distance estimate (bit for bit).
+    /// test, the distance estimate and the gradient (bit for bit).
     #[test]
     fn four_orbits_at_once_match_one_at_a_time() {
         let set = QuaternionJulia {
@@ -455,7 +546,7 @@ mod tests {
             slice: 0.0,
         };
         let mut rng = crate::bench::suites::Rng::new(5);
-        let (mut inside, mut estimates) = (0, 0);
+        let (mut inside, mut estimates, mut gradients) = (0, 0, 0);
         let bits = |d: [Option<f64>; 4]| d.map(|v| v.map(f64::to_bits));
         for k in 0..3000 {
             let mut p = [0; 4].map(|_| {
@@ -474,11 +565,23 @@ mod tests {
             if k % 5 == 0 {
                 p[3] = p[2];
             }
+            if k % 13 == 0 {
+                // A negative zero in a derivative, which `d + 0` would lose.
+                p[0] = DVec3::new(-0.0, -0.0, -0.0);
+                p[2].y = -0.0;
+            }
             let want = p.map(|q| set.contains(q));
             let want_d = p.map(|q| set.distance(q));
             inside += want.iter().filter(|&&b| b).count();
             estimates += want_d.iter().flatten().count();
             assert_eq!(set.contains4(p), want, "{k}: {p:?}");
+            for q in p {
+                let same =
+                    |a: f64, b: f64| a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan());
+                let (g, s) = (set.gradient(q), set.gradient_scalar(q));
+                assert!((0..3).all(|i| same(g[i], s[i])), "{k}: {q:?}: {g:?} {s:?}");
+                gradients += g.is_finite() as usize;
+            }
             assert_eq!(bits(set.distance4(p)), bits(want_d), "{k}: {p:?}");
             #[cfg(target_arch = "x86_64")]
             if has_avx2() {
@@ -492,5 +595,6 @@ mod tests {
         // Both answers occur often enough to test.
         assert!(inside > 400 && inside < 11600, "{inside}");
         assert!(estimates > 400, "{estimates}");
+        assert!(gradients > 4000, "{gradients}");
     }
 }
