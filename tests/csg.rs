@@ -390,3 +390,32 @@ fn occlusion_agrees_with_the_closest_hit() {
     }
     assert_eq!(disagree, 0);
 }
+
+/// A ray through an edge of a box meets it in a span of no width. That
+/// span bounds no volume: subtracted, it removes nothing from the solid
+/// behind it (its spans lie apart from the solid's and are skipped), and in
+/// a union it leaves the other operand as it is (their spans are combined).
+#[test]
+fn a_box_touched_at_an_edge_takes_no_part() {
+    let sphere: Arc<dyn Shape> = Arc::new(Sphere::new(DVec3::ZERO, 1.0));
+    // The ray passes the box's edge x = -3, y = -4 at t = 2, before the
+    // sphere.
+    let edge: Arc<dyn Shape> = Arc::new(Cuboid::new(
+        DVec3::new(-4.0, -4.0, -1.0),
+        DVec3::new(-3.0, -3.0, 1.0),
+    ));
+    let ray = Ray::new(DVec3::new(-5.0, -6.0, 0.0), DVec3::new(1.0, 1.0, 0.0));
+    let want = sphere
+        .intersect(&ray, 0.0, f64::INFINITY)
+        .expect("the ray meets the sphere");
+    let touched = edge
+        .intersect(&ray, 0.0, f64::INFINITY)
+        .expect("the ray meets the edge");
+    assert_eq!(touched.t, 2.0);
+    let difference = Csg::new(CsgOp::Difference, sphere.clone(), edge.clone());
+    let union = Csg::new(CsgOp::Union, edge, sphere);
+    for csg in [&difference, &union] {
+        let hit = csg.intersect(&ray, 0.0, f64::INFINITY);
+        assert_eq!(hit.map(|h| h.t), Some(want.t), "{:?}", csg.spans(&ray).list);
+    }
+}

@@ -211,10 +211,14 @@ pub type Event = (f64, bool, bool, Boundary);
 /// exits are processed before entries (and `a` before `b`), so coincident
 /// faces give a zero-length span at most, which [`remove_slivers`] then
 /// drops: results are predictable.
+///
+/// An operand's span of no width (a tangent touch, a ray through a box's
+/// edge) bounds no volume, so it takes no part: its exit would sort before
+/// its own entry and leave the operand inside for the rest of the sweep.
 pub fn combine(op: Op, a: &[Span], b: &[Span], events: &mut Vec<Event>, out: &mut Vec<Span>) {
     events.clear();
     for (list, from_b) in [(a, false), (b, true)] {
-        for s in list {
+        for s in list.iter().filter(|s| s.exit.t > s.enter.t) {
             events.push((s.enter.t, true, from_b, s.enter));
             events.push((s.exit.t, false, from_b, s.exit));
         }
@@ -266,4 +270,54 @@ pub fn remove_slivers(spans: &mut Vec<Span>) {
 /// Point membership of a t in a span list (for tests and oracles).
 pub fn contains(spans: &[Span], t: f64) -> bool {
     spans.iter().any(|s| s.enter.t <= t && t <= s.exit.t)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn span(t0: f64, t1: f64) -> Span {
+        Span {
+            enter: Boundary::clip(t0),
+            exit: Boundary::clip(t1),
+        }
+    }
+
+    /// A span of no width in either operand changes nothing, before or
+    /// after the other operand's spans.
+    #[test]
+    fn spans_of_no_width_take_no_part() {
+        let (mut events, mut out) = (Vec::new(), Vec::new());
+        let cases = [
+            (
+                Op::Difference,
+                vec![span(5.0, 6.0)],
+                vec![span(2.0, 2.0), span(7.0, 8.0)],
+                vec![span(5.0, 6.0)],
+            ),
+            (
+                Op::Intersection,
+                vec![span(1.0, 1.0), span(5.0, 6.0)],
+                vec![span(4.0, 9.0)],
+                vec![span(5.0, 6.0)],
+            ),
+            (
+                Op::Union,
+                vec![span(2.0, 2.0)],
+                vec![span(5.0, 6.0)],
+                vec![span(5.0, 6.0)],
+            ),
+            (
+                Op::Union,
+                vec![span(5.0, 6.0)],
+                vec![span(3.0, 3.0)],
+                vec![span(5.0, 6.0)],
+            ),
+        ];
+        for (op, a, b, want) in cases {
+            out.clear();
+            combine(op, &a, &b, &mut events, &mut out);
+            assert_eq!(out, want, "{op:?} of {a:?} and {b:?}");
+        }
+    }
 }

@@ -299,9 +299,9 @@ mod lanes {
 
 impl QuaternionJulia {
     /// [`EscapeSet::contains4`] in AVX2 registers: each quaternion
-    /// component of the four orbits in one register, every operation the scalar one (IEEE multiply, add and
-    /// subtract, in the same order; the ordered `>` is false for NaN as
-    /// the scalar test is).
+    /// component of the four orbits in one register, every operation the
+    /// scalar one (IEEE multiply, add and subtract, in the same order; the
+    /// ordered `>` is false for NaN as the scalar test is).
     ///
     /// # Safety
     /// The CPU must support AVX2.

@@ -27,9 +27,7 @@ impl Placed {
             bounds,
         }
     }
-}
 
-impl Placed {
     /// Up to [`GROUP_MAX`] rays of a group in object space (the rest of
     /// the array idle).
     fn local_group(&self, rays: &[GroupRay]) -> [GroupRay; GROUP_MAX] {

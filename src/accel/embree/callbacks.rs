@@ -62,6 +62,10 @@ pub(super) unsafe extern "C" fn intersect(args: *const sys::RTCIntersectFunction
 /// The active lanes of a packet (`valid`, `n` wide; ray fields at
 /// `fields`) as a group of object-space rays, each with its lane and
 /// instance; `range` gives a lane's `(t_max, keep)`.
+///
+/// # Safety
+/// `valid` and `fields` are Embree's for this call, `n` its width (at most
+/// 16, Embree's widest packet), and `ctx` the query's context.
 unsafe fn gather_group(
     valid: *const i32,
     n: usize,
@@ -70,6 +74,7 @@ unsafe fn gather_group(
     ctx: &QueryContext,
     range: impl Fn(&LaneQuery) -> (f64, f64),
 ) -> ([GroupRay; GROUP_MAX], [(usize, u32); GROUP_MAX], usize) {
+    debug_assert!(n <= GROUP_MAX, "Embree packets are at most 16 wide");
     let world = &*user.world;
     let mut rays = [GroupRay::IDLE; GROUP_MAX];
     let mut lanes = [(0usize, 0u32); GROUP_MAX];
@@ -96,6 +101,9 @@ unsafe fn gather_group(
 /// The active lanes of a packet through [`Shape::intersect_group`]: each
 /// lane gets the hit it gets alone, for shapes that trace rays side by
 /// side.
+///
+/// # Safety
+/// `args` are Embree's for this callback.
 unsafe fn intersect_group(args: &sys::RTCIntersectFunctionNArguments, shape: &dyn Shape) {
     let n = args.N as usize;
     let user = &*(args.geometryUserPtr as *const UserGeometry);
@@ -116,6 +124,9 @@ unsafe fn intersect_group(args: &sys::RTCIntersectFunctionNArguments, shape: &dy
 
 /// Offers a lane's object-space hit to its closest-hit state and, if it
 /// wins, writes it into Embree's hit fields and shortens the lane's `tfar`.
+///
+/// # Safety
+/// `args` are Embree's for this callback and `lane` one of its lanes.
 #[inline(always)]
 unsafe fn record_hit(
     args: &sys::RTCIntersectFunctionNArguments,
@@ -175,6 +186,9 @@ pub(super) unsafe extern "C" fn occluded(args: *const sys::RTCOccludedFunctionNA
 }
 
 /// The active lanes of a shadow packet through [`Shape::occluded_group`].
+///
+/// # Safety
+/// `args` are Embree's for this callback.
 unsafe fn occluded_group(args: &sys::RTCOccludedFunctionNArguments, shape: &dyn Shape) {
     let n = args.N as usize;
     let user = &*(args.geometryUserPtr as *const UserGeometry);
