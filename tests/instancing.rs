@@ -444,24 +444,35 @@ fn same_hits_and_shadows(
     prims
 }
 
+/// The inline scene `text`, checked to be past the clustering threshold (a
+/// quarter million instances); `None` where Embree, the reference, is not
+/// built in.
+fn clustered_scene(text: &str) -> Option<rootray::scene::Scene> {
+    if !Backend::available().contains(&Backend::Embree) {
+        return None;
+    }
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/inline.kdl");
+    let s = rootray::scene::format::load_str(text, &path).unwrap();
+    assert!(s.world.instances.len() > 1 << 18);
+    Some(s)
+}
+
 /// Past a quarter million instances the BVH backend builds its top level
 /// as Morton-ordered clusters; its hits stay those of Embree, whose
 /// instance arrays share nothing with that code, bit for bit.
 #[test]
 fn a_clustered_top_level_gives_the_embree_hits() {
-    if !Backend::available().contains(&Backend::Embree) {
-        return;
-    }
-    let text = r#"
+    let Some(s) = clustered_scene(
+        r#"
         camera { position 0 6 -12; look-at 0 0 60; fov 60 }
         object "knot" { torus { major 0.3; minor 0.08 } }
         object "ball" { sphere { radius 0.15 } }
         instance-array "knot" { count 600 1 450; spacing 0.5 1 0.5; origin -150 0 -5; jitter 0.3; random-rotate-y #true; rotate-x 90 }
         instance-array "ball" { count 200 1 100; spacing 1.5 1 1.5; origin -150 0.5 -5; jitter 0.4; seed 7 }
-    "#;
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/inline.kdl");
-    let s = rootray::scene::format::load_str(text, &path).unwrap();
-    assert!(s.world.instances.len() > 1 << 18);
+    "#,
+    ) else {
+        return;
+    };
     let hits = same_hits_and_shadows(&s, 96, 64, &[DVec3::new(0.3, 1.0, 0.2)], 100.0).len();
     assert!(hits > 2000, "{hits} hits");
 }
@@ -474,19 +485,17 @@ fn a_clustered_top_level_gives_the_embree_hits() {
 /// Embree's bit for bit.
 #[test]
 fn a_clustered_block_of_coincident_instances_gives_the_embree_hits() {
-    if !Backend::available().contains(&Backend::Embree) {
-        return;
-    }
-    let text = r#"
+    let Some(s) = clustered_scene(
+        r#"
         camera { position 1 2.5 -3; look-at 20 12 40; fov 70 }
         object "ball" { sphere { radius 0.3 } }
         object "knot" { torus { major 0.25; minor 0.07 } }
         instance-array "ball" { count 60 3 60; spacing 1 0 1; origin -30 0 -5 }
         instance-array "knot" { count 60 50 90; spacing 1.5 0.7 1.5; origin -30 1 -5; jitter 0.3; random-rotate-y #true; rotate-x 50; seed 5 }
-    "#;
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/inline.kdl");
-    let s = rootray::scene::format::load_str(text, &path).unwrap();
-    assert!(s.world.instances.len() > 1 << 18);
+    "#,
+    ) else {
+        return;
+    };
     let dirs = [DVec3::new(0.3, 1.0, 0.2), DVec3::new(-1.0, 0.1, 0.4)];
     let prims = same_hits_and_shadows(&s, 80, 60, &dirs, 60.0);
     let hits = prims.len();

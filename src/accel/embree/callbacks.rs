@@ -41,8 +41,10 @@ pub(super) unsafe extern "C" fn intersect(args: *const sys::RTCIntersectFunction
     let ctx = &*(args.context as *const QueryContext);
     let geometry = &*user.shape;
     let fields = args.rayhit as *mut f32;
-    if let (Some(shape), true) = (user.group_shape, n > 1) {
-        return intersect_group(args, &*shape);
+    if let GeometryKind::Shape(shape) = &geometry.kind {
+        if n > 1 && shape.traces_groups() {
+            return intersect_group(args, shape.as_ref());
+        }
     }
     for lane in 0..n {
         if *args.valid.add(lane) != -1 {
@@ -169,8 +171,10 @@ pub(super) unsafe extern "C" fn occluded(args: *const sys::RTCOccludedFunctionNA
     let ctx = &*(args.context as *const QueryContext);
     let geometry = &*user.shape;
     let fields = args.ray as *mut f32;
-    if let (Some(shape), true) = (user.group_shape, n > 1) {
-        return occluded_group(args, &*shape);
+    if let GeometryKind::Shape(shape) = &geometry.kind {
+        if n > 1 && shape.traces_groups() {
+            return occluded_group(args, shape.as_ref());
+        }
     }
     for lane in 0..n {
         if *args.valid.add(lane) != -1 {

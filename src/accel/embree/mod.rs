@@ -68,9 +68,6 @@ pub(crate) struct UserGeometry {
     pub instance: u32,
     /// The top scene's instance arrays, by `geomID`.
     pub arrays: *const Vec<ArrayInstances>,
-    /// The shape whose packet lanes go through its group tracing
-    /// ([`crate::shapes::Shape::traces_groups`]), resolved at build time.
-    pub group_shape: Option<*const dyn crate::shapes::Shape>,
 }
 
 /// [`UserGeometry::instance`] of a geometry reached through an Embree
@@ -267,10 +264,6 @@ impl EmbreeAccel {
                         ring: std::sync::OnceLock::new(),
                         instance,
                         arrays: &*arrays,
-                        group_shape: match &geom.kind {
-                            GeometryKind::Shape(s) if s.traces_groups() => Some(Arc::as_ptr(s)),
-                            _ => None,
-                        },
                     });
                     let g = match &geom.kind {
                         GeometryKind::Mesh(mesh) => new_mesh(&device, mesh, &data)?,
