@@ -252,7 +252,10 @@ pub fn push_crossings(
     let s_of = |t: f64| seg.cond.to_s(t);
     let sign_at = |s: f64| p.eval(s);
     let (s_lo, s_hi) = seg.s_range();
-    let ss: Vec<f64> = roots.iter().map(|&t| s_of(t)).collect();
+    let mut ss = *roots;
+    for x in ss.iter_mut() {
+        *x = s_of(*x);
+    }
     let before_lo = sign_at(s_lo);
     if let Some(b) = clipped {
         if seg.lo_is_box && before_lo < 0.0 && ss.first().is_none_or(|&s| s > s_lo) {
