@@ -1,15 +1,14 @@
 //! A closed mesh lets no ray through between its triangles: rays from inside
-//! a finely subdivided sphere, aimed at its shared edges (where Embree's f32
-//! test and the f64 test can disagree about which side of an edge a ray
-//! passes), all hit on both backends, and both report the same triangle and
-//! the same `t`, bit for bit.
+//! a finely subdivided sphere, aimed at its shared edges and its vertices
+//! (where Embree's f32 test and the f64 test can disagree about which side
+//! of an edge a ray passes), all hit on both backends, and both report the
+//! same triangle and the same `t`, bit for bit. An open mesh keeps every
+//! hit at its rim: rays aimed just inside its boundary edges hit on both.
 //!
-//! Rays aimed at a vertex (within ~1e-7 of it) are the known exception on
-//! the Embree backend: there Embree's own f32 test can offer no triangle of
-//! the vertex's fan at all (about 1 % of such rays on this mesh), so nothing
-//! is left for the f64 test to confirm; the BVH backend, which tests every
-//! triangle whose box the ray meets, lets none through, and where Embree
-//! hits, it agrees.
+//! At a vertex, or past an open edge, Embree's own f32 test may offer no
+//! triangle at all (there is no neighbour to start the filters' ring search
+//! from); Embree is therefore given each triangle widened by a guard band
+//! (`accel/embree/guard_band.rs`), and the f64 test decides as everywhere.
 #![cfg(feature = "embree")]
 
 mod common;
@@ -132,25 +131,123 @@ fn rays_at_shared_edges_never_escape_and_agree() {
     }
 }
 
+/// Both backends' closest hits and shadow verdicts for `ray`, which the
+/// f64 test hits: the same triangle and `t`, bit for bit.
+fn same_hit(embree: &dyn Accel, bvh: &dyn Accel, ray: &Ray, what: &str) {
+    let b = bvh.intersect(ray, 0.0, f64::INFINITY);
+    let b = b.unwrap_or_else(|| panic!("the BVH backend let a ray through {what}"));
+    let e = embree.intersect(ray, 0.0, f64::INFINITY);
+    let e = e.unwrap_or_else(|| panic!("Embree let a ray through {what}"));
+    assert_eq!(
+        (e.prim, e.t().to_bits()),
+        (b.prim, b.t().to_bits()),
+        "{what}"
+    );
+    assert!(embree.occluded(ray, 0.0, f64::INFINITY), "shadow {what}");
+    assert!(bvh.occluded(ray, 0.0, f64::INFINITY), "shadow {what}");
+}
+
 #[test]
-fn rays_at_vertices_never_escape_the_bvh_backend_and_embree_agrees_where_it_hits() {
+fn rays_at_vertices_never_escape_and_agree() {
     let s = sphere();
     let aims = targets(&s.mesh, |a, b, _| vec![a, a + 1e-7 * (b - a)]);
-    let mut escaped = 0;
     for &target in &aims {
-        let ray = ray_to(target);
-        let b = s.bvh.intersect(&ray, 0.0, f64::INFINITY);
-        let b = b.unwrap_or_else(|| panic!("the BVH backend let a ray through at {target:?}"));
-        match s.embree.intersect(&ray, 0.0, f64::INFINITY) {
-            Some(e) => assert_eq!((e.prim, e.t().to_bits()), (b.prim, b.t().to_bits())),
-            None => escaped += 1,
+        same_hit(
+            &*s.embree,
+            &*s.bvh,
+            &ray_to(target),
+            &format!("at {target:?}"),
+        );
+    }
+}
+
+/// A flat, open grid of `n x n` quads (two triangles each) over
+/// `[-1.3, 1.3]^2` at `z = 0.4`, tilted a little so no coordinate is round.
+fn open_grid(n: u32) -> TriangleMesh {
+    let mut positions = Vec::new();
+    for j in 0..=n {
+        for i in 0..=n {
+            let (u, v) = (i as f64 / n as f64, j as f64 / n as f64);
+            let (x, y) = (-1.3 + 2.6 * u, -1.3 + 2.6 * v);
+            positions.push([x as f32, y as f32, (0.4 + 0.031 * x - 0.017 * y) as f32]);
         }
     }
-    // The Embree exception stays the rare case it is (measured: 398 of
-    // 40,960 such rays).
-    assert!(
-        escaped * 50 < aims.len(),
-        "{escaped} of {} escaped Embree",
-        aims.len()
-    );
+    let at = |i: u32, j: u32| j * (n + 1) + i;
+    let mut indices = Vec::new();
+    for j in 0..n {
+        for i in 0..n {
+            indices.push([at(i, j), at(i + 1, j), at(i + 1, j + 1)]);
+            indices.push([at(i, j), at(i + 1, j + 1), at(i, j + 1)]);
+        }
+    }
+    TriangleMesh {
+        name: "grid".into(),
+        positions,
+        indices,
+        normals: None,
+        texcoords: None,
+    }
+}
+
+/// Rays from a camera-like distance aimed a hair inside the grid's rim
+/// (1e-9 to 1e-7 of an edge inside, and at the rim's vertices): the f64
+/// test hits every one, and so must both backends.
+#[test]
+fn rays_at_an_open_rim_hit_on_both_backends() {
+    let mesh = Arc::new(open_grid(24));
+    let world = Arc::new(World {
+        prototypes: vec![Prototype {
+            name: "grid".into(),
+            geometries: vec![Geometry {
+                kind: GeometryKind::Mesh(mesh.clone()),
+                material: 0,
+            }],
+        }],
+        instances: vec![Instance {
+            prototype: 0,
+            transform: Transform::IDENTITY,
+            material: None,
+        }]
+        .into(),
+    });
+    let embree = accel::build(world.clone(), Backend::Embree).unwrap();
+    let bvh = accel::build(world, Backend::Bvh).unwrap();
+    let v = |i: u32| DVec3::from(mesh.positions[i as usize].map(f64::from));
+    let n = 24;
+    let at = |i: u32, j: u32| v(j * (n + 1) + i);
+    let centre = at(n / 2, n / 2);
+    let mut rim = Vec::new();
+    for k in 0..n {
+        rim.extend([(at(k, 0), at(k + 1, 0)), (at(n, k), at(n, k + 1))]);
+        rim.extend([(at(k + 1, n), at(k, n)), (at(0, k + 1), at(0, k))]);
+    }
+    let origins = [DVec3::new(0.37, -0.61, 7.3), DVec3::new(-5.1, 2.9, -6.7)];
+    let mut rays = 0;
+    for (p, q) in rim {
+        for s in [0.0, 0.13, 0.5, 0.71] {
+            let on_edge = p + s * (q - p);
+            for inside in [0.0, 1e-9, 1e-8, 1e-7] {
+                let target = on_edge + inside * (centre - on_edge);
+                for origin in origins {
+                    let ray = Ray::new(origin, target - origin).rounded_to_f32();
+                    // Only rays the f64 test itself hits count (the rim's
+                    // own vertices, rounded, can fall either side).
+                    let tri = (0..mesh.indices.len()).find(|&t| {
+                        mesh.intersect_triangle(t, &ray, 0.0, f64::INFINITY)
+                            .is_some()
+                    });
+                    if tri.is_some() {
+                        rays += 1;
+                        same_hit(
+                            &*embree,
+                            &*bvh,
+                            &ray,
+                            &format!("at {target:?} from {origin:?}"),
+                        );
+                    }
+                }
+            }
+        }
+    }
+    assert!(rays > 1000, "{rays} rays hit the rim");
 }

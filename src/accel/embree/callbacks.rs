@@ -11,7 +11,7 @@
 use embree4_sys as sys;
 use sys::{hitn, rayn};
 
-use super::{LaneQuery, QueryContext, UserGeometry};
+use super::{guard_band, LaneQuery, QueryContext, UserGeometry};
 use crate::math::float::next_up_f32;
 use crate::math::Ray;
 use crate::shapes::mesh::{TriangleMesh, VertexRing};
@@ -259,6 +259,7 @@ pub(super) unsafe extern "C" fn triangle_intersect_filter(
         let geometry = user_geometry(user);
         let kept = match geometry.intersect(prim.prim as usize, &ray, q.t_min, limit) {
             Some(surface) => q.closest.offer(Hit { prim, surface }, ray.dir.length()),
+            None if band_covers(args, user, &ray, lane) => false,
             None => rescue_neighbours(user, geometry, prim, &ray, q),
         };
         if kept {
@@ -272,6 +273,23 @@ pub(super) unsafe extern "C" fn triangle_intersect_filter(
             *valid = 0;
         }
     }
+}
+
+/// Whether the mesh's guard band holds the f32 drift of the lane's ray up
+/// to its candidate (whose f32 `t` the ray's `tfar` holds while a filter
+/// runs): then every triangle the f64 test hits there is offered by Embree
+/// itself, and the ring search is skipped.
+///
+/// # Safety
+/// `args` must be the filter call's arguments, `lane < args.N`.
+unsafe fn band_covers(
+    args: &sys::RTCFilterFunctionNArguments,
+    user: &UserGeometry,
+    ray: &Ray,
+    lane: usize,
+) -> bool {
+    let t = *(args.ray as *const f32).add(rayn::TFAR * args.N as usize + lane);
+    guard_band::covers(user.band, ray, f64::from(t))
 }
 
 /// Embree's f32 test and the f64 test may disagree about which side of a
@@ -343,10 +361,11 @@ pub(super) unsafe extern "C" fn triangle_occluded_filter(
         let ray = user.object_ray(world, prim.instance, &q.world_ray);
         let (t_min, t_max) = (q.t_min, q.t_max);
         let blocked = geometry.occluded(prim.prim as usize, &ray, t_min, t_max)
-            || vertex_ring(user, geometry).is_some_and(|(mesh, ring)| {
-                ring.around(mesh, prim.prim as usize)
-                    .any(|tri| mesh.intersect_triangle(tri, &ray, t_min, t_max).is_some())
-            });
+            || !band_covers(args, user, &ray, lane)
+                && vertex_ring(user, geometry).is_some_and(|(mesh, ring)| {
+                    ring.around(mesh, prim.prim as usize)
+                        .any(|tri| mesh.intersect_triangle(tri, &ray, t_min, t_max).is_some())
+                });
         if !blocked {
             *valid = 0;
         }

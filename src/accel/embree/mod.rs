@@ -16,7 +16,9 @@
 //! the f32 object-space ray that Embree computed and re-derive it from the
 //! f64 world ray kept in the query context, and triangle candidates that
 //! Embree finds in f32 are confirmed (or rejected) by filter functions running
-//! the same f64 watertight test that the BVH backend uses; the f64
+//! the same f64 watertight test that the BVH backend uses (Embree's copies
+//! of the triangles are widened by a guard band, [`guard_band`], so that
+//! its f32 test misses none the f64 test hits); the f64
 //! closest-hit selection ([`ClosestHit`]) lives in the context. Embree's f32
 //! `tfar` is only ever set to `next_up_f32` of its cull bound (triangle
 //! candidates are recorded and rejected, the filter setting `tfar` itself),
@@ -25,6 +27,7 @@
 mod callbacks;
 mod clusters;
 mod device;
+mod guard_band;
 mod instances;
 mod packet;
 pub(crate) mod plain;
@@ -68,6 +71,9 @@ pub(crate) struct UserGeometry {
     pub instance: u32,
     /// The top scene's instance arrays, by `geomID`.
     pub arrays: *const Vec<ArrayInstances>,
+    /// A mesh's guard band ([`guard_band`]): how far Embree's copy of each
+    /// triangle reaches beyond it; 0 for other geometry.
+    pub band: f64,
 }
 
 /// [`UserGeometry::instance`] of a geometry reached through an Embree
@@ -264,6 +270,10 @@ impl EmbreeAccel {
                         ring: std::sync::OnceLock::new(),
                         instance,
                         arrays: &*arrays,
+                        band: match &geom.kind {
+                            GeometryKind::Mesh(mesh) => guard_band::band_width(&mesh.positions),
+                            GeometryKind::Shape(_) => 0.0,
+                        },
                     });
                     let g = match &geom.kind {
                         GeometryKind::Mesh(mesh) => new_mesh(&device, mesh, &data)?,
@@ -350,7 +360,7 @@ unsafe fn new_mesh(
     mesh: &TriangleMesh,
     data: &UserGeometry,
 ) -> Result<sys::RTCGeometry, AccelError> {
-    let g = plain::new_triangles(device, &mesh.positions, &mesh.indices)?;
+    let g = guard_band::new_widened_triangles(device, &mesh.positions, &mesh.indices, data.band)?;
     sys::rtcSetGeometryUserData(g, data as *const UserGeometry as *mut c_void);
     sys::rtcSetGeometryIntersectFilterFunction(g, Some(callbacks::triangle_intersect_filter));
     sys::rtcSetGeometryOccludedFilterFunction(g, Some(callbacks::triangle_occluded_filter));
