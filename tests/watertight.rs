@@ -61,13 +61,13 @@ struct Sphere {
     bvh: Box<dyn Accel>,
 }
 
-fn sphere() -> Sphere {
-    let mesh = Arc::new(sphere_mesh(5));
+/// A world of `mesh` placed once, on both backends.
+fn both_backends(mesh: Arc<TriangleMesh>) -> (Box<dyn Accel>, Box<dyn Accel>) {
     let world = Arc::new(World {
         prototypes: vec![Prototype {
-            name: "sphere".into(),
+            name: mesh.name.clone(),
             geometries: vec![Geometry {
-                kind: GeometryKind::Mesh(mesh.clone()),
+                kind: GeometryKind::Mesh(mesh),
                 material: 0,
             }],
         }],
@@ -78,11 +78,16 @@ fn sphere() -> Sphere {
         }]
         .into(),
     });
-    Sphere {
-        mesh,
-        embree: accel::build(world.clone(), Backend::Embree).unwrap(),
-        bvh: accel::build(world, Backend::Bvh).unwrap(),
-    }
+    (
+        accel::build(world.clone(), Backend::Embree).unwrap(),
+        accel::build(world, Backend::Bvh).unwrap(),
+    )
+}
+
+fn sphere() -> Sphere {
+    let mesh = Arc::new(sphere_mesh(5));
+    let (embree, bvh) = both_backends(mesh.clone());
+    Sphere { mesh, embree, bvh }
 }
 
 /// For every triangle `(a, b, c)`, the targets `aim(a, b, c)` names.
@@ -195,23 +200,7 @@ fn open_grid(n: u32) -> TriangleMesh {
 #[test]
 fn rays_at_an_open_rim_hit_on_both_backends() {
     let mesh = Arc::new(open_grid(24));
-    let world = Arc::new(World {
-        prototypes: vec![Prototype {
-            name: "grid".into(),
-            geometries: vec![Geometry {
-                kind: GeometryKind::Mesh(mesh.clone()),
-                material: 0,
-            }],
-        }],
-        instances: vec![Instance {
-            prototype: 0,
-            transform: Transform::IDENTITY,
-            material: None,
-        }]
-        .into(),
-    });
-    let embree = accel::build(world.clone(), Backend::Embree).unwrap();
-    let bvh = accel::build(world, Backend::Bvh).unwrap();
+    let (embree, bvh) = both_backends(mesh.clone());
     let v = |i: u32| DVec3::from(mesh.positions[i as usize].map(f64::from));
     let n = 24;
     let at = |i: u32, j: u32| v(j * (n + 1) + i);

@@ -31,6 +31,7 @@ use embree4_sys as sys;
 use glam::DVec3;
 
 use super::device::Device;
+use super::plain;
 use crate::accel::AccelError;
 use crate::math::Ray;
 
@@ -123,39 +124,17 @@ pub(crate) unsafe fn new_widened_triangles(
             "a mesh of {n} triangles is too large for one widened Embree geometry"
         )));
     }
-    let g = sys::rtcNewGeometry(device.raw(), sys::RTCGeometryType::TRIANGLE);
-    let vb = sys::rtcSetNewGeometryBuffer(
-        g,
-        sys::RTCBufferType::VERTEX,
-        0,
-        sys::RTCFormat::FLOAT3,
-        12,
-        3 * n,
-    ) as *mut [f32; 3];
-    let ib = sys::rtcSetNewGeometryBuffer(
-        g,
-        sys::RTCBufferType::INDEX,
-        0,
-        sys::RTCFormat::UINT3,
-        12,
-        n,
-    ) as *mut [u32; 3];
-    if vb.is_null() || ib.is_null() {
-        sys::rtcReleaseGeometry(g);
-        return Err(device.error_or("cannot allocate mesh buffers"));
-    }
-    let vertices = std::slice::from_raw_parts_mut(vb, 3 * n);
-    let triangles = std::slice::from_raw_parts_mut(ib, n);
+    let b = plain::new_triangle_buffers(device, 3 * n, n)?;
     let vertex = |i: u32| DVec3::from(positions[i as usize].map(f64::from));
     for (k, tri) in indices.iter().enumerate() {
         let wide = widen(tri.map(vertex), w);
         for (j, p) in wide.iter().enumerate() {
-            vertices[3 * k + j] = p.as_vec3().to_array();
+            b.vertices[3 * k + j] = p.as_vec3().to_array();
         }
         let first = 3 * k as u32;
-        triangles[k] = [first, first + 1, first + 2];
+        b.triangles[k] = [first, first + 1, first + 2];
     }
-    Ok(g)
+    Ok(b.geometry)
 }
 
 #[cfg(test)]

@@ -17,6 +17,31 @@ pub(crate) unsafe fn new_triangles(
     positions: &[[f32; 3]],
     indices: &[[u32; 3]],
 ) -> Result<sys::RTCGeometry, AccelError> {
+    let b = new_triangle_buffers(device, positions.len(), indices.len())?;
+    b.vertices.copy_from_slice(positions);
+    b.triangles.copy_from_slice(indices);
+    Ok(b.geometry)
+}
+
+/// A new triangle geometry and its buffers, to be filled.
+pub(crate) struct TriangleBuffers<'g> {
+    pub geometry: sys::RTCGeometry,
+    pub vertices: &'g mut [[f32; 3]],
+    pub triangles: &'g mut [[u32; 3]],
+}
+
+/// A native triangle geometry with Embree's own buffers for `vertices`
+/// vertices and `triangles` index triples, for the caller to fill; not
+/// yet committed.
+///
+/// # Safety
+/// `device` must be alive; the caller commits and releases the geometry,
+/// and uses the buffers only while the geometry lives.
+pub(crate) unsafe fn new_triangle_buffers<'g>(
+    device: &Device,
+    vertices: usize,
+    triangles: usize,
+) -> Result<TriangleBuffers<'g>, AccelError> {
     let g = sys::rtcNewGeometry(device.raw(), sys::RTCGeometryType::TRIANGLE);
     let vb = sys::rtcSetNewGeometryBuffer(
         g,
@@ -24,7 +49,7 @@ pub(crate) unsafe fn new_triangles(
         0,
         sys::RTCFormat::FLOAT3,
         12,
-        positions.len(),
+        vertices,
     ) as *mut [f32; 3];
     let ib = sys::rtcSetNewGeometryBuffer(
         g,
@@ -32,15 +57,17 @@ pub(crate) unsafe fn new_triangles(
         0,
         sys::RTCFormat::UINT3,
         12,
-        indices.len(),
+        triangles,
     ) as *mut [u32; 3];
     if vb.is_null() || ib.is_null() {
         sys::rtcReleaseGeometry(g);
         return Err(device.error_or("cannot allocate mesh buffers"));
     }
-    std::ptr::copy_nonoverlapping(positions.as_ptr(), vb, positions.len());
-    std::ptr::copy_nonoverlapping(indices.as_ptr(), ib, indices.len());
-    Ok(g)
+    Ok(TriangleBuffers {
+        geometry: g,
+        vertices: std::slice::from_raw_parts_mut(vb, vertices),
+        triangles: std::slice::from_raw_parts_mut(ib, triangles),
+    })
 }
 
 /// `ray` with an empty hit record, for `rtcIntersect1`.
