@@ -18,7 +18,7 @@
 //! rounding the widened vertices to f32 cannot take it back. Embree's f32
 //! view of a ray drifts from the f64 ray by a few units of `2^-24` per unit
 //! of reach (`|o| + t |d|` plus `R`); [`covers`] bounds that drift with a
-//! margin of 4 and so proves the band sufficient for reaches up to `8 R`:
+//! margin of 4 and so takes the band as sufficient for reaches up to `8 R`:
 //! shadow rays, and cameras within a few mesh sizes. Beyond that the
 //! filters' ring search still runs as before; the band then covers the
 //! typical drift to about `32 R`.
@@ -51,9 +51,10 @@ const MAX_STRETCH: f64 = 16.0;
 /// of `2^-24`, with a margin of 4.
 const F32_DRIFT: f64 = 32.0 / 16_777_216.0;
 
-/// Whether the band `w` of a mesh provably holds the f32 drift of `ray`
-/// (the mesh's space) up to `t`: then Embree offers every triangle the f64
-/// test hits there, and no search beyond its candidates can add a hit.
+/// Whether the band `w` of a mesh holds the f32 drift of `ray` (the mesh's
+/// space) up to `t`, by the bound [`F32_DRIFT`]: then Embree offers every
+/// triangle the f64 test hits there, and a search beyond its candidates
+/// adds nothing.
 pub fn covers(w: f64, ray: &Ray, t: f64) -> bool {
     let reach = ray.origin.abs().max_element() + 2.0 * t.abs() * ray.dir.length() + w / BAND;
     F32_DRIFT * reach <= w
