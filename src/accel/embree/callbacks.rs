@@ -276,9 +276,10 @@ pub(super) unsafe extern "C" fn triangle_intersect_filter(
 }
 
 /// Whether the mesh's guard band holds the f32 drift of the lane's ray up
-/// to its candidate (whose f32 `t` the ray's `tfar` holds while a filter
-/// runs): then every triangle the f64 test hits there is offered by Embree
-/// itself, and the ring search is skipped.
+/// to the ray's `tfar`, which while a filter runs is the candidate's f32 `t`
+/// (or, in an occlusion query, no less than it): then every triangle the
+/// f64 test hits there is offered by Embree itself, and the ring search is
+/// skipped.
 ///
 /// # Safety
 /// `args` must be the filter call's arguments, `lane < args.N`.
