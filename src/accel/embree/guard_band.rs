@@ -16,9 +16,10 @@
 //! The band is [`BAND`] of the mesh's size `R` (its largest coordinate
 //! magnitude or its diagonal, whichever is larger): 2^7 f32 ulps of `R`, so
 //! rounding the widened vertices to f32 cannot take it back. Embree's f32
-//! view of a ray drifts from the f64 ray by a few units of `2^-24` per unit
-//! of reach (`|o| + t |d|` plus `R`); [`covers`] bounds that drift with a
-//! margin of 4 and so takes the band as sufficient for reaches up to `8 R`:
+//! view of a ray drifts from the f64 ray by, on our estimate (not a proof),
+//! a few units of `2^-24` per unit of reach (`|o| + t |d|` plus `R`);
+//! [`covers`] allows four times that and so takes the band as sufficient
+//! for reaches up to `8 R`:
 //! shadow rays, and cameras within a few mesh sizes. Beyond that the
 //! filters' ring search still runs as before; the band then covers the
 //! typical drift to about `32 R`.
@@ -33,7 +34,7 @@ use glam::DVec3;
 use super::device::Device;
 use super::plain;
 use crate::accel::AccelError;
-use crate::math::Ray;
+use crate::math::{Aabb, Ray};
 
 /// The band as a fraction of the mesh's size.
 pub const BAND: f64 = 1.0 / 65_536.0;
@@ -44,7 +45,7 @@ pub const BAND: f64 = 1.0 / 65_536.0;
 /// keeps a narrower band).
 const MAX_STRETCH: f64 = 16.0;
 
-/// A bound on how far Embree's f32 view of a ray can lie from the f64 ray,
+/// An estimated bound on how far Embree's f32 view of a ray can lie from the f64 ray,
 /// per unit of reach (`|o| + t |d|` and the mesh's size, in the mesh's
 /// space): the rounding of origin and direction to f32, Embree's instance
 /// transform and the f32 differences `v - o` of its test, each a few units
@@ -60,15 +61,13 @@ pub fn covers(w: f64, ray: &Ray, t: f64) -> bool {
     F32_DRIFT * reach <= w
 }
 
-/// The band width for a mesh with these vertices.
-pub fn band_width(positions: &[[f32; 3]]) -> f64 {
-    let (mut lo, mut hi) = (DVec3::INFINITY, DVec3::NEG_INFINITY);
-    for p in positions {
-        let p = DVec3::from(p.map(f64::from));
-        lo = lo.min(p);
-        hi = hi.max(p);
+/// The band width for a mesh with these bounds.
+pub fn band_width(bounds: &Aabb) -> f64 {
+    if bounds.is_empty() {
+        return 0.0;
     }
-    let size = lo.abs().max(hi.abs()).max_element().max((hi - lo).length());
+    let size =
+        (bounds.min.abs().max(bounds.max.abs()).max_element()).max(bounds.diagonal().length());
     if size.is_finite() {
         BAND * size
     } else {

@@ -271,7 +271,7 @@ impl EmbreeAccel {
                         instance,
                         arrays: &*arrays,
                         band: match &geom.kind {
-                            GeometryKind::Mesh(mesh) => guard_band::band_width(&mesh.positions),
+                            GeometryKind::Mesh(mesh) => guard_band::band_width(&mesh.bounds()),
                             GeometryKind::Shape(_) => 0.0,
                         },
                     });
